@@ -1,0 +1,71 @@
+"""rigidkit: the position and orientation of rigid bodies.
+
+Rotation matrices, unit quaternions and the change of coordinates between
+frames, as NumPy gufuncs that broadcast over any batch shape, keep float32 and
+float64, and report bad input instead of returning garbage.  Conventions are
+in ``docs/conventions.md``: matrices act on column vectors, ``R_AB`` is the
+orientation of frame B in frame A, quaternions are Hamilton and scalar-first
+(w, x, y, z).
+"""
+
+from .matrices import (
+    chain_apply,
+    chain_cost,
+    direction_cosines,
+    is_rotation,
+    matrix_apply,
+    matrix_from_axes,
+    matrix_inv,
+    matrix_mul,
+    project_to_rotation,
+    rotation_tolerance,
+    rotx,
+    roty,
+    rotz,
+    skew,
+    sym_skew,
+    vee,
+)
+from .quaternions import (
+    matrix_from_quat,
+    quat_apply,
+    quat_canonical,
+    quat_conj,
+    quat_from_axis_angle,
+    quat_from_matrix,
+    quat_identity,
+    quat_inv,
+    quat_mul,
+    quat_normalize,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "chain_apply",
+    "chain_cost",
+    "direction_cosines",
+    "is_rotation",
+    "matrix_apply",
+    "matrix_from_axes",
+    "matrix_inv",
+    "matrix_mul",
+    "project_to_rotation",
+    "rotation_tolerance",
+    "rotx",
+    "roty",
+    "rotz",
+    "skew",
+    "sym_skew",
+    "vee",
+    "matrix_from_quat",
+    "quat_apply",
+    "quat_canonical",
+    "quat_conj",
+    "quat_from_axis_angle",
+    "quat_from_matrix",
+    "quat_identity",
+    "quat_inv",
+    "quat_mul",
+    "quat_normalize",
+]

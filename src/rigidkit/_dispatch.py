@@ -1,0 +1,171 @@
+"""Route every public call to the compiled gufunc or to the Array API code.
+
+- NumPy arrays, and whatever NumPy converts (scalars, lists), go to the
+  gufuncs in :mod:`rigidkit._kernels._gufuncs`.  float32 and float64 keep their
+  dtype; integers and booleans become float64, float16 becomes float32.
+- Dask arrays go to the same gufuncs: Dask's ``__array_ufunc__`` applies a
+  gufunc chunk by chunk, lazily (the core dimensions must be one chunk each).
+- Any other Array API array (torch, JAX, CuPy, array_api_strict) goes to the
+  :mod:`rigidkit._xp` implementation and comes back as the same array type.
+
+The kernels mark an invalid element by writing NaN and raising the IEEE
+invalid flag.  :func:`gufunc_call` runs a gufunc under an error state in which
+that flag, and only that flag, calls :func:`_on_invalid`, which raises
+:class:`InvalidInput`; the public function catches it and raises a
+``ValueError`` that names the problem.  Overflow, underflow and division
+flags are ignored: the kernels handle those ranges themselves.
+
+Per-call overhead matters (a single rotation should cost about a
+microsecond), so the common case (one float64 or float32 ndarray, or Python
+numbers) takes a short path, and the error state is installed by setting
+NumPy's context variable directly rather than through ``np.errstate``, which
+costs about as much as the gufunc call itself.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+__all__ = ["InvalidInput", "gufunc_call", "call"]
+
+
+class InvalidInput(Exception):
+    """Raised inside a gufunc call when a kernel flagged an invalid element."""
+
+
+def _on_invalid(kind, flag):
+    raise InvalidInput(kind)
+
+
+_ERRSTATE = dict(call=_on_invalid, all="ignore", invalid="call")
+
+try:  # NumPy >= 2.0 keeps its error state in a context variable.
+    from numpy._core._ufunc_config import _extobj_contextvar as _ERR_VAR
+    from numpy._core._ufunc_config import _make_extobj
+
+    _EXTOBJ = _make_extobj(**_ERRSTATE)
+
+    def gufunc_call(uf, *args):
+        """``uf(*args)`` with invalid elements raising :class:`InvalidInput`."""
+        token = _ERR_VAR.set(_EXTOBJ)
+        try:
+            return uf(*args)
+        finally:
+            _ERR_VAR.reset(token)
+
+except ImportError:  # pragma: no cover - a NumPy without the private names
+
+    def gufunc_call(uf, *args):
+        """``uf(*args)`` with invalid elements raising :class:`InvalidInput`."""
+        with np.errstate(**_ERRSTATE):
+            return uf(*args)
+
+
+_ndarray = np.ndarray
+_PY_NUMBERS = (float, int, list, tuple)
+
+
+def _float_dtype_for(dtype):
+    """The dtype rigidkit computes in for input of ``dtype``."""
+    if dtype.kind == "f":
+        return np.float32 if dtype.itemsize <= 4 else np.float64
+    if dtype.kind in "biu":
+        return np.float64
+    raise TypeError(
+        f"rigidkit works on real floating-point numbers; got an array of dtype {dtype}"
+    )
+
+
+def _is_dask(a):
+    return type(a).__module__.partition(".")[0] == "dask"
+
+
+def _as_numpy(a):
+    if isinstance(a, np.ndarray | np.generic):
+        arr = a
+    else:
+        arr = np.asarray(a)
+    if arr.dtype.char not in "fd":
+        arr = arr.astype(_float_dtype_for(arr.dtype))
+    return arr
+
+
+def call(uf, xpf, *args):
+    """Evaluate one public function on ``args``: the gufunc ``uf`` for NumPy
+    and Dask input, ``xpf`` (the :mod:`rigidkit._xp` version) for other Array
+    API arrays.  Raises :class:`InvalidInput` for NumPy input that a kernel
+    flagged."""
+    for a in args:
+        t = type(a)
+        if t is _ndarray:
+            if a.dtype.char not in "fd":
+                break
+        elif t not in _PY_NUMBERS:
+            break
+    else:
+        return gufunc_call(uf, *args)
+    return _call_slow(uf, xpf, args)
+
+
+def _call_slow(uf, xpf, args):
+    foreign = None
+    dask = False
+    for a in args:
+        if isinstance(a, np.ndarray | np.generic) or type(a) in _PY_NUMBERS:
+            continue
+        if _is_dask(a):
+            dask = True
+        elif hasattr(a, "__array_namespace__") or _compat_namespace(a) is not None:
+            foreign = a
+    if foreign is not None and not dask:
+        return xpf(*args)
+    if dask:
+        # Lazy: the gufunc is applied chunk by chunk when the graph runs, where
+        # NumPy's own error state applies; invalid elements come back as NaN.
+        return _dask_call(uf, args)
+    return gufunc_call(uf, *[_as_numpy(a) for a in args])
+
+
+def _dask_call(uf, args):
+    """Apply ``uf`` to Dask arrays chunk by chunk.  The output dtype is given
+    explicitly (Dask would otherwise probe the gufunc with size-1 core
+    dimensions, which a fixed core shape such as (4) rejects)."""
+    import dask.array as da
+
+    fixed = []
+    for a in args:
+        if _is_dask(a):
+            if a.dtype.char not in "fd":
+                a = a.astype(_float_dtype_for(a.dtype))
+        elif not isinstance(a, float | int):
+            a = _as_numpy(a)
+        fixed.append(a)
+    dtype = np.result_type(*fixed)
+    signature, sizes = _named_signature(uf.signature)
+    return da.apply_gufunc(uf, signature, *fixed, output_dtypes=dtype, output_sizes=sizes)
+
+
+def _named_signature(signature):
+    """Dask's apply_gufunc takes only named core dimensions: "(4)->(3,3)"
+    becomes "(_4)->(_3,_3)" with the sizes {"_3": 3, "_4": 4}."""
+    sizes = {}
+
+    def name(m):
+        sizes["_" + m.group(0)] = int(m.group(0))
+        return "_" + m.group(0)
+
+    return re.sub(r"\d+", name, signature), sizes
+
+
+def _compat_namespace(a):
+    """The array-api-compat namespace of ``a`` (torch tensors need it), or None."""
+    try:
+        import array_api_compat
+    except ImportError:
+        return None
+    try:
+        return array_api_compat.array_namespace(a)
+    except TypeError:
+        return None

@@ -1,0 +1,118 @@
+// gufuncs of the rotation-matrix family.
+#include "gufunc.hpp"
+#include "matrix.hpp"
+
+namespace rigidkit {
+namespace {
+
+template <int Axis, bool Degrees>
+struct Elementary {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{}, {3, 3}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept {
+    const T theta = in[0][0];
+    if (!std::isfinite(theta)) return false;
+    T s, c;
+    if constexpr (Degrees) {
+      sincos_deg(theta, s, c);
+    } else {
+      s = std::sin(theta);
+      c = std::cos(theta);
+    }
+    elementary<Axis>(s, c, out[0]);
+    return true;
+  }
+};
+
+struct MatMul {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{3, 3}, {3, 3}, {3, 3}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept {
+    if (!all_finite(in[0], 9) || !all_finite(in[1], 9)) return false;
+    mat_mul(in[0], in[1], out[0]);
+    return true;
+  }
+};
+
+struct MatApply {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{3, 3}, {3}, {3}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept {
+    if (!all_finite(in[0], 9) || !all_finite(in[1], 3)) return false;
+    mat_apply(in[0], in[1], out[0]);
+    return true;
+  }
+};
+
+struct MatTranspose {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{3, 3}, {3, 3}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept {
+    if (!all_finite(in[0], 9)) return false;
+    transpose(in[0], out[0]);
+    return true;
+  }
+};
+
+struct Skew {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{3}, {3, 3}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept {
+    if (!all_finite(in[0], 3)) return false;
+    skew(in[0], out[0]);
+    return true;
+  }
+};
+
+struct Vee {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{3, 3}, {3}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept {
+    if (!all_finite(in[0], 9)) return false;
+    vee(in[0], out[0]);
+    return true;
+  }
+};
+
+// Never invalid: a non-finite matrix gives (NaN, NaN), quietly, so that
+// is_rotation can answer False for it.
+struct Orthonormality {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{3, 3}, {2}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept {
+    if (!all_finite(in[0], 9)) {
+      out[0][0] = out[0][1] = std::numeric_limits<T>::quiet_NaN();
+      return true;
+    }
+    orthonormality(in[0], out[0][0], out[0][1]);
+    return true;
+  }
+};
+
+const GufuncDef rows[] = {
+    def<Elementary<0, false>>("rotx", "()->(3,3)", "R_x(theta), theta in radians."),
+    def<Elementary<1, false>>("roty", "()->(3,3)", "R_y(theta), theta in radians."),
+    def<Elementary<2, false>>("rotz", "()->(3,3)", "R_z(theta), theta in radians."),
+    def<Elementary<0, true>>("rotx_deg", "()->(3,3)", "R_x(theta), theta in degrees (exact at multiples of 90)."),
+    def<Elementary<1, true>>("roty_deg", "()->(3,3)", "R_y(theta), theta in degrees (exact at multiples of 90)."),
+    def<Elementary<2, true>>("rotz_deg", "()->(3,3)", "R_z(theta), theta in degrees (exact at multiples of 90)."),
+    def<MatMul>("matrix_mul", "(3,3),(3,3)->(3,3)", "A @ B for 3x3 matrices."),
+    def<MatApply>("matrix_apply", "(3,3),(3)->(3)", "A @ v for a 3x3 matrix and a 3-vector."),
+    def<MatTranspose>("matrix_transpose", "(3,3)->(3,3)", "A.T for a 3x3 matrix."),
+    def<Skew>("skew", "(3)->(3,3)", "S(v), the skew-symmetric matrix with S(v) w = v x w."),
+    def<Vee>("vee", "(3,3)->(3)", "vee of the skew part (S - S.T)/2."),
+    def<Orthonormality>("orthonormality", "(3,3)->(2)", "(max |R.T R - I|, det R); NaN for non-finite R."),
+};
+
+}  // namespace
+
+extern const GufuncTable matrix_table{rows, sizeof(rows) / sizeof(rows[0])};
+
+}  // namespace rigidkit

@@ -1,0 +1,70 @@
+// gufuncs of the unit-quaternion family.
+#include "gufunc.hpp"
+#include "quat.hpp"
+
+namespace rigidkit {
+namespace {
+
+struct MatrixFromQuat {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{4}, {3, 3}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept { return matrix_from_quat(in[0], out[0]); }
+};
+
+struct QuatFromMatrix {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{3, 3}, {}, {4}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept { return quat_from_matrix(in[0], in[1][0], out[0]); }
+};
+
+struct QuatMul {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{4}, {4}, {4}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept { return quat_mul(in[0], in[1], out[0]); }
+};
+
+struct QuatApply {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{4}, {3}, {3}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept { return quat_apply(in[0], in[1], out[0]); }
+};
+
+template <bool (*F)(const float*, float*), bool (*D)(const double*, double*)>
+struct Unary4 {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{4}, {4}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept {
+    if constexpr (sizeof(T) == sizeof(float)) return F(in[0], out[0]);
+    else return D(in[0], out[0]);
+  }
+};
+
+struct QuatFromAxisAngle {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{}, {3}, {4}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept { return quat_from_axis_angle(in[0][0], in[1], out[0]); }
+};
+
+const GufuncDef rows[] = {
+    def<MatrixFromQuat>("matrix_from_quat", "(4)->(3,3)", "R of the quaternion q/|q| (w, x, y, z)."),
+    def<QuatFromMatrix>("quat_from_matrix", "(3,3),()->(4)", "Canonical unit quaternion (w, x, y, z) of a rotation matrix."),
+    def<QuatMul>("quat_mul", "(4),(4)->(4)", "Normalised Hamilton product p (x) q."),
+    def<QuatApply>("quat_apply", "(4),(3)->(3)", "Rotate v by the quaternion q/|q|."),
+    def<Unary4<quat_conj<float>, quat_conj<double>>>("quat_conj", "(4)->(4)", "Conjugate (w, -x, -y, -z)."),
+    def<Unary4<quat_inv<float>, quat_inv<double>>>("quat_inv", "(4)->(4)", "Inverse q*/|q|^2."),
+    def<Unary4<quat_normalize<float>, quat_normalize<double>>>("quat_normalize", "(4)->(4)", "q/|q|, sign kept."),
+    def<Unary4<quat_canonical<float>, quat_canonical<double>>>("quat_canonical", "(4)->(4)", "q/|q| with the canonical sign."),
+    def<QuatFromAxisAngle>("quat_from_axis_angle", "(),(3)->(4)", "Canonical quaternion of the rotation by theta about axis."),
+};
+
+}  // namespace
+
+extern const GufuncTable quat_table{rows, sizeof(rows) / sizeof(rows[0])};
+
+}  // namespace rigidkit

@@ -1,0 +1,88 @@
+// Rotation matrices: elementary rotations, products, the skew map, and the
+// orthonormality check.  Matrices are row-major T R[9], R[3*i + j] = R_ij,
+// acting on column vectors.
+#pragma once
+
+#include <cmath>
+
+#include "numerics.hpp"
+
+namespace rigidkit {
+
+/// Elementary rotation about coordinate axis `Axis` (0 = x, 1 = y, 2 = z) from
+/// its sine and cosine: the lecture's R_x(θ), R_y(θ), R_z(θ).
+template <int Axis, class T>
+inline void elementary(T s, T c, T R[9]) noexcept {
+  constexpr int i = (Axis + 1) % 3, j = (Axis + 2) % 3;  // the plane rotated: (y,z), (z,x), (x,y)
+  for (int k = 0; k < 9; ++k) R[k] = T(0);
+  R[4 * Axis] = T(1);
+  R[3 * i + i] = c;
+  R[3 * j + j] = c;
+  R[3 * j + i] = s;   // e_i ↦ c e_i + s e_j
+  R[3 * i + j] = -s;
+}
+
+/// C = A B.
+template <class T>
+inline void mat_mul(const T A[9], const T B[9], T C[9]) noexcept {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+
+/// w = A v.
+template <class T>
+inline void mat_apply(const T A[9], const T v[3], T w[3]) noexcept {
+  for (int i = 0; i < 3; ++i) w[i] = A[3 * i] * v[0] + A[3 * i + 1] * v[1] + A[3 * i + 2] * v[2];
+}
+
+template <class T>
+inline void transpose(const T A[9], T B[9]) noexcept {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) B[3 * j + i] = A[3 * i + j];
+}
+
+/// S(v): the skew-symmetric matrix with S(v) w = v × w.
+template <class T>
+inline void skew(const T v[3], T S[9]) noexcept {
+  S[0] = T(0);  S[1] = -v[2]; S[2] = v[1];
+  S[3] = v[2];  S[4] = T(0);  S[5] = -v[0];
+  S[6] = -v[1]; S[7] = v[0];  S[8] = T(0);
+}
+
+/// S^∨ of the skew part (S − Sᵀ)/2: for a skew-symmetric S the exact inverse
+/// of skew(); for any other matrix its symmetric part is ignored.
+template <class T>
+inline void vee(const T S[9], T v[3]) noexcept {
+  v[0] = (S[7] - S[5]) * T(0.5);
+  v[1] = (S[2] - S[6]) * T(0.5);
+  v[2] = (S[3] - S[1]) * T(0.5);
+}
+
+/// How far R is from a rotation: e = max_ij |(RᵀR − I)_ij| (columns orthonormal
+/// to within e) and det R = c0 · (c1 × c2).  R must be finite.
+template <class T>
+inline void orthonormality(const T R[9], T& err, T& det) noexcept {
+  const T c[3][3] = {{R[0], R[3], R[6]}, {R[1], R[4], R[7]}, {R[2], R[5], R[8]}};
+  err = T(0);
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      const T d = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2];
+      err = std::fmax(err, std::fabs(i == j ? d - T(1) : d));
+    }
+  det = c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) +
+        c[0][1] * (c[1][2] * c[2][0] - c[1][0] * c[2][2]) +
+        c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]);
+}
+
+/// The library's one test of "is a rotation": finite, orthonormal to within
+/// tol, and right-handed (det > 0; with orthonormal columns det is ±1).
+template <class T>
+inline bool is_rotation(const T R[9], T tol) noexcept {
+  if (!all_finite(R, 9)) return false;
+  T err, det;
+  orthonormality(R, err, det);
+  return err <= tol && det > T(0);
+}
+
+}  // namespace rigidkit

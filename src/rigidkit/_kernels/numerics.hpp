@@ -1,0 +1,103 @@
+// Small numerical helpers shared by every family: finiteness, norms that
+// neither overflow nor underflow, sines and cosines in degrees, and the
+// canonical sign of a quaternion.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace rigidkit {
+
+template <class T>
+inline bool all_finite(const T* a, int n) noexcept {
+  bool ok = true;
+  for (int i = 0; i < n; ++i) ok &= std::isfinite(a[i]);  // no branch: vectorises
+  return ok;
+}
+
+/// Range in which a sum of squares is computed without loss: above
+/// min()/eps the squares are normal numbers (full precision), below
+/// max()/16 a sum of four of them cannot overflow.  Outside it the operand is
+/// first scaled by its largest component.
+template <class T>
+struct SquareRange {
+  static constexpr T lo = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
+  static constexpr T hi = std::numeric_limits<T>::max() / T(16);
+};
+
+template <class T>
+inline T max_abs(const T* a, int n) noexcept {
+  T m = T(0);
+  for (int i = 0; i < n; ++i) m = std::fmax(m, std::fabs(a[i]));
+  return m;
+}
+
+/// Sum of squares of a[0..n), and the factor the operand was divided by to
+/// bring it into SquareRange (1 on the common path).  `scaled` receives the
+/// scaled copy.  Returns 0 for a zero vector.  Inputs must be finite.
+template <class T>
+inline T scaled_norm2(const T* a, int n, T* scaled, T& scale) noexcept {
+  T n2 = T(0);
+  for (int i = 0; i < n; ++i) n2 += a[i] * a[i];
+  scale = T(1);
+  if (n2 > SquareRange<T>::lo && n2 < SquareRange<T>::hi) {
+    for (int i = 0; i < n; ++i) scaled[i] = a[i];
+    return n2;
+  }
+  const T m = max_abs(a, n);
+  if (m == T(0)) return T(0);
+  scale = m;
+  n2 = T(0);
+  for (int i = 0; i < n; ++i) {
+    scaled[i] = a[i] / m;  // largest component becomes ±1: n2 in [1, n]
+    n2 += scaled[i] * scaled[i];
+  }
+  return n2;
+}
+
+/// Unit vector along a[0..n) (into u); false for a zero vector.
+template <class T>
+inline bool normalize(const T* a, int n, T* u) noexcept {
+  T scale;
+  const T n2 = scaled_norm2(a, n, u, scale);
+  if (n2 == T(0)) return false;
+  const T inv = T(1) / std::sqrt(n2);
+  for (int i = 0; i < n; ++i) u[i] *= inv;
+  return true;
+}
+
+/// sin and cos of x degrees, exact at multiples of 90 (as scipy.special's
+/// sindg/cosdg): reduce modulo 360 (fmod is exact), split off the nearest
+/// quadrant q·90 (the remainder y = r − 90q is exact by Sterbenz' lemma, since
+/// r and 90q are within a factor of two), and evaluate on |y| ≤ 45.
+template <class T>
+inline void sincos_deg(T x, T& s, T& c) noexcept {
+  const T r = std::fmod(x, T(360));
+  const T q = std::nearbyint(r / T(90));
+  const T y = r - q * T(90);
+  const T a = y * T(0.017453292519943295769236907684886127L);  // π/180
+  const T sa = std::sin(a), ca = std::cos(a);
+  switch (((static_cast<int>(q) % 4) + 4) % 4) {
+    // 0 − x rather than −x: an exact zero comes out as +0, not −0.
+    case 0: s = sa; c = ca; break;
+    case 1: s = ca; c = T(0) - sa; break;
+    case 2: s = T(0) - sa; c = T(0) - ca; break;
+    default: s = T(0) - ca; c = sa; break;
+  }
+}
+
+/// Canonical sign of a quaternion (w, x, y, z): w > 0, or at w = 0 the first
+/// non-zero of x, y, z positive, so that q and −q map to one representative.
+template <class T>
+inline void canonicalize_quat(T q[4]) noexcept {
+  bool flip;
+  if (q[0] != T(0)) flip = q[0] < T(0);
+  else if (q[1] != T(0)) flip = q[1] < T(0);
+  else if (q[2] != T(0)) flip = q[2] < T(0);
+  else flip = q[3] < T(0);
+  if (flip)
+    for (int i = 0; i < 4; ++i) q[i] = -q[i];
+  q[0] += T(0);  // −0 → +0
+}
+
+}  // namespace rigidkit

@@ -1,0 +1,75 @@
+"""Helpers shared by the Array API families."""
+
+from __future__ import annotations
+
+import numpy as np
+
+def namespace(*arrays):
+    """The Array API namespace of ``arrays`` (NumPy for NumPy input)."""
+    for a in arrays:
+        if isinstance(a, np.ndarray | np.generic) or isinstance(a, (int, float, list, tuple)):
+            continue
+        ns = getattr(a, "__array_namespace__", None)
+        if ns is not None:
+            return ns()
+        try:
+            import array_api_compat
+        except ImportError:  # pragma: no cover - depends on what is installed
+            raise TypeError(
+                f"rigidkit: arrays of type {type(a).__name__} need the array-api-compat "
+                "package (pip install 'rigidkit[array-api]')"
+            ) from None
+        return array_api_compat.array_namespace(a)
+    return np
+
+
+def asarray_float(a, xp=None):
+    """``a`` as a floating-point array of its own namespace: float32 and
+    float64 kept, integers and booleans to float64."""
+    xp = namespace(a) if xp is None else xp
+    if xp is np:
+        arr = np.asarray(a)
+        if arr.dtype.char not in "fd":
+            from .._dispatch import _float_dtype_for  # noqa: PLC0415
+
+            arr = arr.astype(_float_dtype_for(arr.dtype))
+        return arr
+    arr = xp.asarray(a)
+    if not xp.isdtype(arr.dtype, "real floating"):
+        if xp.isdtype(arr.dtype, ("integral", "bool")):
+            arr = xp.astype(arr, xp.float64)
+        else:
+            raise TypeError(f"rigidkit works on real floating-point numbers; got dtype {arr.dtype}")
+    return arr
+
+
+def check_core_shape(func, name, a, core):
+    """Raise a ValueError unless ``a`` ends in the core shape ``core``."""
+    n = len(core)
+    if a.ndim < n or tuple(a.shape[a.ndim - n :]) != tuple(core):
+        want = "(..., " + ", ".join(map(str, core)) + ")"
+        raise ValueError(f"{func}: {name} must have shape {want}; got {tuple(a.shape)}")
+
+
+def common(*arrays):
+    """Namespace, and the arrays as floats broadcast to one batch shape-free
+    dtype (the result type of the inputs)."""
+    xp = namespace(*arrays)
+    arrs = [asarray_float(a, xp) for a in arrays]
+    dtype = arrs[0].dtype if len(arrs) == 1 else xp.result_type(*arrs)
+    arrs = [xp.astype(a, dtype) if a.dtype != dtype else a for a in arrs]
+    return xp, arrs
+
+
+def nan_where(xp, ok, value, core_ndim):
+    """``value`` with the elements where ``ok`` is False replaced by NaN."""
+    for _ in range(core_ndim):
+        ok = ok[..., None]
+    return xp.where(ok, value, xp.asarray(float("nan"), dtype=value.dtype))
+
+
+def all_finite(xp, a, core_ndim):
+    ok = xp.isfinite(a)
+    for _ in range(core_ndim):
+        ok = xp.all(ok, axis=-1)
+    return ok

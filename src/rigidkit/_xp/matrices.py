@@ -1,0 +1,133 @@
+"""Rotation matrices on the Array API: the same functions as
+``_kernels/gu_matrix.cpp``, plus the matrix functions that have no kernel
+(the SVD projection, the symmetric/skew split, stacking axes)."""
+
+from __future__ import annotations
+
+import math
+
+from ._common import all_finite, common, nan_where, namespace
+
+
+def _stack_matrix(xp, rows):
+    """A (..., 3, 3) array from nine (...) arrays, row-major."""
+    return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
+
+
+def elementary(angle, axis, degrees=False):
+    xp, (a,) = common(angle)
+    ok = xp.isfinite(a)
+    a = xp.where(ok, a, xp.zeros_like(a))
+    if degrees:
+        s, c = sincos_deg(xp, a)
+    else:
+        s, c = xp.sin(a), xp.cos(a)
+    one, zero = xp.ones_like(a), xp.zeros_like(a)
+    if axis == "x":
+        rows = [one, zero, zero, zero, c, -s, zero, s, c]
+    elif axis == "y":
+        rows = [c, zero, s, zero, one, zero, -s, zero, c]
+    else:
+        rows = [c, -s, zero, s, c, zero, zero, zero, one]
+    return nan_where(xp, ok, _stack_matrix(xp, rows), 2)
+
+
+def sincos_deg(xp, x):
+    """sin and cos of x degrees, exact at multiples of 90 (see numerics.hpp).
+
+    The standard has no fmod: angles of at most one turn are used as they
+    are, larger ones are reduced with ``remainder`` into (−180, 180], which is
+    exact except within an ulp of 360 of a multiple of 360."""
+    r = xp.remainder(x, 360.0)
+    r = xp.where(r > 180.0, r - 360.0, r)
+    r = xp.where(xp.abs(x) < 360.0, x, r)
+    q = xp.round(r / 90.0)
+    y = r - q * 90.0
+    a = y * (math.pi / 180.0)
+    sa, ca = xp.sin(a), xp.cos(a)
+    k = xp.astype(q, xp.int64) % 4
+    msa, mca = 0.0 - sa, 0.0 - ca  # +0, not −0, for exact zeros
+    s = xp.where(k == 0, sa, xp.where(k == 1, ca, xp.where(k == 2, msa, mca)))
+    c = xp.where(k == 0, ca, xp.where(k == 1, msa, xp.where(k == 2, mca, sa)))
+    return s, c
+
+
+def matrix_mul(A, B):
+    xp, (A, B) = common(A, B)
+    ok = all_finite(xp, A, 2) & all_finite(xp, B, 2)
+    return nan_where(xp, ok, xp.matmul(A, B), 2)
+
+
+def matrix_apply(A, v):
+    xp, (A, v) = common(A, v)
+    ok = all_finite(xp, A, 2) & all_finite(xp, v, 1)
+    return nan_where(xp, ok, xp.matmul(A, v[..., None])[..., 0], 1)
+
+
+def matrix_transpose(A):
+    xp, (A,) = common(A)
+    return nan_where(xp, all_finite(xp, A, 2), xp.matrix_transpose(A), 2)
+
+
+def skew(v):
+    xp, (v,) = common(v)
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    zero = xp.zeros_like(x)
+    S = _stack_matrix(xp, [zero, -z, y, z, zero, -x, -y, x, zero])
+    return nan_where(xp, all_finite(xp, v, 1), S, 2)
+
+
+def vee(S):
+    xp, (S,) = common(S)
+    v = xp.stack(
+        [(S[..., 2, 1] - S[..., 1, 2]) * 0.5, (S[..., 0, 2] - S[..., 2, 0]) * 0.5, (S[..., 1, 0] - S[..., 0, 1]) * 0.5],
+        axis=-1,
+    )
+    return nan_where(xp, all_finite(xp, S, 2), v, 1)
+
+
+def orthonormality(R):
+    """(max |RᵀR − I|, det R) per matrix; NaN for non-finite R."""
+    xp, (R,) = common(R)
+    G = xp.matmul(xp.matrix_transpose(R), R)
+    eye = xp.eye(3, dtype=R.dtype)
+    err = xp.max(xp.reshape(xp.abs(G - eye), (*G.shape[:-2], 9)), axis=-1)
+    det = xp.linalg.det(R) if hasattr(xp, "linalg") else _det3(R)
+    out = xp.stack([err, det], axis=-1)
+    return nan_where(xp, all_finite(xp, R, 2), out, 1)
+
+
+def _det3(R):
+    return (
+        R[..., 0, 0] * (R[..., 1, 1] * R[..., 2, 2] - R[..., 1, 2] * R[..., 2, 1])
+        - R[..., 0, 1] * (R[..., 1, 0] * R[..., 2, 2] - R[..., 1, 2] * R[..., 2, 0])
+        + R[..., 0, 2] * (R[..., 1, 0] * R[..., 2, 1] - R[..., 1, 1] * R[..., 2, 0])
+    )
+
+
+def is_rotation(R, tol):
+    dev = orthonormality(R)
+    return (dev[..., 0] <= tol) & (dev[..., 1] > 0)
+
+
+def sym_skew(A):
+    xp = namespace(A)
+    At = xp.matrix_transpose(A)
+    return (A + At) * 0.5, (A - At) * 0.5
+
+
+def from_columns(x, y, z):
+    xp, (x, y, z) = common(x, y, z)
+    x, y, z = xp.broadcast_arrays(x, y, z)
+    return xp.stack([x, y, z], axis=-1)
+
+
+def project_to_rotation(M):
+    """U diag(1, 1, det(U Vᵀ)) Vᵀ from the SVD M = U Σ Vᵀ (Higham 1989)."""
+    xp = namespace(M)
+    U, _, Vt = xp.linalg.svd(M)
+    d = xp.linalg.det(xp.matmul(U, Vt))
+    ones = xp.ones_like(d)
+    sign = xp.where(d < 0, -ones, ones)
+    D = xp.stack([ones, ones, sign], axis=-1)
+    return xp.matmul(U * D[..., None, :], Vt)

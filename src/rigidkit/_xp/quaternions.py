@@ -1,0 +1,192 @@
+"""Unit quaternions (w, x, y, z) on the Array API: the same functions and
+the same maths as ``_kernels/quat.hpp``.  Branches of the kernels become
+``where`` selections; operands of the branches not taken are kept finite so
+that NumPy raises no warnings."""
+
+from __future__ import annotations
+
+from ._common import all_finite, common, nan_where
+
+# Mirrors SquareRange in numerics.hpp: sums of squares outside (lo, hi) are
+# computed after scaling by the largest component.
+_RANGE = {}
+
+
+def _range(xp, dtype):
+    key = str(dtype)
+    if key not in _RANGE:
+        fi = xp.finfo(dtype)
+        _RANGE[key] = (float(fi.smallest_normal) / float(fi.eps), float(fi.max) / 16.0)
+    return _RANGE[key]
+
+
+def _scaled(xp, a):
+    """(a scaled into the safe range, |scaled|², scale) along the last axis."""
+    lo, hi = _range(xp, a.dtype)
+    n2 = xp.sum(a * a, axis=-1)
+    m = xp.max(xp.abs(a), axis=-1)
+    inside = (n2 > lo) & (n2 < hi)
+    scale = xp.where(inside | (m == 0), xp.ones_like(m), m)
+    a = a / scale[..., None]
+    return a, xp.sum(a * a, axis=-1), scale
+
+
+def _normalize(xp, a):
+    """(a/|a|, ok) with ok False for a zero vector."""
+    s, n2, _ = _scaled(xp, a)
+    ok = n2 > 0
+    inv = 1.0 / xp.sqrt(xp.where(ok, n2, xp.ones_like(n2)))
+    return s * inv[..., None], ok
+
+
+def _canonicalize(xp, q):
+    w, x, y, z = (q[..., i] for i in range(4))
+    flip = xp.where(
+        w != 0, w < 0, xp.where(x != 0, x < 0, xp.where(y != 0, y < 0, z < 0))
+    )
+    q = xp.where(flip[..., None], -q, q)
+    return xp.concat([q[..., :1] + 0.0, q[..., 1:]], axis=-1)
+
+
+def _components(q):
+    return tuple(q[..., i] for i in range(q.shape[-1]))
+
+
+def matrix_from_quat(q):
+    xp, (q,) = common(q)
+    ok = all_finite(xp, q, 1)
+    q = xp.where(ok[..., None], q, xp.ones_like(q))
+    qs, n2, _ = _scaled(xp, q)
+    ok = ok & (n2 > 0)
+    s = 2.0 / xp.where(n2 > 0, n2, xp.ones_like(n2))
+    w, x, y, z = _components(qs)
+    xs, ys, zs = x * s, y * s, z * s
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
+    rows = [1.0 - (yy + zz), xy - wz, xz + wy, xy + wz, 1.0 - (xx + zz), yz - wx, xz - wy, yz + wx, 1.0 - (xx + yy)]
+    R = xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
+    return nan_where(xp, ok, R, 2)
+
+
+def quat_from_matrix(R, tol):
+    from .matrices import is_rotation
+
+    xp, (R,) = common(R)
+    ok = is_rotation(R, tol)
+    R = xp.where(ok[..., None, None], R, xp.eye(3, dtype=R.dtype))
+    r00, r01, r02 = R[..., 0, 0], R[..., 0, 1], R[..., 0, 2]
+    r10, r11, r12 = R[..., 1, 0], R[..., 1, 1], R[..., 1, 2]
+    r20, r21, r22 = R[..., 2, 0], R[..., 2, 1], R[..., 2, 2]
+    t = r00 + r11 + r22
+    use_w = (t >= r00) & (t >= r11) & (t >= r22)
+    use_x = ~use_w & (r00 >= r11) & (r00 >= r22)
+    use_y = ~use_w & ~use_x & (r11 >= r22)
+    # The pivot of the chosen branch (as in quat.hpp); ≥ 1 for a rotation.
+    arg = xp.where(
+        use_w,
+        1.0 + t,
+        xp.where(use_x, ((1.0 + r00) - r11) - r22, xp.where(use_y, ((1.0 + r11) - r00) - r22, ((1.0 + r22) - r00) - r11)),
+    )
+    r = xp.sqrt(xp.maximum(arg, xp.ones_like(arg)))
+    f = 0.5 / r
+    h = 0.5 * r
+    dw = (r21 - r12) * f, (r02 - r20) * f, (r10 - r01) * f  # w-branch x, y, z; also w of x, y, z branches
+    sxy, sxz, syz = (r01 + r10) * f, (r02 + r20) * f, (r12 + r21) * f
+    qw = xp.stack([h, dw[0], dw[1], dw[2]], axis=-1)
+    qx = xp.stack([dw[0], h, sxy, sxz], axis=-1)
+    qy = xp.stack([dw[1], sxy, h, syz], axis=-1)
+    qz = xp.stack([dw[2], sxz, syz, h], axis=-1)
+    q = xp.where(use_w[..., None], qw, xp.where(use_x[..., None], qx, xp.where(use_y[..., None], qy, qz)))
+    q = q / xp.sqrt(xp.sum(q * q, axis=-1))[..., None]
+    return nan_where(xp, ok, _canonicalize(xp, q), 1)
+
+
+def _hamilton(xp, p, q):
+    pw, px, py, pz = _components(p)
+    qw, qx, qy, qz = _components(q)
+    return xp.stack(
+        [
+            pw * qw - px * qx - py * qy - pz * qz,
+            pw * qx + px * qw + py * qz - pz * qy,
+            pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw,
+        ],
+        axis=-1,
+    )
+
+
+def quat_mul(p, q):
+    xp, (p, q) = common(p, q)
+    ok = all_finite(xp, p, 1) & all_finite(xp, q, 1)
+    p = xp.where(all_finite(xp, p, 1)[..., None], p, xp.ones_like(p))
+    q = xp.where(all_finite(xp, q, 1)[..., None], q, xp.ones_like(q))
+    ps, pn, _ = _scaled(xp, p)
+    qs, qn, _ = _scaled(xp, q)
+    r, rok = _normalize(xp, _hamilton(xp, ps, qs))
+    return nan_where(xp, ok & (pn > 0) & (qn > 0) & rok, r, 1)
+
+
+def quat_conj(q):
+    xp, (q,) = common(q)
+    ok = all_finite(xp, q, 1) & xp.any(q != 0, axis=-1)
+    c = xp.concat([q[..., :1], -q[..., 1:]], axis=-1)
+    return nan_where(xp, ok, c, 1)
+
+
+def quat_inv(q):
+    xp, (q,) = common(q)
+    ok = all_finite(xp, q, 1)
+    q = xp.where(ok[..., None], q, xp.ones_like(q))
+    qs, n2, scale = _scaled(xp, q)
+    ok = ok & (n2 > 0)
+    f = 1.0 / (xp.where(n2 > 0, n2, xp.ones_like(n2)) * scale)
+    c = xp.concat([qs[..., :1], -qs[..., 1:]], axis=-1) * f[..., None]
+    return nan_where(xp, ok & all_finite(xp, c, 1), c, 1)
+
+
+def quat_normalize(q):
+    xp, (q,) = common(q)
+    ok = all_finite(xp, q, 1)
+    u, nz = _normalize(xp, xp.where(ok[..., None], q, xp.ones_like(q)))
+    return nan_where(xp, ok & nz, u, 1)
+
+
+def quat_canonical(q):
+    xp, (q,) = common(q)
+    ok = all_finite(xp, q, 1)
+    u, nz = _normalize(xp, xp.where(ok[..., None], q, xp.ones_like(q)))
+    return nan_where(xp, ok & nz, _canonicalize(xp, u), 1)
+
+
+def quat_apply(q, v):
+    xp, (q, v) = common(q, v)
+    okq = all_finite(xp, q, 1)
+    ok = okq & all_finite(xp, v, 1)
+    qs, n2, _ = _scaled(xp, xp.where(okq[..., None], q, xp.ones_like(q)))
+    ok = ok & (n2 > 0)
+    s = 2.0 / xp.where(n2 > 0, n2, xp.ones_like(n2))
+    w, x, y, z = _components(qs)
+    v0, v1, v2 = v[..., 0], v[..., 1], v[..., 2]
+    t0 = s * (y * v2 - z * v1)
+    t1 = s * (z * v0 - x * v2)
+    t2 = s * (x * v1 - y * v0)
+    out = xp.stack(
+        [v0 + (w * t0 + (y * t2 - z * t1)), v1 + (w * t1 + (z * t0 - x * t2)), v2 + (w * t2 + (x * t1 - y * t0))],
+        axis=-1,
+    )
+    return nan_where(xp, ok, out, 1)
+
+
+def quat_from_axis_angle(angle, axis):
+    xp, (angle, axis) = common(angle, axis)
+    ok = xp.isfinite(angle) & all_finite(xp, axis, 1)
+    r, nz = _normalize(xp, xp.where(all_finite(xp, axis, 1)[..., None], axis, xp.ones_like(axis)))
+    angle = xp.where(xp.isfinite(angle), angle, xp.zeros_like(angle))
+    h = 0.5 * angle
+    s = xp.sin(h)
+    q = xp.concat([xp.cos(h)[..., None], s[..., None] * r], axis=-1)
+    q = _canonicalize(xp, q)
+    identity = xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype)
+    q = xp.where(nz[..., None], q, identity)
+    return nan_where(xp, ok & (nz | (angle == 0)), q, 1)

@@ -1,0 +1,518 @@
+"""Rotation matrices: elementary rotations, direction cosines, the rotation
+test and the nearest rotation, composition and change of coordinates, chains,
+and the skew-symmetric map.
+
+A rotation matrix ``R_AB`` (the lecture's ᴬR_B) is the orientation of frame B
+relative to frame A: its columns are B's unit axes expressed in A, it changes
+coordinates ``p_A = R_AB @ p_B``, and it is the operator that rotates a vector
+expressed in A.  Matrices act on column vectors; arrays have shape
+``(..., 3, 3)`` and every function broadcasts over the leading dimensions.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from . import _dispatch, _errors
+from . import _xp
+from ._kernels import _gufuncs as _gu
+
+__all__ = [
+    "rotx",
+    "roty",
+    "rotz",
+    "matrix_mul",
+    "matrix_inv",
+    "matrix_apply",
+    "matrix_from_axes",
+    "direction_cosines",
+    "is_rotation",
+    "rotation_tolerance",
+    "project_to_rotation",
+    "chain_apply",
+    "chain_cost",
+    "skew",
+    "vee",
+    "sym_skew",
+]
+
+_call = _dispatch.call
+_Invalid = _dispatch.InvalidInput
+
+
+def rotation_tolerance(dtype=np.float64):
+    """The default tolerance of :func:`is_rotation` and of every function
+    that requires a rotation matrix: ``sqrt(eps)`` of the dtype.
+
+    ``sqrt(eps)`` (1.5e-8 for float64, 3.5e-4 for float32) accepts matrices
+    that carry rounding from long chains of products or from text written
+    with 8 or more significant digits, and rejects matrices that were never
+    rotations.  A matrix accepted with orthonormality error δ gives results
+    within about δ of those of its nearest rotation.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> float(rk.rotation_tolerance(np.float64)) == float(np.sqrt(np.finfo(np.float64).eps))
+    True
+    """
+    dtype = np.dtype(dtype)
+    if dtype.kind != "f":
+        dtype = np.dtype(np.float64)
+    return math.sqrt(float(np.finfo(dtype).eps))
+
+
+_DEFAULT_TOL = {"d": rotation_tolerance(np.float64), "f": rotation_tolerance(np.float32)}
+
+
+def _tol(R, tol):
+    """``tol``, or the default tolerance of R's dtype (float64 for non-arrays)."""
+    if tol is not None:
+        return tol
+    dtype = getattr(R, "dtype", None)
+    return _DEFAULT_TOL.get(getattr(dtype, "char", "d"), _DEFAULT_TOL["d"])
+
+
+def _elementary(name, uf_rad, uf_deg, axis_letter):
+    def rot(angle, /, *, degrees=False):
+        uf = uf_deg if degrees else uf_rad
+        try:
+            return _call(uf, lambda a: _xp.matrices.elementary(a, axis_letter, degrees), angle)
+        except _Invalid:
+            _errors.raise_invalid(name, _errors.check_finite(name, "angle", angle, 0))
+
+    rot.__name__ = rot.__qualname__ = name
+    rot.__doc__ = f"""Elementary rotation R_{axis_letter}(θ) about the {axis_letter} axis.
+
+    Signature: ()->(3,3)
+
+    Parameters
+    ----------
+    angle : array_like, shape (...)
+        θ, positive counter-clockwise about +{axis_letter} (right-hand rule).
+    degrees : bool, optional
+        ``angle`` is in degrees.  Multiples of 90° give exact zeros and ones.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        R_{axis_letter}(θ), with R_{axis_letter}(−θ) = R_{axis_letter}(θ)ᵀ.
+
+    Raises
+    ------
+    ValueError
+        If ``angle`` is NaN or infinite.
+    """
+    return rot
+
+
+rotx = _elementary("rotx", _gu.rotx, _gu.rotx_deg, "x")
+roty = _elementary("roty", _gu.roty, _gu.roty_deg, "y")
+rotz = _elementary("rotz", _gu.rotz, _gu.rotz_deg, "z")
+rotz.__doc__ += """
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.rotz(90, degrees=True)
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+
+
+def matrix_mul(R_AB, R_BC, /):
+    """Compose rotations: ``R_AC = R_AB @ R_BC`` (the chain rule ᴬR_B ᴮR_C = ᴬR_C).
+
+    Signature: (3,3),(3,3)->(3,3)
+
+    The product is plain matrix algebra: the operands are not checked to be
+    rotations (use :func:`is_rotation`), only to be finite.
+
+    Parameters
+    ----------
+    R_AB, R_BC : array_like, shape (..., 3, 3)
+        Orientation of B in A and of C in B; batch shapes broadcast.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        ``R_AC``.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> R_AB = rk.rotz(90, degrees=True); R_BC = rk.rotx(90, degrees=True)
+    >>> rk.matrix_mul(R_AB, R_BC)
+    array([[ 0.,  0.,  1.],
+           [ 1.,  0.,  0.],
+           [ 0.,  1.,  0.]])
+    """
+    try:
+        return _call(_gu.matrix_mul, _xp.matrices.matrix_mul, R_AB, R_BC)
+    except _Invalid:
+        _errors.raise_invalid(
+            "matrix_mul",
+            _errors.check_finite("matrix_mul", "R_AB", R_AB, 2),
+            _errors.check_finite("matrix_mul", "R_BC", R_BC, 2),
+        )
+
+
+def matrix_inv(R_AB, /):
+    """Inverse of a rotation, its transpose: ``R_BA = R_ABᵀ``.
+
+    Signature: (3,3)->(3,3)
+
+    Parameters
+    ----------
+    R_AB : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        ``R_BA``, a new array (not a view).
+    """
+    try:
+        return _call(_gu.matrix_transpose, _xp.matrices.matrix_transpose, R_AB)
+    except _Invalid:
+        _errors.raise_invalid("matrix_inv", _errors.check_finite("matrix_inv", "R_AB", R_AB, 2))
+
+
+def matrix_apply(R_AB, v_B, /):
+    """Change coordinates, ``v_A = R_AB @ v_B``, or rotate a vector.
+
+    Signature: (3,3),(3)->(3)
+
+    Parameters
+    ----------
+    R_AB : array_like, shape (..., 3, 3)
+    v_B : array_like, shape (..., 3)
+        Vectors expressed in B; batch shapes broadcast with ``R_AB``'s.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The same vectors expressed in A.
+
+    Examples
+    --------
+    The lecture's change of coordinates, ⁰p = ⁰R₁ ¹p:
+
+    >>> import numpy as np, rigidkit as rk
+    >>> s3, s6, s2 = np.sqrt([3.0, 6.0, 2.0])
+    >>> R_01 = [[1/s3, 1/s3, 1/s3], [1/s6, -2/s6, 1/s6], [1/s2, 0, -1/s2]]
+    >>> np.allclose(rk.matrix_apply(R_01, [1.0, 1.0, 1.0]), [s3, 0.0, 0.0])
+    True
+    """
+    try:
+        return _call(_gu.matrix_apply, _xp.matrices.matrix_apply, R_AB, v_B)
+    except _Invalid:
+        _errors.raise_invalid(
+            "matrix_apply",
+            _errors.check_finite("matrix_apply", "R_AB", R_AB, 2),
+            _errors.check_finite("matrix_apply", "v_B", v_B, 1),
+        )
+
+
+def skew(v, /):
+    """The skew-symmetric matrix S(v), with S(v) w = v × w.
+
+    Signature: (3)->(3,3)
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        ``[[0, -z, y], [z, 0, -x], [-y, x, 0]]``.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.skew([1.0, 2.0, 3.0])
+    array([[ 0., -3.,  2.],
+           [ 3.,  0., -1.],
+           [-2.,  1.,  0.]])
+    """
+    try:
+        return _call(_gu.skew, _xp.matrices.skew, v)
+    except _Invalid:
+        _errors.raise_invalid("skew", _errors.check_finite("skew", "v", v, 1))
+
+
+def vee(S, /):
+    """The vee map S^∨, inverse of :func:`skew`.
+
+    Signature: (3,3)->(3)
+
+    For a matrix that is not skew-symmetric, the vee of its skew part
+    (S − Sᵀ)/2 is returned: the symmetric part is ignored, so
+    ``vee(S) == vee(sym_skew(S).skew)`` for every S.
+
+    Parameters
+    ----------
+    S : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ``((S₃₂ − S₂₃)/2, (S₁₃ − S₃₁)/2, (S₂₁ − S₁₂)/2)``.
+    """
+    try:
+        return _call(_gu.vee, _xp.matrices.vee, S)
+    except _Invalid:
+        _errors.raise_invalid("vee", _errors.check_finite("vee", "S", S, 2))
+
+
+class SymSkew(NamedTuple):
+    """The split A = A_sym + A_skew of a square matrix."""
+
+    sym: object
+    skew: object
+
+
+def sym_skew(A, /):
+    """Split a square matrix into its symmetric and skew-symmetric parts,
+    ``A = (A + Aᵀ)/2 + (A − Aᵀ)/2``.
+
+    Parameters
+    ----------
+    A : array_like, shape (..., n, n)
+
+    Returns
+    -------
+    SymSkew
+        ``(sym, skew)``, each of shape (..., n, n).  In a quadratic form only
+        the symmetric part counts: xᵀ A x = xᵀ A_sym x.
+    """
+    A = _xp.asarray_float(A)
+    if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
+        raise ValueError(f"sym_skew: A must be square, with shape (..., n, n); got {tuple(A.shape)}")
+    sym, sk = _xp.matrices.sym_skew(A)
+    return SymSkew(sym, sk)
+
+
+def is_rotation(R, /, *, tol=None):
+    """Whether each matrix is a rotation: finite, orthonormal to within
+    ``tol`` (max |RᵀR − I| ≤ tol) and right-handed (det > 0).
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+    tol : float, optional
+        Default :func:`rotation_tolerance` of R's dtype.
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+        Never raises for bad values: NaN, inf or a reflection give False.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> bool(rk.is_rotation(rk.rotx(0.3))), bool(rk.is_rotation(np.diag([1.0, 1.0, -1.0])))
+    (True, False)
+    """
+    dev = _call(_gu.orthonormality, _xp.matrices.orthonormality, R)
+    tol = _tol(dev, tol)
+    return (dev[..., 0] <= tol) & (dev[..., 1] > 0)
+
+
+def project_to_rotation(M, /, *, return_distance=False):
+    """The rotation nearest to ``M`` in the Frobenius norm.
+
+    The orthogonal Procrustes solution: with the SVD M = U Σ Vᵀ, the nearest
+    rotation is U diag(1, 1, det(U Vᵀ)) Vᵀ (the last singular direction is
+    flipped when M is closer to a reflection), following Higham, "Matrix
+    nearness problems and applications" (1989).
+
+    Parameters
+    ----------
+    M : array_like, shape (..., 3, 3)
+        Any finite matrix.
+    return_distance : bool, optional
+        Also return ‖M − R‖_F, how far M was from the rotation used.
+
+    Returns
+    -------
+    R : ndarray, shape (..., 3, 3)
+    distance : ndarray, shape (...)
+        Only if ``return_distance``.
+
+    Raises
+    ------
+    ValueError
+        If M contains NaN or inf.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> R, d = rk.project_to_rotation(np.diag([2.0, 1.0, 1.0]), return_distance=True)
+    >>> R, float(d)
+    (array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]]), 1.0)
+    """
+    M = _xp.asarray_float(M)
+    _xp.check_core_shape("project_to_rotation", "M", M, (3, 3))
+    xp = _xp.namespace(M)
+    if xp is np and not np.isfinite(M).all():
+        _errors.raise_invalid("project_to_rotation", _errors.check_finite("project_to_rotation", "M", M, 2))
+    R = _xp.matrices.project_to_rotation(M)
+    if return_distance:
+        return R, xp.linalg.vector_norm(xp.reshape(M - R, (*M.shape[:-2], 9)), axis=-1)
+    return R
+
+
+def matrix_from_axes(x_B, y_B, z_B, /, *, tol=None):
+    """The rotation matrix ``R_AB = [x_B y_B z_B]`` from the unit axes of
+    frame B expressed in A (its columns).
+
+    Parameters
+    ----------
+    x_B, y_B, z_B : array_like, shape (..., 3)
+        B's axes in A; batch shapes broadcast.
+    tol : float, optional
+        Orthonormality tolerance, default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Raises
+    ------
+    ValueError
+        If the axes are not a right-handed orthonormal triad.
+
+    Examples
+    --------
+    The lecture's ᴬR_B, whose x axis is A's y axis:
+
+    >>> import rigidkit as rk
+    >>> rk.matrix_from_axes([0, 1, 0], [-1, 0, 0], [0, 0, 1])
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    R = _xp.matrices.from_columns(_xp.asarray_float(x_B), _xp.asarray_float(y_B), _xp.asarray_float(z_B))
+    return _require_rotation("matrix_from_axes", "[x_B y_B z_B]", R, tol)
+
+
+def direction_cosines(axes_A, axes_B, /, *, tol=None):
+    """``R_AB`` from the axes of two frames expressed in a common frame W:
+    the entry (i, j) is the direction cosine a_iᵀ b_j, so ``R_AB = R_WAᵀ R_WB``.
+
+    Parameters
+    ----------
+    axes_A, axes_B : array_like, shape (..., 3, 3)
+        ``R_WA`` and ``R_WB``: columns are the frames' unit axes in W.
+    tol : float, optional
+        Orthonormality tolerance for both, default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        ``R_AB``.
+
+    Raises
+    ------
+    ValueError
+        If either set of axes is not a right-handed orthonormal triad.
+    """
+    A = _require_rotation("direction_cosines", "axes_A", _xp.asarray_float(axes_A), tol)
+    B = _require_rotation("direction_cosines", "axes_B", _xp.asarray_float(axes_B), tol)
+    return matrix_mul(matrix_inv(A), B)
+
+
+def _require_rotation(func, name, R, tol):
+    _xp.check_core_shape(func, name, R, (3, 3))
+    ok = is_rotation(R, tol=tol)
+    if _xp.namespace(R) is np and not np.all(ok):
+        _errors.raise_invalid(func, _errors.check_rotation(func, name, R, _tol(R, tol)))
+    return R
+
+
+class ChainCost(NamedTuple):
+    """Multiplications and additions of the two ways to evaluate a chain."""
+
+    precompose_products: int
+    precompose_sums: int
+    sequential_products: int
+    sequential_sums: int
+
+
+def chain_cost(k, n_vectors=1):
+    """Operation counts of ⁰p = ⁰R₁ ¹R₂ … ᵏ⁻¹R_k ᵏp for ``n_vectors`` vectors.
+
+    Precomposing, (⁰R₁ ¹R₂ …) ᵏp, costs k − 1 matrix products (27
+    multiplications and 18 additions each) and then one matrix-vector product
+    per vector (9 and 6); applying the matrices one by one, ⁰R₁(¹R₂(… ᵏp)),
+    costs k matrix-vector products per vector.
+
+    Examples
+    --------
+    The lecture's count for three rotations and one vector:
+
+    >>> import rigidkit as rk
+    >>> rk.chain_cost(3)
+    ChainCost(precompose_products=63, precompose_sums=42, sequential_products=27, sequential_sums=18)
+    """
+    k, n = int(k), int(n_vectors)
+    if k < 1 or n < 0:
+        raise ValueError(f"chain_cost: need k >= 1 rotations and n_vectors >= 0; got k={k}, n_vectors={n}")
+    return ChainCost(27 * (k - 1) + 9 * n, 18 * (k - 1) + 6 * n, 9 * k * n, 6 * k * n)
+
+
+def chain_apply(rotations, p, /, *, order="auto"):
+    """Evaluate ⁰p = ⁰R₁ ¹R₂ … ᵏ⁻¹R_k ᵏp in the cheaper order.
+
+    Parameters
+    ----------
+    rotations : sequence of array_like, each of shape (..., 3, 3)
+        ``[R_01, R_12, ..., R_{k-1,k}]``, leftmost first.
+    p : array_like, shape (..., 3)
+        Vectors in frame k; all batch shapes broadcast together.
+    order : {"auto", "precompose", "sequential"}
+        ``"auto"`` picks the order with fewer multiplications, counted as in
+        :func:`chain_cost` over the actual batch sizes: one vector through
+        three rotations is cheaper one by one (27 against 63 products), many
+        vectors through the same rotations are cheaper precomposed.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The vectors in frame 0.
+    """
+    Rs = [_xp.asarray_float(R) for R in rotations]
+    if not Rs:
+        raise ValueError("chain_apply: need at least one rotation")
+    p = _xp.asarray_float(p)
+    if order == "auto":
+        shapes = [R.shape[:-2] for R in Rs]
+        pb = p.shape[:-1]
+        pre = 0
+        acc = shapes[0]
+        for s in shapes[1:]:
+            acc = np.broadcast_shapes(acc, s)
+            pre += 27 * math.prod(acc)
+        pre += 9 * math.prod(np.broadcast_shapes(acc, pb))
+        seq = 0
+        acc = pb
+        for s in reversed(shapes):
+            acc = np.broadcast_shapes(acc, s)
+            seq += 9 * math.prod(acc)
+        order = "precompose" if pre < seq else "sequential"
+    if order == "precompose":
+        R = Rs[0]
+        for Rn in Rs[1:]:
+            R = matrix_mul(R, Rn)
+        return matrix_apply(R, p)
+    if order == "sequential":
+        for R in reversed(Rs):
+            p = matrix_apply(R, p)
+        return p
+    raise ValueError(f"chain_apply: order must be 'auto', 'precompose' or 'sequential'; got {order!r}")

@@ -1,0 +1,27 @@
+py.install_sources(
+  '__init__.py',
+  '_dispatch.py',
+  '_errors.py',
+  'matrices.py',
+  'quaternions.py',
+  subdir: 'rigidkit',
+)
+py.install_sources(
+  '_xp/__init__.py',
+  '_xp/_common.py',
+  '_xp/matrices.py',
+  '_xp/quaternions.py',
+  subdir: 'rigidkit/_xp',
+)
+py.install_sources('_kernels/__init__.py', subdir: 'rigidkit/_kernels')
+
+py.extension_module(
+  '_gufuncs',
+  '_kernels/module.cpp',
+  '_kernels/gu_matrix.cpp',
+  '_kernels/gu_quat.cpp',
+  dependencies: numpy_dep,
+  cpp_args: kernel_args,
+  install: true,
+  subdir: 'rigidkit/_kernels',
+)
