@@ -15,6 +15,8 @@
 #pragma once
 
 #include <cfenv>
+#include <cmath>
+#include <type_traits>
 #include <cstddef>
 #include <limits>
 
@@ -32,8 +34,8 @@ struct Core {
 inline constexpr int kMaxCore = 16;  // largest operand: a 4x4 matrix
 inline constexpr int kMaxArgs = 4;
 
-template <class T>
-inline void gather(const char* base, Core c, const npy_intp* st, T* dst) noexcept {
+template <class T, class C>
+inline void gather(const char* base, Core c, const npy_intp* st, C* dst) noexcept {
   switch (c.rank()) {
     case 0: dst[0] = *reinterpret_cast<const T*>(base); break;
     case 1:
@@ -46,25 +48,33 @@ inline void gather(const char* base, Core c, const npy_intp* st, T* dst) noexcep
   }
 }
 
-template <class T>
-inline void scatter(const T* src, Core c, const npy_intp* st, char* base) noexcept {
+template <class T, class C>
+inline void scatter(const C* src, Core c, const npy_intp* st, char* base) noexcept {
   switch (c.rank()) {
-    case 0: *reinterpret_cast<T*>(base) = src[0]; break;
+    case 0: *reinterpret_cast<T*>(base) = static_cast<T>(src[0]); break;
     case 1:
-      for (int i = 0; i < c.d0; ++i) *reinterpret_cast<T*>(base + i * st[0]) = src[i];
+      for (int i = 0; i < c.d0; ++i) *reinterpret_cast<T*>(base + i * st[0]) = static_cast<T>(src[i]);
       break;
     default:
       for (int i = 0; i < c.d0; ++i)
         for (int j = 0; j < c.d1; ++j)
-          *reinterpret_cast<T*>(base + i * st[0] + j * st[1]) = src[i * c.d1 + j];
+          *reinterpret_cast<T*>(base + i * st[0] + j * st[1]) = static_cast<T>(src[i * c.d1 + j]);
   }
 }
+
+/// The type a kernel computes in for storage type T.  float32 data is computed
+/// in double and rounded once on output: the result is within about half a
+/// float32 ulp of the exact one, and for these memory-bound loops the wider
+/// arithmetic costs nothing measurable.
+template <class T> struct Compute { using type = T; };
+template <> struct Compute<float> { using type = double; };
 
 /// The strided loop: gather each element's operands into local arrays, run the
 /// kernel, scatter the outputs.  Copying through locals keeps the maths free of
 /// strides and makes in-place calls safe; for these sizes it costs a few loads.
 template <class K, class T>
 void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexcept {
+  using C = typename Compute<T>::type;
   constexpr int nargs = K::nin + K::nout;
   static_assert(nargs <= kMaxArgs, "too many operands");
   const npy_intp n = dims[0];
@@ -77,9 +87,9 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
       s += K::core[a].rank();
     }
   }
-  T buf[nargs][kMaxCore];
-  const T* in[K::nin > 0 ? K::nin : 1];
-  T* out[K::nout];
+  C buf[nargs][kMaxCore];
+  const C* in[K::nin > 0 ? K::nin : 1];
+  C* out[K::nout];
   for (int a = 0; a < K::nin; ++a) in[a] = buf[a];
   for (int a = 0; a < K::nout; ++a) out[a] = buf[K::nin + a];
 
@@ -87,10 +97,18 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
   for (npy_intp i = 0; i < n; ++i) {
     for (int a = 0; a < K::nin; ++a)
       gather<T>(args[a] + i * steps[a], K::core[a], core_steps[a], buf[a]);
-    if (!K::template run<T>(in, out)) {
+    bool valid = K::template run<C>(in, out);
+    if constexpr (!std::is_same_v<T, C>) {
+      // A finite result too large for T (1/|q| of a tiny float32 q) is invalid
+      // rather than a silent inf.
+      for (int a = K::nin; a < nargs; ++a)
+        for (int k = 0; k < K::core[a].size(); ++k)
+          valid &= !(std::isfinite(buf[a][k]) && std::fabs(buf[a][k]) > C(std::numeric_limits<T>::max()));
+    }
+    if (!valid) {
       any_invalid = true;
       for (int a = K::nin; a < nargs; ++a)
-        for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = std::numeric_limits<T>::quiet_NaN();
+        for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = std::numeric_limits<C>::quiet_NaN();
     }
     for (int a = K::nin; a < nargs; ++a)
       scatter<T>(buf[a], K::core[a], core_steps[a], args[a] + i * steps[a]);

@@ -13,10 +13,26 @@ namespace rigidkit {
 
 /// |q|² of a finite q, scaled into SquareRange: returns the scaled copy in qs.
 /// Zero for q = 0.
+///
+/// For the nearly unit quaternions that are the common input, the plain sum
+/// of four squares carries up to ~2 eps of rounding, which 2/|q|² passes on to
+/// every entry of R and of a rotated vector (whose correction term is as large
+/// as 2|v|).  So when the largest component m has |m| in [1/2, 2], |q|² is
+/// formed as 1 + ((|m| − 1)(|m| + 1) + Σ others²): |m| − 1 is exact (Sterbenz)
+/// and the small remainder is summed before the one rounding against 1.
 template <class T>
 inline T quat_norm2(const T q[4], T qs[4]) noexcept {
   T scale;
-  return scaled_norm2(q, 4, qs, scale);
+  const T n2 = scaled_norm2(q, 4, qs, scale);
+  int k = 0;
+  for (int i = 1; i < 4; ++i)
+    if (std::fabs(qs[i]) > std::fabs(qs[k])) k = i;
+  const T m = std::fabs(qs[k]);
+  if (!(m >= T(0.5) && m <= T(2))) return n2;
+  T rest = T(0);
+  for (int i = 0; i < 4; ++i)
+    if (i != k) rest += qs[i] * qs[i];
+  return T(1) + ((m - T(1)) * (m + T(1)) + rest);
 }
 
 /// R(η, ε) of the lecture for q/|q|, written as 1 − 2(y² + z²), ... with the
