@@ -146,9 +146,9 @@ def matrix_mul(R_AB, R_BC, /):
     >>> import rigidkit as rk
     >>> R_AB = rk.rotz(90, degrees=True); R_BC = rk.rotx(90, degrees=True)
     >>> rk.matrix_mul(R_AB, R_BC)
-    array([[ 0.,  0.,  1.],
-           [ 1.,  0.,  0.],
-           [ 0.,  1.,  0.]])
+    array([[0., 0., 1.],
+           [1., 0., 0.],
+           [0., 1., 0.]])
     """
     try:
         return _call(_gu.matrix_mul, _xp.matrices.matrix_mul, R_AB, R_BC)

@@ -15,16 +15,6 @@ inline bool all_finite(const T* a, int n) noexcept {
   return ok;
 }
 
-/// Range in which a sum of squares is computed without loss: above
-/// min()/eps the squares are normal numbers (full precision), below
-/// max()/16 a sum of four of them cannot overflow.  Outside it the operand is
-/// first scaled by its largest component.
-template <class T>
-struct SquareRange {
-  static constexpr T lo = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
-  static constexpr T hi = std::numeric_limits<T>::max() / T(16);
-};
-
 template <class T>
 inline T max_abs(const T* a, int n) noexcept {
   T m = T(0);
@@ -32,26 +22,29 @@ inline T max_abs(const T* a, int n) noexcept {
   return m;
 }
 
-/// Sum of squares of a[0..n), and the factor the operand was divided by to
-/// bring it into SquareRange (1 on the common path).  `scaled` receives the
-/// scaled copy.  Returns 0 for a zero vector.  Inputs must be finite.
+/// Sum of squares of a[0..n) after scaling a so that its largest component
+/// has magnitude in [1/2, 2]: `scaled` receives a/scale, and scale is 1 on the
+/// common path (unit quaternions and axes always qualify) or else an exact
+/// power of two, so the scaling itself rounds nothing.  Working on an operand
+/// of unit scale means that neither |a|² nor the products of a with another
+/// operand overflow or underflow, whatever the norm of a (1e-300 or 1e300).
+/// Returns 0 for a zero vector.  Inputs must be finite.
 template <class T>
 inline T scaled_norm2(const T* a, int n, T* scaled, T& scale) noexcept {
-  T n2 = T(0);
-  for (int i = 0; i < n; ++i) n2 += a[i] * a[i];
-  scale = T(1);
-  if (n2 > SquareRange<T>::lo && n2 < SquareRange<T>::hi) {
-    for (int i = 0; i < n; ++i) scaled[i] = a[i];
-    return n2;
-  }
   const T m = max_abs(a, n);
-  if (m == T(0)) return T(0);
-  scale = m;
-  n2 = T(0);
-  for (int i = 0; i < n; ++i) {
-    scaled[i] = a[i] / m;  // largest component becomes ±1: n2 in [1, n]
-    n2 += scaled[i] * scaled[i];
+  scale = T(1);
+  if (m >= T(0.5) && m <= T(2)) {
+    for (int i = 0; i < n; ++i) scaled[i] = a[i];
+  } else if (m == T(0)) {
+    for (int i = 0; i < n; ++i) scaled[i] = T(0);
+    return T(0);
+  } else {
+    const int e = std::ilogb(m);  // m in [2^e, 2^(e+1))
+    scale = std::ldexp(T(1), e);
+    for (int i = 0; i < n; ++i) scaled[i] = std::ldexp(a[i], -e);
   }
+  T n2 = T(0);
+  for (int i = 0; i < n; ++i) n2 += scaled[i] * scaled[i];
   return n2;
 }
 
@@ -96,7 +89,7 @@ inline void canonicalize_quat(T q[4]) noexcept {
   else if (q[2] != T(0)) flip = q[2] < T(0);
   else flip = q[3] < T(0);
   if (flip)
-    for (int i = 0; i < 4; ++i) q[i] = -q[i];
+    for (int i = 0; i < 4; ++i) q[i] = T(0) - q[i];  // 0 − x, not −x: zeros stay +0
   q[0] += T(0);  // −0 → +0
 }
 

@@ -11,24 +11,23 @@
 
 namespace rigidkit {
 
-/// |q|² of a finite q, scaled into SquareRange: returns the scaled copy in qs.
-/// Zero for q = 0.
+/// |q|² of a finite q scaled to unit scale (scaled_norm2): the scaled copy in
+/// qs; zero for q = 0.
 ///
-/// For the nearly unit quaternions that are the common input, the plain sum
-/// of four squares carries up to ~2 eps of rounding, which 2/|q|² passes on to
-/// every entry of R and of a rotated vector (whose correction term is as large
-/// as 2|v|).  So when the largest component m has |m| in [1/2, 2], |q|² is
-/// formed as 1 + ((|m| − 1)(|m| + 1) + Σ others²): |m| − 1 is exact (Sterbenz)
-/// and the small remainder is summed before the one rounding against 1.
+/// The plain sum of four squares carries up to ~2 eps of rounding, which
+/// 2/|q|² passes on to every entry of R and of a rotated vector (whose
+/// correction term is as large as 2|v|).  The largest component m of the
+/// scaled q has |m| in [1/2, 2], so |q|² is formed as
+/// 1 + ((|m| − 1)(|m| + 1) + Σ others²): |m| − 1 is exact (Sterbenz) and the
+/// small remainder is summed before the one rounding against 1.
 template <class T>
 inline T quat_norm2(const T q[4], T qs[4]) noexcept {
   T scale;
-  const T n2 = scaled_norm2(q, 4, qs, scale);
+  if (scaled_norm2(q, 4, qs, scale) == T(0)) return T(0);
   int k = 0;
   for (int i = 1; i < 4; ++i)
     if (std::fabs(qs[i]) > std::fabs(qs[k])) k = i;
   const T m = std::fabs(qs[k]);
-  if (!(m >= T(0.5) && m <= T(2))) return n2;
   T rest = T(0);
   for (int i = 0; i < 4; ++i)
     if (i != k) rest += qs[i] * qs[i];
@@ -116,12 +115,11 @@ inline void hamilton(const T p[4], const T q[4], T r[4]) noexcept {
 template <class T>
 inline bool quat_mul(const T p_in[4], const T q_in[4], T r[4]) noexcept {
   if (!all_finite(p_in, 4) || !all_finite(q_in, 4)) return false;
-  T p[4], q[4];
-  // Both operands scaled into SquareRange first, so that the product neither
-  // overflows nor underflows.
-  if (quat_norm2(p_in, p) == T(0) || quat_norm2(q_in, q) == T(0)) return false;
+  T p[4], q[4], sp, sq;
+  // Both operands at unit scale first, so that the product neither overflows
+  // nor underflows; |p ⊗ q| = |p||q| is then in [1/4, 64].
+  if (scaled_norm2(p_in, 4, p, sp) == T(0) || scaled_norm2(q_in, 4, q, sq) == T(0)) return false;
   hamilton(p, q, r);
-  // |r|² = |p|²|q|² may leave SquareRange even when both factors are in it.
   return normalize(r, 4, r);
 }
 

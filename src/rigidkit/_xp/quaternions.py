@@ -7,26 +7,14 @@ from __future__ import annotations
 
 from ._common import all_finite, common, nan_where
 
-# Mirrors SquareRange in numerics.hpp: sums of squares outside (lo, hi) are
-# computed after scaling by the largest component.
-_RANGE = {}
-
-
-def _range(xp, dtype):
-    key = str(dtype)
-    if key not in _RANGE:
-        fi = xp.finfo(dtype)
-        _RANGE[key] = (float(fi.smallest_normal) / float(fi.eps), float(fi.max) / 16.0)
-    return _RANGE[key]
-
-
 def _scaled(xp, a):
-    """(a scaled into the safe range, |scaled|², scale) along the last axis."""
-    lo, hi = _range(xp, a.dtype)
-    n2 = xp.sum(a * a, axis=-1)
+    """(a scaled to unit scale, |scaled|², scale) along the last axis, as
+    scaled_norm2 in numerics.hpp: unchanged when the largest component has
+    magnitude in [1/2, 2], else divided by a power of two (exactly)."""
     m = xp.max(xp.abs(a), axis=-1)
-    inside = (n2 > lo) & (n2 < hi)
-    scale = xp.where(inside | (m == 0), xp.ones_like(m), m)
+    inside = ((m >= 0.5) & (m <= 2.0)) | (m == 0)
+    safe_m = xp.where(inside, xp.ones_like(m), m)
+    scale = xp.where(inside, xp.ones_like(m), xp.pow(xp.asarray(2.0, dtype=m.dtype), xp.floor(xp.log2(safe_m))))
     a = a / scale[..., None]
     return a, xp.sum(a * a, axis=-1), scale
 
@@ -44,7 +32,7 @@ def _canonicalize(xp, q):
     flip = xp.where(
         w != 0, w < 0, xp.where(x != 0, x < 0, xp.where(y != 0, y < 0, z < 0))
     )
-    q = xp.where(flip[..., None], -q, q)
+    q = xp.where(flip[..., None], 0.0 - q, q)  # 0 − x, not −x: zeros stay +0
     return xp.concat([q[..., :1] + 0.0, q[..., 1:]], axis=-1)
 
 
