@@ -64,7 +64,10 @@ except ImportError:  # pragma: no cover - a NumPy without the private names
 
 
 _ndarray = np.ndarray
-_PY_NUMBERS = (float, int, list, tuple)
+# Python numbers go straight to the gufunc (NumPy reads a float as float64, an
+# int as int64, which its type resolution casts to float64).  Lists take the
+# slow path: a list of bools would otherwise select the float32 loop.
+_PY_NUMBERS = (float, int)
 
 
 def _float_dtype_for(dtype):
@@ -113,7 +116,7 @@ def _call_slow(uf, xpf, args):
     foreign = None
     dask = False
     for a in args:
-        if isinstance(a, np.ndarray | np.generic) or type(a) in _PY_NUMBERS:
+        if isinstance(a, np.ndarray | np.generic | list | tuple) or type(a) in _PY_NUMBERS:
             continue
         if _is_dask(a):
             dask = True
@@ -125,7 +128,9 @@ def _call_slow(uf, xpf, args):
         # Lazy: the gufunc is applied chunk by chunk when the graph runs, where
         # NumPy's own error state applies; invalid elements come back as NaN.
         return _dask_call(uf, args)
-    return gufunc_call(uf, *[_as_numpy(a) for a in args])
+    # Python numbers stay as they are: NumPy treats them as "weak" scalars that
+    # take the dtype of the arrays (a tolerance must not make float32 float64).
+    return gufunc_call(uf, *[a if type(a) in _PY_NUMBERS else _as_numpy(a) for a in args])
 
 
 def _dask_call(uf, args):
@@ -143,6 +148,9 @@ def _dask_call(uf, args):
             a = _as_numpy(a)
         fixed.append(a)
     dtype = np.result_type(*fixed)
+    # Dask turns Python numbers into 0-d float64 arrays, which would select
+    # the float64 loop for float32 data: give them the data's dtype.
+    fixed = [np.asarray(a, dtype=dtype) if isinstance(a, float | int) else a for a in fixed]
     signature, sizes = _named_signature(uf.signature)
     return da.apply_gufunc(uf, signature, *fixed, output_dtypes=dtype, output_sizes=sizes)
 

@@ -57,7 +57,8 @@ def check_rotation(func, name, R, tol):
     if err is not None:
         return err
     R = np.asarray(R)
-    dev = _gu.orthonormality(R.astype(_dispatch._float_dtype_for(R.dtype), copy=False))
+    with np.errstate(all="ignore"):  # RᵀR of a huge matrix overflows: no warning for that
+        dev = _gu.orthonormality(R.astype(_dispatch._float_dtype_for(R.dtype), copy=False))
     orth, det = dev[..., 0], dev[..., 1]
     index = _first(~(orth <= tol))
     if index is not None:
@@ -73,6 +74,26 @@ def check_rotation(func, name, R, tol):
             "(a reflection: rotations have det = +1)"
         )
     return None
+
+
+def zero_axis(func, angle, axis):
+    """The reason for a zero-length axis with a non-zero angle, or None."""
+    angle, axis = np.broadcast_arrays(np.asarray(angle)[..., None], np.asarray(axis))
+    index = _first((axis == 0).all(axis=-1) & (angle[..., 0] != 0))
+    if index is None:
+        return None
+    return ValueError(f"{func}: the axis has zero length but the angle is not zero{_at(index)}")
+
+
+def inverse_overflows(func, name, q):
+    """The reason 1/|q| overflows for a tiny q, or None."""
+    q = np.asarray(q)
+    q = q.astype(_dispatch._float_dtype_for(q.dtype), copy=False)
+    m = np.abs(q).max(axis=-1)
+    index = _first((m > 0) & (m < 1 / np.finfo(q.dtype).max))
+    if index is None:
+        return None
+    return ValueError(f"{func}: {name} is so small that its inverse overflows{_at(index)}")
 
 
 def raise_invalid(func, *reasons):

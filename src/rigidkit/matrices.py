@@ -65,7 +65,10 @@ def rotation_tolerance(dtype=np.float64):
     return math.sqrt(float(np.finfo(dtype).eps))
 
 
+# By dtype char; float16 input is computed in float32 (see _dispatch), so it
+# gets float32's tolerance.
 _DEFAULT_TOL = {"d": rotation_tolerance(np.float64), "f": rotation_tolerance(np.float32)}
+_DEFAULT_TOL["e"] = _DEFAULT_TOL["f"]
 
 
 def _tol(R, tol):

@@ -196,7 +196,7 @@ def quat_inv(q, /):
         _errors.raise_invalid(
             "quat_inv",
             _errors.check_quat("quat_inv", "q", q),
-            ValueError("quat_inv: q is so small that its inverse overflows"),
+            _errors.inverse_overflows("quat_inv", "q", q),
         )
 
 
@@ -331,5 +331,5 @@ def quat_from_axis_angle(angle, axis, /):
             func,
             _errors.check_finite(func, "angle", angle, 0),
             _errors.check_finite(func, "axis", axis, 1),
-            ValueError(f"{func}: the axis has zero length but the angle is not zero"),
+            _errors.zero_axis(func, angle, axis),
         )

@@ -81,7 +81,8 @@ struct Vee {
 };
 
 // Never invalid: a non-finite matrix gives (NaN, NaN), quietly, so that
-// is_rotation can answer False for it.
+// is_rotation can answer False for it.  Only ever called on finite R by the
+// other kernels' check (is_rotation in matrix.hpp).
 struct Orthonormality {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{3, 3}, {2}};
@@ -89,6 +90,13 @@ struct Orthonormality {
   static bool run(const T* const* in, T* const* out) noexcept {
     if (!all_finite(in[0], 9)) {
       out[0][0] = out[0][1] = std::numeric_limits<T>::quiet_NaN();
+      return true;
+    }
+    // Entries this large are far from a rotation (|R_ij| ≤ 1), and their
+    // products would overflow into inf − inf: answer (inf, NaN) directly.
+    if (max_abs(in[0], 9) > T(1e100)) {
+      out[0][0] = std::numeric_limits<T>::infinity();
+      out[0][1] = std::numeric_limits<T>::quiet_NaN();
       return true;
     }
     orthonormality(in[0], out[0][0], out[0][1]);

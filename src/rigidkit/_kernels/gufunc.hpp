@@ -17,6 +17,7 @@
 #include <cfenv>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 #include <cstddef>
 #include <limits>
 
@@ -34,31 +35,40 @@ struct Core {
 inline constexpr int kMaxCore = 16;  // largest operand: a 4x4 matrix
 inline constexpr int kMaxArgs = 4;
 
-template <class T, class C>
-inline void gather(const char* base, Core c, const npy_intp* st, C* dst) noexcept {
-  switch (c.rank()) {
-    case 0: dst[0] = *reinterpret_cast<const T*>(base); break;
-    case 1:
-      for (int i = 0; i < c.d0; ++i) dst[i] = *reinterpret_cast<const T*>(base + i * st[0]);
-      break;
-    default:
-      for (int i = 0; i < c.d0; ++i)
-        for (int j = 0; j < c.d1; ++j)
-          dst[i * c.d1 + j] = *reinterpret_cast<const T*>(base + i * st[0] + j * st[1]);
-  }
+/// Copy one operand's core (a D0 x D1 block, D0 = 0 for a scalar, D1 = 0 for
+/// a vector) between strided storage of type T and a local row-major array of
+/// the compute type C.  With Contig the core is known to be contiguous, so
+/// the offsets are compile-time constants.
+template <class T, int D0, int D1, bool Contig, class C>
+inline void gather(const char* base, const npy_intp* st, C* dst) noexcept {
+  constexpr int n0 = D0 == 0 ? 1 : D0, n1 = D1 == 0 ? 1 : D1;
+  for (int i = 0; i < n0; ++i)
+    for (int j = 0; j < n1; ++j) {
+      const npy_intp off = Contig ? npy_intp((i * n1 + j) * sizeof(T))
+                                  : (D0 == 0 ? 0 : i * st[0]) + (D1 == 0 ? 0 : j * st[1]);
+      dst[i * n1 + j] = static_cast<C>(*reinterpret_cast<const T*>(base + off));
+    }
 }
 
-template <class T, class C>
-inline void scatter(const C* src, Core c, const npy_intp* st, char* base) noexcept {
+template <class T, int D0, int D1, bool Contig, class C>
+inline void scatter(const C* src, const npy_intp* st, char* base) noexcept {
+  constexpr int n0 = D0 == 0 ? 1 : D0, n1 = D1 == 0 ? 1 : D1;
+  for (int i = 0; i < n0; ++i)
+    for (int j = 0; j < n1; ++j) {
+      const npy_intp off = Contig ? npy_intp((i * n1 + j) * sizeof(T))
+                                  : (D0 == 0 ? 0 : i * st[0]) + (D1 == 0 ? 0 : j * st[1]);
+      *reinterpret_cast<T*>(base + off) = static_cast<T>(src[i * n1 + j]);
+    }
+}
+
+/// Whether an operand's core strides are those of a contiguous block.
+template <class T>
+inline bool core_contiguous(Core c, const npy_intp* st) noexcept {
+  const npy_intp t = sizeof(T);
   switch (c.rank()) {
-    case 0: *reinterpret_cast<T*>(base) = static_cast<T>(src[0]); break;
-    case 1:
-      for (int i = 0; i < c.d0; ++i) *reinterpret_cast<T*>(base + i * st[0]) = static_cast<T>(src[i]);
-      break;
-    default:
-      for (int i = 0; i < c.d0; ++i)
-        for (int j = 0; j < c.d1; ++j)
-          *reinterpret_cast<T*>(base + i * st[0] + j * st[1]) = static_cast<T>(src[i * c.d1 + j]);
+    case 0: return true;
+    case 1: return st[0] == t;
+    default: return st[1] == t && st[0] == c.d1 * t;
   }
 }
 
@@ -69,24 +79,14 @@ inline void scatter(const C* src, Core c, const npy_intp* st, char* base) noexce
 template <class T> struct Compute { using type = T; };
 template <> struct Compute<float> { using type = double; };
 
-/// The strided loop: gather each element's operands into local arrays, run the
-/// kernel, scatter the outputs.  Copying through locals keeps the maths free of
-/// strides and makes in-place calls safe; for these sizes it costs a few loads.
-template <class K, class T>
-void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexcept {
+/// The loop body over n elements, with every operand copied through locals:
+/// the maths stays free of strides, and in-place calls (out aliasing an
+/// input) are safe because all inputs are read before any output is written.
+template <class K, class T, bool Contig, std::size_t... A>
+inline bool run_loop(char** args, npy_intp n, npy_intp const* steps, const npy_intp* const* core_steps,
+                     std::index_sequence<A...>) noexcept {
   using C = typename Compute<T>::type;
   constexpr int nargs = K::nin + K::nout;
-  static_assert(nargs <= kMaxArgs, "too many operands");
-  const npy_intp n = dims[0];
-  // Core strides follow the outer strides, one per core dimension, operand by operand.
-  const npy_intp* core_steps[nargs];
-  {
-    const npy_intp* s = steps + nargs;
-    for (int a = 0; a < nargs; ++a) {
-      core_steps[a] = s;
-      s += K::core[a].rank();
-    }
-  }
   C buf[nargs][kMaxCore];
   const C* in[K::nin > 0 ? K::nin : 1];
   C* out[K::nout];
@@ -95,8 +95,10 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
 
   bool any_invalid = false;
   for (npy_intp i = 0; i < n; ++i) {
-    for (int a = 0; a < K::nin; ++a)
-      gather<T>(args[a] + i * steps[a], K::core[a], core_steps[a], buf[a]);
+    ((A < std::size_t(K::nin)
+          ? gather<T, K::core[A].d0, K::core[A].d1, Contig>(args[A] + i * steps[A], core_steps[A], buf[A])
+          : void()),
+     ...);
     bool valid = K::template run<C>(in, out);
     if constexpr (!std::is_same_v<T, C>) {
       // A finite result too large for T (1/|q| of a tiny float32 q) is invalid
@@ -110,9 +112,35 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
       for (int a = K::nin; a < nargs; ++a)
         for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = std::numeric_limits<C>::quiet_NaN();
     }
-    for (int a = K::nin; a < nargs; ++a)
-      scatter<T>(buf[a], K::core[a], core_steps[a], args[a] + i * steps[a]);
+    ((A >= std::size_t(K::nin)
+          ? scatter<T, K::core[A].d0, K::core[A].d1, Contig>(buf[A], core_steps[A], args[A] + i * steps[A])
+          : void()),
+     ...);
   }
+  return any_invalid;
+}
+
+/// The gufunc loop NumPy calls: picks the contiguous-core body when every
+/// operand's core is contiguous (the common case), and raises the IEEE
+/// invalid flag once at the end if any element was invalid.
+template <class K, class T>
+void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexcept {
+  constexpr int nargs = K::nin + K::nout;
+  static_assert(nargs <= kMaxArgs, "too many operands");
+  // Core strides follow the outer strides, one per core dimension, operand by operand.
+  const npy_intp* core_steps[nargs];
+  bool contiguous = true;
+  {
+    const npy_intp* s = steps + nargs;
+    for (int a = 0; a < nargs; ++a) {
+      core_steps[a] = s;
+      contiguous &= core_contiguous<T>(K::core[a], s);
+      s += K::core[a].rank();
+    }
+  }
+  const auto seq = std::make_index_sequence<nargs>{};
+  const bool any_invalid = contiguous ? run_loop<K, T, true>(args, dims[0], steps, core_steps, seq)
+                                      : run_loop<K, T, false>(args, dims[0], steps, core_steps, seq);
   if (any_invalid) std::feraiseexcept(FE_INVALID);
 }
 

@@ -68,7 +68,7 @@ inline void orthonormality(const T R[9], T& err, T& det) noexcept {
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j) {
       const T d = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2];
-      err = std::fmax(err, std::fabs(i == j ? d - T(1) : d));
+      err = max2(err, std::fabs(i == j ? d - T(1) : d));
     }
   det = c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) +
         c[0][1] * (c[1][2] * c[2][0] - c[1][0] * c[2][2]) +
@@ -79,7 +79,7 @@ inline void orthonormality(const T R[9], T& err, T& det) noexcept {
 /// tol, and right-handed (det > 0; with orthonormal columns det is ±1).
 template <class T>
 inline bool is_rotation(const T R[9], T tol) noexcept {
-  if (!all_finite(R, 9)) return false;
+  if (!all_finite(R, 9) || max_abs(R, 9) > T(2)) return false;  // |R_ij| ≤ 1 for a rotation
   T err, det;
   orthonormality(R, err, det);
   return err <= tol && det > T(0);

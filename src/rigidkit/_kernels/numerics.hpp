@@ -15,10 +15,16 @@ inline bool all_finite(const T* a, int n) noexcept {
   return ok;
 }
 
+/// Larger of two finite numbers.  Not std::fmax, whose NaN rules make GCC
+/// call libm instead of emitting one max instruction.
+template <class T>
+inline T max2(T a, T b) noexcept { return a > b ? a : b; }
+
+/// max_i |a_i| of finite a.
 template <class T>
 inline T max_abs(const T* a, int n) noexcept {
   T m = T(0);
-  for (int i = 0; i < n; ++i) m = std::fmax(m, std::fabs(a[i]));
+  for (int i = 0; i < n; ++i) m = max2(m, std::fabs(a[i]));
   return m;
 }
 
@@ -83,13 +89,12 @@ inline void sincos_deg(T x, T& s, T& c) noexcept {
 /// non-zero of x, y, z positive, so that q and −q map to one representative.
 template <class T>
 inline void canonicalize_quat(T q[4]) noexcept {
-  bool flip;
-  if (q[0] != T(0)) flip = q[0] < T(0);
-  else if (q[1] != T(0)) flip = q[1] < T(0);
-  else if (q[2] != T(0)) flip = q[2] < T(0);
-  else flip = q[3] < T(0);
-  if (flip)
-    for (int i = 0; i < 4; ++i) q[i] = T(0) - q[i];  // 0 − x, not −x: zeros stay +0
+  // Selects, not branches: the sign of a random rotation's q is unpredictable.
+  const bool flip = q[0] != T(0) ? q[0] < T(0)
+                  : q[1] != T(0) ? q[1] < T(0)
+                  : q[2] != T(0) ? q[2] < T(0)
+                                 : q[3] < T(0);
+  for (int i = 0; i < 4; ++i) q[i] = flip ? T(0) - q[i] : q[i];  // 0 − x, not −x: zeros stay +0
   q[0] += T(0);  // −0 → +0
 }
 

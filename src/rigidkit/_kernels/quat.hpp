@@ -13,25 +13,10 @@ namespace rigidkit {
 
 /// |q|² of a finite q scaled to unit scale (scaled_norm2): the scaled copy in
 /// qs; zero for q = 0.
-///
-/// The plain sum of four squares carries up to ~2 eps of rounding, which
-/// 2/|q|² passes on to every entry of R and of a rotated vector (whose
-/// correction term is as large as 2|v|).  The largest component m of the
-/// scaled q has |m| in [1/2, 2], so |q|² is formed as
-/// 1 + ((|m| − 1)(|m| + 1) + Σ others²): |m| − 1 is exact (Sterbenz) and the
-/// small remainder is summed before the one rounding against 1.
 template <class T>
 inline T quat_norm2(const T q[4], T qs[4]) noexcept {
   T scale;
-  if (scaled_norm2(q, 4, qs, scale) == T(0)) return T(0);
-  int k = 0;
-  for (int i = 1; i < 4; ++i)
-    if (std::fabs(qs[i]) > std::fabs(qs[k])) k = i;
-  const T m = std::fabs(qs[k]);
-  T rest = T(0);
-  for (int i = 0; i < 4; ++i)
-    if (i != k) rest += qs[i] * qs[i];
-  return T(1) + ((m - T(1)) * (m + T(1)) + rest);
+  return scaled_norm2(q, 4, qs, scale);
 }
 
 /// R(η, ε) of the lecture for q/|q|, written as 1 − 2(y² + z²), ... with the
@@ -57,46 +42,30 @@ inline bool matrix_from_quat(const T q_in[4], T R[9]) noexcept {
 /// Quaternion of a rotation matrix by Shepperd's largest-pivot method
 /// (S. W. Shepperd, "Quaternion from rotation matrix", J. Guidance and Control
 /// 1(3), 1978): of 4w², 4x², 4y², 4z² (= 1 + tr R, 1 + R00 − R11 − R22, ...)
-/// take the square root of the largest, which is ≥ 1, so the division that
-/// gives the other three components is well conditioned for every rotation,
-/// θ = π included.  The input must pass is_rotation(R, tol).  The result is
+/// pivot on the largest, which is ≥ 1, so the result is well conditioned for
+/// every rotation, θ = π included.  The input must pass is_rotation(R, tol).  The result is
 /// normalised and canonical (w ≥ 0).
 template <class T>
 inline bool quat_from_matrix(const T R[9], T tol, T q[4]) noexcept {
   if (!is_rotation(R, tol)) return false;
-  const T t = R[0] + R[4] + R[8];
-  if (t >= R[0] && t >= R[4] && t >= R[8]) {
-    const T r = std::sqrt(T(1) + t);  // 2|w| ≥ 1
-    const T f = T(0.5) / r;
-    q[0] = T(0.5) * r;
-    q[1] = (R[7] - R[5]) * f;
-    q[2] = (R[2] - R[6]) * f;
-    q[3] = (R[3] - R[1]) * f;
-  } else if (R[0] >= R[4] && R[0] >= R[8]) {
-    const T r = std::sqrt(((T(1) + R[0]) - R[4]) - R[8]);  // 2|x|
-    const T f = T(0.5) / r;
-    q[0] = (R[7] - R[5]) * f;
-    q[1] = T(0.5) * r;
-    q[2] = (R[1] + R[3]) * f;
-    q[3] = (R[2] + R[6]) * f;
-  } else if (R[4] >= R[8]) {
-    const T r = std::sqrt(((T(1) + R[4]) - R[0]) - R[8]);  // 2|y|
-    const T f = T(0.5) / r;
-    q[0] = (R[2] - R[6]) * f;
-    q[1] = (R[1] + R[3]) * f;
-    q[2] = T(0.5) * r;
-    q[3] = (R[5] + R[7]) * f;
-  } else {
-    const T r = std::sqrt(((T(1) + R[8]) - R[0]) - R[4]);  // 2|z|
-    const T f = T(0.5) / r;
-    q[0] = (R[3] - R[1]) * f;
-    q[1] = (R[2] + R[6]) * f;
-    q[2] = (R[5] + R[7]) * f;
-    q[3] = T(0.5) * r;
-  }
-  // |q| = 1 + O(tol): normalise so that the output is unit to rounding.
-  const T inv = T(1) / std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  for (int i = 0; i < 4; ++i) q[i] *= inv;
+  // M = 4 q qᵀ (w, x, y, z order), every entry a sum or difference of
+  // entries of R; its diagonal holds 4w², 4x², 4y², 4z².
+  const T M[4][4] = {
+      {T(1) + ((R[0] + R[4]) + R[8]), R[7] - R[5], R[2] - R[6], R[3] - R[1]},
+      {R[7] - R[5], ((T(1) + R[0]) - R[4]) - R[8], R[1] + R[3], R[2] + R[6]},
+      {R[2] - R[6], R[1] + R[3], ((T(1) + R[4]) - R[0]) - R[8], R[5] + R[7]},
+      {R[3] - R[1], R[2] + R[6], R[5] + R[7], ((T(1) + R[8]) - R[0]) - R[4]},
+  };
+  // The pivot: the largest diagonal entry, chosen without branches (random
+  // rotations make any branch unpredictable).  Row k of M is 4 q_k q, so q is
+  // that row normalised; its norm is 4|q_k| ≥ 2, and normalising the row
+  // directly makes the result unit to rounding even for input that is
+  // orthonormal only to within tol, with one square root and one division.
+  int k = 0;
+  for (int i = 1; i < 4; ++i) k = M[i][i] > M[k][k] ? i : k;
+  const T* row = M[k];
+  const T inv = T(1) / std::sqrt(row[0] * row[0] + row[1] * row[1] + row[2] * row[2] + row[3] * row[3]);
+  for (int j = 0; j < 4; ++j) q[j] = row[j] * inv;
   canonicalize_quat(q);
   return true;
 }

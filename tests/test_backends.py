@@ -1,0 +1,739 @@
+"""The three ways a call can run, checked against each other.
+
+(a) Parity: ``rigidkit._xp`` on NumPy (an independent implementation of the
+    same maths) against the compiled gufuncs, function by function, on random
+    and hard inputs, with invalid elements NaN in both.
+(b) array_api_strict: the public functions keep the array type and dtype and
+    agree with the NumPy results; invalid elements come back as NaN.
+(c) Dask: a Dask array stays lazy and computes the NumPy result chunk by chunk.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+import math
+import warnings
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import pytest
+
+import rigidkit as rk
+from rigidkit import _xp
+from rigidkit._kernels import _gufuncs as gu
+
+xpm, xpq = _xp.matrices, _xp.quaternions
+FLOATS = [np.float32, np.float64]
+CORE = {"angle": (), "deg": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,)}
+
+# One budget for every comparison of two implementations: ≤ 4 eps of the
+# dtype, relative to the 2-norm of each output element (Euclidean for a
+# vector, spectral for a matrix): 1 for rotations and unit quaternions, which
+# makes it DESIGN.md's budget for unit-scale outputs, and |v| for a rotated
+# vector or 1/|q| for an inverse, whose rounding scales with them.  The two
+# sides evaluate the same formulas in a different order and precision (the
+# float32 kernels compute in double, _xp in the dtype; NumPy's matmul, sums
+# and SIMD sin/cos against libm), each within about 2 eps of the exact value.
+BUDGET_EPS = 4
+
+
+def _seed(*parts):
+    return sum(ord(ch) * (i + 1) for i, ch in enumerate("/".join(map(str, parts)))) % 2**32
+
+
+def _gufuncs():
+    return sorted(n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc))
+
+
+def assert_parity(actual, expected, dtype, core_ndim, budget=BUDGET_EPS):
+    """Same shape and dtype, NaN at the same elements, and the finite values
+    within ``budget`` eps of each element's scale."""
+    a, b = np.asarray(actual), np.asarray(expected)
+    assert a.shape == b.shape, (a.shape, b.shape)
+    assert a.dtype == b.dtype == np.dtype(dtype), (a.dtype, b.dtype)
+    nan_a, nan_b = np.isnan(a), np.isnan(b)
+    bad = np.argwhere(nan_a != nan_b)
+    assert bad.size == 0, f"NaN in one result only, at {bad[:5].tolist()}"
+    if b.size == 0:
+        return
+    b0 = np.where(nan_b, 0, b).astype(np.float64)
+    a0 = np.where(nan_a, 0, a).astype(np.float64)
+    if core_ndim == 0:
+        scale = np.abs(b0)
+    else:
+        # The norm of b0/m, times m (the largest |entry|): no overflow for huge outputs.
+        axes = tuple(range(b0.ndim - core_ndim, b0.ndim))
+        m = np.max(np.abs(b0), axis=axes, keepdims=True)
+        unit = b0 / np.where(m > 0, m, 1.0)
+        if core_ndim == 1:
+            scale = m * np.linalg.norm(unit, axis=-1, keepdims=True)
+        else:
+            scale = m * np.linalg.norm(unit, ord=2, axis=(-2, -1), keepdims=True)
+    err = np.abs(a0 - b0)
+    eps = np.finfo(dtype).eps
+    tol = np.broadcast_to(budget * eps * scale, err.shape)
+    worst = np.unravel_index(np.argmax(err - tol), err.shape)
+    assert np.all(err <= tol), (
+        f"{err[worst]:.3g} > {tol[worst]:.3g} at {worst}: {a[worst]!r} vs {b[worst]!r} "
+        f"({err[worst] / (eps * np.broadcast_to(scale, err.shape)[worst]):.2f} eps of the element's scale)"
+    )
+
+
+def _elements_nan(out, core_ndim):
+    """Per batch element: all NaN (True), none NaN (False); fails if mixed."""
+    nan = np.isnan(np.asarray(out))
+    axes = tuple(range(nan.ndim - core_ndim, nan.ndim))
+    all_nan, any_nan = nan.all(axis=axes), nan.any(axis=axes)
+    np.testing.assert_array_equal(all_nan, any_nan)
+    return all_nan
+
+
+def _gufunc_quiet(uf, *args):
+    """A gufunc called directly, invalid elements quietly NaN (as the kernels write them)."""
+    with np.errstate(invalid="ignore"):
+        return uf(*args)
+
+
+# --------------------------------------------------------------------------
+# Inputs: random plus the hard regimes of DESIGN.md, by operand kind.
+# --------------------------------------------------------------------------
+
+_PI = math.pi
+_HARD_ANGLES = [0.0, -0.0, 1e-8, -1e-8, 1e-4, _PI / 2, _PI - 1e-8, _PI, -_PI, 2 * _PI - 1e-8, 2 * _PI, 40.0]
+_HARD_DEGREES = [*range(-720, 721, 45), 1e-8, -1e-8, 89.99999, 180 - 1e-6, 359.9999, -359.9999, 1e6 + 0.5, -1e5 - 90]
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _axis_angle_quats(theta, axes):
+    theta = np.asarray(theta, np.float64)
+    return np.concatenate([np.cos(theta / 2)[:, None], np.sin(theta / 2)[:, None] * axes], axis=-1)
+
+
+def hard_quats(rng, dtype):
+    thetas = [0.0, 1e-8, 1e-4, math.pi / 2, math.pi - 1e-4, math.pi - 1e-8, math.pi, 2 * math.pi - 1e-8]
+    q = [_axis_angle_quats(thetas, _unit(rng.normal(size=(len(thetas), 3))))]
+    q.append(np.eye(4))  # identity and the half turns about x, y, z (w = 0)
+    q.append(-np.eye(4))
+    q.append([[1e-8, 1.0, 0.0, 0.0], [-1e-8, 0.6, 0.8, 0.0], [0.0, 1.0, 1.0, 1.0], [-0.0, 0.0, -1.0, 0.0]])
+    q = np.concatenate(q)
+    tiny = 1e-200 if dtype == np.float64 else 1e-30  # squares underflow: the rescaled path
+    q = np.concatenate([q, q[:6] * tiny, q[:6] * 3.0, q[:6] * 1e-3])
+    return q.astype(dtype)
+
+
+def huge_quats(rng, dtype):
+    q = hard_quats(rng, np.float64)[:12]
+    big = [1e200, 1e300] if dtype == np.float64 else [1e20, 1e30]  # squares overflow
+    return np.concatenate([q * s for s in big]).astype(dtype)
+
+
+_EXACT_HALF_TURNS = [
+    np.diag([1.0, -1.0, -1.0]),
+    np.diag([-1.0, 1.0, -1.0]),
+    np.diag([-1.0, -1.0, 1.0]),
+    [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]],  # π about (1, 1, 0)/√2
+    [[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],  # π about (0, 1, 1)/√2
+]
+
+
+def rotations(rng, dtype, n=300):
+    R = [rk.matrix_from_quat(rng.normal(size=(n, 4))), np.asarray(_EXACT_HALF_TURNS)]
+    R.append(rk.matrix_from_quat(hard_quats(rng, np.float64)))
+    R.append(rk.rotx(np.asarray(_HARD_ANGLES)))
+    return np.concatenate(R).astype(dtype)
+
+
+def _stretch(R, delta):
+    R = np.array(R, copy=True)
+    R[..., :, 0] *= 1 + delta  # max |RᵀR − I| ≈ 2 delta
+    return R
+
+
+def near_rotations(rng, dtype):
+    """Valid and invalid matrices for quat_from_matrix and orthonormality,
+    none within a factor 2 of the tolerance (where the two implementations'
+    different rounding of max |RᵀR − I| could decide differently)."""
+    tol = rk.rotation_tolerance(dtype)
+    R = rotations(rng, np.float64, n=40)
+    out = [R, _stretch(R[:20], tol / 4), _stretch(R[:20], 4 * tol), -R[:10], R[:10, :, [1, 0, 2]], 2 * R[:5]]
+    return np.concatenate(out).astype(dtype)
+
+
+def angles(rng, dtype, n=300):
+    return np.concatenate([rng.uniform(-10, 10, n), _HARD_ANGLES, [1e4, -1e4 + 0.1]]).astype(dtype)
+
+
+def degrees(rng, dtype, n=300):
+    return np.concatenate([rng.uniform(-1000, 1000, n), _HARD_DEGREES]).astype(dtype)
+
+
+def vectors(rng, dtype, n):
+    v = rng.normal(size=(n, 3))
+    v[:4] = [[0, 0, 0], [1, 0, 0], [0, 1e-9, 0], [0, 0, -1]]
+    return v.astype(dtype)
+
+
+def quats(rng, dtype, n=300):
+    return np.concatenate([rng.normal(size=(n, 4)), hard_quats(rng, np.float64)]).astype(dtype)
+
+
+# gufunc name -> (the _xp function with the gufunc's positional arguments,
+#                 inputs(rng, dtype) -> tuple of operands, core rank of the output)
+def _quat_pair(rng, dtype):
+    q = quats(rng, dtype)
+    return q, np.concatenate([q[len(q) // 2 :], q[: len(q) // 2]])
+
+
+def _axis_angle(rng, dtype):
+    a = angles(rng, dtype)
+    ax = vectors(rng, dtype, len(a))
+    ax[0] = 0.0  # a zero axis with a random (non-zero) angle: invalid in both
+    ax[1] = 0.0
+    a[1] = 0.0  # ... and with a zero angle: the identity in both
+    tiny = 1e-200 if dtype == np.float64 else 1e-30
+    ax[2:10] *= tiny
+    return a, ax
+
+
+PARITY = {
+    "rotx": (lambda a: xpm.elementary(a, "x"), lambda r, d: (angles(r, d),), 2),
+    "roty": (lambda a: xpm.elementary(a, "y"), lambda r, d: (angles(r, d),), 2),
+    "rotz": (lambda a: xpm.elementary(a, "z"), lambda r, d: (angles(r, d),), 2),
+    "rotx_deg": (lambda a: xpm.elementary(a, "x", True), lambda r, d: (degrees(r, d),), 2),
+    "roty_deg": (lambda a: xpm.elementary(a, "y", True), lambda r, d: (degrees(r, d),), 2),
+    "rotz_deg": (lambda a: xpm.elementary(a, "z", True), lambda r, d: (degrees(r, d),), 2),
+    "matrix_mul": (xpm.matrix_mul, lambda r, d: (rotations(r, d), rotations(r, d)[::-1]), 2),
+    "matrix_apply": (xpm.matrix_apply, lambda r, d: (rotations(r, d), vectors(r, d, len(rotations(r, d)))), 1),
+    "matrix_transpose": (xpm.matrix_transpose, lambda r, d: (rotations(r, d),), 2),
+    "skew": (xpm.skew, lambda r, d: (vectors(r, d, 100),), 2),
+    "vee": (xpm.vee, lambda r, d: (np.concatenate([rotations(r, d), r.normal(size=(50, 3, 3)).astype(d)]),), 1),
+    "orthonormality": (xpm.orthonormality, lambda r, d: (near_rotations(r, d),), 1),
+    "matrix_from_quat": (xpq.matrix_from_quat, lambda r, d: (quats(r, d),), 2),
+    "quat_from_matrix": (xpq.quat_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 1),
+    "quat_mul": (xpq.quat_mul, _quat_pair, 1),
+    "quat_apply": (xpq.quat_apply, lambda r, d: (quats(r, d), vectors(r, d, len(quats(r, d)))), 1),
+    "quat_conj": (xpq.quat_conj, lambda r, d: (quats(r, d),), 1),
+    "quat_inv": (xpq.quat_inv, lambda r, d: (quats(r, d),), 1),
+    "quat_normalize": (xpq.quat_normalize, lambda r, d: (quats(r, d),), 1),
+    "quat_canonical": (xpq.quat_canonical, lambda r, d: (quats(r, d),), 1),
+    "quat_from_axis_angle": (xpq.quat_from_axis_angle, _axis_angle, 1),
+}
+
+
+def test_parity_table_covers_every_gufunc():
+    assert sorted(PARITY) == _gufuncs()
+
+
+@pytest.mark.parametrize("name", [n for n in _gufuncs() if not n.startswith("rot")])
+def test_xp_has_the_gufunc_names_and_arguments(name):
+    """Same function name in _xp, taking the gufunc's inputs positionally.
+    (The elementary rotations are one _xp function, ``elementary(angle, axis, degrees)``.)"""
+    uf = getattr(gu, name)
+    fn = getattr(xpm, name, None) or getattr(xpq, name)
+    assert fn is PARITY[name][0]
+    params = [
+        p for p in inspect.signature(fn).parameters.values() if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
+    ]
+    assert len(params) == uf.nin
+
+
+@pytest.mark.parametrize("dtype", FLOATS)
+@pytest.mark.parametrize("name", sorted(PARITY))
+def test_parity_xp_numpy_vs_gufunc(name, dtype):
+    xpf, inputs, core_ndim = PARITY[name]
+    args = inputs(np.random.default_rng(_seed(name, dtype)), dtype)
+    expected = _gufunc_quiet(getattr(gu, name), *args)
+    actual = xpf(*args)
+    assert_parity(actual, expected, dtype, core_ndim)
+    _elements_nan(expected, core_ndim)
+    _elements_nan(actual, core_ndim)
+
+
+@pytest.mark.parametrize("dtype", FLOATS)
+def test_parity_inputs_contain_invalid_and_valid(dtype):
+    """The parity inputs above do reach the invalid branches (else NaN parity
+    would be vacuous): reflections, stretched matrices and zero axes."""
+    rng = np.random.default_rng(0)
+    q = _gufunc_quiet(gu.quat_from_matrix, near_rotations(rng, dtype), rk.rotation_tolerance(dtype))
+    nan = _elements_nan(q, 1)
+    assert nan.any() and not nan.all()
+    q = _gufunc_quiet(gu.quat_from_axis_angle, *_axis_angle(rng, dtype))
+    assert _elements_nan(q, 1)[0] and not _elements_nan(q, 1)[1]
+
+
+# Invalid values, by operand kind, to put into otherwise valid batches.
+INVALID = {
+    "angle": [np.nan, np.inf, -np.inf],
+    "quat": [[np.nan, 0, 0, 0], [0, np.inf, 0, 0], [0, 0, 0, 0], [1, 0, -np.inf, 1], [np.inf, -np.inf, np.inf, np.inf]],
+    "vec": [[np.nan, 0, 0], [0, 0, np.inf], [np.inf, -np.inf, np.inf]],
+    "mat": [np.full((3, 3), np.nan), np.where(np.eye(3) > 0, np.inf, 0.0), np.full((3, 3), np.inf)],
+}
+INVALID["rot"] = INVALID["mat"]
+INVALID["deg"] = INVALID["angle"]
+_PARITY_KINDS = {
+    "rotx": ("angle",), "roty": ("angle",), "rotz": ("angle",),
+    "rotx_deg": ("deg",), "roty_deg": ("deg",), "rotz_deg": ("deg",),
+    "matrix_mul": ("rot", "rot"), "matrix_apply": ("rot", "vec"), "matrix_transpose": ("rot",),
+    "skew": ("vec",), "vee": ("mat",), "orthonormality": ("mat",),
+    "matrix_from_quat": ("quat",), "quat_from_matrix": ("rot", None), "quat_mul": ("quat", "quat"),
+    "quat_apply": ("quat", "vec"), "quat_conj": ("quat",), "quat_inv": ("quat",),
+    "quat_normalize": ("quat",), "quat_canonical": ("quat",), "quat_from_axis_angle": ("angle", "vec"),
+}  # fmt: skip
+
+
+def _with_invalid(name, dtype, seed):
+    """The parity inputs with invalid values written into every operand in turn."""
+    xpf, inputs, core_ndim = PARITY[name]
+    rng = np.random.default_rng(seed)
+    args = [np.array(a, copy=True) if isinstance(a, np.ndarray) else a for a in inputs(rng, dtype)]
+    for i, kind in enumerate(_PARITY_KINDS[name]):
+        if kind is None:
+            continue
+        for j, bad in enumerate(INVALID[kind]):
+            args[i][10 + 7 * i + 3 * j] = bad
+    return args
+
+
+@pytest.mark.parametrize("dtype", FLOATS)
+@pytest.mark.parametrize("name", sorted(PARITY))
+def test_parity_invalid_elements_nan_in_both(name, dtype):
+    xpf, _, core_ndim = PARITY[name]
+    args = _with_invalid(name, dtype, _seed(name, dtype, "bad"))
+    expected = _gufunc_quiet(getattr(gu, name), *args)
+    with warnings.catch_warnings():
+        # Some _xp functions warn on non-finite input (a src bug, pinned by
+        # test_xp_no_warnings_on_invalid_input); here only the values are compared.
+        warnings.simplefilter("ignore", RuntimeWarning)
+        actual = xpf(*args)
+    assert _elements_nan(expected, core_ndim).sum() >= 2  # the invalid values did land
+    assert_parity(actual, expected, dtype, core_ndim)
+
+
+_WARN_ON_NONFINITE = pytest.mark.xfail(
+    strict=True,
+    raises=RuntimeWarning,
+    reason="src bug: _xp.matrices.matrix_mul, matrix_apply, vee and orthonormality (hence "
+    "is_rotation and quat_from_matrix) and _xp.quaternions.quat_apply (its v) compute on "
+    "non-finite operands before masking them, so NumPy warns 'invalid value encountered in "
+    "matmul / det / subtract / add' (inf - inf, 0 * inf); the other _xp functions first "
+    "replace non-finite operands by finite ones",
+)
+_XP_WARNING = {"matrix_mul", "matrix_apply", "vee", "orthonormality", "quat_from_matrix", "quat_apply"}
+_PUBLIC_WARNING = {"matrix_mul", "matrix_apply", "vee", "is_rotation", "quat_from_matrix", "quat_apply"}
+
+
+@pytest.mark.parametrize(
+    "name",
+    [pytest.param(n, marks=_WARN_ON_NONFINITE) if n in _XP_WARNING else n for n in sorted(PARITY)],
+)
+def test_xp_no_warnings_on_invalid_input(name):
+    """The _xp module promises NaN without warnings on NumPy."""
+    xpf = PARITY[name][0]
+    args = _with_invalid(name, np.float64, 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        xpf(*args)
+
+
+HUGE = {
+    "matrix_from_quat": lambda q: (q,),
+    "quat_mul": lambda q: (q, q[::-1]),
+    "quat_apply": lambda q: (q, np.ones((len(q), 3), q.dtype)),
+    "quat_conj": lambda q: (q,),
+    "quat_inv": lambda q: (q,),
+    "quat_normalize": lambda q: (q,),
+    "quat_canonical": lambda q: (q,),
+    "quat_from_axis_angle": lambda q: (np.full(len(q), 0.7, q.dtype), q[:, 1:] + q[:, :1]),
+}
+
+
+@pytest.mark.parametrize("dtype", FLOATS)
+@pytest.mark.parametrize("name", sorted(HUGE))
+def test_parity_huge_quaternions(name, dtype):
+    """|q|² would overflow: both implementations rescale first."""
+    args = HUGE[name](huge_quats(np.random.default_rng(0), dtype))
+    expected = _gufunc_quiet(getattr(gu, name), *args)
+    actual = PARITY[name][0](*args)
+    assert not np.isnan(expected).any()
+    assert_parity(actual, expected, dtype, PARITY[name][2])
+
+
+@pytest.mark.parametrize("name", sorted(HUGE))
+def test_xp_no_warnings_on_huge_quaternions(name):
+    args = HUGE[name](huge_quats(np.random.default_rng(0), np.float64))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        PARITY[name][0](*args)
+
+
+# --------------------------------------------------------------------------
+# (b) array_api_strict through the public functions.
+# --------------------------------------------------------------------------
+
+
+def _public_sample(kind, rng, batch, dtype):
+    if kind == "rot":
+        a = rk.matrix_from_quat(rng.normal(size=(*batch, 4)))
+    elif kind == "angle":
+        a = rng.uniform(-4, 4, size=batch)
+    elif kind == "deg":
+        a = 45.0 * rng.integers(-9, 9, size=batch) + np.where(rng.random(size=batch) < 0.5, 0.0, 10.0)
+    else:
+        a = rng.normal(size=(*batch, *CORE[kind]))
+    return np.asarray(a).astype(dtype)
+
+
+@dataclass(frozen=True)
+class Public:
+    name: str
+    func: Callable
+    kinds: tuple
+    out_core: int  # core rank of the result
+    is_bool: bool = False
+
+    def __str__(self):
+        return self.name
+
+
+PUBLIC_GUFUNC = [
+    Public("rotx", rk.rotx, ("angle",), 2),
+    Public("roty", rk.roty, ("angle",), 2),
+    Public("rotz", rk.rotz, ("angle",), 2),
+    Public("rotx_deg", functools.partial(rk.rotx, degrees=True), ("deg",), 2),
+    Public("roty_deg", functools.partial(rk.roty, degrees=True), ("deg",), 2),
+    Public("rotz_deg", functools.partial(rk.rotz, degrees=True), ("deg",), 2),
+    Public("matrix_mul", rk.matrix_mul, ("rot", "rot"), 2),
+    Public("matrix_inv", rk.matrix_inv, ("rot",), 2),
+    Public("matrix_apply", rk.matrix_apply, ("rot", "vec"), 1),
+    Public("skew", rk.skew, ("vec",), 2),
+    Public("vee", rk.vee, ("mat",), 1),
+    Public("is_rotation", rk.is_rotation, ("rot",), 0, is_bool=True),
+    Public("matrix_from_quat", rk.matrix_from_quat, ("quat",), 2),
+    Public("quat_from_matrix", rk.quat_from_matrix, ("rot",), 1),
+    Public("quat_mul", rk.quat_mul, ("quat", "quat"), 1),
+    Public("quat_conj", rk.quat_conj, ("quat",), 1),
+    Public("quat_inv", rk.quat_inv, ("quat",), 1),
+    Public("quat_normalize", rk.quat_normalize, ("quat",), 1),
+    Public("quat_canonical", rk.quat_canonical, ("quat",), 1),
+    Public("quat_apply", rk.quat_apply, ("quat", "vec"), 1),
+    Public("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec"), 1),
+]
+PUBLIC_OTHER = [  # public functions without a kernel of their own
+    Public("project_to_rotation", rk.project_to_rotation, ("mat",), 2),
+    Public("sym_skew.skew", lambda A: rk.sym_skew(A).skew, ("mat",), 2),
+    Public("matrix_from_axes", lambda R: rk.matrix_from_axes(R[..., 0], R[..., 1], R[..., 2]), ("rot",), 2),
+    Public("direction_cosines", rk.direction_cosines, ("rot", "rot"), 2),
+    Public("chain_apply", lambda R1, R2, v: rk.chain_apply([R1, R2], v), ("rot", "rot", "vec"), 1),
+]
+PUBLIC = PUBLIC_GUFUNC + PUBLIC_OTHER
+
+_F32_TOL_BUG = pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="src bug: matrices._tol reads the default tolerance from dtype.char, which "
+    "array_api_strict (and torch) dtypes lack, so float32 arrays get float64's sqrt(eps) = "
+    "1.5e-8: is_rotation says False for float32 rotations and quat_from_matrix returns NaN",
+)
+
+
+def _strict_params():
+    for c in PUBLIC:
+        for dt in FLOATS:
+            marks = _F32_TOL_BUG if dt == np.float32 and c.name in ("is_rotation", "quat_from_matrix") else ()
+            yield pytest.param(c, dt, id=f"{c}-{dt.__name__}", marks=marks)
+
+
+def _xs():
+    return pytest.importorskip("array_api_strict")
+
+
+def _to_strict(xs, a):
+    return xs.asarray(a)
+
+
+def _from_strict(a):
+    return np.asarray(a)
+
+
+@pytest.mark.parametrize(("case", "dtype"), list(_strict_params()))
+def test_strict_type_dtype_values(case, dtype):
+    xs = _xs()
+    rng = np.random.default_rng(_seed(case, dtype))
+    args = [_public_sample(k, rng, (7,), dtype) for k in case.kinds]
+    if case.name == "project_to_rotation":
+        args[0] = args[0] + 3 * np.eye(3, dtype=dtype)  # well away from rank-deficient
+    expected = case.func(*args)
+    out = case.func(*(_to_strict(xs, a) for a in args))
+    assert type(out) is type(xs.asarray(0.0))
+    assert out.__array_namespace__() is xs
+    want = xs.bool if case.is_bool else {np.float32: xs.float32, np.float64: xs.float64}[dtype]
+    assert out.dtype == want
+    if case.is_bool:
+        np.testing.assert_array_equal(_from_strict(out), expected)
+    else:
+        # Same shape; values within the parity budget (the SVD of
+        # project_to_rotation is LAPACK in both, called the same way).
+        assert_parity(_from_strict(out), expected, dtype, case.out_core)
+
+
+@pytest.mark.parametrize("dtype", FLOATS)
+def test_strict_broadcasting(dtype):
+    xs = _xs()
+    rng = np.random.default_rng(11)
+    p = _public_sample("quat", rng, (5, 1), dtype)
+    q = _public_sample("quat", rng, (1, 3), dtype)
+    out = rk.quat_mul(xs.asarray(p), xs.asarray(q))
+    assert out.shape == (5, 3, 4)
+    assert_parity(_from_strict(out), rk.quat_mul(p, q), dtype, 1)
+    R = _public_sample("rot", rng, (4, 1), dtype)
+    v = _public_sample("vec", rng, (6,), dtype)
+    out = rk.matrix_apply(xs.asarray(R), xs.asarray(v))
+    assert out.shape == (4, 6, 3)
+    assert_parity(_from_strict(out), rk.matrix_apply(R, v), dtype, 1)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="src bug: _xp._common.common() turns a Python scalar into xp.asarray(scalar), a "
+    "float64 array, which then promotes float32 operands: quat_from_axis_angle(0.3, "
+    "float32 strict axis) is float64, where the NumPy path (weak scalar) keeps float32",
+)
+def test_strict_python_scalar_keeps_float32():
+    xs = _xs()
+    axis = xs.asarray(np.array([0.0, 0.6, 0.8], np.float32))
+    assert rk.quat_from_axis_angle(0.3, axis).dtype == xs.float32
+
+
+def _invalid_public(case, rng):
+    """float64 operands of batch (16,) with invalid elements at known places;
+    returns (args, expected NaN mask)."""
+    n = 16
+    args = [_public_sample(k, rng, (n,), np.float64) for k in case.kinds]
+    bad = np.zeros(n, bool)
+    for i, kind in enumerate(case.kinds):
+        for j, value in enumerate(INVALID[kind]):
+            args[i][1 + 6 * i + j] = value
+            bad[1 + 6 * i + j] = True
+    if case.name == "quat_from_matrix":
+        args[0][13] = np.diag([1.0, 1.0, -1.0])  # a reflection
+        args[0][14] = 2 * np.eye(3)  # not orthonormal
+        bad[13:15] = True
+    if case.name == "quat_from_axis_angle":
+        args[1][15] = 0.0  # zero axis, non-zero angle
+        bad[15] = True
+    assert not bad.all()
+    return args, bad
+
+
+@pytest.mark.parametrize("case", [c for c in PUBLIC_GUFUNC if not c.is_bool], ids=str)
+def test_strict_invalid_elements_are_nan(case):
+    xs = _xs()
+    args, bad = _invalid_public(case, np.random.default_rng(_seed(case)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # pinned by the next test
+        out = _from_strict(case.func(*(xs.asarray(a) for a in args)))
+    np.testing.assert_array_equal(_elements_nan(out, case.out_core), bad)
+    # The valid elements are the NumPy results.
+    ok = ~bad
+    expected = case.func(*(a[ok] for a in args))
+    assert_parity(out[ok], expected, np.float64, case.out_core)
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        pytest.param(c, id=str(c), marks=_WARN_ON_NONFINITE if c.name in _PUBLIC_WARNING else ())
+        for c in PUBLIC_GUFUNC
+    ],
+)
+def test_strict_invalid_input_no_warnings(case):
+    xs = _xs()
+    args, _ = _invalid_public(case, np.random.default_rng(_seed(case)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        case.func(*(xs.asarray(a) for a in args))
+
+
+def test_strict_is_rotation_false_for_invalid():
+    xs = _xs()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # det of NaN: see above
+        out = rk.is_rotation(xs.asarray(np.stack([np.eye(3), np.full((3, 3), np.nan), -np.eye(3), 2 * np.eye(3)])))
+    assert out.dtype == xs.bool
+    np.testing.assert_array_equal(_from_strict(out), [True, False, False, False])
+
+
+@pytest.mark.parametrize("maker", [lambda a: a.astype(np.int32), lambda a: a.astype(bool)], ids=["int", "bool"])
+def test_strict_integer_input_becomes_float64(maker):
+    xs = _xs()
+    q = maker(np.array([[1, 0, 0, 0], [1, 1, 0, 1]]))
+    out = rk.matrix_from_quat(xs.asarray(q))
+    assert out.dtype == xs.float64
+    assert_parity(_from_strict(out), rk.matrix_from_quat(q.astype(np.float64)), np.float64, 2)
+
+
+def test_strict_complex_is_type_error():
+    xs = _xs()
+    with pytest.raises(TypeError):
+        rk.quat_normalize(xs.asarray(np.ones(4, np.complex128)))
+
+
+# --------------------------------------------------------------------------
+# (c) Dask.
+# --------------------------------------------------------------------------
+
+
+def _da():
+    return pytest.importorskip("dask.array")
+
+
+def counted_dask(x, chunks):
+    """A Dask array of ``x`` whose blocks count how often they are computed."""
+    da = _da()
+    calls = []
+
+    def block(b):
+        calls.append(b.shape)
+        return b
+
+    d = da.from_array(x, chunks=chunks).map_blocks(block, dtype=x.dtype, meta=np.empty((0,) * x.ndim, x.dtype))
+    return d, calls
+
+
+def _assert_lazy_then_equal(out, expected, calls, nblocks):
+    da = _da()
+    assert isinstance(out, da.Array)
+    assert calls == [], "a block was computed before .compute()"
+    assert out.shape == expected.shape and out.dtype == expected.dtype
+    got = out.compute()
+    assert len(calls) == nblocks
+    # Same kernels on the same elements, chunk by chunk: bit for bit.
+    assert got.dtype == expected.dtype and got.tobytes() == expected.tobytes()
+
+
+def _rng_rot(rng, batch, dtype=np.float64):
+    return rk.matrix_from_quat(rng.normal(size=(*batch, 4))).astype(dtype)
+
+
+DASK_UNARY = {
+    "rotx": (rk.rotx, lambda r: r.uniform(-4, 4, 10), (3,)),
+    "rotz_deg": (functools.partial(rk.rotz, degrees=True), lambda r: 45.0 * r.integers(-8, 8, 10), (4,)),
+    "matrix_inv": (rk.matrix_inv, lambda r: _rng_rot(r, (10,)), (3, 3, 3)),
+    "quat_from_matrix": (rk.quat_from_matrix, lambda r: _rng_rot(r, (10,)), (4, 3, 3)),
+    "is_rotation": (rk.is_rotation, lambda r: _rng_rot(r, (10,)) * r.choice([1.0, 1.01], (10, 1, 1)), (3, 3, 3)),
+    "matrix_from_quat": (rk.matrix_from_quat, lambda r: r.normal(size=(4, 5, 4)), (2, 3, 4)),
+    "quat_canonical": (rk.quat_canonical, lambda r: r.normal(size=(10, 4)), (3, 4)),
+    "vee": (rk.vee, lambda r: r.normal(size=(10, 3, 3)), (5, 3, 3)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(DASK_UNARY))
+def test_dask_unary_lazy(name):
+    func, make, chunks = DASK_UNARY[name]
+    x = make(np.random.default_rng(_seed(name)))
+    d, calls = counted_dask(x, chunks)
+    _assert_lazy_then_equal(func(d), func(x), calls, d.npartitions)
+
+
+def _normal(*shape):
+    return lambda r: r.normal(size=shape)
+
+
+DASK_BINARY = {
+    # name: (func, dask operand, its chunks, NumPy operand, dask operand first?)
+    "matrix_apply_vec": (rk.matrix_apply, lambda r: _rng_rot(r, (10,)), (3, 3, 3), _normal(3), True),
+    "matrix_mul_single": (rk.matrix_mul, lambda r: _rng_rot(r, (10,)), (4, 3, 3), lambda r: _rng_rot(r, ()), False),
+    "quat_mul_outer": (rk.quat_mul, _normal(5, 1, 4), (2, 1, 4), _normal(1, 3, 4), True),
+    "quat_mul_outer_rev": (rk.quat_mul, _normal(5, 1, 4), (2, 1, 4), _normal(1, 3, 4), False),
+    "quat_apply": (rk.quat_apply, _normal(10, 4), (3, 4), _normal(1, 3), True),
+    "axis_angle_angle": (rk.quat_from_axis_angle, lambda r: r.uniform(-4, 4, 10), (3,), _normal(3), True),
+    "axis_angle_axis": (rk.quat_from_axis_angle, _normal(10, 3), (4, 3), lambda r: np.float64(0.7), False),
+}
+
+
+@pytest.mark.parametrize("name", sorted(DASK_BINARY))
+def test_dask_binary_with_numpy_operand_lazy(name):
+    func, make_d, chunks, make_n, dask_first = DASK_BINARY[name]
+    rng = np.random.default_rng(_seed(name))
+    x, y = make_d(rng), make_n(rng)
+    d, calls = counted_dask(x, chunks)
+    out = func(d, y) if dask_first else func(y, d)
+    expected = func(x, y) if dask_first else func(y, x)
+    _assert_lazy_then_equal(out, expected, calls, d.npartitions)
+
+
+def test_dask_two_dask_operands_same_chunks():
+    rng = np.random.default_rng(21)
+    p, q = rng.normal(size=(12, 4)), rng.normal(size=(12, 4))
+    dp, calls_p = counted_dask(p, (5, 4))
+    dq, calls_q = counted_dask(q, (5, 4))
+    out = rk.quat_mul(dp, dq)
+    _assert_lazy_then_equal(out, rk.quat_mul(p, q), calls_p, 3)
+    assert len(calls_q) == 3
+
+
+_DASK_CHUNK_BUG = pytest.mark.xfail(
+    strict=True,
+    raises=ValueError,
+    reason="src bug: _dispatch._dask_call passes operands to da.apply_gufunc as they are; an "
+    "operand with the same (non-1) batch length but other chunks (a NumPy array is one chunk) "
+    "fails with \"Dimension '__loopdim0__' with different chunksize present\"",
+)
+
+
+@_DASK_CHUNK_BUG
+def test_dask_with_full_size_numpy_operand():
+    rng = np.random.default_rng(22)
+    q, v = rng.normal(size=(10, 4)), rng.normal(size=(10, 3))
+    d, calls = counted_dask(q, (3, 4))
+    _assert_lazy_then_equal(rk.quat_apply(d, v), rk.quat_apply(q, v), calls, d.npartitions)
+
+
+@_DASK_CHUNK_BUG
+def test_dask_operands_with_different_chunks():
+    da = _da()
+    rng = np.random.default_rng(23)
+    p, q = rng.normal(size=(12, 4)), rng.normal(size=(12, 4))
+    out = rk.quat_mul(da.from_array(p, chunks=(5, 4)), da.from_array(q, chunks=(4, 4)))
+    assert out.compute().tobytes() == rk.quat_mul(p, q).tobytes()
+
+
+def test_dask_dtypes():
+    da = _da()
+    rng = np.random.default_rng(24)
+    q = rng.normal(size=(9, 4))
+    out = rk.quat_normalize(da.from_array(q.astype(np.float32), chunks=(4, 4)))
+    assert out.dtype == np.float32 and out.compute().dtype == np.float32
+    qi = rng.integers(1, 4, size=(9, 4))
+    out = rk.quat_normalize(da.from_array(qi, chunks=(4, 4)))
+    assert out.dtype == np.float64
+    assert out.compute().tobytes() == rk.quat_normalize(qi).tobytes()
+    # float32 Dask with a float64 NumPy operand: float64, lazily and computed.
+    out = rk.quat_mul(da.from_array(q.astype(np.float32), chunks=(4, 4)), q[0])
+    assert out.dtype == np.float64 and out.compute().dtype == np.float64
+
+
+def test_dask_float32_quat_from_matrix_stays_float32():
+    da = _da()
+    R = _rng_rot(np.random.default_rng(25), (10,), np.float32)
+    out = rk.quat_from_matrix(da.from_array(R, chunks=(4, 3, 3)))
+    got = out.compute()
+    assert got.dtype == out.dtype == np.float32
+    assert got.tobytes() == rk.quat_from_matrix(R).tobytes()
+
+
+def test_dask_invalid_elements_are_nan():
+    """Dask evaluates under NumPy's own error state: invalid elements come back NaN."""
+    da = _da()
+    q = np.tile([1.0, 0.0, 0.0, 0.0], (9, 1))
+    q[[2, 7]] = [[0.0, 0.0, 0.0, 0.0], [np.nan, 0.0, 0.0, 0.0]]
+    out = rk.matrix_from_quat(da.from_array(q, chunks=(4, 4)))
+    with np.errstate(invalid="ignore"):
+        got = out.compute()
+    np.testing.assert_array_equal(_elements_nan(got, 2), np.isin(np.arange(9), [2, 7]))

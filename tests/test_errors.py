@@ -1,0 +1,480 @@
+"""Bad input to the public functions: clear exceptions, never a crash, a
+warning, a leaked private exception or a changed NumPy error state; and the
+policy for non-unit quaternions (any finite non-zero q means q/|q|).
+
+Every failing call goes through :func:`raises_cleanly`, which checks that the
+call raises the expected exception, emits no warning, leaves ``np.geterr()``
+as it was, and that a valid call right after it still gives the same answer
+as before.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+import re
+import warnings
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import pytest
+
+import rigidkit as rk
+from rigidkit import _dispatch
+
+CORE = {"angle": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,)}
+
+
+def _sample(kind, rng, batch, dtype=np.float64):
+    """Valid values of one operand kind."""
+    if kind == "angle":
+        a = rng.uniform(0.5, 3.0, size=batch)  # non-zero: valid with any axis but a zero one
+    elif kind == "rot":
+        a = rk.matrix_from_quat(rng.normal(size=(*batch, 4)))
+    else:
+        a = rng.normal(size=(*batch, *CORE[kind]))
+    return np.asarray(a, dtype=dtype)
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    func: Callable
+    kinds: tuple
+
+    @property
+    def params(self):
+        """Names of the positional operands, as the error messages must call them."""
+        f = self.func.func if isinstance(self.func, functools.partial) else self.func
+        return tuple(inspect.signature(f).parameters)[: len(self.kinds)]
+
+    def sample(self, rng, batch=(), dtype=np.float64):
+        return [_sample(k, rng, batch, dtype) for k in self.kinds]
+
+    def __str__(self):
+        return self.name
+
+
+CASES = [
+    Case("rotx", rk.rotx, ("angle",)),
+    Case("roty", rk.roty, ("angle",)),
+    Case("rotz", rk.rotz, ("angle",)),
+    Case("rotx_deg", functools.partial(rk.rotx, degrees=True), ("angle",)),
+    Case("rotz_deg", functools.partial(rk.rotz, degrees=True), ("angle",)),
+    Case("matrix_mul", rk.matrix_mul, ("rot", "rot")),
+    Case("matrix_inv", rk.matrix_inv, ("rot",)),
+    Case("matrix_apply", rk.matrix_apply, ("rot", "vec")),
+    Case("skew", rk.skew, ("vec",)),
+    Case("vee", rk.vee, ("mat",)),
+    Case("is_rotation", rk.is_rotation, ("rot",)),
+    Case("matrix_from_quat", rk.matrix_from_quat, ("quat",)),
+    Case("quat_from_matrix", rk.quat_from_matrix, ("rot",)),
+    Case("quat_mul", rk.quat_mul, ("quat", "quat")),
+    Case("quat_conj", rk.quat_conj, ("quat",)),
+    Case("quat_inv", rk.quat_inv, ("quat",)),
+    Case("quat_normalize", rk.quat_normalize, ("quat",)),
+    Case("quat_canonical", rk.quat_canonical, ("quat",)),
+    Case("quat_apply", rk.quat_apply, ("quat", "vec")),
+    Case("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec")),
+]
+RAISING = [c for c in CASES if c.name != "is_rotation"]  # is_rotation answers False instead
+
+
+def _operands(cases, kinds=None):
+    """(case, operand index) pairs, optionally only operands of the given kinds."""
+    return [
+        pytest.param(c, i, id=f"{c}-{c.params[i]}")
+        for c in cases
+        for i, k in enumerate(c.kinds)
+        if kinds is None or k in kinds
+    ]
+
+
+def _seed(*parts):
+    return sum(ord(ch) * (i + 1) for i, ch in enumerate("/".join(map(str, parts)))) % 2**32
+
+
+def raises_cleanly(exc, func, *args, match=None, recover=None):
+    """``func(*args)`` raises ``exc`` (matching ``match``) without a warning and
+    without changing NumPy's error state; then ``recover = (f, args)``, a valid
+    call, still gives the answer it gave before.  Returns the message."""
+    if recover is not None:
+        expected = recover[0](*recover[1])
+    before = np.geterr()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with pytest.raises(exc, match=match) as info:
+            func(*args)
+    assert [str(w.message) for w in caught] == []
+    assert np.geterr() == before
+    assert not isinstance(info.value, _dispatch.InvalidInput)  # the private signal never leaks
+    if recover is not None:
+        again = recover[0](*recover[1])
+        assert np.asarray(again).tobytes() == np.asarray(expected).tobytes()
+    return str(info.value)
+
+
+def _names(msg, name):
+    return re.search(rf"(?<![\w]){re.escape(name)}(?![\w])", msg) is not None
+
+
+# --------------------------------------------------------------------------
+# Wrong core shapes.
+# --------------------------------------------------------------------------
+
+WRONG_CORES = {(3, 3): [(3, 4), (4, 3), (2, 2), (9,)], (3,): [(4,), (2,), ()], (4,): [(3,), (5,), ()]}
+SHAPE_PARAMS = [
+    pytest.param(c, i, bad, id=f"{c}-{c.params[i]}-{bad}")
+    for c in CASES
+    for i, k in enumerate(c.kinds)
+    for bad in WRONG_CORES.get(CORE[k], [])
+]
+
+
+@pytest.mark.parametrize(("case", "i", "bad_core"), SHAPE_PARAMS)
+def test_wrong_core_shape(case, i, bad_core):
+    rng = np.random.default_rng(_seed(case, i, bad_core))
+    good = case.sample(rng, (2,))
+    args = list(good)
+    args[i] = rng.normal(size=(2, *bad_core))
+    raises_cleanly(ValueError, case.func, *args, recover=(case.func, good))
+
+
+def test_wrong_core_shape_three_for_four():
+    """The brief's example: a 3-vector given where a quaternion is expected."""
+    msg = raises_cleanly(ValueError, rk.matrix_from_quat, [1.0, 0.0, 0.0])
+    assert "4" in msg and "3" in msg
+
+
+# --------------------------------------------------------------------------
+# NaN and inf.
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("batched", [False, True], ids=["single", "batched"])
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf], ids=["nan", "inf", "-inf"])
+@pytest.mark.parametrize(("case", "i"), _operands(RAISING))
+def test_nonfinite_names_argument_and_index(case, i, value, batched):
+    rng = np.random.default_rng(_seed(case, i, batched))
+    batch = (2, 3) if batched else ()
+    good = case.sample(rng, batch)
+    args = [a.copy() for a in good]
+    where = ((1, 2) if batched else ()) + (-1,) * len(CORE[case.kinds[i]])  # last core entry
+    args[i][where] = value
+    msg = raises_cleanly(ValueError, case.func, *args, recover=(case.func, good))
+    assert re.search(r"NaN|inf", msg), msg
+    assert _names(msg, case.params[i]), msg
+    if batched:
+        assert "(1, 2)" in msg, msg
+    else:
+        assert "batch index" not in msg, msg
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize(("case", "i"), _operands(RAISING))
+def test_nonfinite_float32_and_lists(case, i, dtype):
+    """The same for float32 input and for nested lists."""
+    rng = np.random.default_rng(_seed(case, i, dtype))
+    args = case.sample(rng, (3,), dtype)
+    args[i] = args[i].copy()
+    args[i][(2,) + (0,) * len(CORE[case.kinds[i]])] = np.nan
+    msg = raises_cleanly(ValueError, case.func, *args)
+    assert "(2,)" in msg and _names(msg, case.params[i]), msg
+    msg = raises_cleanly(ValueError, case.func, *(a.tolist() for a in args))
+    assert "(2,)" in msg and _names(msg, case.params[i]), msg
+
+
+def test_nonfinite_reported_in_broadcast_operand():
+    """A bad element in the operand that broadcasts is reported at its own index."""
+    v = np.ones((4, 1, 3))
+    v[3, 0, 1] = np.nan
+    msg = raises_cleanly(ValueError, rk.matrix_apply, rk.rotz(np.linspace(0, 1, 5)), v)
+    assert _names(msg, "v_B") and "(3, 0)" in msg, msg
+
+
+# --------------------------------------------------------------------------
+# Zero quaternions, reflections, non-rotations, zero axes, overflow.
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("batched", [False, True], ids=["single", "batched"])
+@pytest.mark.parametrize(("case", "i"), _operands(RAISING, kinds=("quat",)))
+def test_zero_quaternion(case, i, batched):
+    rng = np.random.default_rng(_seed(case, i, batched))
+    batch = (2, 3) if batched else ()
+    good = case.sample(rng, batch)
+    args = [a.copy() for a in good]
+    args[i][(1, 2) if batched else ()] = 0.0
+    msg = raises_cleanly(ValueError, case.func, *args, recover=(case.func, good))
+    assert "zero" in msg and _names(msg, case.params[i]), msg
+    assert ("(1, 2)" in msg) == batched, msg
+
+
+@pytest.mark.parametrize("negative_zero", [False, True])
+def test_negative_zero_quaternion(negative_zero):
+    q = np.array([-0.0, -0.0, 0.0, -0.0]) if negative_zero else np.zeros(4)
+    assert "zero" in raises_cleanly(ValueError, rk.quat_normalize, q)
+
+
+REFLECTIONS = {
+    "diag(1,1,-1)": np.diag([1.0, 1.0, -1.0]),
+    "-I": -np.eye(3),
+    "-R": -rk.matrix_from_quat([0.3, -0.2, 0.9, 0.1]),
+    "R_swap_columns": rk.rotx(0.4)[:, [1, 0, 2]],
+}
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("name", list(REFLECTIONS))
+def test_reflection_rejected(name, dtype):
+    M = REFLECTIONS[name].astype(dtype)
+    msg = raises_cleanly(ValueError, rk.quat_from_matrix, M)
+    assert "det" in msg and "reflection" in msg, msg
+    assert "batch index" not in msg
+    R = np.broadcast_to(rk.rotx(np.float64(0.2)).astype(dtype), (2, 3, 3, 3)).copy()
+    R[1, 2] = M
+    msg = raises_cleanly(ValueError, rk.quat_from_matrix, R, recover=(rk.quat_from_matrix, (R[0],)))
+    assert "reflection" in msg and "(1, 2)" in msg, msg
+
+
+def _stretched(R, delta):
+    """R with its first column scaled by 1 + delta: max |RᵀR − I| ≈ 2 delta."""
+    R = np.array(R, copy=True)
+    R[..., :, 0] *= 1 + delta
+    return R
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_not_orthogonal_rejected_beyond_tolerance(dtype):
+    tol = rk.rotation_tolerance(dtype)
+    R = rk.matrix_from_quat(np.random.default_rng(5).normal(size=(2, 3, 4))).astype(dtype)
+    # Stretching by tol gives an error of 2 tol: rejected.  By tol/4, an error
+    # of tol/2, well above the rounding (a few eps) of R itself: accepted.
+    bad = R.copy()
+    bad[1, 2] = _stretched(R[1, 2], tol)
+    msg = raises_cleanly(ValueError, rk.quat_from_matrix, bad, recover=(rk.quat_from_matrix, (R,)))
+    assert "not a rotation" in msg and "(1, 2)" in msg, msg
+    q = rk.quat_from_matrix(_stretched(R, tol / 4))
+    assert q.dtype == dtype and np.isfinite(q).all()
+    for M in (1.1 * np.eye(3), np.ones((3, 3)), np.zeros((3, 3)), np.triu(np.ones((3, 3)))):
+        msg = raises_cleanly(ValueError, rk.quat_from_matrix, M.astype(dtype))
+        assert "not a rotation" in msg, msg
+
+
+def test_not_orthogonal_with_explicit_tolerance():
+    M = _stretched(np.eye(3), 1e-3)
+    assert "not a rotation" in raises_cleanly(ValueError, rk.quat_from_matrix, M)
+    # max |MᵀM − I| = 2e-3 + 1e-6: accepted by a looser explicit tolerance.
+    np.testing.assert_array_equal(rk.quat_from_matrix(M, tol=1e-2), [1.0, 0.0, 0.0, 0.0])
+
+
+def test_huge_non_rotation_rejected_without_warning():
+    msg = raises_cleanly(ValueError, rk.quat_from_matrix, np.full((3, 3), 1e200))
+    assert "not a rotation" in msg
+
+
+def test_zero_axis_with_non_zero_angle():
+    msg = raises_cleanly(ValueError, rk.quat_from_axis_angle, 1.0, [0.0, 0.0, 0.0])
+    assert "zero" in msg and "axis" in msg, msg
+    # A zero axis with a zero angle is the identity, not an error.
+    for zero in (0.0, -0.0, 0):
+        np.testing.assert_array_equal(rk.quat_from_axis_angle(zero, [0.0, 0.0, 0.0]), [1.0, 0.0, 0.0, 0.0])
+
+
+def test_zero_axis_error_names_batch_index():
+    angle = np.ones((2, 3))
+    axis = np.ones((2, 3, 3))
+    axis[1, 2] = 0.0
+    msg = raises_cleanly(ValueError, rk.quat_from_axis_angle, angle, axis)
+    assert "(1, 2)" in msg, msg
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_quat_inv_overflow(dtype):
+    tiny = np.finfo(dtype).smallest_subnormal * 4  # 1/|q| overflows
+    msg = raises_cleanly(ValueError, rk.quat_inv, np.array([tiny, 0.0, 0.0, 0.0], dtype))
+    assert "overflow" in msg, msg
+
+
+def test_quat_inv_overflow_names_batch_index():
+    q = np.tile([1.0, 0.0, 0.0, 0.0], (2, 3, 1))
+    q[1, 2] = [1e-310, 0.0, 0.0, 0.0]
+    assert "(1, 2)" in raises_cleanly(ValueError, rk.quat_inv, q)
+
+
+def test_first_bad_element_is_reported():
+    q = np.tile([1.0, 0.0, 0.0, 0.0], (6, 1))
+    q[4] = 0.0
+    q[2] = 0.0
+    assert "(2,)" in raises_cleanly(ValueError, rk.matrix_from_quat, q)
+
+
+# --------------------------------------------------------------------------
+# Non-real dtypes.
+# --------------------------------------------------------------------------
+
+BAD_DTYPES = {
+    "complex128": lambda a: a.astype(np.complex128),
+    "complex64": lambda a: a.astype(np.complex64),
+    "complex_list": lambda a: (a + 0j).tolist(),
+    "str": lambda a: a.astype(str),
+    "str_list": lambda a: a.astype(str).tolist(),
+    "bytes": lambda a: a.astype(bytes),
+    "object": lambda a: a.astype(object),
+    "datetime": lambda a: a.astype(np.int64).astype("M8[s]"),
+}
+
+
+@pytest.mark.parametrize("conv", list(BAD_DTYPES))
+@pytest.mark.parametrize(("case", "i"), _operands(CASES))
+def test_non_real_dtype_is_type_error(case, i, conv):
+    rng = np.random.default_rng(_seed(case, i, conv))
+    good = case.sample(rng, (2,))
+    args = list(good)
+    args[i] = BAD_DTYPES[conv](good[i])
+    raises_cleanly(TypeError, case.func, *args, recover=(case.func, good))
+
+
+@pytest.mark.parametrize("value", [1j, "0.5", None, b"1"])
+def test_non_real_python_scalar_angle(value):
+    raises_cleanly(TypeError, rk.rotx, value, recover=(rk.rotx, (0.5,)))
+
+
+# --------------------------------------------------------------------------
+# NumPy's error state is the caller's, and is left alone.
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("state", ["raise", "warn", "ignore", "print"])
+def test_errors_independent_of_caller_errstate(state):
+    q_bad = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]])
+    with np.errstate(all=state):
+        before = np.geterr()
+        msg = raises_cleanly(ValueError, rk.matrix_from_quat, q_bad)
+        assert "zero" in msg and "(1,)" in msg
+        # Tiny and huge magnitudes underflow and overflow inside the kernels,
+        # which handle them: no FloatingPointError, no warning, a clean result.
+        q = np.array([0.5, 0.5, 0.5, 0.5])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            for s in (1e-300, 1e300):
+                # 2 eps: the one rounding of q·s, then of the normalisation.
+                np.testing.assert_allclose(rk.quat_normalize(q * s), q, rtol=0, atol=2 * np.finfo(float).eps)
+                rk.matrix_from_quat(q * s)
+                rk.quat_apply(q * s, [1.0, 2.0, 3.0])
+        assert caught == []
+        assert np.geterr() == before
+
+
+def test_errstate_restored_after_shape_error():
+    before = np.geterr()
+    for _ in range(3):
+        raises_cleanly(ValueError, rk.quat_mul, np.ones((2, 4)), np.ones((3, 4)))
+    assert np.geterr() == before
+
+
+# --------------------------------------------------------------------------
+# is_rotation answers instead of raising.
+# --------------------------------------------------------------------------
+
+NOT_ROTATIONS = {
+    "nan": np.full((3, 3), np.nan),
+    "inf_entry": np.where(np.eye(3) > 0, np.inf, 0.0),
+    "reflection": np.diag([1.0, 1.0, -1.0]),
+    "scaled": 2 * np.eye(3),
+    "zero": np.zeros((3, 3)),
+    "huge": np.full((3, 3), 1e200),  # RᵀR overflows: still a clean False
+    "huge_mixed": np.array([[1e200, -1e200, 0.0], [1e200, 1e200, 0.0], [0.0, 0.0, 1.0]]),
+}
+
+
+@pytest.mark.parametrize("M", list(NOT_ROTATIONS.values()), ids=list(NOT_ROTATIONS))
+def test_is_rotation_false_without_raising(M):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        batch = np.stack([np.eye(3), M])
+        np.testing.assert_array_equal(rk.is_rotation(batch), [True, False])
+        assert not rk.is_rotation(M)
+    assert caught == []
+
+
+# --------------------------------------------------------------------------
+# Non-unit quaternions are normalised.
+# --------------------------------------------------------------------------
+
+SCALES = {
+    np.float64: [1e-300, 1e-200, 1e-30, 3.7, 1e30, 1e200, 1e300, 2.0**-1000, 2.0**1000],
+    np.float32: [1e-35, 1e-30, 1e-20, 3.7, 1e20, 1e30, 1e35, 2.0**-120, 2.0**120],
+}
+SCALE_PARAMS = [pytest.param(dt, s, id=f"{dt.__name__}-{s:g}") for dt, ss in SCALES.items() for s in ss]
+
+# Budgets in eps of the dtype for |f(s q) − f(q)|, relative to the output's
+# scale.  Scaling rounds each component once (½ ulp), which moves the
+# rotation by about one eps; each of the two evaluations adds its own few
+# roundings, one of them on the rescaled path of the kernel.
+SCALE_BUDGET = {
+    "matrix_from_quat": 6,  # entries 1 − 2(y² + z²), 2(xy − wz): products, then 2/|q|²
+    "quat_normalize": 4,
+    "quat_canonical": 4,
+    "quat_mul": 4,
+    "quat_apply": 8,  # v + ηt + ε×t: three terms of size up to 2|v|
+    "quat_inv": 4,
+    "quat_from_axis_angle": 4,
+}
+
+
+def _unit_quats(rng, n, dtype):
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    return np.concatenate([q, np.eye(4), [[1e-9, 1.0, 0.0, 0.0]]]).astype(dtype)
+
+
+def _scaled(q, s):
+    return (q.astype(np.float64) * s).astype(q.dtype)
+
+
+@pytest.mark.parametrize(("dtype", "s"), SCALE_PARAMS)
+def test_non_unit_quaternions_are_normalised(dtype, s):
+    eps = np.finfo(dtype).eps
+    rng = np.random.default_rng(_seed(dtype.__name__, s))
+    q = _unit_quats(rng, 64, dtype)
+    qs = _scaled(q, s)
+    v = rng.normal(size=(len(q), 3)).astype(dtype)
+    p = _unit_quats(rng, 64, dtype)[::-1]
+
+    def close(name, a, b, scale=1.0):
+        err = np.max(np.abs(np.asarray(a, np.float64) - np.asarray(b, np.float64)) / scale)
+        assert err <= SCALE_BUDGET[name] * eps, f"{name}: {err / eps:.2f} eps at scale {s:g}"
+
+    close("matrix_from_quat", rk.matrix_from_quat(qs), rk.matrix_from_quat(q))
+    close("quat_normalize", rk.quat_normalize(qs), rk.quat_normalize(q))
+    close("quat_canonical", rk.quat_canonical(qs), rk.quat_canonical(q))
+    close("quat_mul", rk.quat_mul(qs, p), rk.quat_mul(q, p))
+    close("quat_mul", rk.quat_mul(p, qs), rk.quat_mul(p, q))
+    close("quat_mul", rk.quat_mul(qs, _scaled(p, s)), rk.quat_mul(q, p))
+    vnorm = np.linalg.norm(v.astype(np.float64), axis=-1, keepdims=True)
+    close("quat_apply", rk.quat_apply(qs, v), rk.quat_apply(q, v), vnorm)
+    # The inverse scales as 1/s: s·inv(s q) = inv(q) (in float64, where s·inv cannot overflow).
+    close("quat_inv", rk.quat_inv(qs).astype(np.float64) * s, rk.quat_inv(q))
+    # The axis of quat_from_axis_angle is normalised the same way.
+    angle = rng.uniform(-3, 3, size=len(q)).astype(dtype)
+    axis = v / vnorm.astype(dtype)
+    expected = rk.quat_from_axis_angle(angle, axis)
+    close("quat_from_axis_angle", rk.quat_from_axis_angle(angle, _scaled(axis, s)), expected)
+    # The conjugate is exact and keeps the scale.
+    np.testing.assert_array_equal(rk.quat_conj(qs), qs * np.array([1, -1, -1, -1], dtype))
+    # The results are unit and finite.
+    for out in (rk.quat_normalize(qs), rk.quat_mul(qs, qs)):
+        assert np.isfinite(out).all()
+        assert np.max(np.abs(np.linalg.norm(out.astype(np.float64), axis=-1) - 1)) <= 4 * eps
+
+
+def test_negative_scale_is_the_same_rotation():
+    q = np.array([0.3, -0.5, 0.1, 0.8])
+    q /= np.linalg.norm(q)
+    eps = np.finfo(np.float64).eps
+    # 4 eps: as for positive scales (the sign flip itself is exact).
+    np.testing.assert_allclose(rk.matrix_from_quat(-7.0 * q), rk.matrix_from_quat(q), rtol=0, atol=4 * eps)
+    np.testing.assert_allclose(rk.quat_canonical(-7.0 * q), rk.quat_canonical(q), rtol=0, atol=4 * eps)
+    np.testing.assert_allclose(rk.quat_normalize(-7.0 * q), -q, rtol=0, atol=4 * eps)
