@@ -432,19 +432,10 @@ PUBLIC_OTHER = [  # public functions without a kernel of their own
 ]
 PUBLIC = PUBLIC_GUFUNC + PUBLIC_OTHER
 
-_F32_TOL_BUG = pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="src bug: matrices._tol reads the default tolerance from dtype.char, which "
-    "array_api_strict (and torch) dtypes lack, so float32 arrays get float64's sqrt(eps) = "
-    "1.5e-8: is_rotation says False for float32 rotations and quat_from_matrix returns NaN",
-)
-
-
 def _strict_params():
     for c in PUBLIC:
         for dt in FLOATS:
-            marks = _F32_TOL_BUG if dt == np.float32 and c.name in ("is_rotation", "quat_from_matrix") else ()
+            marks = ()
             yield pytest.param(c, dt, id=f"{c}-{dt.__name__}", marks=marks)
 
 
@@ -497,13 +488,6 @@ def test_strict_broadcasting(dtype):
     assert_parity(_from_strict(out), rk.matrix_apply(R, v), dtype, 1)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="src bug: _xp._common.common() turns a Python scalar into xp.asarray(scalar), a "
-    "float64 array, which then promotes float32 operands: quat_from_axis_angle(0.3, "
-    "float32 strict axis) is float64, where the NumPy path (weak scalar) keeps float32",
-)
 def test_strict_python_scalar_keeps_float32():
     xs = _xs()
     axis = xs.asarray(np.array([0.0, 0.6, 0.8], np.float32))

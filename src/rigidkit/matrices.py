@@ -76,7 +76,10 @@ def _tol(R, tol):
     if tol is not None:
         return tol
     dtype = getattr(R, "dtype", None)
-    return _DEFAULT_TOL.get(getattr(dtype, "char", "d"), _DEFAULT_TOL["d"])
+    char = getattr(dtype, "char", None)
+    if char is None and dtype is not None:  # Array API dtypes (torch, array_api_strict) have no char
+        char = "f" if str(dtype).endswith(("float32", "float16")) else "d"
+    return _DEFAULT_TOL.get(char, _DEFAULT_TOL["d"])
 
 
 def _elementary(name, uf_rad, uf_deg, axis_letter):

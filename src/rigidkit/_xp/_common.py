@@ -55,8 +55,12 @@ def common(*arrays):
     """Namespace, and the arrays as floats broadcast to one batch shape-free
     dtype (the result type of the inputs)."""
     xp = namespace(*arrays)
-    arrs = [asarray_float(a, xp) for a in arrays]
-    dtype = arrs[0].dtype if len(arrs) == 1 else xp.result_type(*arrs)
+    scalar = [isinstance(a, int | float) and not isinstance(a, bool) for a in arrays]
+    arrs = [None if s else asarray_float(a, xp) for a, s in zip(arrays, scalar)]
+    present = [a for a in arrs if a is not None]
+    dtype = xp.float64 if not present else present[0].dtype if len(present) == 1 else xp.result_type(*present)
+    # Python numbers take the arrays' dtype, as NumPy's "weak" scalars do.
+    arrs = [xp.asarray(v, dtype=dtype) if a is None else a for a, v in zip(arrs, arrays)]
     arrs = [xp.astype(a, dtype) if a.dtype != dtype else a for a in arrs]
     return xp, arrs
 
