@@ -14,6 +14,6 @@ cpp = meson.get_compiler('cpp')
 # IEEE semantics are part of the accuracy budgets: no -ffast-math.  errno is
 # never read (errors are reported through the IEEE flags), so sqrt inlines;
 # no contraction into FMA, so that results are the same on every platform.
-kernel_args = cpp.get_supported_arguments('-fno-math-errno', '-ffp-contract=off')
+kernel_args = cpp.get_supported_arguments('-fno-math-errno', '-ffp-contract=off', '-Wno-psabi')
 
 subdir('src/rigidkit')

@@ -28,22 +28,22 @@ struct Elementary {
 struct MatMul {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{3, 3}, {3, 3}, {3, 3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept {
-    if (!all_finite(in[0], 9) || !all_finite(in[1], 9)) return false;
+  static constexpr bool lanes = true;
+  template <class V>
+  static Mask<V> run(const V* const* in, V* const* out) noexcept {
     mat_mul(in[0], in[1], out[0]);
-    return true;
+    return mand(all_finite(in[0], 9), all_finite(in[1], 9));
   }
 };
 
 struct MatApply {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{3, 3}, {3}, {3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept {
-    if (!all_finite(in[0], 9) || !all_finite(in[1], 3)) return false;
+  static constexpr bool lanes = true;
+  template <class V>
+  static Mask<V> run(const V* const* in, V* const* out) noexcept {
     mat_apply(in[0], in[1], out[0]);
-    return true;
+    return mand(all_finite(in[0], 9), all_finite(in[1], 3));
   }
 };
 
@@ -81,8 +81,8 @@ struct Vee {
 };
 
 // Never invalid: a non-finite matrix gives (NaN, NaN), quietly, so that
-// is_rotation can answer False for it.  Only ever called on finite R by the
-// other kernels' check (is_rotation in matrix.hpp).
+// is_rotation can answer False for it (the kernels' own check, is_rotation in
+// matrix.hpp, needs no such care: it only rejects).
 struct Orthonormality {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{3, 3}, {2}};
@@ -94,7 +94,7 @@ struct Orthonormality {
     }
     // Entries this large are far from a rotation (|R_ij| ≤ 1), and their
     // products would overflow into inf − inf: answer (inf, NaN) directly.
-    if (max_abs(in[0], 9) > T(1e100)) {
+    if (max_abs(in[0], 9) > 1e100) {
       out[0][0] = std::numeric_limits<T>::infinity();
       out[0][1] = std::numeric_limits<T>::quiet_NaN();
       return true;

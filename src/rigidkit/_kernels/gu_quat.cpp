@@ -8,29 +8,33 @@ namespace {
 struct MatrixFromQuat {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{4}, {3, 3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return matrix_from_quat(in[0], out[0]); }
+  static constexpr bool lanes = true;
+  template <class V>
+  static Mask<V> run(const V* const* in, V* const* out) noexcept { return matrix_from_quat(in[0], out[0]); }
 };
 
 struct QuatFromMatrix {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{3, 3}, {}, {4}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return quat_from_matrix(in[0], in[1][0], out[0]); }
+  static constexpr bool lanes = true;
+  template <class V>
+  static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_from_matrix(in[0], in[1][0], out[0]); }
 };
 
 struct QuatMul {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4}, {4}, {4}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return quat_mul(in[0], in[1], out[0]); }
+  static constexpr bool lanes = true;
+  template <class V>
+  static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_mul(in[0], in[1], out[0]); }
 };
 
 struct QuatApply {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4}, {3}, {3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return quat_apply(in[0], in[1], out[0]); }
+  static constexpr bool lanes = true;
+  template <class V>
+  static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_apply(in[0], in[1], out[0]); }
 };
 
 template <bool (*F)(const float*, float*), bool (*D)(const double*, double*)>

@@ -22,6 +22,7 @@
 #include <limits>
 
 #include "numpy_api.hpp"
+#include "simd.hpp"
 
 namespace rigidkit {
 
@@ -40,7 +41,7 @@ inline constexpr int kMaxArgs = 4;
 /// the compute type C.  With Contig the core is known to be contiguous, so
 /// the offsets are compile-time constants.
 template <class T, int D0, int D1, bool Contig, class C>
-inline void gather(const char* base, const npy_intp* st, C* dst) noexcept {
+RK_INLINE void gather(const char* base, const npy_intp* st, C* dst) noexcept {
   constexpr int n0 = D0 == 0 ? 1 : D0, n1 = D1 == 0 ? 1 : D1;
   for (int i = 0; i < n0; ++i)
     for (int j = 0; j < n1; ++j) {
@@ -51,7 +52,7 @@ inline void gather(const char* base, const npy_intp* st, C* dst) noexcept {
 }
 
 template <class T, int D0, int D1, bool Contig, class C>
-inline void scatter(const C* src, const npy_intp* st, char* base) noexcept {
+RK_INLINE void scatter(const C* src, const npy_intp* st, char* base) noexcept {
   constexpr int n0 = D0 == 0 ? 1 : D0, n1 = D1 == 0 ? 1 : D1;
   for (int i = 0; i < n0; ++i)
     for (int j = 0; j < n1; ++j) {
@@ -83,7 +84,7 @@ template <> struct Compute<float> { using type = double; };
 /// the maths stays free of strides, and in-place calls (out aliasing an
 /// input) are safe because all inputs are read before any output is written.
 template <class K, class T, bool Contig, std::size_t... A>
-inline bool run_loop(char** args, npy_intp n, npy_intp const* steps, const npy_intp* const* core_steps,
+RK_INLINE bool run_loop(char** args, npy_intp n, npy_intp const* steps, const npy_intp* const* core_steps,
                      std::index_sequence<A...>) noexcept {
   using C = typename Compute<T>::type;
   constexpr int nargs = K::nin + K::nout;
@@ -120,9 +121,83 @@ inline bool run_loop(char** args, npy_intp n, npy_intp const* steps, const npy_i
   return any_invalid;
 }
 
-/// The gufunc loop NumPy calls: picks the contiguous-core body when every
-/// operand's core is contiguous (the common case), and raises the IEEE
-/// invalid flag once at the end if any element was invalid.
+template <class K, class = void>
+struct HasLanes : std::false_type {};
+template <class K>
+struct HasLanes<K, std::void_t<decltype(K::lanes)>> : std::bool_constant<K::lanes> {};
+
+/// The loop body for lane kernels with contiguous cores: kLanes elements at a
+/// time, transposed into Vec operands (lane l holds element i + l), run once,
+/// transposed back; the last n mod kLanes elements take the scalar body.
+template <class K, class T, std::size_t... A>
+RK_INLINE bool run_lanes(char** args, npy_intp n, npy_intp const* steps, const npy_intp* const* core_steps,
+                         std::index_sequence<A...> seq) noexcept {
+  constexpr int nargs = K::nin + K::nout;
+  Vec buf[nargs][kMaxCore];
+  const Vec* in[K::nin];
+  Vec* out[K::nout];
+  for (int a = 0; a < K::nin; ++a) in[a] = buf[a];
+  for (int a = 0; a < K::nout; ++a) out[a] = buf[K::nin + a];
+
+  bool any_invalid = false;
+  npy_intp i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    for (int a = 0; a < K::nin; ++a) {
+      const T* p[kLanes];
+      for (int l = 0; l < kLanes; ++l) p[l] = reinterpret_cast<const T*>(args[a] + (i + l) * steps[a]);
+      // Whole vectors built in registers: lane-by-lane stores into memory that
+      // is then read as a vector would stall store forwarding.
+      for (int k = 0; k < K::core[a].size(); ++k)
+        buf[a][k] = Vec{double(p[0][k]), double(p[1][k]), double(p[2][k]), double(p[3][k])};
+    }
+    VecMask valid = K::template run<Vec>(in, out);
+    if constexpr (!std::is_same_v<T, double>) {
+      // A finite result too large for T (1/|q| of a tiny float32 q) is invalid
+      // rather than a silent inf.
+      for (int a = K::nin; a < nargs; ++a)
+        for (int k = 0; k < K::core[a].size(); ++k)
+          valid = mand(valid, mnot(mand(vfinite(buf[a][k]), vabs(buf[a][k]) > double(std::numeric_limits<T>::max()))));
+    }
+    if (!all_of(valid)) {
+      any_invalid = true;
+      for (int a = K::nin; a < nargs; ++a)
+        for (int k = 0; k < K::core[a].size(); ++k)
+          buf[a][k] = select(valid, buf[a][k], splat<Vec>(std::numeric_limits<double>::quiet_NaN()));
+    }
+    for (int a = K::nin; a < nargs; ++a)
+      for (int l = 0; l < kLanes; ++l) {
+        T* p = reinterpret_cast<T*>(args[a] + (i + l) * steps[a]);
+        for (int k = 0; k < K::core[a].size(); ++k) p[k] = static_cast<T>(buf[a][k][l]);
+      }
+  }
+  if (i < n) {
+    char* rest[nargs];
+    for (int a = 0; a < nargs; ++a) rest[a] = args[a] + i * steps[a];
+    any_invalid |= run_loop<K, T, true>(rest, n - i, steps, core_steps, seq);
+  }
+  return any_invalid;
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define RK_HAVE_AVX2_CLONE 1
+/// The same lanes body compiled for AVX2 (chosen at run time): every kernel
+/// function is always_inline, so the whole body is built for this target.
+template <class K, class T, std::size_t... A>
+__attribute__((target("avx2"))) bool run_lanes_avx2(char** args, npy_intp n, npy_intp const* steps,
+                                                    const npy_intp* const* core_steps,
+                                                    std::index_sequence<A...> seq) noexcept {
+  return run_lanes<K, T>(args, n, steps, core_steps, seq);
+}
+
+inline bool cpu_has_avx2() noexcept {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
+/// The gufunc loop NumPy calls: picks the body (lanes, contiguous scalar or
+/// strided scalar) and raises the IEEE invalid flag once at the end if any
+/// element was invalid.
 template <class K, class T>
 void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexcept {
   constexpr int nargs = K::nin + K::nout;
@@ -139,8 +214,19 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
     }
   }
   const auto seq = std::make_index_sequence<nargs>{};
-  const bool any_invalid = contiguous ? run_loop<K, T, true>(args, dims[0], steps, core_steps, seq)
-                                      : run_loop<K, T, false>(args, dims[0], steps, core_steps, seq);
+  bool any_invalid;
+  if (!contiguous) {
+    any_invalid = run_loop<K, T, false>(args, dims[0], steps, core_steps, seq);
+  } else if constexpr (HasLanes<K>::value) {
+#ifdef RK_HAVE_AVX2_CLONE
+    any_invalid = cpu_has_avx2() ? run_lanes_avx2<K, T>(args, dims[0], steps, core_steps, seq)
+                                 : run_lanes<K, T>(args, dims[0], steps, core_steps, seq);
+#else
+    any_invalid = run_lanes<K, T>(args, dims[0], steps, core_steps, seq);
+#endif
+  } else {
+    any_invalid = run_loop<K, T, true>(args, dims[0], steps, core_steps, seq);
+  }
   if (any_invalid) std::feraiseexcept(FE_INVALID);
 }
 

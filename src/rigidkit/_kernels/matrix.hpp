@@ -24,7 +24,7 @@ inline void elementary(T s, T c, T R[9]) noexcept {
 
 /// C = A B.
 template <class T>
-inline void mat_mul(const T A[9], const T B[9], T C[9]) noexcept {
+RK_INLINE void mat_mul(const T A[9], const T B[9], T C[9]) noexcept {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
@@ -32,7 +32,7 @@ inline void mat_mul(const T A[9], const T B[9], T C[9]) noexcept {
 
 /// w = A v.
 template <class T>
-inline void mat_apply(const T A[9], const T v[3], T w[3]) noexcept {
+RK_INLINE void mat_apply(const T A[9], const T v[3], T w[3]) noexcept {
   for (int i = 0; i < 3; ++i) w[i] = A[3 * i] * v[0] + A[3 * i + 1] * v[1] + A[3 * i + 2] * v[2];
 }
 
@@ -60,29 +60,32 @@ inline void vee(const T S[9], T v[3]) noexcept {
 }
 
 /// How far R is from a rotation: e = max_ij |(RᵀR − I)_ij| (columns orthonormal
-/// to within e) and det R = c0 · (c1 × c2).  R must be finite.
-template <class T>
-inline void orthonormality(const T R[9], T& err, T& det) noexcept {
-  const T c[3][3] = {{R[0], R[3], R[6]}, {R[1], R[4], R[7]}, {R[2], R[5], R[8]}};
-  err = T(0);
+/// to within e) and det R = c0 · (c1 × c2).
+template <class V>
+RK_INLINE void orthonormality(const V R[9], V& err, V& det) noexcept {
+  const V c[3][3] = {{R[0], R[3], R[6]}, {R[1], R[4], R[7]}, {R[2], R[5], R[8]}};
+  err = splat<V>(0.0);
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j) {
-      const T d = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2];
-      err = max2(err, std::fabs(i == j ? d - T(1) : d));
+      const V d = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2];
+      err = vmax(err, vabs(i == j ? d - 1.0 : d));
     }
   det = c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) +
         c[0][1] * (c[1][2] * c[2][0] - c[1][0] * c[2][2]) +
         c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]);
 }
 
-/// The library's one test of "is a rotation": finite, orthonormal to within
-/// tol, and right-handed (det > 0; with orthonormal columns det is ±1).
-template <class T>
-inline bool is_rotation(const T R[9], T tol) noexcept {
-  if (!all_finite(R, 9) || max_abs(R, 9) > T(2)) return false;  // |R_ij| ≤ 1 for a rotation
-  T err, det;
+/// The library's one test of "is a rotation": entries of magnitude at most 2
+/// (a rotation's are at most 1; this also rejects NaN and inf, and keeps the
+/// products below from overflowing), orthonormal to within tol, and
+/// right-handed (det > 0; with orthonormal columns det is ±1).
+template <class V>
+RK_INLINE Mask<V> is_rotation(const V R[9], V tol) noexcept {
+  Mask<V> ok = vabs(R[0]) <= 2.0;
+  for (int i = 1; i < 9; ++i) ok = mand(ok, vabs(R[i]) <= 2.0);
+  V err, det;
   orthonormality(R, err, det);
-  return err <= tol && det > T(0);
+  return mand(ok, mand(err <= tol, det > 0.0));
 }
 
 }  // namespace rigidkit

@@ -6,25 +6,23 @@
 #include <cmath>
 #include <limits>
 
+#include "simd.hpp"
+
 namespace rigidkit {
 
-template <class T>
-inline bool all_finite(const T* a, int n) noexcept {
-  bool ok = true;
-  for (int i = 0; i < n; ++i) ok &= std::isfinite(a[i]);  // no branch: vectorises
+/// Whether every a[0..n) is finite (a mask for lanes).
+template <class V>
+RK_INLINE Mask<V> all_finite(const V* a, int n) noexcept {
+  Mask<V> ok = vfinite(a[0]);
+  for (int i = 1; i < n; ++i) ok = mand(ok, vfinite(a[i]));
   return ok;
 }
 
-/// Larger of two finite numbers.  Not std::fmax, whose NaN rules make GCC
-/// call libm instead of emitting one max instruction.
-template <class T>
-inline T max2(T a, T b) noexcept { return a > b ? a : b; }
-
-/// max_i |a_i| of finite a.
-template <class T>
-inline T max_abs(const T* a, int n) noexcept {
-  T m = T(0);
-  for (int i = 0; i < n; ++i) m = max2(m, std::fabs(a[i]));
+/// max_i |a_i|.
+template <class V>
+RK_INLINE V max_abs(const V* a, int n) noexcept {
+  V m = vabs(a[0]);
+  for (int i = 1; i < n; ++i) m = vmax(m, vabs(a[i]));
   return m;
 }
 
@@ -35,34 +33,35 @@ inline T max_abs(const T* a, int n) noexcept {
 /// of unit scale means that neither |a|² nor the products of a with another
 /// operand overflow or underflow, whatever the norm of a (1e-300 or 1e300).
 /// Returns 0 for a zero vector.  Inputs must be finite.
-template <class T>
-inline T scaled_norm2(const T* a, int n, T* scaled, T& scale) noexcept {
-  const T m = max_abs(a, n);
-  scale = T(1);
-  if (m >= T(0.5) && m <= T(2)) {
+template <class V>
+RK_INLINE V scaled_norm2(const V* a, int n, V* scaled, V& scale) noexcept {
+  const V m = max_abs(a, n);
+  const Mask<V> inside = mand(m >= 0.5, m <= 2.0);
+  scale = splat<V>(1.0);
+  if (all_of(inside)) {  // every lane on the common path: a branch taken per call, not per lane
     for (int i = 0; i < n; ++i) scaled[i] = a[i];
-  } else if (m == T(0)) {
-    for (int i = 0; i < n; ++i) scaled[i] = T(0);
-    return T(0);
   } else {
-    const int e = std::ilogb(m);  // m in [2^e, 2^(e+1))
-    scale = std::ldexp(T(1), e);
-    for (int i = 0; i < n; ++i) scaled[i] = std::ldexp(a[i], -e);
+    // Subnormal m has no exponent bits to read: lift it by 2^600 first (exact).
+    const Mask<V> tiny = m < 0x1p-900;
+    const V lift = select(tiny, splat<V>(0x1p600), splat<V>(1.0));
+    const V p = select(m > 0.0, pow2_floor(m * lift), splat<V>(1.0));  // 2^⌊log2(m·lift)⌋
+    for (int i = 0; i < n; ++i) scaled[i] = select(inside, a[i], (a[i] * lift) / p);
+    scale = select(inside, scale, p / lift);
   }
-  T n2 = T(0);
-  for (int i = 0; i < n; ++i) n2 += scaled[i] * scaled[i];
+  V n2 = scaled[0] * scaled[0];
+  for (int i = 1; i < n; ++i) n2 += scaled[i] * scaled[i];
   return n2;
 }
 
 /// Unit vector along a[0..n) (into u); false for a zero vector.
-template <class T>
-inline bool normalize(const T* a, int n, T* u) noexcept {
-  T scale;
-  const T n2 = scaled_norm2(a, n, u, scale);
-  if (n2 == T(0)) return false;
-  const T inv = T(1) / std::sqrt(n2);
+template <class V>
+RK_INLINE Mask<V> normalize(const V* a, int n, V* u) noexcept {
+  V scale;
+  const V n2 = scaled_norm2(a, n, u, scale);
+  const Mask<V> nonzero = n2 > 0.0;
+  const V inv = 1.0 / vsqrt(select(nonzero, n2, splat<V>(1.0)));
   for (int i = 0; i < n; ++i) u[i] *= inv;
-  return true;
+  return nonzero;
 }
 
 /// sin and cos of x degrees, exact at multiples of 90 (as scipy.special's
@@ -87,15 +86,13 @@ inline void sincos_deg(T x, T& s, T& c) noexcept {
 
 /// Canonical sign of a quaternion (w, x, y, z): w > 0, or at w = 0 the first
 /// non-zero of x, y, z positive, so that q and −q map to one representative.
-template <class T>
-inline void canonicalize_quat(T q[4]) noexcept {
-  // Selects, not branches: the sign of a random rotation's q is unpredictable.
-  const bool flip = q[0] != T(0) ? q[0] < T(0)
-                  : q[1] != T(0) ? q[1] < T(0)
-                  : q[2] != T(0) ? q[2] < T(0)
-                                 : q[3] < T(0);
-  for (int i = 0; i < 4; ++i) q[i] = flip ? T(0) - q[i] : q[i];  // 0 − x, not −x: zeros stay +0
-  q[0] += T(0);  // −0 → +0
+/// Selects, not branches: the sign of a random rotation's q is unpredictable.
+template <class V>
+RK_INLINE void canonicalize_quat(V q[4]) noexcept {
+  Mask<V> flip = q[3] < 0.0;
+  for (int i = 2; i >= 0; --i) flip = mselect(q[i] != 0.0, q[i] < 0.0, flip);
+  for (int i = 0; i < 4; ++i) q[i] = select(flip, 0.0 - q[i], q[i]);  // 0 − x, not −x: zeros stay +0
+  q[0] += 0.0;  // −0 → +0
 }
 
 }  // namespace rigidkit

@@ -1,0 +1,97 @@
+// Lanes: the same kernel source runs on one double or on a vector of four.
+//
+// Kernels that declare `static constexpr bool lanes = true` are written once
+// as a template on a number type V, with the operations below in place of
+// branches: `select(m, a, b)` instead of `if`, masks instead of bools.  The
+// scalar instantiation (V = double, masks = bool) serves single elements and
+// loop tails; the vector instantiation (V = Vec, four doubles in a GCC vector
+// extension type, masks = four 64-bit integers) lets the compiler emit SIMD
+// instructions for four elements at once.  This is the "write once, lanes"
+// idea of Eigen's packet math and Google's Highway, in the few operations
+// these kernels need.
+//
+// Invalid lanes: a kernel returns a mask of the lanes whose input was valid.
+// The operations on an invalid lane may raise IEEE flags (NaN compared,
+// inf − inf); the loop raises the invalid flag for such a call anyway.  On
+// valid lanes every operation, selected or not, stays finite.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#define RK_INLINE inline __attribute__((always_inline))
+
+namespace rigidkit {
+
+typedef double Vec __attribute__((vector_size(32)));
+typedef std::int64_t VecMask __attribute__((vector_size(32)));
+inline constexpr int kLanes = 4;
+
+// -- masks -------------------------------------------------------------------
+RK_INLINE bool mand(bool a, bool b) noexcept { return a && b; }
+RK_INLINE bool mor(bool a, bool b) noexcept { return a || b; }
+RK_INLINE bool mnot(bool a) noexcept { return !a; }
+RK_INLINE VecMask mand(VecMask a, VecMask b) noexcept { return a & b; }
+RK_INLINE VecMask mor(VecMask a, VecMask b) noexcept { return a | b; }
+RK_INLINE VecMask mnot(VecMask a) noexcept { return ~a; }
+
+RK_INLINE bool all_of(bool m) noexcept { return m; }
+RK_INLINE bool all_of(VecMask m) noexcept {
+  return (m[0] & m[1] & m[2] & m[3]) != 0;
+}
+
+template <class V> struct MaskOf { using type = bool; };
+template <> struct MaskOf<Vec> { using type = VecMask; };
+template <class V> using Mask = typename MaskOf<V>::type;
+
+RK_INLINE bool mselect(bool m, bool a, bool b) noexcept { return m ? a : b; }
+RK_INLINE VecMask mselect(VecMask m, VecMask a, VecMask b) noexcept { return m ? a : b; }
+
+// -- arithmetic the vector type lacks -----------------------------------------
+RK_INLINE double select(bool m, double a, double b) noexcept { return m ? a : b; }
+RK_INLINE Vec select(VecMask m, Vec a, Vec b) noexcept { return m ? a : b; }
+
+RK_INLINE double vsqrt(double x) noexcept { return std::sqrt(x); }
+RK_INLINE Vec vsqrt(Vec x) noexcept {
+  Vec r;
+  for (int l = 0; l < kLanes; ++l) r[l] = __builtin_sqrt(x[l]);
+  return r;
+}
+
+RK_INLINE double vabs(double x) noexcept { return std::fabs(x); }
+RK_INLINE Vec vabs(Vec x) noexcept {
+  const VecMask magnitude = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
+  return (Vec)((VecMask)x & magnitude);
+}
+
+/// Larger of two numbers (no NaN rules: std::fmax would call libm).
+RK_INLINE double vmax(double a, double b) noexcept { return a > b ? a : b; }
+RK_INLINE Vec vmax(Vec a, Vec b) noexcept { return a > b ? a : b; }
+
+/// Finite: |x| ≤ max (false for NaN and ±inf).
+RK_INLINE bool vfinite(double x) noexcept { return std::isfinite(x); }
+RK_INLINE VecMask vfinite(Vec x) noexcept { return vabs(x) <= std::numeric_limits<double>::max(); }
+
+/// The power of two 2^⌊log2 m⌋ of a positive normal m, from its exponent bits.
+RK_INLINE double pow2_floor(double m) noexcept {
+  std::uint64_t b;
+  std::memcpy(&b, &m, sizeof b);
+  b &= 0x7FF0000000000000ull;
+  double r;
+  std::memcpy(&r, &b, sizeof r);
+  return r;
+}
+RK_INLINE Vec pow2_floor(Vec m) noexcept {
+  const VecMask exponent = {0x7FF0000000000000ll, 0x7FF0000000000000ll, 0x7FF0000000000000ll,
+                            0x7FF0000000000000ll};
+  return (Vec)((VecMask)m & exponent);
+}
+
+template <class V>
+RK_INLINE V splat(double x) noexcept {
+  return V{} + x;
+}
+
+}  // namespace rigidkit
