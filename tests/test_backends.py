@@ -314,22 +314,11 @@ def test_parity_invalid_elements_nan_in_both(name, dtype):
     assert_parity(actual, expected, dtype, core_ndim)
 
 
-_WARN_ON_NONFINITE = pytest.mark.xfail(
-    strict=True,
-    raises=RuntimeWarning,
-    reason="src bug: _xp.matrices.matrix_mul, matrix_apply, vee and orthonormality (hence "
-    "is_rotation and quat_from_matrix) and _xp.quaternions.quat_apply (its v) compute on "
-    "non-finite operands before masking them, so NumPy warns 'invalid value encountered in "
-    "matmul / det / subtract / add' (inf - inf, 0 * inf); the other _xp functions first "
-    "replace non-finite operands by finite ones",
-)
-_XP_WARNING = {"matrix_mul", "matrix_apply", "vee", "orthonormality", "quat_from_matrix", "quat_apply"}
-_PUBLIC_WARNING = {"matrix_mul", "matrix_apply", "vee", "is_rotation", "quat_from_matrix", "quat_apply"}
 
 
 @pytest.mark.parametrize(
     "name",
-    [pytest.param(n, marks=_WARN_ON_NONFINITE) if n in _XP_WARNING else n for n in sorted(PARITY)],
+    sorted(PARITY),
 )
 def test_xp_no_warnings_on_invalid_input(name):
     """The _xp module promises NaN without warnings on NumPy."""
@@ -531,10 +520,7 @@ def test_strict_invalid_elements_are_nan(case):
 
 @pytest.mark.parametrize(
     "case",
-    [
-        pytest.param(c, id=str(c), marks=_WARN_ON_NONFINITE if c.name in _PUBLIC_WARNING else ())
-        for c in PUBLIC_GUFUNC
-    ],
+    [pytest.param(c, id=str(c)) for c in PUBLIC_GUFUNC],
 )
 def test_strict_invalid_input_no_warnings(case):
     xs = _xs()
@@ -662,16 +648,8 @@ def test_dask_two_dask_operands_same_chunks():
     assert len(calls_q) == 3
 
 
-_DASK_CHUNK_BUG = pytest.mark.xfail(
-    strict=True,
-    raises=ValueError,
-    reason="src bug: _dispatch._dask_call passes operands to da.apply_gufunc as they are; an "
-    "operand with the same (non-1) batch length but other chunks (a NumPy array is one chunk) "
-    "fails with \"Dimension '__loopdim0__' with different chunksize present\"",
-)
 
 
-@_DASK_CHUNK_BUG
 def test_dask_with_full_size_numpy_operand():
     rng = np.random.default_rng(22)
     q, v = rng.normal(size=(10, 4)), rng.normal(size=(10, 3))
@@ -679,7 +657,6 @@ def test_dask_with_full_size_numpy_operand():
     _assert_lazy_then_equal(rk.quat_apply(d, v), rk.quat_apply(q, v), calls, d.npartitions)
 
 
-@_DASK_CHUNK_BUG
 def test_dask_operands_with_different_chunks():
     da = _da()
     rng = np.random.default_rng(23)

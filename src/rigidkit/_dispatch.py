@@ -152,7 +152,40 @@ def _dask_call(uf, args):
     # the float64 loop for float32 data: give them the data's dtype.
     fixed = [np.asarray(a, dtype=dtype) if isinstance(a, float | int) else a for a in fixed]
     signature, sizes = _named_signature(uf.signature)
+    fixed = _align_chunks(da, uf.signature, fixed)
     return da.apply_gufunc(uf, signature, *fixed, output_dtypes=dtype, output_sizes=sizes)
+
+
+def _align_chunks(da, signature, args):
+    """Give every batch dimension of the same (non-1) length the same chunks
+    in all operands: apply_gufunc requires it, and NumPy operands (one chunk)
+    or differently chunked Dask arrays would not have it."""
+    core_ndims = [0 if not c else c.count(",") + 1 for c in re.findall(r"\(([^)]*)\)", signature.split("->")[0])]
+    arrays, indices, letters = [], [], iter("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ")
+    shared = {}
+    for a, nc in zip(args, core_ndims):
+        if isinstance(a, float | int) or np.ndim(a) == 0:
+            arrays.append(None)
+            continue
+        a = da.asarray(a)
+        nloop = a.ndim - nc
+        index = ""
+        for j in range(a.ndim):
+            from_right = nloop - j
+            if j < nloop and a.shape[j] != 1:
+                if from_right not in shared:
+                    shared[from_right] = next(letters)
+                index += shared[from_right]
+            else:
+                index += next(letters)  # a core or broadcast dimension: left alone
+        arrays.append(a)
+        indices.append((a, index))
+    if len(indices) < 2:
+        return args
+    pairs = [x for a, index in indices for x in (a, index)]
+    _, unified = da.core.unify_chunks(*pairs)
+    it = iter(unified)
+    return [a if arr is None else next(it) for a, arr in zip(args, arrays)]
 
 
 def _named_signature(signature):

@@ -14,6 +14,15 @@ def _stack_matrix(xp, rows):
     return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
 
 
+def _finite_or_zero(xp, a, ok, core_ndim):
+    """``a`` with its invalid elements (``ok`` False) zeroed, so that the
+    arithmetic on them raises no floating-point warnings; they are replaced
+    by NaN at the end."""
+    for _ in range(core_ndim):
+        ok = ok[..., None]
+    return xp.where(ok, a, xp.zeros_like(a))
+
+
 def elementary(angle, axis, degrees=False):
     xp, (a,) = common(angle)
     ok = xp.isfinite(a)
@@ -54,14 +63,16 @@ def sincos_deg(xp, x):
 
 def matrix_mul(A, B):
     xp, (A, B) = common(A, B)
-    ok = all_finite(xp, A, 2) & all_finite(xp, B, 2)
-    return nan_where(xp, ok, xp.matmul(A, B), 2)
+    okA, okB = all_finite(xp, A, 2), all_finite(xp, B, 2)
+    A, B = _finite_or_zero(xp, A, okA, 2), _finite_or_zero(xp, B, okB, 2)
+    return nan_where(xp, okA & okB, xp.matmul(A, B), 2)
 
 
 def matrix_apply(A, v):
     xp, (A, v) = common(A, v)
-    ok = all_finite(xp, A, 2) & all_finite(xp, v, 1)
-    return nan_where(xp, ok, xp.matmul(A, v[..., None])[..., 0], 1)
+    okA, okv = all_finite(xp, A, 2), all_finite(xp, v, 1)
+    A, v = _finite_or_zero(xp, A, okA, 2), _finite_or_zero(xp, v, okv, 1)
+    return nan_where(xp, okA & okv, xp.matmul(A, v[..., None])[..., 0], 1)
 
 
 def matrix_transpose(A):
@@ -79,22 +90,26 @@ def skew(v):
 
 def vee(S):
     xp, (S,) = common(S)
+    ok = all_finite(xp, S, 2)
+    S = _finite_or_zero(xp, S, ok, 2)
     v = xp.stack(
         [(S[..., 2, 1] - S[..., 1, 2]) * 0.5, (S[..., 0, 2] - S[..., 2, 0]) * 0.5, (S[..., 1, 0] - S[..., 0, 1]) * 0.5],
         axis=-1,
     )
-    return nan_where(xp, all_finite(xp, S, 2), v, 1)
+    return nan_where(xp, ok, v, 1)
 
 
 def orthonormality(R):
     """(max |RᵀR − I|, det R) per matrix; NaN for non-finite R."""
     xp, (R,) = common(R)
+    ok = all_finite(xp, R, 2)
+    R = _finite_or_zero(xp, R, ok, 2)
     G = xp.matmul(xp.matrix_transpose(R), R)
     eye = xp.eye(3, dtype=R.dtype)
     err = xp.max(xp.reshape(xp.abs(G - eye), (*G.shape[:-2], 9)), axis=-1)
     det = xp.linalg.det(R) if hasattr(xp, "linalg") else _det3(R)
     out = xp.stack([err, det], axis=-1)
-    return nan_where(xp, all_finite(xp, R, 2), out, 1)
+    return nan_where(xp, ok, out, 1)
 
 
 def _det3(R):

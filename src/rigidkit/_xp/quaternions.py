@@ -149,8 +149,9 @@ def quat_canonical(q):
 
 def quat_apply(q, v):
     xp, (q, v) = common(q, v)
-    okq = all_finite(xp, q, 1)
-    ok = okq & all_finite(xp, v, 1)
+    okq, okv = all_finite(xp, q, 1), all_finite(xp, v, 1)
+    ok = okq & okv
+    v = xp.where(okv[..., None], v, xp.zeros_like(v))
     qs, n2, _ = _scaled(xp, xp.where(okq[..., None], q, xp.ones_like(q)))
     ok = ok & (n2 > 0)
     s = 2.0 / xp.where(n2 > 0, n2, xp.ones_like(n2))
