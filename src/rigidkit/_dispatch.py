@@ -46,6 +46,7 @@ try:  # NumPy >= 2.0 keeps its error state in a context variable.
     from numpy._core._ufunc_config import _make_extobj
 
     _EXTOBJ = _make_extobj(**_ERRSTATE)
+    _set_err, _reset_err = _ERR_VAR.set, _ERR_VAR.reset
 
     def gufunc_call(uf, *args):
         """``uf(*args)`` with invalid elements raising :class:`InvalidInput`."""
@@ -61,6 +62,20 @@ except ImportError:  # pragma: no cover - a NumPy without the private names
         """``uf(*args)`` with invalid elements raising :class:`InvalidInput`."""
         with np.errstate(**_ERRSTATE):
             return uf(*args)
+
+    class _Errstate:
+        """np.errstate entered by hand, for the inlined path of :func:`call`."""
+
+        def __call__(self, _extobj):
+            state = np.errstate(**_ERRSTATE)
+            state.__enter__()
+            return state
+
+    _set_err = _Errstate()
+    _EXTOBJ = None
+
+    def _reset_err(state):
+        state.__exit__(None, None, None)
 
 
 _ndarray = np.ndarray
@@ -108,7 +123,12 @@ def call(uf, xpf, *args):
         elif t not in _PY_NUMBERS:
             break
     else:
-        return gufunc_call(uf, *args)
+        # gufunc_call, inlined: this is the path of every single-rotation call.
+        token = _set_err(_EXTOBJ)
+        try:
+            return uf(*args)
+        finally:
+            _reset_err(token)
     return _call_slow(uf, xpf, args)
 
 
