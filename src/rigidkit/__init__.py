@@ -8,6 +8,7 @@ orientation of frame B in frame A, quaternions are Hamilton and scalar-first
 (w, x, y, z).
 """
 
+from ._status import Status
 from .matrices import (
     chain_apply,
     chain_cost,
@@ -42,6 +43,7 @@ from .quaternions import (
 __version__ = "0.1.0"
 
 __all__ = [
+    "Status",
     "chain_apply",
     "chain_cost",
     "direction_cosines",

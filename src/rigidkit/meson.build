@@ -2,6 +2,7 @@ py.install_sources(
   '__init__.py',
   '_dispatch.py',
   '_errors.py',
+  '_status.py',
   'matrices.py',
   'quaternions.py',
   subdir: 'rigidkit',

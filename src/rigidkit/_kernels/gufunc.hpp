@@ -26,9 +26,11 @@
 
 namespace rigidkit {
 
-/// Core shape of one gufunc operand: rank 0, 1 or 2.
+/// Core shape of one gufunc operand: rank 0, 1 or 2.  A `status` operand is
+/// an output of int8 per-element codes (rigidkit.Status) instead of reals.
 struct Core {
   int d0 = 0, d1 = 0;
+  bool status = false;
   constexpr int rank() const noexcept { return d0 == 0 ? 0 : (d1 == 0 ? 1 : 2); }
   constexpr int size() const noexcept { return d0 == 0 ? 1 : (d1 == 0 ? d0 : d0 * d1); }
 };
@@ -62,10 +64,19 @@ RK_INLINE void scatter(const C* src, const npy_intp* st, char* base) noexcept {
     }
 }
 
+/// Status outputs hold small integer codes, computed as reals by the kernel.
+template <int D0, bool Contig, class C>
+RK_INLINE void scatter_status(const C* src, const npy_intp* st, char* base) noexcept {
+  constexpr int n0 = D0 == 0 ? 1 : D0;
+  for (int i = 0; i < n0; ++i)
+    *reinterpret_cast<npy_int8*>(base + (D0 == 0 ? 0 : (Contig ? i : i * st[0]))) = static_cast<npy_int8>(src[i]);
+}
+
 /// Whether an operand's core strides are those of a contiguous block.
 template <class T>
 inline bool core_contiguous(Core c, const npy_intp* st) noexcept {
   const npy_intp t = sizeof(T);
+  if (c.status) return c.rank() == 0 || st[0] == npy_intp(sizeof(npy_int8));
   switch (c.rank()) {
     case 0: return true;
     case 1: return st[0] == t;
@@ -106,15 +117,18 @@ RK_INLINE bool run_loop(char** args, npy_intp n, npy_intp const* steps, const np
       // rather than a silent inf.
       for (int a = K::nin; a < nargs; ++a)
         for (int k = 0; k < K::core[a].size(); ++k)
-          valid &= !(std::isfinite(buf[a][k]) && std::fabs(buf[a][k]) > C(std::numeric_limits<T>::max()));
+          valid &= K::core[a].status ||
+                   !(std::isfinite(buf[a][k]) && std::fabs(buf[a][k]) > C(std::numeric_limits<T>::max()));
     }
     if (!valid) {
       any_invalid = true;
-      for (int a = K::nin; a < nargs; ++a)
-        for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = std::numeric_limits<C>::quiet_NaN();
+      for (int a = K::nin; a < nargs; ++a)  // an invalid element's status is REGULAR (0), its values NaN
+        for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = K::core[a].status ? C(0) : std::numeric_limits<C>::quiet_NaN();
     }
     ((A >= std::size_t(K::nin)
-          ? scatter<T, K::core[A].d0, K::core[A].d1, Contig>(buf[A], core_steps[A], args[A] + i * steps[A])
+          ? (K::core[A].status
+                 ? scatter_status<K::core[A].d0, Contig>(buf[A], core_steps[A], args[A] + i * steps[A])
+                 : scatter<T, K::core[A].d0, K::core[A].d1, Contig>(buf[A], core_steps[A], args[A] + i * steps[A]))
           : void()),
      ...);
   }
@@ -133,6 +147,7 @@ template <class K, class T, std::size_t... A>
 RK_INLINE bool run_lanes(char** args, npy_intp n, npy_intp const* steps, const npy_intp* const* core_steps,
                          std::index_sequence<A...> seq) noexcept {
   constexpr int nargs = K::nin + K::nout;
+  static_assert(((!K::core[A].status) && ...), "lane kernels have no status outputs");
   Vec buf[nargs][kMaxCore];
   const Vec* in[K::nin];
   Vec* out[K::nout];
@@ -246,8 +261,8 @@ constexpr GufuncDef def(const char* name, const char* signature, const char* doc
   GufuncDef d{name, signature, doc, K::nin, K::nout, {&loop<K, float>, &loop<K, double>}, {}};
   constexpr int nargs = K::nin + K::nout;
   for (int a = 0; a < nargs; ++a) {
-    d.types[a] = NPY_FLOAT;
-    d.types[nargs + a] = NPY_DOUBLE;
+    d.types[a] = K::core[a].status ? NPY_INT8 : NPY_FLOAT;
+    d.types[nargs + a] = K::core[a].status ? NPY_INT8 : NPY_DOUBLE;
   }
   return d;
 }

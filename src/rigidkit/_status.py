@@ -1,0 +1,34 @@
+"""Per-element status codes of the inverse problems, for batch work.
+
+An inverse conversion that has a singular case reports it element by element
+instead of raising or warning: the values returned at a singular element are
+a documented representative, and the status says which case it was.
+"""
+
+from __future__ import annotations
+
+import enum
+
+
+class Status(enum.IntEnum):
+    """Singularity code of one element (stored as int8 in status arrays).
+
+    Examples
+    --------
+    >>> from rigidkit import Status
+    >>> Status(2).name
+    'HALF_TURN'
+    """
+
+    #: The regular case: the solution set is the generic one.
+    REGULAR = 0
+    #: θ = 0 (the identity): the rotation axis is undefined.
+    AXIS_UNDEFINED = 1
+    #: θ = π: the two solutions are (π, r) and (π, −r).
+    HALF_TURN = 2
+    #: Euler angles at gimbal lock: only a combination of the first and third angles is determined.
+    GIMBAL_LOCK = 3
+    #: x = y = 0: the azimuth (atan2(y, x)) is undefined.
+    AZIMUTH_UNDEFINED = 4
+    #: p = 0: every angle of the position is undefined.
+    ORIGIN = 5
