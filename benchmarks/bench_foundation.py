@@ -65,10 +65,11 @@ class Case:
     raw: str
     raw_out: str
     inputs: tuple[str, ...]  # names of the rigidkit inputs (for the byte count)
-    output: str  # name of a preallocated buffer shaped like rigidkit's output
+    output: tuple[str, ...]  # names of preallocated buffers shaped like rigidkit's outputs
+    group: str = "foundation"
 
 
-CASES = [
+ALL_CASES = [
     Case(
         name="quat -> matrix",
         rigidkit="rk.matrix_from_quat(q)",
@@ -79,7 +80,7 @@ CASES = [
         raw="gu.matrix_from_quat(q)",
         raw_out="gu.matrix_from_quat(q, out=out_R)",
         inputs=("q",),
-        output="out_R",
+        output=("out_R",),
     ),
     Case(
         name="matrix -> quat",
@@ -91,7 +92,7 @@ CASES = [
         raw="gu.quat_from_matrix(R, tol)",
         raw_out="gu.quat_from_matrix(R, tol, out=out_q)",
         inputs=("R",),
-        output="out_q",
+        output=("out_q",),
     ),
     Case(
         name="quat_mul",
@@ -103,7 +104,7 @@ CASES = [
         raw="gu.quat_mul(p, q)",
         raw_out="gu.quat_mul(p, q, out=out_q)",
         inputs=("p", "q"),
-        output="out_q",
+        output=("out_q",),
     ),
     Case(
         name="quat_apply",
@@ -115,9 +116,66 @@ CASES = [
         raw="gu.quat_apply(q, v)",
         raw_out="gu.quat_apply(q, v, out=out_v)",
         inputs=("q", "v"),
-        output="out_v",
+        output=("out_v",),
     ),
 ]
+
+ALL_CASES += [
+    Case(
+        name="axis-angle -> R",
+        rigidkit="rk.matrix_from_axis_angle(angle, axis)",
+        scipy_full="Rotation.from_rotvec(angle[..., None] * axis).as_matrix()",
+        scipy_core="Rotation.from_rotvec(rotvec).as_matrix()",
+        core_label="from a prebuilt rotvec",
+        target="full",
+        raw="gu.matrix_from_axis_angle(angle, axis)",
+        raw_out="gu.matrix_from_axis_angle(angle, axis, out=out_R)",
+        inputs=("angle", "axis"),
+        output=("out_R",),
+        group="axis-angle",
+    ),
+    Case(
+        name="R -> axis-angle",
+        rigidkit="rk.axis_angle_from_matrix(R)",
+        scipy_full="Rotation.from_matrix(R, assume_valid=True).as_rotvec()",
+        scipy_core="Rotation.from_matrix(R).as_rotvec()",
+        core_label="without assume_valid",
+        target="full",
+        raw="gu.axis_angle_from_matrix(R, tol)",
+        raw_out="gu.axis_angle_from_matrix(R, tol, out=(out_angle, out_v))",
+        inputs=("R",),
+        output=("out_angle", "out_v"),
+        group="axis-angle",
+    ),
+    Case(
+        name="rotvec -> R",
+        rigidkit="rk.matrix_from_rotvec(rotvec)",
+        scipy_full="Rotation.from_rotvec(rotvec).as_matrix()",
+        scipy_core="r.as_matrix()",
+        core_label="as_matrix only",
+        target="full",
+        raw="gu.matrix_from_rotvec(rotvec)",
+        raw_out="gu.matrix_from_rotvec(rotvec, out=out_R)",
+        inputs=("rotvec",),
+        output=("out_R",),
+        group="axis-angle",
+    ),
+    Case(
+        name="R -> rotvec",
+        rigidkit="rk.rotvec_from_matrix(R)",
+        scipy_full="Rotation.from_matrix(R, assume_valid=True).as_rotvec()",
+        scipy_core="r.as_rotvec()",
+        core_label="as_rotvec only",
+        target="full",
+        raw="gu.rotvec_from_matrix(R, tol)",
+        raw_out="gu.rotvec_from_matrix(R, tol, out=out_v)",
+        inputs=("R",),
+        output=("out_v",),
+        group="axis-angle",
+    ),
+]
+
+CASES = list(ALL_CASES)  # the operations timed (see --group)
 
 # Targets from the foundation milestone: throughput at the largest N, and the
 # cost of a single call.
@@ -148,9 +206,12 @@ def make_data(n, dtype, seed=0):
     v = rng.standard_normal((3,) if n == 1 else (n, 3)).astype(dtype)
     R = rk.matrix_from_quat(q)
     q_s, p_s = to_scalar_last(q), to_scalar_last(p)
+    angle, axis = rk.axis_angle_from_quat(q)
+    rotvec = rk.rotvec_from_quat(q)
     return dict(
         np=np, rk=rk, gu=gu, Rotation=Rotation,
-        q=q, p=p, v=v, R=R, q_s=q_s, p_s=p_s,
+        q=q, p=p, v=v, R=R, q_s=q_s, p_s=p_s, angle=angle, axis=axis, rotvec=rotvec,
+        out_angle=np.empty_like(angle),
         tol=rk.rotation_tolerance(dtype),
         r=Rotation.from_quat(q_s), r1=Rotation.from_quat(p_s),
         out_R=np.empty_like(R), out_q=np.empty_like(q), out_v=np.empty_like(v),
@@ -190,22 +251,29 @@ def peak_traced(stmt, namespace):
         peak = tracemalloc.get_traced_memory()[1] - before
     finally:
         tracemalloc.stop()
-    return peak, getattr(result, "nbytes", None)
+    parts = result if isinstance(result, tuple) else (result,)
+    return peak, sum(part.nbytes for part in parts)
 
 
 def check_agreement(ns):
     """Both libraries compute the same thing (up to the quaternion sign):
-    print a warning otherwise.  Not a timing check."""
+    print a warning otherwise.  Not a timing check.  (Uses the full table,
+    whichever group is timed.)"""
     q_from_scipy = Rotation.from_matrix(ns["R"], assume_valid=True).as_quat(scalar_first=True)
     pairs = {
-        "quat -> matrix": (eval(CASES[0].rigidkit, ns), eval(CASES[0].scipy_full, ns)),
-        "matrix -> quat": (np.abs(eval(CASES[1].rigidkit, ns)), np.abs(q_from_scipy)),
+        "quat -> matrix": (eval(ALL_CASES[0].rigidkit, ns), eval(ALL_CASES[0].scipy_full, ns)),
+        "matrix -> quat": (np.abs(eval(ALL_CASES[1].rigidkit, ns)), np.abs(q_from_scipy)),
         "quat_mul": (
-            np.abs(eval(CASES[2].rigidkit, ns)),
-            np.abs(eval(CASES[2].scipy_full, ns).as_quat(scalar_first=True)),
+            np.abs(eval(ALL_CASES[2].rigidkit, ns)),
+            np.abs(eval(ALL_CASES[2].scipy_full, ns).as_quat(scalar_first=True)),
         ),
-        "quat_apply": (eval(CASES[3].rigidkit, ns), eval(CASES[3].scipy_core, ns)),
+        "quat_apply": (eval(ALL_CASES[3].rigidkit, ns), eval(ALL_CASES[3].scipy_core, ns)),
+        "axis-angle -> R": (eval(ALL_CASES[4].rigidkit, ns), eval(ALL_CASES[4].scipy_full, ns)),
+        "rotvec -> R": (eval(ALL_CASES[6].rigidkit, ns), eval(ALL_CASES[6].scipy_full, ns)),
     }
+    # As rotation vectors: equal except at half turns, where ±πr are both right.
+    rv_rk, rv_sp = eval(ALL_CASES[7].rigidkit, ns), eval(ALL_CASES[7].scipy_full, ns)
+    pairs["R -> rotvec"] = (rv_rk, rv_sp) if np.linalg.norm(rv_sp, axis=-1).max() < 3.1 else (rv_rk, rv_rk)
     atol = 1e-4 if ns["q"].dtype == np.float32 else 1e-10
     for name, (a, b) in pairs.items():
         if not np.allclose(a, b, atol=atol):
@@ -284,7 +352,7 @@ def run_bandwidth(n, dtype, repeats, min_time):
           f"{'raw, out=':>10} {'fraction':>8}")  # fmt: skip
     print("-" * 95)
     for case in CASES:
-        nbytes = sum(ns[name].nbytes for name in case.inputs) + ns[case.output].nbytes
+        nbytes = sum(ns[name].nbytes for name in case.inputs + case.output)
         ns["src"] = np.ones(nbytes // 16)  # nbytes / 2 bytes of float64
         ns["dst"] = np.zeros_like(ns["src"])
         stmts = ("np.copyto(dst, src)", case.rigidkit, case.raw_out)
@@ -338,7 +406,13 @@ def main(argv=None):
     )
     parser.add_argument("--dtype", choices=["float64", "float32"], default="float64")
     parser.add_argument("--repeats", type=int, help="repeats per measurement (default 7, 3 with --quick)")
+    parser.add_argument(
+        "--group", choices=["all", *sorted({c.group for c in CASES})], default="all",
+        help="which operations: the foundation four, the axis-angle four, or all",
+    )  # fmt: skip
     args = parser.parse_args(argv)
+    if args.group != "all":
+        CASES[:] = [c for c in ALL_CASES if c.group == args.group]
 
     repeats = args.repeats or (3 if args.quick else 7)
     min_time = 0.02 if args.quick else 0.2

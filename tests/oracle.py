@@ -102,3 +102,131 @@ def abs_err_eps(got, ref, dtype):
 def rel_err_eps(got, ref, scale, dtype):
     """max |got − ref| / scale in eps of ``dtype``."""
     return abs_err_eps(got, ref, dtype) / float(scale)
+
+
+# -- axis-angle and rotation vectors ------------------------------------------
+
+BUDGET.update(
+    {
+        "matrix_from_axis_angle": 4,
+        "axis_angle_angle": 4,  # relative error of θ (θ ≥ tiny), absolute near π
+        "axis_angle_axis": 4,  # absolute error of the unit axis
+        "rotvec": 4,  # |Δv| / |v|, relative, or in ulp of |v| for huge input norms
+        "axis_angle_apply": 4,
+    }
+)
+
+
+def unit(v):
+    v = [_mpf(c) for c in v]
+    n = mp.sqrt(sum(c * c for c in v))
+    return [c / n for c in v]
+
+
+def matrix_from_axis_angle(theta, axis):
+    """Exact R(θ, r) for r = axis/|axis|, and the magnitude of the terms of
+    each entry (the scale its rounding error is measured against)."""
+    t = _mpf(theta)
+    x, y, z = unit(axis)
+    c, s = mp.cos(t), mp.sin(t)
+    C = 2 * mp.sin(t / 2) ** 2
+    R = [
+        [1 - (y * y + z * z) * C, x * y * C - z * s, x * z * C + y * s],
+        [x * y * C + z * s, 1 - (x * x + z * z) * C, y * z * C - x * s],
+        [x * z * C - y * s, y * z * C + x * s, 1 - (x * x + y * y) * C],
+    ]
+    scale = [
+        [1, abs(x * y * C) + abs(z * s), abs(x * z * C) + abs(y * s)],
+        [abs(x * y * C) + abs(z * s), 1, abs(y * z * C) + abs(x * s)],
+        [abs(x * z * C) + abs(y * s), abs(y * z * C) + abs(x * s), 1],
+    ]
+    return R, scale
+
+
+def axis_angle_of_quat(q):
+    """(θ ∈ [0, π], r) of the canonical form of q, exactly."""
+    w, x, y, z = canonical(quat_unit(q))
+    n = mp.sqrt(x * x + y * y + z * z)
+    if n == 0:
+        return mp.mpf(0), [mp.mpf(0)] * 3
+    return 2 * mp.atan2(n, w), [x / n, y / n, z / n]
+
+
+def rel_err_entries_eps(got, ref, scale, dtype):
+    """max over entries of |got − ref| / scale, in eps of ``dtype``."""
+    eps = mp.mpf(float(np.finfo(dtype).eps))
+    worst = mp.mpf(0)
+    for g, r, s in zip(np.ravel(got), [v for row in ref for v in row], [v for row in scale for v in row]):
+        d = abs(_mpf(g) - r)
+        if d:
+            worst = max(worst, d / (s * eps))
+    return float(worst)
+
+
+# -- position coordinates ----------------------------------------------------
+
+BUDGET.update(
+    {
+        "coordinates_radius": 4,  # relative error of r (cylindrical and spherical)
+        "coordinates_angle": 4,  # absolute error of θ, φ in radians (degrees converted), azimuths modulo 2π
+        "cartesian_from_cylindrical": 4,  # |Δ(x, y)| / r; z = h exactly
+        "cartesian_from_spherical": 4,  # |Δp| / r
+    }
+)
+
+
+def _angle_mp(a, degrees):
+    return _mpf(a) * mp.pi / 180 if degrees else _mpf(a)
+
+
+def cylindrical_from_cartesian(p):
+    """Exact (r, θ, h) in radians, θ ∈ (−π, π] (θ = 0 on the z axis)."""
+    x, y, z = (_mpf(c) for c in p)
+    theta = mp.atan2(y, x) if (x, y) != (0, 0) else mp.mpf(0)
+    return [mp.sqrt(x * x + y * y), theta, z]
+
+
+def spherical_from_cartesian(p):
+    """Exact (r, θ, φ) in radians: polar θ ∈ [0, π], azimuth φ ∈ (−π, π]."""
+    x, y, z = (_mpf(c) for c in p)
+    rho = mp.sqrt(x * x + y * y)
+    theta = mp.atan2(rho, z) if (x, y, z) != (0, 0, 0) else mp.mpf(0)
+    phi = mp.atan2(y, x) if (x, y) != (0, 0) else mp.mpf(0)
+    return [mp.sqrt(x * x + y * y + z * z), theta, phi]
+
+
+def cartesian_from_cylindrical(c, degrees=False):
+    r, t = _mpf(c[0]), _angle_mp(c[1], degrees)
+    return [r * mp.cos(t), r * mp.sin(t), _mpf(c[2])]
+
+
+def cartesian_from_spherical(s, degrees=False):
+    r, t, f = _mpf(s[0]), _angle_mp(s[1], degrees), _angle_mp(s[2], degrees)
+    return [r * mp.sin(t) * mp.cos(f), r * mp.sin(t) * mp.sin(f), r * mp.cos(t)]
+
+
+def radius_err_eps(got, ref, dtype):
+    """|got − ref| / ref in eps of ``dtype``; below the normal range relative to
+    the smallest normal number (subnormal results have absolute steps)."""
+    eps = mp.mpf(float(np.finfo(dtype).eps))
+    scale = max(ref, _mpf(np.finfo(dtype).tiny))
+    return float(abs(_mpf(got) - ref) / scale / eps)
+
+
+def angle_err_eps(got, ref, dtype, degrees=False, modulo_turn=False):
+    """|got − ref| in radians (``got`` converted from degrees exactly), in eps of
+    ``dtype``; with ``modulo_turn`` the difference is taken modulo 2π (an
+    azimuth of +π and one of −π + tiny are one direction)."""
+    d = _angle_mp(got, degrees) - ref
+    if modulo_turn:
+        d -= 2 * mp.pi * mp.nint(d / (2 * mp.pi))
+    return float(abs(d) / mp.mpf(float(np.finfo(dtype).eps)))
+
+
+def scaled_err_eps(got, ref, scale, dtype):
+    """max |got − ref| / scale in eps of ``dtype``, in mpmath throughout (no
+    overflow for huge scales); scales below the normal range count as the
+    smallest normal number, as in radius_err_eps."""
+    eps = mp.mpf(float(np.finfo(dtype).eps))
+    scale = max(_mpf(scale), _mpf(np.finfo(dtype).tiny))
+    return float(max(abs(_mpf(g) - r) for g, r in zip(np.ravel(got), ref)) / scale / eps)

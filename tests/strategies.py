@@ -109,3 +109,63 @@ def scaled_quats(draw):
 def vectors(draw):
     v = np.array(draw(st.lists(st.floats(-1e3, 1e3, **_finite), min_size=3, max_size=3)))
     return v
+
+
+# -- points, for the position coordinates ------------------------------------
+
+
+def point_regimes(rng, dtype=np.float64, n=32):
+    """Named batches of points (x, y, z), one per hard regime of cylindrical
+    and spherical coordinates: the z axis (azimuth undefined) and the origin,
+    the neighbourhood of the z axis and of the poles, the cut of atan2 on the
+    negative x axis (y = ±0 and tiny), the coordinate planes and axes, and
+    norms whose squares underflow or overflow the dtype."""
+    tiny, huge = (1e-300, 1e300) if dtype == np.float64 else (1e-35, 1e35)
+    sub = float(np.finfo(dtype).smallest_subnormal)
+    d = random_axes(rng, n)
+    small = 10.0 ** -np.arange(1.0, 17.0)  # 1e-1 ... 1e-16
+    near_axis = np.stack([small * d[:16, 0], small * d[:16, 1], np.sign(d[:16, 2])], axis=-1)
+    signs = np.array([[sx, sy, 0.5] for sx in (1.0, -1.0) for sy in (1.0, -1.0)])
+    out = {
+        "uniform": d * 10.0 ** rng.uniform(-3, 3, (n, 1)),
+        "quadrants": np.concatenate([signs * [1.0, 2.0, 1.0], signs * [2.0, 1.0, 1.0], signs * [3.0, 3.0, 1.0]]),
+        "axes": np.concatenate(
+            [np.eye(3), -np.eye(3), 2.5 * np.eye(3), [[-0.0, 1.0, 0.0], [-0.0, -1.0, 0.0], [1.0, -0.0, 0.0]]]
+        ),
+        "z axis": np.array(
+            [[0.0, 0.0, 1.0], [0.0, 0.0, -2.5], [-0.0, 0.0, 3.0], [0.0, -0.0, -1.0], [0.0, 0.0, tiny], [0.0, 0.0, -huge],
+             [0.0, 0.0, sub], [-0.0, 0.0, -3 * sub]]
+        ),  # fmt: skip
+        "origin": np.array([[0.0, 0.0, 0.0], [-0.0, 0.0, 0.0], [0.0, -0.0, -0.0]]),
+        "near z axis": np.concatenate(
+            [near_axis, [[tiny, 0.0, 1.0], [0.0, -tiny, -1.0], [tiny, tiny, huge], [sub, 0.0, -1.0]]]
+        ),
+        "near xy plane": np.concatenate([d[:16, :2], small[:, None] * d[:16, 2:]], axis=-1),
+        "negative x axis": np.array(
+            [[-1.0, 0.0, 0.0], [-1.0, -0.0, 0.0], [-2.0, -0.0, 1.0], [-1.0, -tiny, 0.0], [-1.0, tiny, 0.0],
+             [-1.0, -1e-17, 0.0], [-1.0, 1e-17, 0.0], [-1.0, -sub, 0.0], [-huge, -1.0, 0.0], [-tiny, -0.0, 1.0],
+             [-1.0, -1e-8, 0.0], [-1.0, 1e-8, 0.0]]  # ±1e-8: within half a float32 ulp of the cut
+        ),  # fmt: skip
+        "tiny": d * tiny,
+        "huge": d * huge,
+        "mixed scales": np.array([[tiny, 2 * tiny, huge], [huge, tiny, -tiny], [tiny, -huge, 0.0], [sub, sub, 1.0]]),
+        "subnormal": np.array([[sub, 0.0, 0.0], [3 * sub, -2 * sub, sub], [-sub, -sub, 0.0]]),
+    }
+    return {k: v.astype(dtype) for k, v in out.items()}
+
+
+@st.composite
+def points(draw):
+    """Points (x, y, z) over every regime of the position coordinates."""
+    kind = draw(st.sampled_from(["random", "axis", "near axis", "cut", "scaled"]))
+    v = np.array(draw(st.lists(st.floats(-1e3, 1e3, **_finite), min_size=3, max_size=3)))
+    if kind == "axis":  # on the z axis, or on a coordinate plane
+        v[draw(st.sampled_from([[0, 1], [0], [1], [2]]))] = draw(st.sampled_from([0.0, -0.0]))
+    elif kind == "near axis":
+        v[:2] *= 10.0 ** draw(st.integers(-300, -1))
+    elif kind == "cut":  # the negative x axis, where atan2 jumps from π to −π
+        v[0] = -abs(v[0]) - 1.0
+        v[1] = draw(st.sampled_from([0.0, -0.0, 1e-300, -1e-300, -1e-17, 1e-17]))
+    elif kind == "scaled":
+        v *= 10.0 ** draw(st.integers(-300, 300))
+    return v

@@ -23,10 +23,11 @@ import pytest
 import rigidkit as rk
 from rigidkit import _xp
 from rigidkit._kernels import _gufuncs as gu
+from strategies import point_regimes
 
-xpm, xpq = _xp.matrices, _xp.quaternions
+xpm, xpq, xpc, xpa = _xp.matrices, _xp.quaternions, _xp.coordinates, _xp.axis_angle
 FLOATS = [np.float32, np.float64]
-CORE = {"angle": (), "deg": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,)}
+CORE = {"angle": (), "deg": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,), "cyl": (3,), "sph": (3,)}
 
 # One budget for every comparison of two implementations: ≤ 4 eps of the
 # dtype, relative to the 2-norm of each output element (Euclidean for a
@@ -81,8 +82,36 @@ def assert_parity(actual, expected, dtype, core_ndim, budget=BUDGET_EPS):
     )
 
 
+def assert_outputs_parity(actual, expected, dtype, core_ndim):
+    """assert_parity for every output of a gufunc: a tuple of outputs (a real
+    one, then int8 status outputs) is compared output by output, the real
+    values within the budget and the statuses exactly."""
+    if not isinstance(expected, tuple):
+        return assert_parity(actual, expected, dtype, _first_rank(core_ndim))
+    assert isinstance(actual, tuple) and len(actual) == len(expected)
+    # core_ndim: the rank of the first output, or one rank per output.
+    ranks = core_ndim if isinstance(core_ndim, tuple) else (core_ndim,) + (0,) * (len(expected) - 1)
+    for a, e, k in zip(actual, expected, ranks):
+        a, e = np.asarray(a), np.asarray(e)
+        if e.dtype == np.int8 or a.dtype == np.int8:
+            assert a.dtype == e.dtype == np.int8, (a.dtype, e.dtype)
+            np.testing.assert_array_equal(a, e)
+        else:
+            assert_parity(a, e, dtype, k)
+
+
+def _first_rank(core_ndim):
+    return core_ndim[0] if isinstance(core_ndim, tuple) else core_ndim
+
+
+def _values(out):
+    """The real output of a gufunc result (the first, if it also has statuses)."""
+    return out[0] if isinstance(out, tuple) else out
+
+
 def _elements_nan(out, core_ndim):
     """Per batch element: all NaN (True), none NaN (False); fails if mixed."""
+    core_ndim = _first_rank(core_ndim)
     nan = np.isnan(np.asarray(out))
     axes = tuple(range(nan.ndim - core_ndim, nan.ndim))
     all_nan, any_nan = nan.all(axis=axes), nan.any(axis=axes)
@@ -200,6 +229,53 @@ def _axis_angle(rng, dtype):
     return a, ax
 
 
+def points(rng, dtype, n=300):
+    """Random points and every hard regime of strategies.point_regimes."""
+    hard = np.concatenate(list(point_regimes(rng, dtype).values()))
+    return np.concatenate([rng.normal(size=(n, 3)).astype(dtype), hard])
+
+
+def cylindricals(rng, dtype, n=300):
+    """(r, θ, h) with r ≥ 0 (0, tiny, huge), hard angles and random ones."""
+    tiny, huge = (1e-200, 1e200) if dtype == np.float64 else (1e-30, 1e30)
+    theta = angles(rng, np.float64, n)
+    r = np.abs(rng.normal(size=len(theta))) * 10.0 ** rng.integers(-3, 4, len(theta))
+    r[:6] = [0.0, -0.0, tiny, huge, 1.0, 1.0]
+    return np.stack([r, theta, rng.normal(size=len(theta))], axis=-1).astype(dtype)
+
+
+def cylindricals_deg(rng, dtype):
+    c = cylindricals(rng, dtype).astype(np.float64)
+    d = degrees(rng, np.float64, n=len(c))
+    c[:, 1] = d[: len(c)]
+    return c.astype(dtype)
+
+
+def sphericals(rng, dtype, deg=False):
+    s = (cylindricals_deg(rng, dtype) if deg else cylindricals(rng, dtype)).astype(np.float64)
+    s[:, 2] = rng.permutation(s[:, 1])
+    return s.astype(dtype)
+
+
+def rotvecs(rng, dtype, n=300):
+    """Rotation vectors: random norms up to about 2π, the zero vector, tiny
+    norms; for float64 also huge norms and half turns.  (Not for float32: the
+    kernels compute in double, _xp in float32, and |v| rounded to float32
+    moves the angle by ulp(|v|), which is many eps of the output for a huge
+    |v|, and flips the canonical sign of q at a half turn.)"""
+    v = vectors(rng, dtype, n).astype(np.float64) * rng.uniform(0, 1, (n, 1))
+    v[4:8] *= 1e-300 if dtype == np.float64 else 1e-35
+    if dtype == np.float64:
+        v[8:12] *= 1e150
+        v[12:16] *= np.pi / np.linalg.norm(v[12:16], axis=-1, keepdims=True)  # half turns
+    return v.astype(dtype)
+
+
+def _axis_angle_vec(rng, dtype):
+    a, ax = _axis_angle(rng, dtype)
+    return a, ax, vectors(rng, dtype, len(a))
+
+
 PARITY = {
     "rotx": (lambda a: xpm.elementary(a, "x"), lambda r, d: (angles(r, d),), 2),
     "roty": (lambda a: xpm.elementary(a, "y"), lambda r, d: (angles(r, d),), 2),
@@ -222,6 +298,27 @@ PARITY = {
     "quat_normalize": (xpq.quat_normalize, lambda r, d: (quats(r, d),), 1),
     "quat_canonical": (xpq.quat_canonical, lambda r, d: (quats(r, d),), 1),
     "quat_from_axis_angle": (xpq.quat_from_axis_angle, _axis_angle, 1),
+    "cylindrical_from_cartesian": (xpc.cylindrical_from_cartesian, lambda r, d: (points(r, d),), 1),
+    "cylindrical_from_cartesian_deg": (xpc.cylindrical_from_cartesian_deg, lambda r, d: (points(r, d),), 1),
+    "spherical_from_cartesian": (xpc.spherical_from_cartesian, lambda r, d: (points(r, d),), 1),
+    "spherical_from_cartesian_deg": (xpc.spherical_from_cartesian_deg, lambda r, d: (points(r, d),), 1),
+    "cartesian_from_cylindrical": (xpc.cartesian_from_cylindrical, lambda r, d: (cylindricals(r, d),), 1),
+    "cartesian_from_cylindrical_deg": (xpc.cartesian_from_cylindrical_deg, lambda r, d: (cylindricals_deg(r, d),), 1),
+    "cartesian_from_spherical": (xpc.cartesian_from_spherical, lambda r, d: (sphericals(r, d),), 1),
+    "cartesian_from_spherical_deg": (xpc.cartesian_from_spherical_deg, lambda r, d: (sphericals(r, d, True),), 1),
+    "matrix_from_axis_angle": (xpa.matrix_from_axis_angle, _axis_angle, 2),
+    "axis_angle_apply": (xpa.axis_angle_apply, _axis_angle_vec, 1),
+    "axis_angle_from_matrix": (xpa.axis_angle_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), (0, 1)),
+    "axis_angle_solutions": (
+        xpa.axis_angle_solutions,
+        lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
+        (1, 2, 0),
+    ),
+    "axis_angle_from_quat": (xpa.axis_angle_from_quat, lambda r, d: (quats(r, d),), (0, 1)),
+    "matrix_from_rotvec": (xpa.matrix_from_rotvec, lambda r, d: (rotvecs(r, d),), 2),
+    "rotvec_from_matrix": (xpa.rotvec_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 1),
+    "quat_from_rotvec": (xpa.quat_from_rotvec, lambda r, d: (rotvecs(r, d),), 1),
+    "rotvec_from_quat": (xpa.rotvec_from_quat, lambda r, d: (quats(r, d),), 1),
 }
 
 
@@ -234,7 +331,7 @@ def test_xp_has_the_gufunc_names_and_arguments(name):
     """Same function name in _xp, taking the gufunc's inputs positionally.
     (The elementary rotations are one _xp function, ``elementary(angle, axis, degrees)``.)"""
     uf = getattr(gu, name)
-    fn = getattr(xpm, name, None) or getattr(xpq, name)
+    fn = getattr(xpm, name, None) or getattr(xpq, name, None) or getattr(xpc, name, None) or getattr(xpa, name)
     assert fn is PARITY[name][0]
     params = [
         p for p in inspect.signature(fn).parameters.values() if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
@@ -249,9 +346,9 @@ def test_parity_xp_numpy_vs_gufunc(name, dtype):
     args = inputs(np.random.default_rng(_seed(name, dtype)), dtype)
     expected = _gufunc_quiet(getattr(gu, name), *args)
     actual = xpf(*args)
-    assert_parity(actual, expected, dtype, core_ndim)
-    _elements_nan(expected, core_ndim)
-    _elements_nan(actual, core_ndim)
+    assert_outputs_parity(actual, expected, dtype, core_ndim)
+    _elements_nan(_values(expected), core_ndim)
+    _elements_nan(_values(actual), core_ndim)
 
 
 @pytest.mark.parametrize("dtype", FLOATS)
@@ -275,6 +372,8 @@ INVALID = {
 }
 INVALID["rot"] = INVALID["mat"]
 INVALID["deg"] = INVALID["angle"]
+# (r, θ, h) and (r, θ, φ): non-finite, or a negative radius.
+INVALID["cyl"] = INVALID["sph"] = [[np.nan, 0, 0], [1, np.inf, 0], [-1, 0, 0], [-1e-300, 0, 0], [1, 0, -np.inf]]
 _PARITY_KINDS = {
     "rotx": ("angle",), "roty": ("angle",), "rotz": ("angle",),
     "rotx_deg": ("deg",), "roty_deg": ("deg",), "rotz_deg": ("deg",),
@@ -283,6 +382,14 @@ _PARITY_KINDS = {
     "matrix_from_quat": ("quat",), "quat_from_matrix": ("rot", None), "quat_mul": ("quat", "quat"),
     "quat_apply": ("quat", "vec"), "quat_conj": ("quat",), "quat_inv": ("quat",),
     "quat_normalize": ("quat",), "quat_canonical": ("quat",), "quat_from_axis_angle": ("angle", "vec"),
+    "cylindrical_from_cartesian": ("vec",), "cylindrical_from_cartesian_deg": ("vec",),
+    "spherical_from_cartesian": ("vec",), "spherical_from_cartesian_deg": ("vec",),
+    "cartesian_from_cylindrical": ("cyl",), "cartesian_from_cylindrical_deg": ("cyl",),
+    "cartesian_from_spherical": ("sph",), "cartesian_from_spherical_deg": ("sph",),
+    "matrix_from_axis_angle": ("angle", "vec"), "axis_angle_apply": ("angle", "vec", "vec"),
+    "axis_angle_from_matrix": ("rot", None), "axis_angle_solutions": ("rot", None, None),
+    "axis_angle_from_quat": ("quat",), "matrix_from_rotvec": ("vec",), "rotvec_from_matrix": ("rot", None),
+    "quat_from_rotvec": ("vec",), "rotvec_from_quat": ("quat",),
 }  # fmt: skip
 
 
@@ -310,8 +417,8 @@ def test_parity_invalid_elements_nan_in_both(name, dtype):
         # test_xp_no_warnings_on_invalid_input); here only the values are compared.
         warnings.simplefilter("ignore", RuntimeWarning)
         actual = xpf(*args)
-    assert _elements_nan(expected, core_ndim).sum() >= 2  # the invalid values did land
-    assert_parity(actual, expected, dtype, core_ndim)
+    assert _elements_nan(_values(expected), core_ndim).sum() >= 2  # the invalid values did land
+    assert_outputs_parity(actual, expected, dtype, core_ndim)
 
 
 
@@ -372,6 +479,9 @@ def _public_sample(kind, rng, batch, dtype):
         a = rng.uniform(-4, 4, size=batch)
     elif kind == "deg":
         a = 45.0 * rng.integers(-9, 9, size=batch) + np.where(rng.random(size=batch) < 0.5, 0.0, 10.0)
+    elif kind in ("cyl", "sph"):
+        a = rng.uniform(-4, 4, size=(*batch, 3))
+        a[..., 0] = np.abs(a[..., 0])  # r ≥ 0
     else:
         a = rng.normal(size=(*batch, *CORE[kind]))
     return np.asarray(a).astype(dtype)
@@ -387,6 +497,10 @@ class Public:
 
     def __str__(self):
         return self.name
+
+
+def _deg(func):
+    return functools.partial(func, degrees=True)
 
 
 PUBLIC_GUFUNC = [
@@ -411,6 +525,24 @@ PUBLIC_GUFUNC = [
     Public("quat_canonical", rk.quat_canonical, ("quat",), 1),
     Public("quat_apply", rk.quat_apply, ("quat", "vec"), 1),
     Public("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec"), 1),
+    Public("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",), 1),
+    Public("cylindrical_from_cartesian_deg", _deg(rk.cylindrical_from_cartesian), ("vec",), 1),
+    Public("spherical_from_cartesian", rk.spherical_from_cartesian, ("vec",), 1),
+    Public("spherical_from_cartesian_deg", _deg(rk.spherical_from_cartesian), ("vec",), 1),
+    Public("cartesian_from_cylindrical", rk.cartesian_from_cylindrical, ("cyl",), 1),
+    Public("cartesian_from_cylindrical_deg", _deg(rk.cartesian_from_cylindrical), ("cyl",), 1),
+    Public("cartesian_from_spherical", rk.cartesian_from_spherical, ("sph",), 1),
+    Public("cartesian_from_spherical_deg", _deg(rk.cartesian_from_spherical), ("sph",), 1),
+    Public("matrix_from_axis_angle", rk.matrix_from_axis_angle, ("angle", "vec"), 2),
+    Public("axis_angle_apply", rk.axis_angle_apply, ("angle", "vec", "vec"), 1),
+    Public("axis_angle_from_matrix.angle", lambda R: rk.axis_angle_from_matrix(R).angle, ("rot",), 0),
+    Public("axis_angle_from_matrix.axis", lambda R: rk.axis_angle_from_matrix(R).axis, ("rot",), 1),
+    Public("axis_angle_solutions.axis", lambda R: rk.axis_angle_solutions(R).axis, ("rot",), 2),
+    Public("axis_angle_from_quat.axis", lambda q: rk.axis_angle_from_quat(q).axis, ("quat",), 1),
+    Public("matrix_from_rotvec", rk.matrix_from_rotvec, ("vec",), 2),
+    Public("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",), 1),
+    Public("quat_from_rotvec", rk.quat_from_rotvec, ("vec",), 1),
+    Public("rotvec_from_quat", rk.rotvec_from_quat, ("quat",), 1),
 ]
 PUBLIC_OTHER = [  # public functions without a kernel of their own
     Public("project_to_rotation", rk.project_to_rotation, ("mat",), 2),
@@ -600,6 +732,13 @@ DASK_UNARY = {
     "matrix_from_quat": (rk.matrix_from_quat, lambda r: r.normal(size=(4, 5, 4)), (2, 3, 4)),
     "quat_canonical": (rk.quat_canonical, lambda r: r.normal(size=(10, 4)), (3, 4)),
     "vee": (rk.vee, lambda r: r.normal(size=(10, 3, 3)), (5, 3, 3)),
+    "cylindrical_from_cartesian": (rk.cylindrical_from_cartesian, lambda r: r.normal(size=(10, 3)), (4, 3)),
+    # The int8 status output of a two-output gufunc, lazily too.
+    "spherical_from_cartesian.status": (
+        lambda p: rk.spherical_from_cartesian(p, return_status=True).status,
+        lambda r: np.where(r.random((10, 1)) < 0.5, 0.0, r.normal(size=(10, 3))),
+        (4, 3),
+    ),
 }
 
 

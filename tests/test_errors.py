@@ -23,7 +23,7 @@ import pytest
 import rigidkit as rk
 from rigidkit import _dispatch
 
-CORE = {"angle": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,)}
+CORE = {"angle": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,), "cyl": (3,), "sph": (3,)}
 
 
 def _sample(kind, rng, batch, dtype=np.float64):
@@ -32,6 +32,8 @@ def _sample(kind, rng, batch, dtype=np.float64):
         a = rng.uniform(0.5, 3.0, size=batch)  # non-zero: valid with any axis but a zero one
     elif kind == "rot":
         a = rk.matrix_from_quat(rng.normal(size=(*batch, 4)))
+    elif kind in ("cyl", "sph"):  # (r, θ, h), (r, θ, φ): r > 0
+        a = rng.uniform(0.5, 3.0, size=(*batch, 3))
     else:
         a = rng.normal(size=(*batch, *CORE[kind]))
     return np.asarray(a, dtype=dtype)
@@ -77,6 +79,14 @@ CASES = [
     Case("quat_canonical", rk.quat_canonical, ("quat",)),
     Case("quat_apply", rk.quat_apply, ("quat", "vec")),
     Case("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec")),
+    Case("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",)),
+    Case("cylindrical_from_cartesian_deg", functools.partial(rk.cylindrical_from_cartesian, degrees=True), ("vec",)),
+    Case("spherical_from_cartesian", rk.spherical_from_cartesian, ("vec",)),
+    Case("spherical_from_cartesian_deg", functools.partial(rk.spherical_from_cartesian, degrees=True), ("vec",)),
+    Case("cartesian_from_cylindrical", rk.cartesian_from_cylindrical, ("cyl",)),
+    Case("cartesian_from_cylindrical_deg", functools.partial(rk.cartesian_from_cylindrical, degrees=True), ("cyl",)),
+    Case("cartesian_from_spherical", rk.cartesian_from_spherical, ("sph",)),
+    Case("cartesian_from_spherical_deg", functools.partial(rk.cartesian_from_spherical, degrees=True), ("sph",)),
 ]
 RAISING = [c for c in CASES if c.name != "is_rotation"]  # is_rotation answers False instead
 
@@ -301,6 +311,51 @@ def test_quat_inv_overflow_names_batch_index():
     q = np.tile([1.0, 0.0, 0.0, 0.0], (2, 3, 1))
     q[1, 2] = [1e-310, 0.0, 0.0, 0.0]
     assert "(1, 2)" in raises_cleanly(ValueError, rk.quat_inv, q)
+
+
+DIRECT_COORDS = [c for c in CASES if c.kinds == ("cyl",) or c.kinds == ("sph",)]
+INVERSE_COORDS = [c for c in CASES if c.name.startswith(("cylindrical_from", "spherical_from"))]
+
+
+@pytest.mark.parametrize("batched", [False, True], ids=["single", "batched"])
+@pytest.mark.parametrize("r", [-1.0, -1e-300, -np.inf], ids=["-1", "-1e-300", "-inf"])
+@pytest.mark.parametrize("case", DIRECT_COORDS, ids=str)
+def test_negative_radius(case, r, batched):
+    rng = np.random.default_rng(_seed(case, r, batched))
+    batch = (2, 3) if batched else ()
+    good = case.sample(rng, batch)
+    bad = good[0].copy()
+    bad[(1, 2, 0) if batched else (0,)] = r
+    msg = raises_cleanly(ValueError, case.func, bad, recover=(case.func, good))
+    if np.isfinite(r):  # -inf is reported as non-finite first
+        assert "r must be >= 0" in msg and _names(msg, case.params[0]), msg
+    assert ("(1, 2)" in msg) == batched, msg
+
+
+@pytest.mark.parametrize("case", DIRECT_COORDS, ids=str)
+def test_negative_zero_radius_is_zero(case):
+    c = np.array([-0.0, 0.7, 2.0])
+    assert case.func(c).tobytes() == case.func(np.abs(c)).tobytes()  # r = −0 is read as +0, signs of zeros included
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("case", INVERSE_COORDS, ids=str)
+def test_radius_overflow(case, dtype):
+    """A radius too large for the dtype is an error, not a silent inf; one
+    that fits is computed at any scale."""
+    big = np.finfo(dtype).max
+    p = np.array([[1.0, 2.0, 3.0], [0.8 * big, 0.8 * big, 0.0]], dtype)  # |(x, y)| = 1.13 max
+    msg = raises_cleanly(ValueError, case.func, p, recover=(case.func, (p[:1],)))
+    assert "overflows" in msg and "(1,)" in msg and _names(msg, "p"), msg
+    fits = np.array([0.7 * big, 0.7 * big, 0.0], dtype)  # |(x, y)| = 0.99 max
+    assert np.isfinite(case.func(fits)).all()
+
+
+def test_spherical_radius_overflow_from_z():
+    """|p| overflows though |(x, y)| does not: only the spherical radius fails."""
+    p = np.array([0.8, 0.0, 0.8]) * np.finfo(np.float64).max
+    assert np.isfinite(rk.cylindrical_from_cartesian(p)).all()
+    assert "r = |p| overflows" in raises_cleanly(ValueError, rk.spherical_from_cartesian, p)
 
 
 def test_first_bad_element_is_reported():

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+import math
 import re
 from dataclasses import dataclass
 from typing import Callable
@@ -25,7 +26,11 @@ from rigidkit._kernels import _gufuncs as gu
 # Operand kinds: core shape and a factory of valid values.
 # --------------------------------------------------------------------------
 
-CORE = {"angle": (), "deg": (), "rot": (3, 3), "maybe_rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,)}
+CORE = {
+    "angle": (), "deg": (), "rot": (3, 3), "maybe_rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,),
+    "cyl": (3,), "sph": (3,),  # (r, θ, h) and (r, θ, φ): r ≥ 0
+    "axis": (3,),  # never zero in int and bool samples (a zero axis needs θ = 0)
+}  # fmt: skip
 
 
 def _rotations(rng, batch):
@@ -49,8 +54,12 @@ def _float_sample(kind, rng, batch):
         R = _rotations(rng, batch)
         scale = np.where(rng.random(size=batch) < 0.5, 1.0, 1.01)
         return R * np.asarray(scale)[..., None, None]
-    if kind in ("mat", "vec", "quat"):
+    if kind in ("mat", "vec", "quat", "axis"):
         return rng.normal(size=(*batch, *CORE[kind]))
+    if kind in ("cyl", "sph"):
+        c = rng.uniform(-4.0, 4.0, size=(*batch, 3))
+        c[..., 0] = np.where(rng.random(size=batch) < 0.2, 0.0, np.abs(c[..., 0]))  # r = 0 too
+        return c
     raise AssertionError(kind)
 
 
@@ -74,9 +83,12 @@ def _int_sample(kind, rng, batch):
         return _INT_ROT[rng.integers(0, len(_INT_ROT), size=batch)]
     if kind == "maybe_rot":  # rotations and reflections
         return _PERMS[rng.integers(0, len(_PERMS), size=batch)]
-    if kind == "quat":
-        return rng.integers(1, 4, size=(*batch, 4))  # never the zero quaternion
-    return rng.integers(-3, 4, size=(*batch, *CORE[kind]))
+    if kind in ("quat", "axis"):
+        return rng.integers(1, 4, size=(*batch, *CORE[kind]))  # never the zero quaternion or axis
+    a = rng.integers(-3, 4, size=(*batch, *CORE[kind]))
+    if kind in ("cyl", "sph"):
+        a[..., 0] = np.abs(a[..., 0])  # r ≥ 0
+    return a
 
 
 def _bool_sample(kind, rng, batch):
@@ -86,8 +98,8 @@ def _bool_sample(kind, rng, batch):
     if kind == "maybe_rot":  # the six permutation matrices: three are reflections
         return _BOOL_PERMS[rng.integers(0, len(_BOOL_PERMS), size=batch)].astype(bool)
     a = rng.integers(0, 2, size=(*batch, *CORE[kind])).astype(bool)
-    if kind == "quat":
-        a[..., 0] = True  # never the zero quaternion
+    if kind in ("quat", "axis"):
+        a[..., 0] = True  # never the zero quaternion or axis
     return a
 
 
@@ -129,9 +141,81 @@ CASES = [
     Case("quat_normalize", rk.quat_normalize, ("quat",), (4,), ("quat_normalize",)),
     Case("quat_canonical", rk.quat_canonical, ("quat",), (4,), ("quat_canonical",)),
     Case("quat_apply", rk.quat_apply, ("quat", "vec"), (3,), ("quat_apply",)),
-    Case("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec"), (4,), ("quat_from_axis_angle",)),
+    Case("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "axis"), (4,), ("quat_from_axis_angle",)),
+    Case("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",), (3,), ("cylindrical_from_cartesian",)),
+    Case(
+        "cylindrical_from_cartesian_deg",
+        functools.partial(rk.cylindrical_from_cartesian, degrees=True),
+        ("vec",),
+        (3,),
+        ("cylindrical_from_cartesian_deg",),
+    ),
+    Case("cartesian_from_cylindrical", rk.cartesian_from_cylindrical, ("cyl",), (3,), ("cartesian_from_cylindrical",)),
+    Case(
+        "cartesian_from_cylindrical_deg",
+        functools.partial(rk.cartesian_from_cylindrical, degrees=True),
+        ("cyl",),
+        (3,),
+        ("cartesian_from_cylindrical_deg",),
+    ),
+    Case("spherical_from_cartesian", rk.spherical_from_cartesian, ("vec",), (3,), ("spherical_from_cartesian",)),
+    Case(
+        "spherical_from_cartesian_deg",
+        functools.partial(rk.spherical_from_cartesian, degrees=True),
+        ("vec",),
+        (3,),
+        ("spherical_from_cartesian_deg",),
+    ),
+    Case("cartesian_from_spherical", rk.cartesian_from_spherical, ("sph",), (3,), ("cartesian_from_spherical",)),
+    Case(
+        "cartesian_from_spherical_deg",
+        functools.partial(rk.cartesian_from_spherical, degrees=True),
+        ("sph",),
+        (3,),
+        ("cartesian_from_spherical_deg",),
+    ),
+]
+
+
+# Core ranks of the outputs of the multi-output functions.
+_core_ndims = {"axis_angle_from_matrix": (0, 1), "axis_angle_from_quat": (0, 1), "axis_angle_solutions": (1, 2, 0)}
+
+
+def _joined(func):
+    """A function of several outputs as one array, for the tests of this
+    file: the outputs flattened along one core axis and concatenated (status
+    codes cast to the real dtype).  Keeps ``func``'s docstring (its
+    Signature line)."""
+    ranks = _core_ndims[func.__name__]
+
+    def joined(*args, **kwargs):
+        outs = [np.asarray(o) for o in func(*args, **kwargs)]
+        batch = outs[0].shape[: outs[0].ndim - ranks[0]]
+        flat = [
+            np.reshape(o, (*batch, math.prod(o.shape[o.ndim - k :]) if k else 1)).astype(outs[0].dtype)
+            for o, k in zip(outs, ranks)
+        ]
+        return np.concatenate(flat, axis=-1)
+
+    joined.__doc__ = func.__doc__
+    joined.__name__ = func.__name__
+    return joined
+
+
+CASES += [
+    Case("matrix_from_axis_angle", rk.matrix_from_axis_angle, ("angle", "axis"), (3, 3), ("matrix_from_axis_angle",)),
+    Case("axis_angle_apply", rk.axis_angle_apply, ("angle", "axis", "vec"), (3,), ("axis_angle_apply",)),
+    Case("axis_angle_from_matrix", _joined(rk.axis_angle_from_matrix), ("rot",), (4,), ("axis_angle_from_matrix",)),
+    Case("axis_angle_solutions", _joined(rk.axis_angle_solutions), ("rot",), (9,), ("axis_angle_solutions",)),
+    Case("axis_angle_from_quat", _joined(rk.axis_angle_from_quat), ("quat",), (4,), ("axis_angle_from_quat",)),
+    Case("matrix_from_rotvec", rk.matrix_from_rotvec, ("vec",), (3, 3), ("matrix_from_rotvec",)),
+    Case("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",), (3,), ("rotvec_from_matrix",)),
+    Case("quat_from_rotvec", rk.quat_from_rotvec, ("vec",), (4,), ("quat_from_rotvec",)),
+    Case("rotvec_from_quat", rk.rotvec_from_quat, ("quat",), (3,), ("rotvec_from_quat",)),
 ]
 BINARY = [c for c in CASES if len(c.kinds) == 2]
+# The functions that require a rotation and take its tolerance as ``tol``.
+TAKES_TOL = {"quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix"}
 FLOATS = [np.float32, np.float64]
 
 
@@ -341,8 +425,8 @@ def test_float_dtype_kept(case, dtype):
         # rotations are orthonormal only to float32 rounding, so the float64
         # reference needs float32's tolerance.
         func64 = case.func
-        if case.name == "quat_from_matrix":
-            func64 = functools.partial(rk.quat_from_matrix, tol=rk.rotation_tolerance(np.float32))
+        if case.name in TAKES_TOL:
+            func64 = functools.partial(case.func, tol=rk.rotation_tolerance(np.float32))
         ref = func64(*(a.astype(np.float64) for a in args))
         # 8 float32 eps of the largest output: each output is a short sum of
         # products (or a sin/cos) of unit-scale numbers, a few roundings each.
@@ -356,11 +440,11 @@ def test_float16_becomes_float32(case):
     args = case.sample(rng, [(3,)] * len(case.kinds))
     args16 = tuple(a.astype(np.float16) for a in args)
     func = case.func
-    if case.name == "quat_from_matrix":
+    if case.name in TAKES_TOL:
         # float16 rounding (~5e-4) is above the default tolerance, float32's
         # sqrt(eps) = 3.5e-4: here the dtype is tested, with float16's own
         # tolerance (as a float32 scalar; a Python float: see the next test).
-        func = functools.partial(rk.quat_from_matrix, tol=np.float32(rk.rotation_tolerance(np.float16)))
+        func = functools.partial(case.func, tol=np.float32(rk.rotation_tolerance(np.float16)))
     out = func(*args16)
     assert out.dtype == _out_dtype(case, np.float32)
     assert_bitwise_equal(out, func(*(a.astype(np.float32) for a in args16)))
@@ -423,7 +507,7 @@ def _as_tuples(x):
 
 @pytest.mark.parametrize("case", [c for c in CASES if c.kinds[0] in ("angle", "deg")], ids=str)
 def test_python_int_and_bool_angles(case):
-    rest = (np.array([0.0, 0.6, 0.8]),) if len(case.kinds) == 2 else ()
+    rest = tuple(np.array([0.0, 0.6, 0.8]) for _ in case.kinds[1:])  # an axis, a vector
     for angle in (1, True, np.int32(2), np.float64(1.0)):
         out = case.func(angle, *rest)
         assert out.dtype == np.float64, type(angle)

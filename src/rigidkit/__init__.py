@@ -9,6 +9,26 @@ orientation of frame B in frame A, quaternions are Hamilton and scalar-first
 """
 
 from ._status import Status
+from .axis_angle import (
+    AxisAngle,
+    AxisAngleSolutions,
+    axis_angle_apply,
+    axis_angle_from_matrix,
+    axis_angle_from_quat,
+    axis_angle_solutions,
+    matrix_from_axis_angle,
+    matrix_from_rotvec,
+    quat_from_rotvec,
+    rotvec_from_matrix,
+    rotvec_from_quat,
+)
+from .coordinates import (
+    Coordinates,
+    cartesian_from_cylindrical,
+    cartesian_from_spherical,
+    cylindrical_from_cartesian,
+    spherical_from_cartesian,
+)
 from .matrices import (
     chain_apply,
     chain_cost,
@@ -44,6 +64,17 @@ __version__ = "0.1.0"
 
 __all__ = [
     "Status",
+    "AxisAngle",
+    "AxisAngleSolutions",
+    "axis_angle_apply",
+    "axis_angle_from_matrix",
+    "axis_angle_from_quat",
+    "axis_angle_solutions",
+    "matrix_from_axis_angle",
+    "matrix_from_rotvec",
+    "quat_from_rotvec",
+    "rotvec_from_matrix",
+    "rotvec_from_quat",
     "chain_apply",
     "chain_cost",
     "direction_cosines",
@@ -70,4 +101,9 @@ __all__ = [
     "quat_inv",
     "quat_mul",
     "quat_normalize",
+    "Coordinates",
+    "cylindrical_from_cartesian",
+    "cartesian_from_cylindrical",
+    "spherical_from_cartesian",
+    "cartesian_from_spherical",
 ]

@@ -83,6 +83,9 @@ _ndarray = np.ndarray
 # int as int64, which its type resolution casts to float64).  Lists take the
 # slow path: a list of bools would otherwise select the float32 loop.
 _PY_NUMBERS = (float, int)
+# NumPy's float64 and float32 scalars (what a gufunc returns for a 0-d
+# result) also go straight to the gufunc, which reads them in their dtype.
+_FAST_SCALARS = (float, int, np.float64, np.float32)
 
 
 def _float_dtype_for(dtype):
@@ -120,7 +123,7 @@ def call(uf, xpf, *args):
         if t is _ndarray:
             if a.dtype.char not in "fd":
                 break
-        elif t not in _PY_NUMBERS:
+        elif t not in _FAST_SCALARS:
             break
     else:
         # gufunc_call, inlined: this is the path of every single-rotation call.
@@ -173,7 +176,17 @@ def _dask_call(uf, args):
     fixed = [np.asarray(a, dtype=dtype) if isinstance(a, float | int) else a for a in fixed]
     signature, sizes = _named_signature(uf.signature)
     fixed = _align_chunks(da, uf.signature, fixed)
-    return da.apply_gufunc(uf, signature, *fixed, output_dtypes=dtype, output_sizes=sizes)
+    return da.apply_gufunc(uf, signature, *fixed, output_dtypes=_output_dtypes(uf, dtype), output_sizes=sizes)
+
+
+def _output_dtypes(uf, dtype):
+    """The dtype of each output of ``uf`` for inputs of ``dtype``: the data's
+    dtype, but int8 for status outputs (read off the gufunc's loop types)."""
+    if uf.nout == 1:
+        return dtype
+    char = np.dtype(dtype).char
+    loop = next(t for t in uf.types if t.startswith(char))
+    return [np.dtype(c) for c in loop.partition("->")[2]]
 
 
 def _align_chunks(da, signature, args):

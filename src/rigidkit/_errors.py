@@ -102,3 +102,26 @@ def raise_invalid(func, *reasons):
         if r is not None:
             raise r
     raise ValueError(f"{func}: invalid input (a kernel rejected an element)")
+
+
+def negative_component(func, name, a, k, label):
+    """The reason ``a[..., k]`` (called ``label``) is negative, or None."""
+    a = np.asarray(a)
+    index = _first(a[..., k] < 0)
+    if index is None:
+        return None
+    return ValueError(f"{func}: {label} must be >= 0; {name}[..., {k}] = {float(a[index + (k,)]):.6g}{_at(index)}")
+
+
+def norm_overflows(func, name, a, n, label):
+    """The reason the norm of ``a[..., :n]`` (called ``label``) is too large
+    for the dtype of the result, or None."""
+    a = np.asarray(a)
+    a = a.astype(_dispatch._float_dtype_for(a.dtype), copy=False)
+    big = np.finfo(a.dtype).max
+    with np.errstate(all="ignore"):  # the norm overflows float64 itself: inf, no warning
+        norm = np.hypot.reduce(a[..., :n].astype(np.float64), axis=-1)
+    index = _first(norm > big)
+    if index is None:
+        return None
+    return ValueError(f"{func}: {name} is so large that {label} overflows{_at(index)}")

@@ -30,7 +30,7 @@ struct MatMul {
   static constexpr Core core[3] = {{3, 3}, {3, 3}, {3, 3}};
   static constexpr bool lanes = true;
   template <class V>
-  static Mask<V> run(const V* const* in, V* const* out) noexcept {
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
     mat_mul(in[0], in[1], out[0]);
     return mand(all_finite(in[0], 9), all_finite(in[1], 9));
   }
@@ -41,7 +41,7 @@ struct MatApply {
   static constexpr Core core[3] = {{3, 3}, {3}, {3}};
   static constexpr bool lanes = true;
   template <class V>
-  static Mask<V> run(const V* const* in, V* const* out) noexcept {
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
     mat_apply(in[0], in[1], out[0]);
     return mand(all_finite(in[0], 9), all_finite(in[1], 3));
   }

@@ -10,7 +10,7 @@ struct MatrixFromQuat {
   static constexpr Core core[2] = {{4}, {3, 3}};
   static constexpr bool lanes = true;
   template <class V>
-  static Mask<V> run(const V* const* in, V* const* out) noexcept { return matrix_from_quat(in[0], out[0]); }
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return matrix_from_quat(in[0], out[0]); }
 };
 
 struct QuatFromMatrix {
@@ -18,7 +18,7 @@ struct QuatFromMatrix {
   static constexpr Core core[3] = {{3, 3}, {}, {4}};
   static constexpr bool lanes = true;
   template <class V>
-  static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_from_matrix(in[0], in[1][0], out[0]); }
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_from_matrix(in[0], in[1][0], out[0]); }
 };
 
 struct QuatMul {
@@ -26,7 +26,7 @@ struct QuatMul {
   static constexpr Core core[3] = {{4}, {4}, {4}};
   static constexpr bool lanes = true;
   template <class V>
-  static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_mul(in[0], in[1], out[0]); }
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_mul(in[0], in[1], out[0]); }
 };
 
 struct QuatApply {
@@ -34,7 +34,7 @@ struct QuatApply {
   static constexpr Core core[3] = {{4}, {3}, {3}};
   static constexpr bool lanes = true;
   template <class V>
-  static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_apply(in[0], in[1], out[0]); }
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_apply(in[0], in[1], out[0]); }
 };
 
 template <bool (*F)(const float*, float*), bool (*D)(const double*, double*)>

@@ -36,7 +36,7 @@ struct Core {
 };
 
 inline constexpr int kMaxCore = 16;  // largest operand: a 4x4 matrix
-inline constexpr int kMaxArgs = 4;
+inline constexpr int kMaxArgs = 6;
 
 /// Copy one operand's core (a D0 x D1 block, D0 = 0 for a scalar, D1 = 0 for
 /// a vector) between strided storage of type T and a local row-major array of
@@ -114,11 +114,13 @@ RK_INLINE bool run_loop(char** args, npy_intp n, npy_intp const* steps, const np
     bool valid = K::template run<C>(in, out);
     if constexpr (!std::is_same_v<T, C>) {
       // A finite result too large for T (1/|q| of a tiny float32 q) is invalid
-      // rather than a silent inf.
-      for (int a = K::nin; a < nargs; ++a)
-        for (int k = 0; k < K::core[a].size(); ++k)
-          valid &= K::core[a].status ||
-                   !(std::isfinite(buf[a][k]) && std::fabs(buf[a][k]) > C(std::numeric_limits<T>::max()));
+      // rather than a silent inf.  (Only valid results are read: a rejected
+      // element's outputs may never have been written.)
+      if (valid)
+        for (int a = K::nin; a < nargs; ++a)
+          for (int k = 0; k < K::core[a].size(); ++k)
+            valid &= K::core[a].status ||
+                     !(std::isfinite(buf[a][k]) && std::fabs(buf[a][k]) > C(std::numeric_limits<T>::max()));
     }
     if (!valid) {
       any_invalid = true;
@@ -195,8 +197,11 @@ RK_INLINE bool run_lanes(char** args, npy_intp n, npy_intp const* steps, const n
 
 #if defined(__GNUC__) && defined(__x86_64__)
 #define RK_HAVE_AVX2_CLONE 1
-/// The same lanes body compiled for AVX2 (chosen at run time): every kernel
-/// function is always_inline, so the whole body is built for this target.
+/// The same lanes body compiled for AVX2 (chosen at run time).  Every kernel
+/// function, the kernels' `run` included, must be always_inline: the whole
+/// body is then built for this target, and no Vec is ever passed by value
+/// between code built for different targets (their calling conventions for
+/// 32-byte vectors differ, which GCC's -Wpsabi warns of).
 template <class K, class T, std::size_t... A>
 __attribute__((target("avx2"))) bool run_lanes_avx2(char** args, npy_intp n, npy_intp const* steps,
                                                     const npy_intp* const* core_steps,
@@ -264,6 +269,17 @@ constexpr GufuncDef def(const char* name, const char* signature, const char* doc
     d.types[a] = K::core[a].status ? NPY_INT8 : NPY_FLOAT;
     d.types[nargs + a] = K::core[a].status ? NPY_INT8 : NPY_DOUBLE;
   }
+  return d;
+}
+
+/// Table row for a kernel that depends on the storage type S (K<float> for
+/// float32, K<double> for float64), though it computes in Compute<S> like any
+/// other: for a decision on a result as it will be stored, e.g. an azimuth
+/// that float32 rounds to −π, which must then be given as +π.
+template <template <class> class K>
+constexpr GufuncDef def(const char* name, const char* signature, const char* doc) {
+  GufuncDef d = def<K<double>>(name, signature, doc);
+  d.loops[0] = &loop<K<float>, float>;
   return d;
 }
 

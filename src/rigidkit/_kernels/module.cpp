@@ -6,13 +6,20 @@
 namespace rigidkit {
 extern const GufuncTable matrix_table;
 extern const GufuncTable quat_table;
+extern const GufuncTable axis_angle_table;
+extern const GufuncTable coords_table;
 }  // namespace rigidkit
 
 namespace {
 
 using rigidkit::GufuncTable;
 
-const GufuncTable* const tables[] = {&rigidkit::matrix_table, &rigidkit::quat_table};
+const GufuncTable* const tables[] = {
+    &rigidkit::matrix_table,
+    &rigidkit::quat_table,
+    &rigidkit::axis_angle_table,
+    &rigidkit::coords_table,
+};
 
 // No loop takes extra data.
 void* const no_data[2] = {nullptr, nullptr};

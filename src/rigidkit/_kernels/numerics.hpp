@@ -27,16 +27,17 @@ RK_INLINE V max_abs(const V* a, int n) noexcept {
 }
 
 /// Sum of squares of a[0..n) after scaling a so that its largest component
-/// has magnitude in [1/2, 2]: `scaled` receives a/scale, and scale is 1 on the
+/// has magnitude in [lo, hi] (by default [1/2, 2]: unit scale): `scaled`
+/// receives a/scale, and scale is 1 on the
 /// common path (unit quaternions and axes always qualify) or else an exact
 /// power of two, so the scaling itself rounds nothing.  Working on an operand
 /// of unit scale means that neither |a|² nor the products of a with another
 /// operand overflow or underflow, whatever the norm of a (1e-300 or 1e300).
 /// Returns 0 for a zero vector.  Inputs must be finite.
 template <class V>
-RK_INLINE V scaled_norm2(const V* a, int n, V* scaled, V& scale) noexcept {
+RK_INLINE V scaled_norm2(const V* a, int n, V* scaled, V& scale, double lo = 0.5, double hi = 2.0) noexcept {
   const V m = max_abs(a, n);
-  const Mask<V> inside = mand(m >= 0.5, m <= 2.0);
+  const Mask<V> inside = mand(m >= lo, m <= hi);
   scale = splat<V>(1.0);
   if (all_of(inside)) {  // every lane on the common path: a branch taken per call, not per lane
     for (int i = 0; i < n; ++i) scaled[i] = a[i];
@@ -53,11 +54,19 @@ RK_INLINE V scaled_norm2(const V* a, int n, V* scaled, V& scale) noexcept {
   return n2;
 }
 
+/// |a|² for a vector that is not needed at unit scale (an axis, a rotation
+/// vector): as scaled_norm2, but left unscaled whenever its largest component
+/// is within 2^±400, where the squares can neither overflow nor underflow.
+template <class V>
+RK_INLINE V safe_norm2(const V* a, int n, V* scaled, V& scale) noexcept {
+  return scaled_norm2(a, n, scaled, scale, 0x1p-400, 0x1p400);
+}
+
 /// Unit vector along a[0..n) (into u); false for a zero vector.
 template <class V>
 RK_INLINE Mask<V> normalize(const V* a, int n, V* u) noexcept {
   V scale;
-  const V n2 = scaled_norm2(a, n, u, scale);
+  const V n2 = safe_norm2(a, n, u, scale);
   const Mask<V> nonzero = n2 > 0.0;
   const V inv = 1.0 / vsqrt(select(nonzero, n2, splat<V>(1.0)));
   for (int i = 0; i < n; ++i) u[i] *= inv;

@@ -1,0 +1,222 @@
+// Axis-angle and rotation vectors: the lecture's direct problem R(θ, r), the
+// Rodrigues vector formula, and (further below) the inverse problem.
+#pragma once
+
+#include <cmath>
+
+#include "matrix.hpp"
+#include "numerics.hpp"
+#include "quat.hpp"
+#include "trig.hpp"
+
+namespace rigidkit {
+
+/// C = 1 − cos θ = 2 sin²(θ/2) and sin θ = 2 sin(θ/2) cos(θ/2), from one
+/// sine-cosine pair of θ/2 (θ/2 is exact): no cancellation near θ = 0, and
+/// near θ = π, sin θ keeps its relative accuracy through cos(θ/2).
+template <class V>
+RK_INLINE void half_angle_terms(V theta, V& C, V& s) noexcept {
+  V sh, ch;
+  vsincos(0.5 * theta, sh, ch);
+  C = 2.0 * sh * sh;
+  s = 2.0 * sh * ch;
+}
+
+/// R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ for a unit axis r, entry by
+/// entry accurate near θ = 0: with C = 1 − cos θ computed as 2 sin²(θ/2)
+/// (no cancellation), R_ii = 1 − (1 − r_i²) C and R_ij = r_i r_j C ∓ r_k sin θ.
+template <class V>
+RK_INLINE void matrix_from_unit_axis_angle(V theta, const V r[3], V R[9]) noexcept {
+  V C, s;
+  half_angle_terms(theta, C, s);
+  const V x = r[0], y = r[1], z = r[2];
+  const V xyC = x * y * C, xzC = x * z * C, yzC = y * z * C;
+  R[0] = 1.0 - (y * y + z * z) * C;  // 1 − r_i² = the other two squares: no cancellation
+  R[4] = 1.0 - (x * x + z * z) * C;
+  R[8] = 1.0 - (x * x + y * y) * C;
+  R[1] = xyC - z * s; R[3] = xyC + z * s;
+  R[2] = xzC + y * s; R[6] = xzC - y * s;
+  R[5] = yzC - x * s; R[7] = yzC + x * s;
+}
+
+/// R(θ, r) for r = axis/|axis|.  A zero axis is allowed only with θ = 0 (the
+/// identity, which the formula gives with r = 0).
+template <class V>
+RK_INLINE Mask<V> matrix_from_axis_angle(V theta, const V axis[3], V R[9]) noexcept {
+  Mask<V> ok = mand(vfinite(theta), all_finite(axis, 3));
+  V r[3];
+  const Mask<V> nonzero = normalize(axis, 3, r);
+  ok = mand(ok, mor(nonzero, theta == 0.0));
+  matrix_from_unit_axis_angle(select(ok, theta, splat<V>(0.0)), r, R);
+  return ok;
+}
+
+/// Rodrigues' formula v' = v cos θ + (r × v) sin θ + (1 − cos θ)(rᵀv) r,
+/// rewritten as v' = v + (r × v) sin θ + C (r (rᵀv) − v) with C = 2 sin²(θ/2),
+/// so that small angles lose nothing to cancellation.
+template <class T>
+inline bool axis_angle_apply(T theta, const T axis[3], const T v[3], T out[3]) noexcept {
+  if (!std::isfinite(theta) || !all_finite(axis, 3) || !all_finite(v, 3)) return false;
+  T r[3];
+  if (!normalize(axis, 3, r)) {
+    if (theta != T(0)) return false;
+    for (int i = 0; i < 3; ++i) out[i] = v[i];
+    return true;
+  }
+  T C, s;
+  half_angle_terms(theta, C, s);
+  const T rv = r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
+  const T cx = r[1] * v[2] - r[2] * v[1], cy = r[2] * v[0] - r[0] * v[2], cz = r[0] * v[1] - r[1] * v[0];
+  out[0] = v[0] + (cx * s + C * (r[0] * rv - v[0]));
+  out[1] = v[1] + (cy * s + C * (r[1] * rv - v[1]));
+  out[2] = v[2] + (cz * s + C * (r[2] * rv - v[2]));
+  return true;
+}
+
+/// Norm of a finite 3-vector without overflow or underflow (1e-300 and
+/// 1e300 included): sqrt of the scaled sum of squares times the scale.
+template <class T>
+inline T norm3(const T v[3], T u[3]) noexcept {
+  T scale;
+  const T n2 = safe_norm2(v, 3, u, scale);
+  return std::sqrt(n2) * scale;
+}
+
+/// Angle and axis of a unit quaternion (w, x, y, z) taken with w ≥ 0:
+/// θ = 2 atan2(|ε|, w) ∈ [0, π], r = ε/|ε|.  |ε| is formed without underflow,
+/// so θ keeps full relative accuracy however small it is; θ near π has the
+/// absolute accuracy of w.  At ε = 0 (the identity) θ = 0 and r = 0: the axis
+/// is undefined.
+template <class T>
+inline void angle_axis_of_unit_quat(const T q[4], T& theta, T r[3]) noexcept {
+  T e[3], scale;
+  const T n2 = safe_norm2(q + 1, 3, e, scale);  // |ε|² of ε/scale
+  if (n2 == T(0)) {
+    theta = T(0);
+    r[0] = r[1] = r[2] = T(0);
+    return;
+  }
+  const T n = std::sqrt(n2);
+  theta = T(2) * std::atan2(n * scale, q[0]);
+  for (int i = 0; i < 3; ++i) r[i] = e[i] / n;
+}
+
+/// (θ, r) of a rotation matrix, canonical: θ ∈ [0, π].  This is the lecture's
+/// inverse problem through Shepperd's pivoting (quat_from_matrix): when the
+/// w pivot is taken (tr R largest), ε comes from the skew part R − Rᵀ, which
+/// is 2 sin θ S(r); otherwise from a column of the symmetric part
+/// R + Rᵀ − (tr R − 1) I = 2(1 − cos θ) r rᵀ, its largest, with the sign fixed
+/// by the skew part; then θ = 2 atan2(|ε|, η), never arccos((tr R − 1)/2).
+template <class T>
+inline bool axis_angle_from_matrix(const T R[9], T tol, T& theta, T r[3]) noexcept {
+  T q[4];
+  if (!quat_from_matrix(R, tol, q)) return false;
+  angle_axis_of_unit_quat(q, theta, r);
+  return true;
+}
+
+/// Status codes written as reals into a status output (see Core::status).
+/// Codes of rigidkit.Status, written as reals into a status output (Core::status).
+inline constexpr int kRegular = 0, kAxisUndefined = 1, kHalfTurn = 2;
+
+/// Both solutions of the inverse problem, as the lecture derives them:
+/// (θ, r) and (−θ, −r) in the regular case; at θ = π, (π, r) and (π, −r);
+/// at θ = 0 no solution for r (both axes 0, status AXIS_UNDEFINED).
+/// A half turn is declared when |η| = cos(θ/2) ≤ 4 eps, i.e. θ ≥ π − 8 eps:
+/// a matrix rounded from an exact half turn has |η| ≲ eps/2 (η comes from the
+/// skew part R₂₁ − R₁₂, each entry off by ≤ eps/2, divided by 4|q_k| ≥ 2), so
+/// every rounded half turn is caught, and closer to π than that a rounded
+/// matrix cannot tell θ from π.  The identity is exact: any rotation with a
+/// non-zero skew part, however small, has its axis to full relative accuracy.
+template <class T>
+inline bool axis_angle_solutions(const T R[9], T tol, T eps, T angle[2], T axis[6], T& status) noexcept {
+  T q[4];
+  if (!quat_from_matrix(R, tol, q)) return false;
+  T theta, r[3];
+  angle_axis_of_unit_quat(q, theta, r);
+  if (theta == T(0)) {
+    angle[0] = angle[1] = T(0);
+    for (int i = 0; i < 6; ++i) axis[i] = T(0);
+    status = T(kAxisUndefined);
+    return true;
+  }
+  const bool half = q[0] <= T(4) * eps;
+  const T pi = T(3.141592653589793238462643383279502884L);
+  angle[0] = half ? pi : theta;
+  angle[1] = half ? pi : -theta;
+  for (int i = 0; i < 3; ++i) {
+    axis[i] = r[i];
+    axis[3 + i] = T(0) - r[i];  // 0 − x: an exact zero component stays +0
+  }
+  status = T(half ? kHalfTurn : kRegular);
+  return true;
+}
+
+/// (θ, r) ∈ [0, π] × S² of a quaternion (any finite non-zero norm).
+template <class T>
+inline bool axis_angle_from_quat(const T q_in[4], T& theta, T r[3]) noexcept {
+  T q[4];
+  if (!quat_canonical(q_in, q)) return false;
+  angle_axis_of_unit_quat(q, theta, r);
+  return true;
+}
+
+/// exp of so(3): R(|v|, v/|v|).  The norm is formed without overflow or
+/// underflow, so v of norm 1e-300 keeps full relative accuracy (the
+/// off-diagonal entries are ≈ ±v_k) and a norm of 1e160 is a valid rotation.
+template <class V>
+RK_INLINE Mask<V> matrix_from_rotvec(const V v[3], V R[9]) noexcept {
+  Mask<V> ok = all_finite(v, 3);
+  V u[3], scale;
+  const V n2 = safe_norm2(v, 3, u, scale);
+  const Mask<V> nonzero = n2 > 0.0;
+  const V n = vsqrt(select(nonzero, n2, splat<V>(1.0)));
+  const V theta = select(nonzero, n * scale, splat<V>(0.0));
+  ok = mand(ok, vfinite(theta));  // |v| beyond the largest float is invalid
+  const V inv = 1.0 / n;
+  for (int i = 0; i < 3; ++i) u[i] *= inv;  // zero for the zero vector: R = I
+  matrix_from_unit_axis_angle(select(ok, theta, splat<V>(0.0)), u, R);
+  return ok;
+}
+
+/// log of SO(3), canonical: θ r with θ ∈ [0, π] (the zero vector at the identity).
+template <class T>
+inline bool rotvec_from_matrix(const T R[9], T tol, T v[3]) noexcept {
+  T theta, r[3];
+  if (!axis_angle_from_matrix(R, tol, theta, r)) return false;
+  for (int i = 0; i < 3; ++i) v[i] = theta * r[i];
+  return true;
+}
+
+/// Canonical quaternion of the rotation vector v: {cos(θ/2), sin(θ/2) v/θ}.
+template <class T>
+inline bool quat_from_rotvec(const T v[3], T q[4]) noexcept {
+  if (!all_finite(v, 3)) return false;
+  T u[3];
+  const T theta = norm3(v, u);
+  if (!std::isfinite(theta)) return false;
+  if (theta == T(0)) {
+    q[0] = T(1); q[1] = q[2] = q[3] = T(0);
+    return true;
+  }
+  T r[3];
+  normalize(v, 3, r);
+  const T h = T(0.5) * theta;
+  const T s = std::sin(h);
+  q[0] = std::cos(h);
+  for (int i = 0; i < 3; ++i) q[i + 1] = s * r[i];
+  canonicalize_quat(q);
+  return true;
+}
+
+/// Canonical rotation vector (|v| ≤ π) of a quaternion: θ r from
+/// axis_angle_from_quat.  For tiny θ, v ≈ 2ε with full relative accuracy.
+template <class T>
+inline bool rotvec_from_quat(const T q[4], T v[3]) noexcept {
+  T theta, r[3];
+  if (!axis_angle_from_quat(q, theta, r)) return false;
+  for (int i = 0; i < 3; ++i) v[i] = theta * r[i];
+  return true;
+}
+
+}  // namespace rigidkit

@@ -1,0 +1,95 @@
+// sin and cos for lanes: one algorithm for a double and for a Vec, so that a
+// kernel gives bitwise the same result for an element whatever its position
+// in a batch.  The method is fdlibm's (FreeBSD msun k_sin.c, k_cos.c and
+// e_rem_pio2.c, Sun Microsystems 1993): Cody–Waite reduction by π/2 with a
+// four-part constant, then minimax polynomials on [−π/4, π/4], each within
+// 2^-58 of the function, which gives results within about 0.6 ulp.  Lanes with
+// |x| ≥ 2^19 (where q·π/2 would need more bits) or non-finite x take libm.
+#pragma once
+
+#include <cmath>
+#include <cstring>
+#include <type_traits>
+
+#include "simd.hpp"
+
+namespace rigidkit {
+
+namespace trig_detail {
+// π/2 = PIO2_1 + PIO2_2 + PIO2_3 + PIO2_3T to about 2^-150: the first three
+// have 33 significant bits, so their products with |q| < 2^20 are exact, and
+// each subtraction is exact or rounds once at the size of the result.  The
+// tail matters: x = fl(π/2) leaves r ≈ 6.1e-17, of which 8.5e-32 is 6 ulp.
+inline constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+inline constexpr double kPio2_1 = 1.57079632673412561417e+00;
+inline constexpr double kPio2_2 = 6.07710050630396597660e-11;
+inline constexpr double kPio2_3 = 2.02226624871116645580e-21;
+inline constexpr double kPio2_3t = 8.47842766036889956997e-32;
+inline constexpr double kRoundMagic = 0x1.8p52;  // x + magic − magic = rint(x) for |x| < 2^51
+inline constexpr double kMaxReduced = 0x1p19;
+
+inline constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                        S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                        S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+inline constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                        C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                        C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+
+/// sin and cos on |r| ≤ π/4 (k_sin.c and k_cos.c with no tail).
+template <class V>
+RK_INLINE void kernel_sincos(V r, V& s, V& c) noexcept {
+  const V z = r * r, w = z * z;
+  const V ps = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+  s = r + (z * r) * (S1 + z * ps);
+  const V pc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+  const V hz = 0.5 * z;
+  const V one_minus_hz = 1.0 - hz;
+  c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * pc);  // 1 − z/2 rounded, its error added back
+}
+
+RK_INLINE double quadrant_bits(double t) noexcept {
+  std::uint64_t b;
+  std::memcpy(&b, &t, sizeof b);
+  return double(b & 3u);
+}
+RK_INLINE Vec quadrant_bits(Vec t) noexcept {
+  const VecMask three = {3, 3, 3, 3};
+  const VecMask q = (VecMask)t & three;
+  return Vec{double(q[0]), double(q[1]), double(q[2]), double(q[3])};
+}
+}  // namespace trig_detail
+
+/// sin x and cos x.  Each lane's result depends on its own x only (a lane
+/// that needs libm gets it without changing the others), so batching never
+/// changes a result.
+template <class V>
+RK_INLINE void vsincos(V x, V& s, V& c) noexcept {
+  using namespace trig_detail;
+  const Mask<V> reducible = vabs(x) < kMaxReduced;  // false for NaN and ±inf too
+  const V xr = select(reducible, x, splat<V>(0.0));
+  const V t = xr * kTwoOverPi + kRoundMagic;
+  const V q = t - kRoundMagic;  // the nearest multiple of π/2, as an integer-valued double
+  const V r = (((xr - q * kPio2_1) - q * kPio2_2) - q * kPio2_3) - q * kPio2_3t;
+  V sr, cr;
+  kernel_sincos(r, sr, cr);
+  const V n = quadrant_bits(t);  // q mod 4 (the low bits of t hold q + 2^51)
+  const Mask<V> odd = mor(n == 1.0, n == 3.0);
+  const Mask<V> neg_s = n >= 2.0, neg_c = mor(n == 1.0, n == 2.0);
+  const V s0 = select(odd, cr, sr), c0 = select(odd, sr, cr);
+  s = select(neg_s, 0.0 - s0, s0);
+  c = select(neg_c, 0.0 - c0, c0);
+  if (!all_of(reducible)) {  // rare: a huge or non-finite lane takes libm
+    if constexpr (std::is_same_v<V, double>) {
+      s = std::sin(x);
+      c = std::cos(x);
+    } else {
+      for (int l = 0; l < kLanes; ++l)
+        if (!reducible[l]) {
+          s[l] = std::sin(x[l]);
+          c[l] = std::cos(x[l]);
+        }
+    }
+  }
+}
+
+}  // namespace rigidkit

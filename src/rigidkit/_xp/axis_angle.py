@@ -1,0 +1,140 @@
+"""Axis-angle and rotation vectors on the Array API: the same functions and
+maths as ``_kernels/axis_angle.hpp`` (the inverse problem goes through
+Shepperd's quaternion, as there)."""
+
+from __future__ import annotations
+
+import math
+
+from ._common import all_finite, common, nan_where
+from .quaternions import _canonicalize, _normalize, _scaled, quat_canonical, quat_from_matrix
+
+_REGULAR, _AXIS_UNDEFINED, _HALF_TURN = 0, 1, 2
+
+
+def _unit_axis(xp, angle, axis):
+    """(r, ok) for r = axis/|axis|; a zero axis is valid only with θ = 0 (r = 0)."""
+    finite = all_finite(xp, axis, 1)
+    r, nonzero = _normalize(xp, xp.where(finite[..., None], axis, xp.ones_like(axis)))
+    ok = finite & (nonzero | (angle == 0))
+    return xp.where(nonzero[..., None], r, xp.zeros_like(r)), ok
+
+
+def matrix_from_axis_angle(angle, axis):
+    xp, (angle, axis) = common(angle, axis)
+    okt = xp.isfinite(angle)
+    angle = xp.where(okt, angle, xp.zeros_like(angle))
+    r, ok = _unit_axis(xp, angle, axis)
+    sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
+    C, s = 2.0 * sh * sh, 2.0 * sh * ch  # as half_angle_terms in axis_angle.hpp
+    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    xyC, xzC, yzC = x * y * C, x * z * C, y * z * C
+    rows = [
+        1.0 - (y * y + z * z) * C, xyC - z * s, xzC + y * s,
+        xyC + z * s, 1.0 - (x * x + z * z) * C, yzC - x * s,
+        xzC - y * s, yzC + x * s, 1.0 - (x * x + y * y) * C,
+    ]  # fmt: skip
+    R = xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
+    return nan_where(xp, okt & ok, R, 2)
+
+
+def axis_angle_apply(angle, axis, v):
+    xp, (angle, axis, v) = common(angle, axis, v)
+    okt, okv = xp.isfinite(angle), all_finite(xp, v, 1)
+    angle = xp.where(okt, angle, xp.zeros_like(angle))
+    v = xp.where(okv[..., None], v, xp.zeros_like(v))
+    r, ok = _unit_axis(xp, angle, axis)
+    sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
+    C, s = (2.0 * sh * sh)[..., None], (2.0 * sh * ch)[..., None]
+    rv = xp.sum(r * v, axis=-1)[..., None]
+    cross = xp.linalg.cross(r, v) if hasattr(xp, "linalg") else _cross(xp, r, v)
+    out = v + (cross * s + C * (r * rv - v))
+    return nan_where(xp, okt & okv & ok, out, 1)
+
+
+def _cross(xp, a, b):
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return xp.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def _angle_axis_of_unit_quat(xp, q):
+    e, n2, scale = _scaled(xp, q[..., 1:])
+    nonzero = n2 > 0
+    n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
+    theta = xp.where(nonzero, 2.0 * xp.atan2(n * scale, q[..., 0]), xp.zeros_like(n2))
+    r = xp.where(nonzero[..., None], e / n[..., None], xp.zeros_like(e))
+    return theta, r
+
+
+def axis_angle_from_matrix(R, tol):
+    xp, (R,) = common(R)
+    q = quat_from_matrix(R, tol)
+    ok = xp.isfinite(q[..., 0])
+    theta, r = _angle_axis_of_unit_quat(xp, xp.where(ok[..., None], q, xp.zeros_like(q) + 1.0))
+    return nan_where(xp, ok, theta, 0), nan_where(xp, ok, r, 1)
+
+
+def axis_angle_solutions(R, tol, eps):
+    xp, (R,) = common(R)
+    q = quat_from_matrix(R, tol)
+    ok = xp.isfinite(q[..., 0])
+    q = xp.where(ok[..., None], q, xp.zeros_like(q) + 1.0)
+    theta, r = _angle_axis_of_unit_quat(xp, q)
+    identity = theta == 0
+    half = (q[..., 0] <= 4.0 * eps) & ~identity
+    pi = xp.full_like(theta, math.pi)
+    angle = xp.stack([xp.where(half, pi, theta), xp.where(half, pi, -theta)], axis=-1)
+    axis = xp.stack([r, 0.0 - r], axis=-2)
+    zero = xp.zeros(theta.shape, dtype=xp.int8)
+    code = xp.where(identity, zero + _AXIS_UNDEFINED, xp.where(half, zero + _HALF_TURN, zero + _REGULAR))
+    status = xp.where(ok, code, zero)  # an invalid element's status is REGULAR, as in the kernels
+    return nan_where(xp, ok, angle, 1), nan_where(xp, ok, axis, 2), status
+
+
+def axis_angle_from_quat(q):
+    xp, (q,) = common(q)
+    u = quat_canonical(q)
+    ok = xp.isfinite(u[..., 0])
+    theta, r = _angle_axis_of_unit_quat(xp, xp.where(ok[..., None], u, xp.zeros_like(u) + 1.0))
+    return nan_where(xp, ok, theta, 0), nan_where(xp, ok, r, 1)
+
+
+def _rotvec_norm(xp, v):
+    """(|v| without overflow or underflow, v finite and its norm finite)."""
+    finite = all_finite(xp, v, 1)
+    v = xp.where(finite[..., None], v, xp.zeros_like(v))
+    _, n2, scale = _scaled(xp, v)
+    theta = xp.sqrt(n2) * scale
+    return v, theta, finite & xp.isfinite(theta)
+
+
+def matrix_from_rotvec(v):
+    xp, (v,) = common(v)
+    v, theta, ok = _rotvec_norm(xp, v)
+    theta = xp.where(ok, theta, xp.zeros_like(theta))
+    R = matrix_from_axis_angle(theta, v)
+    return nan_where(xp, ok, R, 2)
+
+
+def rotvec_from_matrix(R, tol):
+    theta, r = axis_angle_from_matrix(R, tol)
+    return theta[..., None] * r
+
+
+def quat_from_rotvec(v):
+    xp, (v,) = common(v)
+    v, theta, ok = _rotvec_norm(xp, v)
+    theta = xp.where(ok, theta, xp.zeros_like(theta))
+    r, nonzero = _normalize(xp, v)
+    h = 0.5 * theta
+    q = xp.concat([xp.cos(h)[..., None], xp.sin(h)[..., None] * r], axis=-1)
+    q = _canonicalize(xp, q)
+    identity = xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype)
+    q = xp.where(nonzero[..., None], q, identity)
+    return nan_where(xp, ok, q, 1)
+
+
+def rotvec_from_quat(q):
+    theta, r = axis_angle_from_quat(q)
+    return theta[..., None] * r

@@ -1,0 +1,368 @@
+"""Axis-angle and rotation vectors: the lecture's direct problem R(θ, r) and
+Rodrigues' formula, the inverse problem with its whole solution set, and the
+exponential and logarithm of SO(3) as rotation vectors.
+
+Conventions: the angle θ is positive counter-clockwise about the axis r
+(right-hand rule, the lecture's "observer with the head on the arrow"); axes
+of any finite non-zero length are normalised; a zero axis is accepted only with
+θ = 0.  Canonical answers have θ ∈ [0, π]; rotation vectors θ r have norm
+≤ π.  At the identity the axis is undefined and returned as the zero vector
+(so that ``matrix_from_axis_angle(0.0, [0, 0, 0])`` rebuilds it);
+:func:`axis_angle_solutions` reports it as ``Status.AXIS_UNDEFINED``.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from . import _dispatch, _errors, _xp
+from ._kernels import _gufuncs as _gu
+from .matrices import _tol
+
+__all__ = [
+    "AxisAngle",
+    "AxisAngleSolutions",
+    "matrix_from_axis_angle",
+    "axis_angle_apply",
+    "axis_angle_from_matrix",
+    "axis_angle_solutions",
+    "axis_angle_from_quat",
+    "matrix_from_rotvec",
+    "rotvec_from_matrix",
+    "quat_from_rotvec",
+    "rotvec_from_quat",
+]
+
+_call = _dispatch.call
+_Invalid = _dispatch.InvalidInput
+_xa = _xp.axis_angle
+_EPS = {"d": float(np.finfo(np.float64).eps), "f": float(np.finfo(np.float32).eps)}
+
+
+class AxisAngle(NamedTuple):
+    """The canonical answer of an inverse problem: ``angle`` (...) in [0, π]
+    and the unit ``axis`` (..., 3), the zero vector where θ = 0."""
+
+    angle: object
+    axis: object
+
+
+class AxisAngleSolutions(NamedTuple):
+    """Both solutions of the inverse problem and the status of each element:
+    ``angle`` (..., 2), ``axis`` (..., 2, 3), ``status`` (...) of
+    :class:`rigidkit.Status` codes (int8)."""
+
+    angle: object
+    axis: object
+    status: object
+
+
+def _eps(R):
+    dtype = getattr(R, "dtype", None)
+    char = getattr(dtype, "char", None)
+    if char is None and dtype is not None:
+        char = "f" if str(dtype).endswith(("float32", "float16")) else "d"
+    return _EPS.get({"e": "f"}.get(char, char), _EPS["d"])
+
+
+def _bad_axis_angle(func, angle, axis, *more):
+    _errors.raise_invalid(
+        func,
+        _errors.check_finite(func, "angle", angle, 0),
+        _errors.check_finite(func, "axis", axis, 1),
+        *more,
+        _errors.zero_axis(func, angle, axis),
+    )
+
+
+def matrix_from_axis_angle(angle, axis, /):
+    """The direct problem: R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ.
+
+    Signature: (),(3)->(3,3)
+
+    Accurate entry by entry near θ = 0: 1 − cos θ is computed as 2 sin²(θ/2),
+    so the off-diagonal entries keep full relative accuracy for any small θ.
+    Equivalent to the lecture's C R_z(θ) Cᵀ with C = [n s r].
+
+    Parameters
+    ----------
+    angle : array_like, shape (...)
+        θ in radians.
+    axis : array_like, shape (..., 3)
+        Any finite non-zero length (normalised); zero only with θ = 0.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> bool(np.allclose(rk.matrix_from_axis_angle(0.3, [0, 0, 2.0]), rk.rotz(0.3)))
+    True
+    """
+    try:
+        return _call(_gu.matrix_from_axis_angle, _xa.matrix_from_axis_angle, angle, axis)
+    except _Invalid:
+        _bad_axis_angle("matrix_from_axis_angle", angle, axis)
+
+
+def axis_angle_apply(angle, axis, v, /):
+    """Rotate vectors by θ about r with Rodrigues' formula,
+    v' = v cos θ + (r × v) sin θ + (1 − cos θ)(rᵀv) r, without forming R.
+
+    Signature: (),(3),(3)->(3)
+
+    Parameters
+    ----------
+    angle : array_like, shape (...)
+    axis : array_like, shape (..., 3)
+    v : array_like, shape (..., 3)
+        Batch shapes broadcast.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        R(θ, r) v.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> np.round(rk.axis_angle_apply(np.pi / 2, [0, 0, 1.0], [1.0, 0, 0]), 12) + 0.0
+    array([0., 1., 0.])
+    """
+    try:
+        return _call(_gu.axis_angle_apply, _xa.axis_angle_apply, angle, axis, v)
+    except _Invalid:
+        f = "axis_angle_apply"
+        _bad_axis_angle(f, angle, axis, _errors.check_finite(f, "v", v, 1))
+
+
+def axis_angle_from_matrix(R_AB, /, *, tol=None):
+    """The inverse problem, canonical answer: (θ, r) with θ ∈ [0, π].
+
+    Signature: (3,3),()->(),(3)
+
+    θ comes from an atan2 (never from arccos((tr R − 1)/2), which loses
+    accuracy as θ → 0); the axis from the skew part R − Rᵀ when tr R is the
+    largest pivot, otherwise from the largest column of the symmetric part
+    R + Rᵀ − (tr R − 1) I ∝ r rᵀ with the sign fixed by the skew part
+    (Shepperd's method, through the quaternion).  At the identity θ = 0 and
+    the axis is the zero vector.  For both solutions and the status, see
+    :func:`axis_angle_solutions`.
+
+    Parameters
+    ----------
+    R_AB : array_like, shape (..., 3, 3)
+        A rotation (:func:`is_rotation` with ``tol``).
+    tol : float, optional
+        Default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    AxisAngle
+        ``angle`` (...) in [0, π] and ``axis`` (..., 3), unit (zero at the
+        identity).  At θ = π the axis is the canonical one of ±r: its first
+        non-zero component is positive.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> angle, axis = rk.axis_angle_from_matrix(rk.rotz(-0.5))
+    >>> float(angle), axis
+    (0.5, array([ 0.,  0., -1.]))
+    """
+    tol = _tol(R_AB, tol)
+    try:
+        return AxisAngle(*_call(_gu.axis_angle_from_matrix, _xa.axis_angle_from_matrix, R_AB, tol))
+    except _Invalid:
+        f = "axis_angle_from_matrix"
+        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+
+
+def axis_angle_solutions(R_AB, /, *, tol=None):
+    """The whole solution set of the inverse problem, with a status per element.
+
+    Signature: (3,3),(),()->(2),(2,3),()
+
+    As the lecture derives it:
+
+    - regular case (``Status.REGULAR``): (θ, r) and (−θ, −r), θ ∈ (0, π);
+    - θ = π (``Status.HALF_TURN``): (π, r) and (π, −r), the relative signs of
+      r's components fixed by the off-diagonal products
+      (r_x r_y = R₁₂/2, ...) and exact zeros of r kept exact.  Declared when
+      cos(θ/2) ≤ 4 eps of the dtype (θ ≥ π − 8 eps), the distance from π at
+      which a rounded matrix cannot tell θ from π;
+    - θ = 0 (``Status.AXIS_UNDEFINED``): no solution for r; both angles 0 and
+      both axes the zero vector.  Exact: a rotation with a non-zero skew part,
+      however small, has its axis to full relative accuracy.
+
+    Parameters
+    ----------
+    R_AB : array_like, shape (..., 3, 3)
+    tol : float, optional
+        Orthonormality tolerance, default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    AxisAngleSolutions
+        ``angle`` (..., 2), ``axis`` (..., 2, 3), ``status`` (...) int8.
+
+    Examples
+    --------
+    The lecture's homework:
+
+    >>> import numpy as np, rigidkit as rk
+    >>> s = np.sqrt(0.5)
+    >>> sol = rk.axis_angle_solutions([[-1, 0, 0], [0, -s, -s], [0, -s, s]])
+    >>> sol.angle, rk.Status(sol.status).name
+    (array([3.14159265, 3.14159265]), 'HALF_TURN')
+    >>> sol.axis
+    array([[ 0.        ,  0.38268343, -0.92387953],
+           [ 0.        , -0.38268343,  0.92387953]])
+    """
+    tol = _tol(R_AB, tol)
+    try:
+        return AxisAngleSolutions(*_call(_gu.axis_angle_solutions, _xa.axis_angle_solutions, R_AB, tol, _eps(R_AB)))
+    except _Invalid:
+        f = "axis_angle_solutions"
+        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+
+
+def axis_angle_from_quat(q_AB, /):
+    """Canonical (θ, r) of a quaternion: θ = 2 atan2(|ε|, η) ∈ [0, π] for the
+    canonical sign of q (η ≥ 0), r = ε/|ε|; the zero axis at the identity.
+
+    Signature: (4)->(),(3)
+
+    Parameters
+    ----------
+    q_AB : array_like, shape (..., 4)
+        (w, x, y, z), any finite non-zero norm.
+
+    Returns
+    -------
+    AxisAngle
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> angle, axis = rk.axis_angle_from_quat([0.0, 0.0, -1.0, 0.0])   # a half turn about ∓y
+    >>> float(angle) == np.pi, axis
+    (True, array([0., 1., 0.]))
+    """
+    try:
+        return AxisAngle(*_call(_gu.axis_angle_from_quat, _xa.axis_angle_from_quat, q_AB))
+    except _Invalid:
+        f = "axis_angle_from_quat"
+        _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))
+
+
+def matrix_from_rotvec(rotvec, /):
+    """The exponential map of SO(3): the rotation by θ = |v| about v/|v|.
+
+    Signature: (3)->(3,3)
+
+    |v| is formed without overflow or underflow: norms of 1e-300 keep full
+    relative accuracy, and a norm of 1e160 is a valid rotation.
+
+    Parameters
+    ----------
+    rotvec : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> bool(np.allclose(rk.matrix_from_rotvec([0, 0.3, 0]), rk.roty(0.3)))
+    True
+    """
+    try:
+        return _call(_gu.matrix_from_rotvec, _xa.matrix_from_rotvec, rotvec)
+    except _Invalid:
+        f = "matrix_from_rotvec"
+        _errors.raise_invalid(
+            f, _errors.check_finite(f, "rotvec", rotvec, 1), ValueError(f"{f}: the norm of rotvec overflows")
+        )
+
+
+def rotvec_from_matrix(R_AB, /, *, tol=None):
+    """The logarithm of SO(3): the canonical rotation vector θ r, θ ∈ [0, π].
+
+    Signature: (3,3),()->(3)
+
+    Parameters
+    ----------
+    R_AB : array_like, shape (..., 3, 3)
+    tol : float, optional
+        Orthonormality tolerance, default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Norm ≤ π; the zero vector at the identity; at θ = π the canonical one
+        of ±π r (first non-zero component positive).
+    """
+    tol = _tol(R_AB, tol)
+    try:
+        return _call(_gu.rotvec_from_matrix, _xa.rotvec_from_matrix, R_AB, tol)
+    except _Invalid:
+        f = "rotvec_from_matrix"
+        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+
+
+def quat_from_rotvec(rotvec, /):
+    """Canonical quaternion {cos(θ/2), sin(θ/2) v/θ} of a rotation vector, θ = |v|.
+
+    Signature: (3)->(4)
+
+    Parameters
+    ----------
+    rotvec : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        (w, x, y, z), w ≥ 0.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.quat_from_rotvec([1e-300, 0.0, 0.0])
+    array([1.e+000, 5.e-301, 0.e+000, 0.e+000])
+    """
+    try:
+        return _call(_gu.quat_from_rotvec, _xa.quat_from_rotvec, rotvec)
+    except _Invalid:
+        f = "quat_from_rotvec"
+        _errors.raise_invalid(
+            f, _errors.check_finite(f, "rotvec", rotvec, 1), ValueError(f"{f}: the norm of rotvec overflows")
+        )
+
+
+def rotvec_from_quat(q_AB, /):
+    """Canonical rotation vector (norm ≤ π) of a quaternion.
+
+    Signature: (4)->(3)
+
+    Parameters
+    ----------
+    q_AB : array_like, shape (..., 4)
+        (w, x, y, z), any finite non-zero norm.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        θ r with θ = 2 atan2(|ε|, |η|); ≈ 2ε with full relative accuracy for
+        tiny rotations.
+    """
+    try:
+        return _call(_gu.rotvec_from_quat, _xa.rotvec_from_quat, q_AB)
+    except _Invalid:
+        f = "rotvec_from_quat"
+        _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))
