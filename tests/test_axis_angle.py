@@ -249,3 +249,22 @@ def test_bad_input():
         rk.rotvec_from_quat([0.0, 0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="overflow"):
         rk.matrix_from_rotvec([1.5e308, 1.5e308, 0.0])
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_axis_angle_apply_oracle(dtype):
+    # Rodrigues' formula against the exact R(θ, r) v, relative to |v|.
+    rng = np.random.default_rng(17)
+    theta = np.array([t for t, _ in GRID], dtype=dtype)
+    axis = np.array([a for _, a in GRID], dtype=dtype)
+    v = (rng.standard_normal((len(GRID), 3)) * 10.0 ** rng.integers(-3, 4, (len(GRID), 1))).astype(dtype)
+    out = rk.axis_angle_apply(theta, axis, v)
+    eps = mp.mpf(EPS[dtype])
+    worst = 0.0
+    for i in range(len(GRID)):
+        R, _ = oracle.matrix_from_axis_angle(theta[i], axis[i])
+        vv = [mp.mpf(float(c)) for c in v[i]]
+        ref = [sum(R[j][k] * vv[k] for k in range(3)) for j in range(3)]
+        n = mp.sqrt(sum(c * c for c in vv))
+        worst = max(worst, float(max(abs(mp.mpf(float(out[i, j])) - ref[j]) for j in range(3)) / (n * eps)))
+    assert worst <= oracle.BUDGET["axis_angle_apply"], worst

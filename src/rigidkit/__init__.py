@@ -1,8 +1,10 @@
 """rigidkit: the position and orientation of rigid bodies.
 
-Rotation matrices, unit quaternions and the change of coordinates between
+Rotation matrices, unit quaternions, axis-angle and rotation vectors,
+cylindrical and spherical coordinates, and the change of coordinates between
 frames, as NumPy gufuncs that broadcast over any batch shape, keep float32 and
-float64, and report bad input instead of returning garbage.  Conventions are
+float64, report singular cases with a per-element Status, and reject bad input
+instead of returning garbage.  Conventions are
 in ``docs/conventions.md``: matrices act on column vectors, ``R_AB`` is the
 orientation of frame B in frame A, quaternions are Hamilton and scalar-first
 (w, x, y, z).
