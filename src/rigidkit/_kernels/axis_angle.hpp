@@ -87,18 +87,15 @@ inline T norm3(const T v[3], T u[3]) noexcept {
 /// so θ keeps full relative accuracy however small it is; θ near π has the
 /// absolute accuracy of w.  At ε = 0 (the identity) θ = 0 and r = 0: the axis
 /// is undefined.
-template <class T>
-inline void angle_axis_of_unit_quat(const T q[4], T& theta, T r[3]) noexcept {
-  T e[3], scale;
-  const T n2 = safe_norm2(q + 1, 3, e, scale);  // |ε|² of ε/scale
-  if (n2 == T(0)) {
-    theta = T(0);
-    r[0] = r[1] = r[2] = T(0);
-    return;
-  }
-  const T n = std::sqrt(n2);
-  theta = T(2) * std::atan2(n * scale, q[0]);
-  for (int i = 0; i < 3; ++i) r[i] = e[i] / n;
+template <class V>
+RK_INLINE void angle_axis_of_unit_quat(const V q[4], V& theta, V r[3]) noexcept {
+  V e[3], scale;
+  const V n2 = safe_norm2(q + 1, 3, e, scale);  // |ε|² of ε/scale
+  const Mask<V> nonzero = n2 > 0.0;
+  const V n = vsqrt(select(nonzero, n2, splat<V>(1.0)));
+  theta = 2.0 * vatan2_q1(select(nonzero, n * scale, splat<V>(0.0)), q[0]);
+  const V inv = 1.0 / n;
+  for (int i = 0; i < 3; ++i) r[i] = select(nonzero, e[i] * inv, splat<V>(0.0));
 }
 
 /// (θ, r) of a rotation matrix, canonical: θ ∈ [0, π].  This is the lecture's
@@ -107,15 +104,14 @@ inline void angle_axis_of_unit_quat(const T q[4], T& theta, T r[3]) noexcept {
 /// is 2 sin θ S(r); otherwise from a column of the symmetric part
 /// R + Rᵀ − (tr R − 1) I = 2(1 − cos θ) r rᵀ, its largest, with the sign fixed
 /// by the skew part; then θ = 2 atan2(|ε|, η), never arccos((tr R − 1)/2).
-template <class T>
-inline bool axis_angle_from_matrix(const T R[9], T tol, T& theta, T r[3]) noexcept {
-  T q[4];
-  if (!quat_from_matrix(R, tol, q)) return false;
+template <class V>
+RK_INLINE Mask<V> axis_angle_from_matrix(const V R[9], V tol, V& theta, V r[3]) noexcept {
+  V q[4];
+  const Mask<V> ok = quat_from_matrix(R, tol, q);
   angle_axis_of_unit_quat(q, theta, r);
-  return true;
+  return ok;
 }
 
-/// Status codes written as reals into a status output (see Core::status).
 /// Codes of rigidkit.Status, written as reals into a status output (Core::status).
 inline constexpr int kRegular = 0, kAxisUndefined = 1, kHalfTurn = 2;
 
@@ -153,12 +149,13 @@ inline bool axis_angle_solutions(const T R[9], T tol, T eps, T angle[2], T axis[
 }
 
 /// (θ, r) ∈ [0, π] × S² of a quaternion (any finite non-zero norm).
-template <class T>
-inline bool axis_angle_from_quat(const T q_in[4], T& theta, T r[3]) noexcept {
-  T q[4];
-  if (!quat_canonical(q_in, q)) return false;
+template <class V>
+RK_INLINE Mask<V> axis_angle_from_quat(const V q_in[4], V& theta, V r[3]) noexcept {
+  V q[4];
+  const Mask<V> ok = mand(all_finite(q_in, 4), normalize(q_in, 4, q));
+  canonicalize_quat(q);
   angle_axis_of_unit_quat(q, theta, r);
-  return true;
+  return ok;
 }
 
 /// exp of so(3): R(|v|, v/|v|).  The norm is formed without overflow or
@@ -180,12 +177,12 @@ RK_INLINE Mask<V> matrix_from_rotvec(const V v[3], V R[9]) noexcept {
 }
 
 /// log of SO(3), canonical: θ r with θ ∈ [0, π] (the zero vector at the identity).
-template <class T>
-inline bool rotvec_from_matrix(const T R[9], T tol, T v[3]) noexcept {
-  T theta, r[3];
-  if (!axis_angle_from_matrix(R, tol, theta, r)) return false;
+template <class V>
+RK_INLINE Mask<V> rotvec_from_matrix(const V R[9], V tol, V v[3]) noexcept {
+  V theta, r[3];
+  const Mask<V> ok = axis_angle_from_matrix(R, tol, theta, r);
   for (int i = 0; i < 3; ++i) v[i] = theta * r[i];
-  return true;
+  return ok;
 }
 
 /// Canonical quaternion of the rotation vector v: {cos(θ/2), sin(θ/2) v/θ}.
@@ -211,12 +208,12 @@ inline bool quat_from_rotvec(const T v[3], T q[4]) noexcept {
 
 /// Canonical rotation vector (|v| ≤ π) of a quaternion: θ r from
 /// axis_angle_from_quat.  For tiny θ, v ≈ 2ε with full relative accuracy.
-template <class T>
-inline bool rotvec_from_quat(const T q[4], T v[3]) noexcept {
-  T theta, r[3];
-  if (!axis_angle_from_quat(q, theta, r)) return false;
+template <class V>
+RK_INLINE Mask<V> rotvec_from_quat(const V q[4], V v[3]) noexcept {
+  V theta, r[3];
+  const Mask<V> ok = axis_angle_from_quat(q, theta, r);
   for (int i = 0; i < 3; ++i) v[i] = theta * r[i];
-  return true;
+  return ok;
 }
 
 }  // namespace rigidkit

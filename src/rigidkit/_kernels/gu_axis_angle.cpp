@@ -23,8 +23,9 @@ struct AxisAngleApply {
 struct AxisAngleFromMatrix {
   static constexpr int nin = 2, nout = 2;
   static constexpr Core core[4] = {{3, 3}, {}, {}, {3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept {
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
     return axis_angle_from_matrix(in[0], in[1][0], out[0][0], out[1]);
   }
 };
@@ -41,8 +42,11 @@ struct AxisAngleSolutions {
 struct AxisAngleFromQuat {
   static constexpr int nin = 1, nout = 2;
   static constexpr Core core[3] = {{4}, {}, {3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return axis_angle_from_quat(in[0], out[0][0], out[1]); }
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    return axis_angle_from_quat(in[0], out[0][0], out[1]);
+  }
 };
 
 struct MatrixFromRotvec {
@@ -56,8 +60,11 @@ struct MatrixFromRotvec {
 struct RotvecFromMatrix {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{3, 3}, {}, {3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return rotvec_from_matrix(in[0], in[1][0], out[0]); }
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    return rotvec_from_matrix(in[0], in[1][0], out[0]);
+  }
 };
 
 struct QuatFromRotvec {
@@ -70,8 +77,11 @@ struct QuatFromRotvec {
 struct RotvecFromQuat {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{4}, {3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return rotvec_from_quat(in[0], out[0]); }
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    return rotvec_from_quat(in[0], out[0]);
+  }
 };
 
 const GufuncDef rows[] = {

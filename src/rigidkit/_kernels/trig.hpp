@@ -92,4 +92,44 @@ RK_INLINE void vsincos(V x, V& s, V& c) noexcept {
   }
 }
 
+
+namespace trig_detail {
+// atan on [0, ∞) after fdlibm's s_atan.c: reduce t to |x| ≤ 7/16 around
+// atan(0.5), atan(1), atan(1.5) or π/2 (hi + lo parts), then an odd minimax
+// polynomial of degree 23; within about 1 ulp.
+inline constexpr double kAtanHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01,
+                                      9.82793723247329054082e-01, 1.57079632679489655800e+00};
+inline constexpr double kAtanLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17,
+                                      1.39033110312309984516e-17, 6.12323399573676603587e-17};
+inline constexpr double aT[11] = {3.33333333333329318027e-01,  -1.99999999998764832476e-01,
+                                  1.42857142725034663711e-01,  -1.11111104054623557880e-01,
+                                  9.09088713343650656196e-02,  -7.69187620504482999495e-02,
+                                  6.66107313738753120669e-02,  -5.83357013379057348645e-02,
+                                  4.97687799461593236017e-02,  -3.65315727442169155270e-02,
+                                  1.62858201153657823623e-02};
+}  // namespace trig_detail
+
+/// atan2(y, x) for y ≥ 0, x ≥ 0 (not both 0), the first quadrant, which is all
+/// the angle of a canonical quaternion needs: θ/2 = atan2(|ε|, η).  The ratio
+/// t = y/x is reduced as in fdlibm's atan with a single division; x = 0 gives
+/// π/2 (through t = y/tiny, far beyond the last breakpoint).
+template <class V>
+RK_INLINE V vatan2_q1(V y, V x) noexcept {
+  using namespace trig_detail;
+  const V t = y / vmax(x, splat<V>(0x1p-1000));
+  const Mask<V> r0 = t < 0.4375, r1 = t < 0.6875, r2 = t < 1.1875, r3 = t < 2.4375;
+  // id = −1 (none), 0, 1, 2, 3: xr = (2t − 1)/(2 + t), (t − 1)/(t + 1), (t − 1.5)/(1 + 1.5t), −1/t
+  const V num = select(r0, t, select(r1, 2.0 * t - 1.0, select(r2, t - 1.0, select(r3, t - 1.5, splat<V>(-1.0)))));
+  const V den = select(r0, splat<V>(1.0), select(r1, 2.0 + t, select(r2, t + 1.0, select(r3, 1.0 + 1.5 * t, t))));
+  const V xr = num / den;
+  const V z = xr * xr, w = z * z;
+  const V s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
+  const V s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
+  const V small = xr - xr * (s1 + s2);
+  const V hi = select(r1, splat<V>(kAtanHi[0]), select(r2, splat<V>(kAtanHi[1]), select(r3, splat<V>(kAtanHi[2]), splat<V>(kAtanHi[3]))));
+  const V lo = select(r1, splat<V>(kAtanLo[0]), select(r2, splat<V>(kAtanLo[1]), select(r3, splat<V>(kAtanLo[2]), splat<V>(kAtanLo[3]))));
+  const V reduced = hi - ((xr * (s1 + s2) - lo) - xr);
+  return select(r0, small, reduced);
+}
+
 }  // namespace rigidkit
