@@ -230,3 +230,51 @@ def scaled_err_eps(got, ref, scale, dtype):
     eps = mp.mpf(float(np.finfo(dtype).eps))
     scale = max(_mpf(scale), _mpf(np.finfo(dtype).tiny))
     return float(max(abs(_mpf(g) - r) for g, r in zip(np.ravel(got), ref)) / scale / eps)
+
+
+# -- Euler angles -----------------------------------------------------------------
+
+BUDGET.update(
+    {
+        "matrix_from_euler": 4,  # absolute error of the entries
+        "euler_middle_angle": 4,  # absolute error of β, radians, against the nearest rotation's
+    }
+)
+
+
+def _elementary(axis, t):
+    c, s = mp.cos(t), mp.sin(t)
+    M = mp.eye(3)
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    M[i, i] = c
+    M[j, j] = c
+    M[i, j] = -s
+    M[j, i] = s
+    return M
+
+
+def matrix_from_euler(angles, seq, degrees=False):
+    """Exact R of Euler angles (scipy's reading of ``seq``), row-major 3x3 list."""
+    ax = ["xyz".index(ch) for ch in seq.lower()]
+    t = [_angle_mp(a, degrees) for a in angles]
+    if seq.islower():
+        M = _elementary(ax[2], t[2]) * _elementary(ax[1], t[1]) * _elementary(ax[0], t[0])
+    else:
+        M = _elementary(ax[0], t[0]) * _elementary(ax[1], t[1]) * _elementary(ax[2], t[2])
+    return [[M[i, j] for j in range(3)] for i in range(3)]
+
+
+def euler_middle_angle(q, seq):
+    """Exact middle angle of the rotation of the unit quaternion q: β ∈
+    [−π/2, π/2] (Tait–Bryan, sin β = ε R_ik of the intrinsic product
+    R_i R_j R_k) or [0, π] (proper, cos β = R_ii)."""
+    R = matrix_from_quat(q)
+    ax = ["xyz".index(ch) for ch in seq.lower()]
+    if seq.islower():
+        ax = ax[::-1]
+    i, j, k = ax
+    if i == k:
+        m = 3 - i - j
+        return mp.atan2(mp.sqrt(R[i][j] ** 2 + R[i][m] ** 2), R[i][i])
+    eps = 1 if (j - i) % 3 == 1 else -1
+    return mp.atan2(eps * R[i][k], mp.sqrt(R[i][i] ** 2 + R[i][j] ** 2))

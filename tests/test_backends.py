@@ -25,7 +25,7 @@ from rigidkit import _xp
 from rigidkit._kernels import _gufuncs as gu
 from strategies import point_regimes
 
-xpm, xpq, xpc, xpa = _xp.matrices, _xp.quaternions, _xp.coordinates, _xp.axis_angle
+xpm, xpq, xpc, xpa, xpe = _xp.matrices, _xp.quaternions, _xp.coordinates, _xp.axis_angle, _xp.euler
 FLOATS = [np.float32, np.float64]
 CORE = {"angle": (), "deg": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,), "cyl": (3,), "sph": (3,)}
 
@@ -276,6 +276,43 @@ def _axis_angle_vec(rng, dtype):
     return a, ax, vectors(rng, dtype, len(a))
 
 
+def euler_angles(rng, dtype, n=300):
+    """Random angles, the locks (±π/2 and 0, π) and, in float64, multiples of
+    π/2 for every angle.  Not near (but off) a lock: there the first/third
+    split is conditioned as 1/(distance from the lock), and two correct
+    implementations differ by that much (the rebuilt matrices agree; see
+    test_euler.py).  Not multiples of π/2 in float32: their angles sit on the
+    ±π cut, which rounding decides differently in the two."""
+    a = rng.uniform(-4, 4, (n, 3))
+    a[:40, 1] = np.repeat([_PI / 2, -_PI / 2, 0.0, _PI, 3 * _PI / 4], 8)
+    if dtype == np.float64:
+        a[40:60] = rng.integers(-4, 5, (20, 3)) * (_PI / 2)
+    return a.astype(dtype)
+
+
+def euler_degrees(rng, dtype, n=300):
+    a = rng.uniform(-400, 400, (n, 3))
+    if dtype == np.float64:  # (in float32 exact half turns sit on the canonical-sign cut w = 0)
+        a[:60] = rng.integers(-8, 9, (60, 3)) * 45.0
+    return a.astype(dtype)
+
+
+def euler_rotations(rng, dtype, code):
+    """Rotations of Euler angles for sequence ``code``, as the kernels build
+    them: exact locks and well-conditioned ones (the middle angle at least
+    0.4 from a lock: the angles' condition number, 1/(distance), is then at
+    most 2.6, so the two implementations' few-eps quaternions give angles
+    within the budget)."""
+    a = euler_angles(rng, np.float64)
+    proper = int(code) % 27 // 9 == int(code) % 3
+    mid = rng.uniform(0.4, _PI - 0.4, len(a)) - (0.0 if proper else _PI / 2)
+    a[60:, 1] = mid[60:]
+    return gu.matrix_from_euler(a, code).astype(dtype)
+
+
+_ZYX, _xyz, _ZXZ, _yzy = 9 * 2 + 3 * 1 + 0.0, 0 + 3 * 1 + 2 + 27.0, 9 * 2 + 0 + 2.0, 9 + 3 * 2 + 1 + 27.0
+
+
 PARITY = {
     "rotx": (lambda a: xpm.elementary(a, "x"), lambda r, d: (angles(r, d),), 2),
     "roty": (lambda a: xpm.elementary(a, "y"), lambda r, d: (angles(r, d),), 2),
@@ -319,6 +356,21 @@ PARITY = {
     "rotvec_from_matrix": (xpa.rotvec_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 1),
     "quat_from_rotvec": (xpa.quat_from_rotvec, lambda r, d: (rotvecs(r, d),), 1),
     "rotvec_from_quat": (xpa.rotvec_from_quat, lambda r, d: (quats(r, d),), 1),
+    "matrix_from_euler": (xpe.matrix_from_euler, lambda r, d: (euler_angles(r, d), _xyz), 2),
+    "matrix_from_euler_deg": (xpe.matrix_from_euler_deg, lambda r, d: (euler_degrees(r, d), _ZXZ), 2),
+    "quat_from_euler": (xpe.quat_from_euler, lambda r, d: (euler_angles(r, d), _ZYX), 1),
+    "quat_from_euler_deg": (xpe.quat_from_euler_deg, lambda r, d: (euler_degrees(r, d), _yzy), 1),
+    "euler_from_matrix": (
+        xpe.euler_from_matrix, lambda r, d: (euler_rotations(r, d, _ZYX), _ZYX, rk.rotation_tolerance(d)), 1
+    ),
+    "euler_from_matrix_deg": (
+        xpe.euler_from_matrix_deg, lambda r, d: (euler_rotations(r, d, _yzy), _yzy, rk.rotation_tolerance(d)), 1
+    ),
+    "euler_from_quat": (xpe.euler_from_quat, lambda r, d: (quats(r, d), _xyz), 1),
+    "euler_from_quat_deg": (xpe.euler_from_quat_deg, lambda r, d: (quats(r, d), _ZXZ), 1),
+    "euler_solutions": (
+        xpe.euler_solutions, lambda r, d: (euler_rotations(r, d, _ZXZ), _ZXZ, rk.rotation_tolerance(d)), (2, 0)
+    ),
 }
 
 
@@ -331,7 +383,7 @@ def test_xp_has_the_gufunc_names_and_arguments(name):
     """Same function name in _xp, taking the gufunc's inputs positionally.
     (The elementary rotations are one _xp function, ``elementary(angle, axis, degrees)``.)"""
     uf = getattr(gu, name)
-    fn = getattr(xpm, name, None) or getattr(xpq, name, None) or getattr(xpc, name, None) or getattr(xpa, name)
+    fn = next(getattr(m, name) for m in (xpm, xpq, xpc, xpa, xpe) if hasattr(m, name))
     assert fn is PARITY[name][0]
     params = [
         p for p in inspect.signature(fn).parameters.values() if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
@@ -390,6 +442,11 @@ _PARITY_KINDS = {
     "axis_angle_from_matrix": ("rot", None), "axis_angle_solutions": ("rot", None, None),
     "axis_angle_from_quat": ("quat",), "matrix_from_rotvec": ("vec",), "rotvec_from_matrix": ("rot", None),
     "quat_from_rotvec": ("vec",), "rotvec_from_quat": ("quat",),
+    "matrix_from_euler": ("vec", None), "matrix_from_euler_deg": ("vec", None),
+    "quat_from_euler": ("vec", None), "quat_from_euler_deg": ("vec", None),
+    "euler_from_matrix": ("rot", None, None), "euler_from_matrix_deg": ("rot", None, None),
+    "euler_from_quat": ("quat", None), "euler_from_quat_deg": ("quat", None),
+    "euler_solutions": ("rot", None, None),
 }  # fmt: skip
 
 
@@ -543,6 +600,15 @@ PUBLIC_GUFUNC = [
     Public("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",), 1),
     Public("quat_from_rotvec", rk.quat_from_rotvec, ("vec",), 1),
     Public("rotvec_from_quat", rk.rotvec_from_quat, ("quat",), 1),
+    Public("matrix_from_euler", lambda a: rk.matrix_from_euler(a, "ZYX"), ("vec",), 2),
+    Public("matrix_from_euler_deg", lambda a: rk.matrix_from_euler(a, "xzx", degrees=True), ("vec",), 2),
+    Public("quat_from_euler", lambda a: rk.quat_from_euler(a, "yzx"), ("vec",), 1),
+    Public("quat_from_euler_deg", lambda a: rk.quat_from_euler(a, "ZYZ", degrees=True), ("vec",), 1),
+    Public("euler_from_matrix", lambda R: rk.euler_from_matrix(R, "XYZ"), ("rot",), 1),
+    Public("euler_from_matrix_deg", lambda R: rk.euler_from_matrix(R, "zyz", degrees=True), ("rot",), 1),
+    Public("euler_from_quat", lambda q: rk.euler_from_quat(q, "zxy"), ("quat",), 1),
+    Public("euler_from_quat_deg", lambda q: rk.euler_from_quat(q, "YXY", degrees=True), ("quat",), 1),
+    Public("euler_solutions.angles", lambda R: rk.euler_solutions(R, "ZYX").angles, ("rot",), 2),
 ]
 PUBLIC_OTHER = [  # public functions without a kernel of their own
     Public("project_to_rotation", rk.project_to_rotation, ("mat",), 2),

@@ -178,7 +178,7 @@ CASES = [
 
 
 # Core ranks of the outputs of the multi-output functions.
-_core_ndims = {"axis_angle_from_matrix": (0, 1), "axis_angle_from_quat": (0, 1), "axis_angle_solutions": (1, 2, 0)}
+_core_ndims = {"axis_angle_from_matrix": (0, 1), "axis_angle_from_quat": (0, 1), "axis_angle_solutions": (1, 2, 0), "euler_solutions": (2, 0)}
 
 
 def _joined(func):
@@ -213,9 +213,33 @@ CASES += [
     Case("quat_from_rotvec", rk.quat_from_rotvec, ("vec",), (4,), ("quat_from_rotvec",)),
     Case("rotvec_from_quat", rk.rotvec_from_quat, ("quat",), (3,), ("rotvec_from_quat",)),
 ]
+
+def _seq(func, seq, **kw):
+    """A public Euler function with its sequence fixed (keeps the docstring)."""
+
+    def f(*args, **more):
+        return func(*args, seq, **kw, **more)
+
+    f.__doc__, f.__name__ = func.__doc__, func.__name__
+    return f
+
+
+CASES += [
+    Case(f"matrix_from_euler_{s}", _seq(rk.matrix_from_euler, s), ("vec",), (3, 3), ("matrix_from_euler",))
+    for s in ("ZYX", "xyz", "zxz")
+] + [
+    Case("matrix_from_euler_deg", _seq(rk.matrix_from_euler, "ZYZ", degrees=True), ("vec",), (3, 3), ("matrix_from_euler_deg",)),
+    Case("quat_from_euler", _seq(rk.quat_from_euler, "yxz"), ("vec",), (4,), ("quat_from_euler",)),
+    Case("quat_from_euler_deg", _seq(rk.quat_from_euler, "XZX", degrees=True), ("vec",), (4,), ("quat_from_euler_deg",)),
+    Case("euler_from_matrix", _seq(rk.euler_from_matrix, "ZYX"), ("rot",), (3,), ("euler_from_matrix",)),
+    Case("euler_from_matrix_deg", _seq(rk.euler_from_matrix, "zxz", degrees=True), ("rot",), (3,), ("euler_from_matrix_deg",)),
+    Case("euler_from_quat", _seq(rk.euler_from_quat, "XYZ"), ("quat",), (3,), ("euler_from_quat",)),
+    Case("euler_from_quat_deg", _seq(rk.euler_from_quat, "yzy", degrees=True), ("quat",), (3,), ("euler_from_quat_deg",)),
+    Case("euler_solutions", _joined(_seq(rk.euler_solutions, "ZXZ")), ("rot",), (7,), ("euler_solutions",)),
+]
 BINARY = [c for c in CASES if len(c.kinds) == 2]
 # The functions that require a rotation and take its tolerance as ``tol``.
-TAKES_TOL = {"quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix"}
+TAKES_TOL = {"quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix", "euler_from_matrix", "euler_from_matrix_deg", "euler_solutions"}
 FLOATS = [np.float32, np.float64]
 
 

@@ -1,6 +1,7 @@
 """rigidkit: the position and orientation of rigid bodies.
 
-Rotation matrices, unit quaternions, axis-angle and rotation vectors,
+Rotation matrices, unit quaternions, axis-angle and rotation vectors, Euler
+angles in all 24 conventions,
 cylindrical and spherical coordinates, and the change of coordinates between
 frames, as NumPy gufuncs that broadcast over any batch shape, keep float32 and
 float64, report singular cases with a per-element Status, and reject bad input
@@ -30,6 +31,14 @@ from .coordinates import (
     cartesian_from_spherical,
     cylindrical_from_cartesian,
     spherical_from_cartesian,
+)
+from .euler import (
+    EulerSolutions,
+    euler_from_matrix,
+    euler_from_quat,
+    euler_solutions,
+    matrix_from_euler,
+    quat_from_euler,
 )
 from .matrices import (
     chain_apply,
@@ -103,6 +112,12 @@ __all__ = [
     "quat_inv",
     "quat_mul",
     "quat_normalize",
+    "EulerSolutions",
+    "matrix_from_euler",
+    "quat_from_euler",
+    "euler_from_matrix",
+    "euler_from_quat",
+    "euler_solutions",
     "Coordinates",
     "cylindrical_from_cartesian",
     "cartesian_from_cylindrical",

@@ -8,6 +8,7 @@ extern const GufuncTable matrix_table;
 extern const GufuncTable quat_table;
 extern const GufuncTable axis_angle_table;
 extern const GufuncTable coords_table;
+extern const GufuncTable euler_table;
 }  // namespace rigidkit
 
 namespace {
@@ -19,6 +20,7 @@ const GufuncTable* const tables[] = {
     &rigidkit::quat_table,
     &rigidkit::axis_angle_table,
     &rigidkit::coords_table,
+    &rigidkit::euler_table,
 };
 
 // No loop takes extra data.

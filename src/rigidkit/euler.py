@@ -1,0 +1,297 @@
+"""Euler and roll-pitch-yaw angles: all 24 conventions, the direct problem
+(angles → matrix or quaternion) and the inverse problem with its whole
+solution set and a per-element status.
+
+Conventions (as scipy's ``Rotation.from_euler``): ``seq`` is three letters
+from x, y, z with no axis repeated consecutively, the 6 Tait–Bryan sequences
+(xyz, xzy, yxz, yzx, zxy, zyx) and the 6 proper Euler sequences (xyx, xzx,
+yxy, yzy, zxz, zyz).  Uppercase is intrinsic (rotating axes): ``"ZYX"`` with
+angles (α, β, γ) is R_z(α) R_y(β) R_x(γ), first about z, then about the new
+y, then about the newest x.  Lowercase is extrinsic (fixed axes): ``"xyz"``
+with (α, β, γ) is R_z(γ) R_y(β) R_x(α), first about the fixed x, then the
+fixed y, then the fixed z; it is the same rotation as ``"ZYX"`` with
+(γ, β, α).  Roll-pitch-yaw (roll φ about x, pitch θ about y, yaw ψ about z)
+is ``"ZYX"`` with (ψ, θ, φ), or ``"xyz"`` with (φ, θ, ψ).  Angles are in
+radians unless ``degrees=True``.
+
+Canonical answers of the inverse problem: the middle angle in [−π/2, π/2]
+for Tait–Bryan sequences and in [0, π] for proper Euler sequences; the first
+and third angles in (−π, π] (degrees: [−90, 90], [0, 180], (−180, 180]).
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import NamedTuple
+
+from . import _dispatch, _errors, _xp
+from ._kernels import _gufuncs as _gu
+from .matrices import _tol
+
+__all__ = [
+    "EulerSolutions",
+    "matrix_from_euler",
+    "quat_from_euler",
+    "euler_from_matrix",
+    "euler_from_quat",
+    "euler_solutions",
+]
+
+_call = _dispatch.call
+_Invalid = _dispatch.InvalidInput
+_xe = _xp.euler
+
+# The code of each of the 24 sequences (see _kernels/euler.hpp):
+# 9·a0 + 3·a1 + a2 for the axes as written, plus 27 if extrinsic.
+_SEQ_CODES = {}
+for _axes in itertools.product(range(3), repeat=3):
+    if _axes[0] != _axes[1] and _axes[1] != _axes[2]:
+        _letters = "".join("xyz"[a] for a in _axes)
+        _code = 9 * _axes[0] + 3 * _axes[1] + _axes[2]
+        _SEQ_CODES[_letters.upper()] = float(_code)
+        _SEQ_CODES[_letters] = float(_code + 27)
+del _axes, _letters, _code
+
+
+def _seq_code(func, seq):
+    code = _SEQ_CODES.get(seq) if isinstance(seq, str) else None
+    if code is None:
+        raise ValueError(
+            f"{func}: seq must be three letters from x, y, z with no axis repeated consecutively, "
+            "all uppercase (intrinsic, rotating axes, e.g. 'ZYX') or all lowercase (extrinsic, fixed "
+            "axes, e.g. 'xyz'): the Tait-Bryan sequences xyz, xzy, yxz, yzx, zxy, zyx and the proper "
+            f"Euler sequences xyx, xzx, yxy, yzy, zxz, zyz; got {seq!r}"
+        )
+    return code
+
+
+class EulerSolutions(NamedTuple):
+    """Both Euler-angle branches and the status of each element: ``angles``
+    (..., 2, 3) in radians, ``status`` (...) of :class:`rigidkit.Status`
+    codes (int8: ``REGULAR`` or ``GIMBAL_LOCK``)."""
+
+    angles: object
+    status: object
+
+
+def _bad_angles(func, angles):
+    _errors.raise_invalid(func, _errors.check_finite(func, "angles", angles, 1))
+
+
+def matrix_from_euler(angles, seq, /, *, degrees=False):
+    """Rotation matrix of Euler angles in any of the 24 conventions.
+
+    Signature: (3),()->(3,3)
+
+    The product of the three elementary rotations: for an intrinsic ``seq``
+    "IJK", R = R_I(α) R_J(β) R_K(γ); for an extrinsic "ijk",
+    R = R_k(γ) R_j(β) R_i(α) (see the module docstring).  Exactly scipy's
+    ``Rotation.from_euler(seq, angles).as_matrix()`` up to rounding.  In
+    degrees, multiples of 90 give exact matrices.
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+        (α, β, γ) in the order of ``seq``; any finite values.
+    seq : str
+        One of the 24 conventions, e.g. ``"ZYX"`` (intrinsic) or ``"xyz"``
+        (extrinsic).
+    degrees : bool, optional
+        Angles in degrees instead of radians.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> R = rk.matrix_from_euler([0.3, -0.2, 0.1], "ZYX")
+    >>> bool(np.allclose(R, rk.rotz(0.3) @ rk.roty(-0.2) @ rk.rotx(0.1)))
+    True
+    >>> rk.matrix_from_euler([90, 0, 0], "zyx", degrees=True)   # exact: R_z(90°)
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    code = _seq_code("matrix_from_euler", seq)
+    uf, xf = (_gu.matrix_from_euler_deg, _xe.matrix_from_euler_deg) if degrees else (_gu.matrix_from_euler, _xe.matrix_from_euler)
+    try:
+        return _call(uf, xf, angles, code)
+    except _Invalid:
+        _bad_angles("matrix_from_euler", angles)
+
+
+def quat_from_euler(angles, seq, /, *, degrees=False):
+    """Canonical unit quaternion (w, x, y, z), w ≥ 0, of Euler angles.
+
+    Signature: (3),()->(4)
+
+    q = q_I(α) ⊗ q_J(β) ⊗ q_K(γ) for an intrinsic ``seq`` "IJK" (and in the
+    reverse order for an extrinsic one), with q_n(θ) = (cos θ/2, sin θ/2 e_n).
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+    seq : str
+        One of the 24 conventions (see :func:`matrix_from_euler`).
+    degrees : bool, optional
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> q = rk.quat_from_euler([0.3, -0.2, 0.1], "ZYX")
+    >>> bool(np.allclose(rk.matrix_from_quat(q), rk.matrix_from_euler([0.3, -0.2, 0.1], "ZYX")))
+    True
+    """
+    code = _seq_code("quat_from_euler", seq)
+    uf, xf = (_gu.quat_from_euler_deg, _xe.quat_from_euler_deg) if degrees else (_gu.quat_from_euler, _xe.quat_from_euler)
+    try:
+        return _call(uf, xf, angles, code)
+    except _Invalid:
+        _bad_angles("quat_from_euler", angles)
+
+
+def euler_from_matrix(R_AB, seq, /, *, degrees=False, tol=None):
+    """Canonical Euler angles of a rotation matrix.
+
+    Signature: (3,3),(),()->(3)
+
+    One method for all 24 conventions: Bernardes & Viollet (PLoS ONE 2022) on
+    the quaternion of Shepperd's method, every angle one atan2.  The middle
+    angle is in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper Euler), the first
+    and third in (−π, π].  Of the two branches (see :func:`euler_solutions`)
+    this is the one with the middle angle in that range.  Near gimbal lock
+    the first and third angles are still the ones that rebuild R; at the lock
+    (the middle angle within about 2 eps of ±π/2, or of 0 or π for proper
+    Euler sequences) the third angle is 0 and the first carries the
+    determined combination, as in :func:`euler_solutions`.  No warning is
+    ever emitted: :func:`euler_solutions` reports the lock per element.
+
+    Parameters
+    ----------
+    R_AB : array_like, shape (..., 3, 3)
+        A rotation (:func:`is_rotation` with ``tol``).
+    seq : str
+        One of the 24 conventions (see :func:`matrix_from_euler`).
+    degrees : bool, optional
+        Angles in degrees instead of radians.
+    tol : float, optional
+        Orthonormality tolerance, default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> R = rk.matrix_from_euler([0.3, -0.2, 0.1], "ZYX")
+    >>> np.round(rk.euler_from_matrix(R, "ZYX"), 12)
+    array([ 0.3, -0.2,  0.1])
+    >>> rk.euler_from_matrix(rk.roty(np.pi / 2), "ZYX", degrees=True)   # gimbal lock
+    array([ 0., 90.,  0.])
+    """
+    code = _seq_code("euler_from_matrix", seq)
+    tol = _tol(R_AB, tol)
+    uf, xf = (_gu.euler_from_matrix_deg, _xe.euler_from_matrix_deg) if degrees else (_gu.euler_from_matrix, _xe.euler_from_matrix)
+    try:
+        return _call(uf, xf, R_AB, code, tol)
+    except _Invalid:
+        f = "euler_from_matrix"
+        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+
+
+def euler_from_quat(q_AB, seq, /, *, degrees=False):
+    """Canonical Euler angles of a quaternion (w, x, y, z), any finite non-zero
+    norm and either sign; the same answer as :func:`euler_from_matrix` of its
+    matrix.
+
+    Signature: (4),()->(3)
+
+    Parameters
+    ----------
+    q_AB : array_like, shape (..., 4)
+    seq : str
+    degrees : bool, optional
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> q = rk.quat_from_euler([10.0, 20.0, 30.0], "xyz", degrees=True)
+    >>> np.round(rk.euler_from_quat(q, "xyz", degrees=True), 10)
+    array([10., 20., 30.])
+    """
+    code = _seq_code("euler_from_quat", seq)
+    uf, xf = (_gu.euler_from_quat_deg, _xe.euler_from_quat_deg) if degrees else (_gu.euler_from_quat, _xe.euler_from_quat)
+    try:
+        return _call(uf, xf, q_AB, code)
+    except _Invalid:
+        f = "euler_from_quat"
+        _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))
+
+
+def euler_solutions(R_AB, seq, /, *, tol=None):
+    """Both branches of the inverse problem, with a status per element (radians).
+
+    Signature: (3,3),(),()->(2,3),()
+
+    - Regular case (``Status.REGULAR``): row 0 is the canonical answer
+      (:func:`euler_from_matrix`) (α, β, γ); row 1 the other branch,
+      (α + π, π − β, γ + π) for Tait–Bryan sequences and (α + π, −β, γ + π)
+      for proper Euler sequences, wrapped into (−π, π].  Both rebuild R.
+    - Gimbal lock (``Status.GIMBAL_LOCK``): the middle angle β is at ±π/2
+      (Tait–Bryan) or at 0 or π (proper Euler), where R depends on the first
+      and third angles (u1, u3) only through u1 + σ u3, a one-parameter family
+      of solutions (u1 + t, β, u3 − σ t).  For proper sequences σ = +1 at
+      β = 0 (the sum is determined) and σ = −1 at β = π (the difference).
+      For Tait–Bryan sequences σ = p at β = +π/2 and −p at β = −π/2 for an
+      intrinsic ``seq``, the opposite for an extrinsic one, where p = +1 for
+      the cyclic sequences (xyz, yzx, zxy) and −1 for the others; e.g. for
+      "ZYX" at β = +π/2 only α − γ is determined.  Row 0 is the member with
+      u3 = 0, row 1 the member with u1 = 0; both rebuild R.
+      Declared when the middle angle is within about 2 eps of the dtype of
+      the lock (sin of half the distance ≤ eps), where the split of u1 and u3
+      is not determined to working precision; closer to the lock than that a
+      rounded matrix cannot tell β from the lock.
+
+    Parameters
+    ----------
+    R_AB : array_like, shape (..., 3, 3)
+    seq : str
+        One of the 24 conventions (see :func:`matrix_from_euler`).
+    tol : float, optional
+        Orthonormality tolerance, default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    EulerSolutions
+        ``angles`` (..., 2, 3), ``status`` (...) int8.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> sol = rk.euler_solutions(rk.matrix_from_euler([0.3, 0.2, 0.1], "ZYX"), "ZYX")
+    >>> np.round(sol.angles, 6), rk.Status(sol.status).name
+    (array([[ 0.3     ,  0.2     ,  0.1     ],
+           [-2.841593,  2.941593, -3.041593]]), 'REGULAR')
+    >>> sol = rk.euler_solutions(rk.matrix_from_euler([0.5, np.pi / 2, 0.2], "ZYX"), "ZYX")
+    >>> np.round(sol.angles, 6), rk.Status(sol.status).name   # only α − γ = 0.3 is determined
+    (array([[ 0.3     ,  1.570796,  0.      ],
+           [ 0.      ,  1.570796, -0.3     ]]), 'GIMBAL_LOCK')
+    """
+    code = _seq_code("euler_solutions", seq)
+    tol = _tol(R_AB, tol)
+    try:
+        return EulerSolutions(*_call(_gu.euler_solutions, _xe.euler_solutions, R_AB, code, tol))
+    except _Invalid:
+        f = "euler_solutions"
+        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
