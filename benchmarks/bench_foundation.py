@@ -175,6 +175,36 @@ ALL_CASES += [
     ),
 ]
 
+for _seq, _label in (("ZYX", "ZYX"), ("zxz", "zxz")):
+    ALL_CASES += [
+        Case(
+            name=f"euler {_label} -> R",
+            rigidkit=f"rk.matrix_from_euler(euler, {_seq!r})",
+            scipy_full=f"Rotation.from_euler({_seq!r}, euler).as_matrix()",
+            scipy_core=f"Rotation.from_euler({_seq!r}, euler)",
+            core_label="from_euler only",
+            target="full",
+            raw=f"rk.matrix_from_euler(euler, {_seq!r})",
+            raw_out=f"rk.matrix_from_euler(euler, {_seq!r})",
+            inputs=("euler",),
+            output=("out_R",),
+            group="euler",
+        ),
+        Case(
+            name=f"R -> euler {_label}",
+            rigidkit=f"rk.euler_from_matrix(R, {_seq!r})",
+            scipy_full=f"Rotation.from_matrix(R, assume_valid=True).as_euler({_seq!r})",
+            scipy_core=f"r.as_euler({_seq!r})",
+            core_label="as_euler only",
+            target="full",
+            raw=f"rk.euler_from_matrix(R, {_seq!r})",
+            raw_out=f"rk.euler_from_matrix(R, {_seq!r})",
+            inputs=("R",),
+            output=("out_v",),
+            group="euler",
+        ),
+    ]
+
 CASES = list(ALL_CASES)  # the operations timed (see --group)
 
 # Targets from the foundation milestone: throughput at the largest N, and the
@@ -208,9 +238,10 @@ def make_data(n, dtype, seed=0):
     q_s, p_s = to_scalar_last(q), to_scalar_last(p)
     angle, axis = rk.axis_angle_from_quat(q)
     rotvec = rk.rotvec_from_quat(q)
+    euler = rk.euler_from_quat(q, "ZYX")  # (random rotations: any sequence reads them)
     return dict(
         np=np, rk=rk, gu=gu, Rotation=Rotation,
-        q=q, p=p, v=v, R=R, q_s=q_s, p_s=p_s, angle=angle, axis=axis, rotvec=rotvec,
+        q=q, p=p, v=v, R=R, q_s=q_s, p_s=p_s, angle=angle, axis=axis, rotvec=rotvec, euler=euler,
         out_angle=np.empty_like(angle),
         tol=rk.rotation_tolerance(dtype),
         r=Rotation.from_quat(q_s), r1=Rotation.from_quat(p_s),
