@@ -30,7 +30,7 @@ py.extension_module(
   '_kernels/gu_axis_angle.cpp',
   '_kernels/gu_coords.cpp',
   '_kernels/gu_euler.cpp',
-  dependencies: numpy_dep,
+  dependencies: [numpy_dep, dependency('threads')],
   cpp_args: kernel_args,
   install: true,
   subdir: 'rigidkit/_kernels',

@@ -15,6 +15,8 @@
 #pragma once
 
 #include <cfenv>
+#include <cstdlib>
+#include <thread>
 #include <cmath>
 #include <type_traits>
 #include <utility>
@@ -215,9 +217,62 @@ inline bool cpu_has_avx2() noexcept {
 }
 #endif
 
+/// Threads for one large call: RIGIDKIT_NUM_THREADS if set (1 turns threading
+/// off), else the number of processors, at most kMaxThreads.  Read once.
+inline constexpr int kMaxThreads = 8;
+inline int num_threads() noexcept {
+  static const int n = [] {
+    if (const char* env = std::getenv("RIGIDKIT_NUM_THREADS")) {
+      const int v = std::atoi(env);
+      return v < 1 ? 1 : (v > kMaxThreads ? kMaxThreads : v);
+    }
+    const unsigned hw = std::thread::hardware_concurrency();
+    return hw == 0 ? 1 : (hw > unsigned(kMaxThreads) ? kMaxThreads : int(hw));
+  }();
+  return n;
+}
+
+/// Elements per thread below which a call stays on one thread: starting a
+/// thread costs tens of microseconds, a chunk this size at least a millisecond.
+inline constexpr npy_intp kMinChunk = npy_intp(1) << 16;
+
+/// body(first, count) over [0, n) split into contiguous chunks, one per
+/// thread (the calling thread takes the last); true if any chunk saw an
+/// invalid element.  Elements are independent, so the split changes no
+/// result.  The IEEE flags are per thread: chunks report invalid elements
+/// through their return value, and the caller raises the flag.  If a thread
+/// cannot be started, its chunk runs on the calling thread.
+template <class Body>
+bool parallel_chunks(npy_intp n, const Body& body) noexcept {
+  npy_intp chunks = n / kMinChunk;
+  if (chunks > num_threads()) chunks = num_threads();
+  if (chunks <= 1) return body(0, n);
+  std::thread threads[kMaxThreads];
+  bool invalid[kMaxThreads] = {};
+  bool started[kMaxThreads] = {};
+  const auto first = [&](npy_intp c) { return n * c / chunks; };
+  for (npy_intp c = 0; c + 1 < chunks; ++c) {
+    try {
+      threads[c] = std::thread([&, c] { invalid[c] = body(first(c), first(c + 1) - first(c)); });
+      started[c] = true;
+    } catch (...) {
+    }
+  }
+  bool any = body(first(chunks - 1), n - first(chunks - 1));
+  for (npy_intp c = 0; c + 1 < chunks; ++c) {
+    if (started[c]) {
+      threads[c].join();
+    } else {
+      invalid[c] = body(first(c), first(c + 1) - first(c));
+    }
+    any |= invalid[c];
+  }
+  return any;
+}
+
 /// The gufunc loop NumPy calls: picks the body (lanes, contiguous scalar or
-/// strided scalar) and raises the IEEE invalid flag once at the end if any
-/// element was invalid.
+/// strided scalar), runs it on one or more threads, and raises the IEEE
+/// invalid flag once at the end if any element was invalid.
 template <class K, class T>
 void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexcept {
   constexpr int nargs = K::nin + K::nout;
@@ -233,21 +288,23 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
       s += K::core[a].rank();
     }
   }
-  const auto seq = std::make_index_sequence<nargs>{};
-  bool any_invalid;
-  if (!contiguous) {
-    any_invalid = run_loop<K, T, false>(args, dims[0], steps, core_steps, seq);
-  } else if constexpr (HasLanes<K>::value) {
+  const auto body = [&](npy_intp first, npy_intp count) noexcept {
+    char* part[nargs];
+    for (int a = 0; a < nargs; ++a) part[a] = args[a] + first * steps[a];
+    const auto seq = std::make_index_sequence<nargs>{};
+    if (!contiguous) return run_loop<K, T, false>(part, count, steps, core_steps, seq);
+    if constexpr (HasLanes<K>::value) {
 #ifdef RK_HAVE_AVX2_CLONE
-    any_invalid = cpu_has_avx2() ? run_lanes_avx2<K, T>(args, dims[0], steps, core_steps, seq)
-                                 : run_lanes<K, T>(args, dims[0], steps, core_steps, seq);
+      return cpu_has_avx2() ? run_lanes_avx2<K, T>(part, count, steps, core_steps, seq)
+                            : run_lanes<K, T>(part, count, steps, core_steps, seq);
 #else
-    any_invalid = run_lanes<K, T>(args, dims[0], steps, core_steps, seq);
+      return run_lanes<K, T>(part, count, steps, core_steps, seq);
 #endif
-  } else {
-    any_invalid = run_loop<K, T, true>(args, dims[0], steps, core_steps, seq);
-  }
-  if (any_invalid) std::feraiseexcept(FE_INVALID);
+    } else {
+      return run_loop<K, T, true>(part, count, steps, core_steps, seq);
+    }
+  };
+  if (parallel_chunks(dims[0], body)) std::feraiseexcept(FE_INVALID);
 }
 
 /// One row of a family's gufunc table.
