@@ -19,7 +19,7 @@ import numpy as np
 
 from . import _dispatch, _errors, _xp
 from ._kernels import _gufuncs as _gu
-from .matrices import _tol
+from .matrices import _compute_char, _tol
 
 __all__ = [
     "AxisAngle",
@@ -60,11 +60,8 @@ class AxisAngleSolutions(NamedTuple):
 
 
 def _eps(R):
-    dtype = getattr(R, "dtype", None)
-    char = getattr(dtype, "char", None)
-    if char is None and dtype is not None:
-        char = "f" if str(dtype).endswith(("float32", "float16")) else "d"
-    return _EPS.get({"e": "f"}.get(char, char), _EPS["d"])
+    """eps of the dtype R is computed in: the half-turn threshold's unit."""
+    return _EPS[_compute_char(R)]
 
 
 def _bad_axis_angle(func, angle, axis, *more):

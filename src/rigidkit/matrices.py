@@ -65,21 +65,28 @@ def rotation_tolerance(dtype=np.float64):
     return math.sqrt(float(np.finfo(dtype).eps))
 
 
-# By dtype char; float16 input is computed in float32 (see _dispatch), so it
-# gets float32's tolerance.
+# By the dtype computed in (float16 input is computed in float32, see _dispatch).
 _DEFAULT_TOL = {"d": rotation_tolerance(np.float64), "f": rotation_tolerance(np.float32)}
-_DEFAULT_TOL["e"] = _DEFAULT_TOL["f"]
+
+
+def _compute_char(a):
+    """"f" if ``a`` is computed as float32 (float32 or float16 data), else "d"
+    (float64, integers, Python numbers and lists)."""
+    dtype = getattr(a, "dtype", None)
+    char = getattr(dtype, "char", None)
+    if char is None and dtype is not None:  # Array API dtypes (torch, array_api_strict) have no char
+        char = "f" if str(dtype).endswith(("float32", "float16")) else "d"
+    return "f" if char in ("f", "e") else "d"
 
 
 def _tol(R, tol):
     """``tol``, or the default tolerance of R's dtype (float64 for non-arrays)."""
     if tol is not None:
         return tol
-    dtype = getattr(R, "dtype", None)
-    char = getattr(dtype, "char", None)
-    if char is None and dtype is not None:  # Array API dtypes (torch, array_api_strict) have no char
-        char = "f" if str(dtype).endswith(("float32", "float16")) else "d"
-    return _DEFAULT_TOL.get(char, _DEFAULT_TOL["d"])
+    # The common case first (a float64 or float32 ndarray): this is on the
+    # path of every single-matrix call.
+    t = _DEFAULT_TOL.get(getattr(getattr(R, "dtype", None), "char", None))
+    return t if t is not None else _DEFAULT_TOL[_compute_char(R)]
 
 
 def _elementary(name, uf_rad, uf_deg, axis_letter):
