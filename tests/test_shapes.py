@@ -203,6 +203,7 @@ def _joined(func):
 
 
 CASES += [
+    Case("slerp", rk.slerp, ("quat", "quat", "angle"), (4,), ("slerp",)),
     Case("matrix_from_axis_angle", rk.matrix_from_axis_angle, ("angle", "axis"), (3, 3), ("matrix_from_axis_angle",)),
     Case("axis_angle_apply", rk.axis_angle_apply, ("angle", "axis", "vec"), (3,), ("axis_angle_apply",)),
     Case("axis_angle_from_matrix", _joined(rk.axis_angle_from_matrix), ("rot",), (4,), ("axis_angle_from_matrix",)),

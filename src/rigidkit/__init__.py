@@ -69,6 +69,7 @@ from .quaternions import (
     quat_inv,
     quat_mul,
     quat_normalize,
+    slerp,
 )
 
 __version__ = "0.1.0"
@@ -112,6 +113,7 @@ __all__ = [
     "quat_inv",
     "quat_mul",
     "quat_normalize",
+    "slerp",
     "EulerSolutions",
     "matrix_from_euler",
     "quat_from_euler",

@@ -31,6 +31,7 @@ __all__ = [
     "quat_apply",
     "quat_identity",
     "quat_from_axis_angle",
+    "slerp",
 ]
 
 _call = _dispatch.call
@@ -332,4 +333,50 @@ def quat_from_axis_angle(angle, axis, /):
             _errors.check_finite(func, "angle", angle, 0),
             _errors.check_finite(func, "axis", axis, 1),
             _errors.zero_axis(func, angle, axis),
+        )
+
+
+def slerp(q0, q1, t, /):
+    """Spherical linear interpolation between two rotations, along the shorter
+    arc: ``q0 ⊗ (q0* ⊗ q1)^t``, constant angular velocity, ``q0`` at t = 0 and
+    ``±q1`` at t = 1.
+
+    Signature: (4),(4),()->(4)
+
+    Shoemake's slerp, written so that nearby rotations (and the identity
+    relative rotation) lose nothing to cancellation.  ``q1`` is replaced by
+    ``−q1`` (the same rotation) when q0·q1 < 0, so the path is the shorter of
+    the two; at exactly opposite rotations (a relative half turn) either is
+    the shorter, and the one through ``q1`` as given is taken.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (..., 4)
+        (w, x, y, z), any finite non-zero norm.
+    t : array_like, shape (...)
+        The fraction of the way; values outside [0, 1] extrapolate.  Batch
+        shapes broadcast, e.g. ``t[:, None]`` against one pair for a path.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Unit; its sign follows q0 continuously in t (not canonicalised).
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> q1 = rk.quat_from_axis_angle(1.0, [0.0, 0.0, 1.0])
+    >>> mid = rk.slerp(rk.quat_identity(), q1, 0.5)
+    >>> bool(np.allclose(mid, rk.quat_from_axis_angle(0.5, [0.0, 0.0, 1.0])))
+    True
+    """
+    try:
+        return _call(_gu.slerp, _xp.quaternions.slerp, q0, q1, t)
+    except _Invalid:
+        f = "slerp"
+        _errors.raise_invalid(
+            f,
+            _errors.check_quat(f, "q0", q0),
+            _errors.check_quat(f, "q1", q1),
+            _errors.check_finite(f, "t", t, 0),
         )

@@ -55,6 +55,13 @@ struct QuatFromAxisAngle {
   static bool run(const T* const* in, T* const* out) noexcept { return quat_from_axis_angle(in[0][0], in[1], out[0]); }
 };
 
+struct QuatSlerp {
+  static constexpr int nin = 3, nout = 1;
+  static constexpr Core core[4] = {{4}, {4}, {}, {4}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept { return quat_slerp(in[0], in[1], in[2][0], out[0]); }
+};
+
 const GufuncDef rows[] = {
     def<MatrixFromQuat>("matrix_from_quat", "(4)->(3,3)", "R of the quaternion q/|q| (w, x, y, z)."),
     def<QuatFromMatrix>("quat_from_matrix", "(3,3),()->(4)", "Canonical unit quaternion (w, x, y, z) of a rotation matrix."),
@@ -65,6 +72,7 @@ const GufuncDef rows[] = {
     def<Unary4<quat_normalize<float>, quat_normalize<double>>>("quat_normalize", "(4)->(4)", "q/|q|, sign kept."),
     def<Unary4<quat_canonical<float>, quat_canonical<double>>>("quat_canonical", "(4)->(4)", "q/|q| with the canonical sign."),
     def<QuatFromAxisAngle>("quat_from_axis_angle", "(),(3)->(4)", "Canonical quaternion of the rotation by theta about axis."),
+    def<QuatSlerp>("slerp", "(4),(4),()->(4)", "Spherical linear interpolation from p to q at t (shorter arc)."),
 };
 
 }  // namespace

@@ -170,3 +170,42 @@ inline bool quat_from_axis_angle(T theta, const T axis[3], T q[4]) noexcept {
 }
 
 }  // namespace rigidkit
+
+namespace rigidkit {
+
+/// Spherical linear interpolation p ⊗ (p* ⊗ q)^t along the shorter arc
+/// (q is replaced by −q when p·q < 0: the same rotation), for any real t
+/// (t outside [0, 1] extrapolates).  With r = p* ⊗ q = (cos φ, sin φ u),
+/// φ ∈ [0, π/2] from an atan2, r^t = (cos tφ, sin tφ u) is formed as
+/// (cos tφ, (sin tφ / |vec r|) vec r), whose factor tends to t as φ → 0 (taken
+/// exactly when vec r = 0), so nearby rotations lose nothing to cancellation
+/// (Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985).
+/// The result is unit, its sign continuous in t (not canonicalised).
+template <class T>
+inline bool quat_slerp(const T p_in[4], const T q_in[4], T t, T out[4]) noexcept {
+  if (!std::isfinite(t) || !all_finite(p_in, 4) || !all_finite(q_in, 4)) return false;
+  T p[4], q[4];
+  if (!normalize(p_in, 4, p) || !normalize(q_in, 4, q)) return false;
+  const T d = p[0] * q[0] + p[1] * q[1] + p[2] * q[2] + p[3] * q[3];
+  if (d < T(0))
+    for (int i = 0; i < 4; ++i) q[i] = T(0) - q[i];
+  const T pc[4] = {p[0], -p[1], -p[2], -p[3]};
+  T r[4];
+  hamilton(pc, q, r);
+  T e[3], scale;
+  const T n2 = safe_norm2(r + 1, 3, e, scale);
+  T rt[4];
+  if (n2 == T(0)) {
+    rt[0] = T(1); rt[1] = rt[2] = rt[3] = T(0);
+  } else {
+    const T s = std::sqrt(n2) * scale;  // sin φ = |vec r|
+    const T phi = std::atan2(s, r[0]);
+    const T f = std::sin(t * phi) / s;
+    rt[0] = std::cos(t * phi);
+    for (int i = 0; i < 3; ++i) rt[i + 1] = f * r[i + 1];
+  }
+  hamilton(p, rt, out);
+  return normalize(out, 4, out);
+}
+
+}  // namespace rigidkit

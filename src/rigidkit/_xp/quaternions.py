@@ -179,3 +179,28 @@ def quat_from_axis_angle(angle, axis):
     identity = xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype)
     q = xp.where(nz[..., None], q, identity)
     return nan_where(xp, ok & (nz | (angle == 0)), q, 1)
+
+
+def slerp(p, q, t):
+    """Spherical linear interpolation, as quat_slerp in quat.hpp."""
+    xp, (p, q, t) = common(p, q, t)
+    ok = all_finite(xp, p, 1) & all_finite(xp, q, 1) & xp.isfinite(t)
+    p = xp.where(all_finite(xp, p, 1)[..., None], p, xp.ones_like(p))
+    q = xp.where(all_finite(xp, q, 1)[..., None], q, xp.ones_like(q))
+    t = xp.where(xp.isfinite(t), t, xp.zeros_like(t))
+    p, okp = _normalize(xp, p)
+    q, okq = _normalize(xp, q)
+    ok = ok & okp & okq
+    d = xp.sum(p * q, axis=-1)
+    q = xp.where((d < 0)[..., None], 0.0 - q, q)
+    pc = xp.concat([p[..., :1], -p[..., 1:]], axis=-1)
+    r = _hamilton(xp, pc, q)
+    e, n2, scale = _scaled(xp, r[..., 1:])
+    nonzero = n2 > 0
+    s = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2))) * scale
+    phi = xp.atan2(s, r[..., 0])
+    f = xp.where(nonzero, xp.sin(t * phi) / s, xp.zeros_like(s))
+    c = xp.where(nonzero, xp.cos(t * phi), xp.ones_like(s))
+    rt = xp.concat([c[..., None], f[..., None] * r[..., 1:]], axis=-1)
+    out, nz = _normalize(xp, _hamilton(xp, p, rt))
+    return nan_where(xp, ok & nz, out, 1)
