@@ -77,3 +77,23 @@ def all_finite(xp, a, core_ndim):
     for _ in range(core_ndim):
         ok = xp.all(ok, axis=-1)
     return ok
+
+
+def scaled_norm2(xp, a):
+    """(a scaled to unit scale, |scaled|², scale) along the last axis, as
+    scaled_norm2 in numerics.hpp: unchanged when the largest component has
+    magnitude in [1/2, 2], else divided by a power of two (exactly)."""
+    m = xp.max(xp.abs(a), axis=-1)
+    inside = ((m >= 0.5) & (m <= 2.0)) | (m == 0)
+    safe_m = xp.where(inside, xp.ones_like(m), m)
+    scale = xp.where(inside, xp.ones_like(m), xp.pow(xp.asarray(2.0, dtype=m.dtype), xp.floor(xp.log2(safe_m))))
+    a = a / scale[..., None]
+    return a, xp.sum(a * a, axis=-1), scale
+
+
+def normalize(xp, a):
+    """(a/|a|, ok) with ok False for a zero vector."""
+    s, n2, _ = scaled_norm2(xp, a)
+    ok = n2 > 0
+    inv = 1.0 / xp.sqrt(xp.where(ok, n2, xp.ones_like(n2)))
+    return s * inv[..., None], ok

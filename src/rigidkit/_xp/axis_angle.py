@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import math
 
-from ._common import all_finite, common, nan_where
-from .quaternions import _canonicalize, _normalize, _scaled, quat_canonical, quat_from_matrix
+from ._common import all_finite, common, nan_where, normalize, scaled_norm2
+from .quaternions import canonicalize, quat_canonical, quat_from_matrix
 
 _REGULAR, _AXIS_UNDEFINED, _HALF_TURN = 0, 1, 2
 
@@ -15,7 +15,7 @@ _REGULAR, _AXIS_UNDEFINED, _HALF_TURN = 0, 1, 2
 def _unit_axis(xp, angle, axis):
     """(r, ok) for r = axis/|axis|; a zero axis is valid only with θ = 0 (r = 0)."""
     finite = all_finite(xp, axis, 1)
-    r, nonzero = _normalize(xp, xp.where(finite[..., None], axis, xp.ones_like(axis)))
+    r, nonzero = normalize(xp, xp.where(finite[..., None], axis, xp.ones_like(axis)))
     ok = finite & (nonzero | (angle == 0))
     return xp.where(nonzero[..., None], r, xp.zeros_like(r)), ok
 
@@ -59,7 +59,7 @@ def _cross(xp, a, b):
 
 
 def _angle_axis_of_unit_quat(xp, q):
-    e, n2, scale = _scaled(xp, q[..., 1:])
+    e, n2, scale = scaled_norm2(xp, q[..., 1:])
     nonzero = n2 > 0
     n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
     theta = xp.where(nonzero, 2.0 * xp.atan2(n * scale, q[..., 0]), xp.zeros_like(n2))
@@ -104,7 +104,7 @@ def _rotvec_norm(xp, v):
     """(|v| without overflow or underflow, v finite and its norm finite)."""
     finite = all_finite(xp, v, 1)
     v = xp.where(finite[..., None], v, xp.zeros_like(v))
-    _, n2, scale = _scaled(xp, v)
+    _, n2, scale = scaled_norm2(xp, v)
     theta = xp.sqrt(n2) * scale
     return v, theta, finite & xp.isfinite(theta)
 
@@ -126,10 +126,10 @@ def quat_from_rotvec(v):
     xp, (v,) = common(v)
     v, theta, ok = _rotvec_norm(xp, v)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
-    r, nonzero = _normalize(xp, v)
+    r, nonzero = normalize(xp, v)
     h = 0.5 * theta
     q = xp.concat([xp.cos(h)[..., None], xp.sin(h)[..., None] * r], axis=-1)
-    q = _canonicalize(xp, q)
+    q = canonicalize(xp, q)
     identity = xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype)
     q = xp.where(nonzero[..., None], q, identity)
     return nan_where(xp, ok, q, 1)

@@ -9,9 +9,8 @@ from __future__ import annotations
 
 import math
 
-from ._common import all_finite, common, nan_where
+from ._common import all_finite, common, nan_where, scaled_norm2
 from .matrices import sincos_deg
-from .quaternions import _scaled
 
 # Codes of rigidkit.Status (the package's _status imports nothing from here).
 _REGULAR, _AZIMUTH_UNDEFINED, _ORIGIN = 0, 4, 5
@@ -19,10 +18,10 @@ _REGULAR, _AZIMUTH_UNDEFINED, _ORIGIN = 0, 4, 5
 
 def _norm(xp, a):
     """(|a| along the last axis, fits, a/scale, |a|/scale, scale): the norm
-    without overflow or underflow in the squares (``_scaled`` works at unit
+    without overflow or underflow in the squares (``scaled_norm2`` works at unit
     scale, with an exact power of two), and False where the norm itself is too
     large for the dtype (its value is then finite garbage)."""
-    u, n2, scale = _scaled(xp, a)
+    u, n2, scale = scaled_norm2(xp, a)
     unit = xp.sqrt(n2)  # < 4: the largest scaled component is below 2
     big = xp.finfo(unit.dtype).max
     large = scale > 1.0

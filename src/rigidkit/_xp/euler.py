@@ -11,7 +11,7 @@ import math
 from ._common import all_finite, common, nan_where
 from .coordinates import _atan2_deg
 from .matrices import _stack_matrix, sincos_deg
-from .quaternions import _canonicalize, _hamilton, quat_from_matrix, quat_normalize
+from .quaternions import canonicalize, hamilton, quat_from_matrix, quat_normalize
 
 _REGULAR, _GIMBAL_LOCK = 0, 3
 _LOCK_EPS = 1.0  # as kLockEps in euler.hpp
@@ -80,8 +80,8 @@ def _quat_from_euler(t, code, degrees):
         comps[1 + axis] = s
         return xp.stack(comps, axis=-1)
 
-    p = _hamilton(xp, _hamilton(xp, q(i, a), q(j, b)), q(k, g))
-    return nan_where(xp, ok, _canonicalize(xp, p), 1)
+    p = hamilton(xp, hamilton(xp, q(i, a), q(j, b)), q(k, g))
+    return nan_where(xp, ok, canonicalize(xp, p), 1)
 
 
 def _canonical_angle(xp, x, degrees):

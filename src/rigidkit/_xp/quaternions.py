@@ -5,29 +5,9 @@ that NumPy raises no warnings."""
 
 from __future__ import annotations
 
-from ._common import all_finite, common, nan_where
+from ._common import all_finite, common, nan_where, normalize, scaled_norm2
 
-def _scaled(xp, a):
-    """(a scaled to unit scale, |scaled|², scale) along the last axis, as
-    scaled_norm2 in numerics.hpp: unchanged when the largest component has
-    magnitude in [1/2, 2], else divided by a power of two (exactly)."""
-    m = xp.max(xp.abs(a), axis=-1)
-    inside = ((m >= 0.5) & (m <= 2.0)) | (m == 0)
-    safe_m = xp.where(inside, xp.ones_like(m), m)
-    scale = xp.where(inside, xp.ones_like(m), xp.pow(xp.asarray(2.0, dtype=m.dtype), xp.floor(xp.log2(safe_m))))
-    a = a / scale[..., None]
-    return a, xp.sum(a * a, axis=-1), scale
-
-
-def _normalize(xp, a):
-    """(a/|a|, ok) with ok False for a zero vector."""
-    s, n2, _ = _scaled(xp, a)
-    ok = n2 > 0
-    inv = 1.0 / xp.sqrt(xp.where(ok, n2, xp.ones_like(n2)))
-    return s * inv[..., None], ok
-
-
-def _canonicalize(xp, q):
+def canonicalize(xp, q):
     w, x, y, z = (q[..., i] for i in range(4))
     flip = xp.where(
         w != 0, w < 0, xp.where(x != 0, x < 0, xp.where(y != 0, y < 0, z < 0))
@@ -44,7 +24,7 @@ def matrix_from_quat(q):
     xp, (q,) = common(q)
     ok = all_finite(xp, q, 1)
     q = xp.where(ok[..., None], q, xp.ones_like(q))
-    qs, n2, _ = _scaled(xp, q)
+    qs, n2, _ = scaled_norm2(xp, q)
     ok = ok & (n2 > 0)
     s = 2.0 / xp.where(n2 > 0, n2, xp.ones_like(n2))
     w, x, y, z = _components(qs)
@@ -87,10 +67,10 @@ def quat_from_matrix(R, tol):
     qz = xp.stack([dw[2], sxz, syz, h], axis=-1)
     q = xp.where(use_w[..., None], qw, xp.where(use_x[..., None], qx, xp.where(use_y[..., None], qy, qz)))
     q = q / xp.sqrt(xp.sum(q * q, axis=-1))[..., None]
-    return nan_where(xp, ok, _canonicalize(xp, q), 1)
+    return nan_where(xp, ok, canonicalize(xp, q), 1)
 
 
-def _hamilton(xp, p, q):
+def hamilton(xp, p, q):
     pw, px, py, pz = _components(p)
     qw, qx, qy, qz = _components(q)
     return xp.stack(
@@ -109,9 +89,9 @@ def quat_mul(p, q):
     ok = all_finite(xp, p, 1) & all_finite(xp, q, 1)
     p = xp.where(all_finite(xp, p, 1)[..., None], p, xp.ones_like(p))
     q = xp.where(all_finite(xp, q, 1)[..., None], q, xp.ones_like(q))
-    ps, pn, _ = _scaled(xp, p)
-    qs, qn, _ = _scaled(xp, q)
-    r, rok = _normalize(xp, _hamilton(xp, ps, qs))
+    ps, pn, _ = scaled_norm2(xp, p)
+    qs, qn, _ = scaled_norm2(xp, q)
+    r, rok = normalize(xp, hamilton(xp, ps, qs))
     return nan_where(xp, ok & (pn > 0) & (qn > 0) & rok, r, 1)
 
 
@@ -126,7 +106,7 @@ def quat_inv(q):
     xp, (q,) = common(q)
     ok = all_finite(xp, q, 1)
     q = xp.where(ok[..., None], q, xp.ones_like(q))
-    qs, n2, scale = _scaled(xp, q)
+    qs, n2, scale = scaled_norm2(xp, q)
     ok = ok & (n2 > 0)
     f = 1.0 / (xp.where(n2 > 0, n2, xp.ones_like(n2)) * scale)
     c = xp.concat([qs[..., :1], -qs[..., 1:]], axis=-1) * f[..., None]
@@ -136,15 +116,15 @@ def quat_inv(q):
 def quat_normalize(q):
     xp, (q,) = common(q)
     ok = all_finite(xp, q, 1)
-    u, nz = _normalize(xp, xp.where(ok[..., None], q, xp.ones_like(q)))
+    u, nz = normalize(xp, xp.where(ok[..., None], q, xp.ones_like(q)))
     return nan_where(xp, ok & nz, u, 1)
 
 
 def quat_canonical(q):
     xp, (q,) = common(q)
     ok = all_finite(xp, q, 1)
-    u, nz = _normalize(xp, xp.where(ok[..., None], q, xp.ones_like(q)))
-    return nan_where(xp, ok & nz, _canonicalize(xp, u), 1)
+    u, nz = normalize(xp, xp.where(ok[..., None], q, xp.ones_like(q)))
+    return nan_where(xp, ok & nz, canonicalize(xp, u), 1)
 
 
 def quat_apply(q, v):
@@ -152,7 +132,7 @@ def quat_apply(q, v):
     okq, okv = all_finite(xp, q, 1), all_finite(xp, v, 1)
     ok = okq & okv
     v = xp.where(okv[..., None], v, xp.zeros_like(v))
-    qs, n2, _ = _scaled(xp, xp.where(okq[..., None], q, xp.ones_like(q)))
+    qs, n2, _ = scaled_norm2(xp, xp.where(okq[..., None], q, xp.ones_like(q)))
     ok = ok & (n2 > 0)
     s = 2.0 / xp.where(n2 > 0, n2, xp.ones_like(n2))
     w, x, y, z = _components(qs)
@@ -170,12 +150,12 @@ def quat_apply(q, v):
 def quat_from_axis_angle(angle, axis):
     xp, (angle, axis) = common(angle, axis)
     ok = xp.isfinite(angle) & all_finite(xp, axis, 1)
-    r, nz = _normalize(xp, xp.where(all_finite(xp, axis, 1)[..., None], axis, xp.ones_like(axis)))
+    r, nz = normalize(xp, xp.where(all_finite(xp, axis, 1)[..., None], axis, xp.ones_like(axis)))
     angle = xp.where(xp.isfinite(angle), angle, xp.zeros_like(angle))
     h = 0.5 * angle
     s = xp.sin(h)
     q = xp.concat([xp.cos(h)[..., None], s[..., None] * r], axis=-1)
-    q = _canonicalize(xp, q)
+    q = canonicalize(xp, q)
     identity = xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype)
     q = xp.where(nz[..., None], q, identity)
     return nan_where(xp, ok & (nz | (angle == 0)), q, 1)
@@ -188,19 +168,19 @@ def slerp(p, q, t):
     p = xp.where(all_finite(xp, p, 1)[..., None], p, xp.ones_like(p))
     q = xp.where(all_finite(xp, q, 1)[..., None], q, xp.ones_like(q))
     t = xp.where(xp.isfinite(t), t, xp.zeros_like(t))
-    p, okp = _normalize(xp, p)
-    q, okq = _normalize(xp, q)
+    p, okp = normalize(xp, p)
+    q, okq = normalize(xp, q)
     ok = ok & okp & okq
     d = xp.sum(p * q, axis=-1)
     q = xp.where((d < 0)[..., None], 0.0 - q, q)
     pc = xp.concat([p[..., :1], -p[..., 1:]], axis=-1)
-    r = _hamilton(xp, pc, q)
-    e, n2, scale = _scaled(xp, r[..., 1:])
+    r = hamilton(xp, pc, q)
+    e, n2, scale = scaled_norm2(xp, r[..., 1:])
     nonzero = n2 > 0
     s = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2))) * scale
     phi = xp.atan2(s, r[..., 0])
     f = xp.where(nonzero, xp.sin(t * phi) / s, xp.zeros_like(s))
     c = xp.where(nonzero, xp.cos(t * phi), xp.ones_like(s))
     rt = xp.concat([c[..., None], f[..., None] * r[..., 1:]], axis=-1)
-    out, nz = _normalize(xp, _hamilton(xp, p, rt))
+    out, nz = normalize(xp, hamilton(xp, p, rt))
     return nan_where(xp, ok & nz, out, 1)
