@@ -7,6 +7,7 @@
 #include "matrix.hpp"
 #include "numerics.hpp"
 #include "quat.hpp"
+#include "status.hpp"
 #include "trig.hpp"
 
 namespace rigidkit {
@@ -112,9 +113,6 @@ RK_INLINE Mask<V> axis_angle_from_matrix(const V R[9], V tol, V& theta, V r[3]) 
   return ok;
 }
 
-/// Codes of rigidkit.Status, written as reals into a status output (Core::status).
-inline constexpr int kRegular = 0, kAxisUndefined = 1, kHalfTurn = 2;
-
 /// Both solutions of the inverse problem, as the lecture derives them:
 /// (θ, r) and (−θ, −r) in the regular case; at θ = π, (π, r) and (π, −r);
 /// at θ = 0 no solution for r (both axes 0, status AXIS_UNDEFINED).
@@ -133,7 +131,7 @@ inline bool axis_angle_solutions(const T R[9], T tol, T eps, T angle[2], T axis[
   if (theta == T(0)) {
     angle[0] = angle[1] = T(0);
     for (int i = 0; i < 6; ++i) axis[i] = T(0);
-    status = T(kAxisUndefined);
+    status = status_code<T>(Status::axis_undefined);
     return true;
   }
   const bool half = q[0] <= T(4) * eps;
@@ -144,7 +142,7 @@ inline bool axis_angle_solutions(const T R[9], T tol, T eps, T angle[2], T axis[
     axis[i] = r[i];
     axis[3 + i] = T(0) - r[i];  // 0 − x: an exact zero component stays +0
   }
-  status = T(half ? kHalfTurn : kRegular);
+  status = status_code<T>(half ? Status::half_turn : Status::regular);
   return true;
 }
 

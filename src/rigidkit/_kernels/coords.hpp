@@ -20,15 +20,9 @@
 #include <cmath>
 
 #include "numerics.hpp"
+#include "status.hpp"
 
 namespace rigidkit {
-
-/// Codes of rigidkit.Status that position coordinates report, written as
-/// reals into a status output (see Core::status).
-enum class PositionStatus : int { regular = 0, azimuth_undefined = 4, origin = 5 };
-
-template <class T>
-constexpr T status_code(PositionStatus s) noexcept { return T(static_cast<int>(s)); }
 
 /// Half a turn in the angle unit: π or 180.
 template <class T, bool Degrees>
@@ -109,7 +103,7 @@ inline bool cylindrical_from_cartesian(const T p[3], T c[3], T& status) noexcept
   c[0] = r;
   c[1] = on_axis ? T(0) : azimuth<S, Degrees>(p[1], p[0]);
   c[2] = p[2];
-  status = status_code<T>(on_axis ? PositionStatus::azimuth_undefined : PositionStatus::regular);
+  status = status_code<T>(on_axis ? Status::azimuth_undefined : Status::regular);
   return true;
 }
 
@@ -149,9 +143,9 @@ inline bool spherical_from_cartesian(const T p[3], T out[3], T& status) noexcept
   out[0] = r;
   out[1] = origin ? T(0) : atan2_in<Degrees>(rho_u, u[2]);  // ρ = +0 on the axis: 0 or π
   out[2] = on_axis ? T(0) : azimuth<S, Degrees>(p[1], p[0]);
-  status = status_code<T>(origin    ? PositionStatus::origin
-                          : on_axis ? PositionStatus::azimuth_undefined
-                                    : PositionStatus::regular);
+  status = status_code<T>(origin    ? Status::origin
+                          : on_axis ? Status::azimuth_undefined
+                                    : Status::regular);
   return true;
 }
 

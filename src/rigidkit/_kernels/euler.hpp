@@ -38,6 +38,7 @@
 #include "matrix.hpp"
 #include "numerics.hpp"
 #include "quat.hpp"
+#include "status.hpp"
 
 namespace rigidkit {
 
@@ -131,8 +132,6 @@ inline bool quat_from_euler(const T t[3], T code, T q[4]) noexcept {
   return true;
 }
 
-/// Status codes of rigidkit.Status that Euler angles report.
-inline constexpr int kEulerRegular = 0, kGimbalLock = 3;
 
 /// The lock threshold, in eps of the storage type S: a lock is declared when
 /// sin(d/2) ≤ eps, d the distance of the middle angle from the lock, i.e.
@@ -281,7 +280,7 @@ inline bool euler_solutions(const T R[9], T code, T tol, T ang[6], T& status) no
   if (!decode_euler_seq(code, s) || !quat_from_matrix(R, tol, q)) return false;
   bool locked;
   euler_of_unit_quat<S, false>(q, s, ang, locked);
-  status = T(locked ? kGimbalLock : kEulerRegular);
+  status = status_code<T>(locked ? Status::gimbal_lock : Status::regular);
   return true;
 }
 
