@@ -77,12 +77,6 @@ inline void elementary_rt(int axis, T s, T c, T M[9]) noexcept {
   }
 }
 
-template <class T>
-inline void mat_mul3(const T A[9], const T B[9], T C[9]) noexcept {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) C[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
-}
-
 /// The caller's angles (t0, t1, t2) as (α, β, γ) of the intrinsic product.
 template <class T>
 inline void intrinsic_angles(const T t[3], const EulerSeq& s, T& a, T& b, T& g) noexcept {
@@ -108,9 +102,9 @@ inline bool matrix_from_euler(const T t[3], T code, T R[9]) noexcept {
   T A[9], B[9], AB[9];
   elementary_rt(s.i, sa, ca, A);
   elementary_rt(s.j, sb, cb, B);
-  mat_mul3(A, B, AB);
+  mat_mul(A, B, AB);
   elementary_rt(s.k, sg, cg, A);
-  mat_mul3(AB, A, R);
+  mat_mul(AB, A, R);
   return true;
 }
 
