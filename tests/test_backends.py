@@ -26,8 +26,9 @@ from rigidkit._kernels import _gufuncs as gu
 from strategies import point_regimes
 
 xpm, xpq, xpc, xpa, xpe = _xp.matrices, _xp.quaternions, _xp.coordinates, _xp.axis_angle, _xp.euler
+xpp = _xp.poses
 FLOATS = [np.float32, np.float64]
-CORE = {"angle": (), "deg": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,), "cyl": (3,), "sph": (3,)}
+CORE = {"angle": (), "deg": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,), "cyl": (3,), "sph": (3,), "tf": (4, 4), "twist": (6,)}
 
 # One budget for every comparison of two implementations: ≤ 4 eps of the
 # dtype, relative to the 2-norm of each output element (Euclidean for a
@@ -310,6 +311,44 @@ def euler_rotations(rng, dtype, code):
     return gu.matrix_from_euler(a, code).astype(dtype)
 
 
+def _homogeneous(R, p):
+    """[[R, p], [0 0 0 1]] in float64."""
+    R = np.asarray(R, np.float64)
+    T = np.zeros((*R.shape[:-2], 4, 4))
+    T[..., :3, :3], T[..., :3, 3], T[..., 3, 3] = R, p, 1.0
+    return T
+
+
+def transforms(rng, dtype, n=300):
+    """Transforms of the rotations above, with translations of norms 1e-3 to 1e3 and zero."""
+    R = rotations(rng, np.float64, n)
+    p = vectors(rng, np.float64, len(R)) * 10.0 ** rng.integers(-3, 4, (len(R), 1))
+    return _homogeneous(R, p).astype(dtype)
+
+
+def near_transforms(rng, dtype):
+    """Valid and invalid transforms: near_rotations's blocks, and last rows off
+    (0, 0, 0, 1) by tol/4 (valid) and 4 tol (invalid)."""
+    tol = rk.rotation_tolerance(dtype)
+    R = near_rotations(rng, np.float64)
+    T = _homogeneous(R, vectors(rng, np.float64, len(R)) * 10.0 ** rng.integers(-2, 3, (len(R), 1)))
+    T[:20, 3, 0] += tol / 4
+    T[20:30, 3, 3] += 4 * tol
+    return T.astype(dtype)
+
+
+def twists(rng, dtype, n=300):
+    """(ω, v): the rotation vectors of rotvecs (tiny, huge, half turns), v of
+    norms 1e-3 to 1e3.  With a huge |ω| the translation is V v ≈ u(uᵀv),
+    whose rounding is a few eps of |v|, not of the (possibly much smaller)
+    output, which is the scale of the parity budget: there v = 0 and only the
+    rotation is compared."""
+    w = rotvecs(rng, dtype, n).astype(np.float64)
+    v = vectors(rng, np.float64, len(w)) * 10.0 ** rng.integers(-3, 4, (len(w), 1))
+    v[np.linalg.norm(w, axis=-1) > 1e3] = 0.0
+    return np.concatenate([w, v], axis=-1).astype(dtype)
+
+
 _ZYX, _xyz, _ZXZ, _yzy = 9 * 2 + 3 * 1 + 0.0, 0 + 3 * 1 + 2 + 27.0, 9 * 2 + 0 + 2.0, 9 + 3 * 2 + 1 + 27.0
 
 
@@ -372,6 +411,16 @@ PARITY = {
     "euler_solutions": (
         xpe.euler_solutions, lambda r, d: (euler_rotations(r, d, _ZXZ), _ZXZ, rk.rotation_tolerance(d)), (2, 0)
     ),
+    "transform_from": (
+        xpp.transform_from, lambda r, d: (near_rotations(r, d), vectors(r, d, len(near_rotations(r, d))), rk.rotation_tolerance(d)), 2
+    ),
+    "transform_parts": (xpp.transform_parts, lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)), (2, 1)),
+    "transform_deviation": (xpp.transform_deviation, lambda r, d: (near_transforms(r, d),), 1),
+    "transform_mul": (xpp.transform_mul, lambda r, d: (transforms(r, d), transforms(r, d)[::-1]), 2),
+    "transform_inv": (xpp.transform_inv, lambda r, d: (transforms(r, d),), 2),
+    "transform_apply": (xpp.transform_apply, lambda r, d: (transforms(r, d), vectors(r, d, len(transforms(r, d)))), 1),
+    "transform_exp": (xpp.transform_exp, lambda r, d: (twists(r, d),), 2),
+    "transform_log": (xpp.transform_log, lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)), 1),
 }
 
 
@@ -384,7 +433,7 @@ def test_xp_has_the_gufunc_names_and_arguments(name):
     """Same function name in _xp, taking the gufunc's inputs positionally.
     (The elementary rotations are one _xp function, ``elementary(angle, axis, degrees)``.)"""
     uf = getattr(gu, name)
-    fn = next(getattr(m, name) for m in (xpm, xpq, xpc, xpa, xpe) if hasattr(m, name))
+    fn = next(getattr(m, name) for m in (xpm, xpq, xpc, xpa, xpe, xpp) if hasattr(m, name))
     assert fn is PARITY[name][0]
     params = [
         p for p in inspect.signature(fn).parameters.values() if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
@@ -424,6 +473,8 @@ INVALID = {
     "mat": [np.full((3, 3), np.nan), np.where(np.eye(3) > 0, np.inf, 0.0), np.full((3, 3), np.inf)],
 }
 INVALID["rot"] = INVALID["mat"]
+INVALID["tf"] = [np.full((4, 4), np.nan), np.where(np.eye(4) > 0, np.inf, 0.0), np.full((4, 4), -np.inf)]
+INVALID["twist"] = [[np.nan, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, np.inf], [np.inf, -np.inf, np.inf, 0, 1, 0]]
 INVALID["deg"] = INVALID["angle"]
 # (r, θ, h) and (r, θ, φ): non-finite, or a negative radius.
 INVALID["cyl"] = INVALID["sph"] = [[np.nan, 0, 0], [1, np.inf, 0], [-1, 0, 0], [-1e-300, 0, 0], [1, 0, -np.inf]]
@@ -449,6 +500,9 @@ _PARITY_KINDS = {
     "euler_from_matrix": ("rot", None, None), "euler_from_matrix_deg": ("rot", None, None),
     "euler_from_quat": ("quat", None), "euler_from_quat_deg": ("quat", None),
     "euler_solutions": ("rot", None, None),
+    "transform_from": ("rot", "vec", None), "transform_parts": ("tf", None), "transform_deviation": ("tf",),
+    "transform_mul": ("tf", "tf"), "transform_inv": ("tf",), "transform_apply": ("tf", "vec"),
+    "transform_exp": ("twist",), "transform_log": ("tf", None),
 }  # fmt: skip
 
 
@@ -541,6 +595,8 @@ def _public_sample(kind, rng, batch, dtype):
     elif kind in ("cyl", "sph"):
         a = rng.uniform(-4, 4, size=(*batch, 3))
         a[..., 0] = np.abs(a[..., 0])  # r ≥ 0
+    elif kind == "tf":
+        a = _homogeneous(rk.matrix_from_quat(rng.normal(size=(*batch, 4))), rng.normal(size=(*batch, 3)))
     else:
         a = rng.normal(size=(*batch, *CORE[kind]))
     return np.asarray(a).astype(dtype)
@@ -613,7 +669,19 @@ PUBLIC_GUFUNC = [
     Public("euler_from_quat_deg", lambda q: rk.euler_from_quat(q, "YXY", degrees=True), ("quat",), 1),
     Public("euler_solutions.angles", lambda R: rk.euler_solutions(R, "ZYX").angles, ("rot",), 2),
 ]
+PUBLIC_GUFUNC += [
+    Public("transform_from", rk.transform_from, ("rot", "vec"), 2),
+    Public("transform_parts.R", lambda T: rk.transform_parts(T).R, ("tf",), 2),
+    Public("transform_parts.p", lambda T: rk.transform_parts(T).p, ("tf",), 1),
+    Public("is_transform", rk.is_transform, ("tf",), 0, is_bool=True),
+    Public("transform_mul", rk.transform_mul, ("tf", "tf"), 2),
+    Public("transform_inv", rk.transform_inv, ("tf",), 2),
+    Public("transform_apply", rk.transform_apply, ("tf", "vec"), 1),
+    Public("transform_exp", rk.transform_exp, ("twist",), 2),
+    Public("transform_log", rk.transform_log, ("tf",), 1),
+]
 PUBLIC_OTHER = [  # public functions without a kernel of their own
+    Public("transform_interp", rk.transform_interp, ("tf", "tf", "angle"), 2),
     Public("project_to_rotation", rk.project_to_rotation, ("mat",), 2),
     Public("sym_skew.skew", lambda A: rk.sym_skew(A).skew, ("mat",), 2),
     Public("matrix_from_axes", lambda R: rk.matrix_from_axes(R[..., 0], R[..., 1], R[..., 2]), ("rot",), 2),

@@ -23,7 +23,7 @@ import pytest
 import rigidkit as rk
 from rigidkit import _dispatch
 
-CORE = {"angle": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,), "cyl": (3,), "sph": (3,)}
+CORE = {"angle": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,), "cyl": (3,), "sph": (3,), "tf": (4, 4), "twist": (6,)}
 
 
 def _sample(kind, rng, batch, dtype=np.float64):
@@ -34,6 +34,11 @@ def _sample(kind, rng, batch, dtype=np.float64):
         a = rk.matrix_from_quat(rng.normal(size=(*batch, 4)))
     elif kind in ("cyl", "sph"):  # (r, θ, h), (r, θ, φ): r > 0
         a = rng.uniform(0.5, 3.0, size=(*batch, 3))
+    elif kind == "tf":  # [[R, p], [0 0 0 1]]
+        a = np.zeros((*batch, 4, 4))
+        a[..., :3, :3] = rk.matrix_from_quat(rng.normal(size=(*batch, 4)))
+        a[..., :3, 3] = rng.normal(size=(*batch, 3))
+        a[..., 3, 3] = 1.0
     else:
         a = rng.normal(size=(*batch, *CORE[kind]))
     return np.asarray(a, dtype=dtype)
@@ -56,6 +61,11 @@ class Case:
 
     def __str__(self):
         return self.name
+
+
+def _parts_R(T_AB, /):
+    """transform_parts's rotation (a tuple's parts have different shapes)."""
+    return rk.transform_parts(T_AB).R
 
 
 CASES = [
@@ -87,8 +97,17 @@ CASES = [
     Case("cartesian_from_cylindrical_deg", functools.partial(rk.cartesian_from_cylindrical, degrees=True), ("cyl",)),
     Case("cartesian_from_spherical", rk.cartesian_from_spherical, ("sph",)),
     Case("cartesian_from_spherical_deg", functools.partial(rk.cartesian_from_spherical, degrees=True), ("sph",)),
+    Case("transform_from", rk.transform_from, ("rot", "vec")),
+    Case("transform_parts", _parts_R, ("tf",)),
+    Case("is_transform", rk.is_transform, ("tf",)),
+    Case("transform_mul", rk.transform_mul, ("tf", "tf")),
+    Case("transform_inv", rk.transform_inv, ("tf",)),
+    Case("transform_apply", rk.transform_apply, ("tf", "vec")),
+    Case("transform_exp", rk.transform_exp, ("twist",)),
+    Case("transform_log", rk.transform_log, ("tf",)),
+    Case("transform_interp", rk.transform_interp, ("tf", "tf", "angle")),
 ]
-RAISING = [c for c in CASES if c.name != "is_rotation"]  # is_rotation answers False instead
+RAISING = [c for c in CASES if c.name not in ("is_rotation", "is_transform")]  # these answer False instead
 
 
 def _operands(cases, kinds=None):
@@ -133,7 +152,10 @@ def _names(msg, name):
 # Wrong core shapes.
 # --------------------------------------------------------------------------
 
-WRONG_CORES = {(3, 3): [(3, 4), (4, 3), (2, 2), (9,)], (3,): [(4,), (2,), ()], (4,): [(3,), (5,), ()]}
+WRONG_CORES = {
+    (3, 3): [(3, 4), (4, 3), (2, 2), (9,)], (3,): [(4,), (2,), ()], (4,): [(3,), (5,), ()],
+    (4, 4): [(3, 3), (3, 4), (4, 3), (16,)], (6,): [(3,), (7,), ()],
+}  # fmt: skip
 SHAPE_PARAMS = [
     pytest.param(c, i, bad, id=f"{c}-{c.params[i]}-{bad}")
     for c in CASES

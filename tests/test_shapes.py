@@ -30,6 +30,7 @@ CORE = {
     "angle": (), "deg": (), "rot": (3, 3), "maybe_rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,),
     "cyl": (3,), "sph": (3,),  # (r, θ, h) and (r, θ, φ): r ≥ 0
     "axis": (3,),  # never zero in int and bool samples (a zero axis needs θ = 0)
+    "tf": (4, 4), "maybe_tf": (4, 4), "twist": (6,),  # transforms, transforms or not, twists (ω, v)
 }  # fmt: skip
 
 
@@ -54,8 +55,14 @@ def _float_sample(kind, rng, batch):
         R = _rotations(rng, batch)
         scale = np.where(rng.random(size=batch) < 0.5, 1.0, 1.01)
         return R * np.asarray(scale)[..., None, None]
-    if kind in ("mat", "vec", "quat", "axis"):
+    if kind in ("mat", "vec", "quat", "axis", "twist"):
         return rng.normal(size=(*batch, *CORE[kind]))
+    if kind in ("tf", "maybe_tf"):
+        R = _float_sample("rot" if kind == "tf" else "maybe_rot", rng, batch)
+        T = _homogeneous(R, rng.normal(size=(*batch, 3)))
+        if kind == "maybe_tf":  # and, at random, a last row off (0, 0, 0, 1)
+            T[..., 3, 0] = np.where(rng.random(size=batch) < 0.3, 0.01, 0.0)
+        return T
     if kind in ("cyl", "sph"):
         c = rng.uniform(-4.0, 4.0, size=(*batch, 3))
         c[..., 0] = np.where(rng.random(size=batch) < 0.2, 0.0, np.abs(c[..., 0]))  # r = 0 too
@@ -77,8 +84,18 @@ _BOOL_ROT = _INT_ROT[(_INT_ROT >= 0).all(axis=(1, 2))]
 _BOOL_PERMS = _PERMS[(_PERMS >= 0).all(axis=(1, 2))]
 
 
+def _homogeneous(R, p):
+    """[[R, p], [0 0 0 1]] in R's dtype (bool: the last row False, False, False, True)."""
+    R, p = np.asarray(R), np.asarray(p)
+    T = np.zeros((*R.shape[:-2], 4, 4), R.dtype)
+    T[..., :3, :3], T[..., :3, 3], T[..., 3, 3] = R, p, 1
+    return T
+
+
 def _int_sample(kind, rng, batch):
     """Valid int64 values of one operand kind."""
+    if kind in ("tf", "maybe_tf"):
+        return _homogeneous(_int_sample("rot" if kind == "tf" else "maybe_rot", rng, batch), rng.integers(-3, 4, (*batch, 3)))
     if kind == "rot":
         return _INT_ROT[rng.integers(0, len(_INT_ROT), size=batch)]
     if kind == "maybe_rot":  # rotations and reflections
@@ -93,6 +110,8 @@ def _int_sample(kind, rng, batch):
 
 def _bool_sample(kind, rng, batch):
     """Valid bool values of one operand kind."""
+    if kind in ("tf", "maybe_tf"):
+        return _homogeneous(_bool_sample("rot" if kind == "tf" else "maybe_rot", rng, batch), rng.integers(0, 2, (*batch, 3)).astype(bool))
     if kind == "rot":
         return _BOOL_ROT[rng.integers(0, len(_BOOL_ROT), size=batch)].astype(bool)
     if kind == "maybe_rot":  # the six permutation matrices: three are reflections
@@ -178,7 +197,7 @@ CASES = [
 
 
 # Core ranks of the outputs of the multi-output functions.
-_core_ndims = {"axis_angle_from_matrix": (0, 1), "axis_angle_from_quat": (0, 1), "axis_angle_solutions": (1, 2, 0), "euler_solutions": (2, 0)}
+_core_ndims = {"axis_angle_from_matrix": (0, 1), "axis_angle_from_quat": (0, 1), "axis_angle_solutions": (1, 2, 0), "euler_solutions": (2, 0), "transform_parts": (2, 1)}
 
 
 def _joined(func):
@@ -238,9 +257,19 @@ CASES += [
     Case("euler_from_quat_deg", _seq(rk.euler_from_quat, "yzy", degrees=True), ("quat",), (3,), ("euler_from_quat_deg",)),
     Case("euler_solutions", _joined(_seq(rk.euler_solutions, "ZXZ")), ("rot",), (7,), ("euler_solutions",)),
 ]
+CASES += [
+    Case("transform_from", rk.transform_from, ("rot", "vec"), (4, 4), ("transform_from",)),
+    Case("transform_parts", _joined(rk.transform_parts), ("tf",), (12,), ("transform_parts",)),
+    Case("is_transform", rk.is_transform, ("maybe_tf",), (), ("transform_deviation",), out_bool=True),
+    Case("transform_mul", rk.transform_mul, ("tf", "tf"), (4, 4), ("transform_mul",)),
+    Case("transform_inv", rk.transform_inv, ("tf",), (4, 4), ("transform_inv",)),
+    Case("transform_apply", rk.transform_apply, ("tf", "vec"), (3,), ("transform_apply",)),
+    Case("transform_exp", rk.transform_exp, ("twist",), (4, 4), ("transform_exp",)),
+    Case("transform_log", rk.transform_log, ("tf",), (6,), ("transform_log",)),
+]
 BINARY = [c for c in CASES if len(c.kinds) == 2]
 # The functions that require a rotation and take its tolerance as ``tol``.
-TAKES_TOL = {"quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix", "euler_from_matrix", "euler_from_matrix_deg", "euler_solutions"}
+TAKES_TOL = {"quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix", "euler_from_matrix", "euler_from_matrix_deg", "euler_solutions", "transform_from", "transform_parts", "transform_log"}
 FLOATS = [np.float32, np.float64]
 
 
@@ -543,7 +572,10 @@ def test_python_int_and_bool_angles(case):
 def test_mixed_float32_float64_gives_float64(case):
     rng = np.random.default_rng(_seed(case))
     a, b = case.sample(rng, [(3,), (3,)])
-    ref = case.func(a.astype(np.float32).astype(np.float64), b)
+    # A rotation rounded to float32 is checked at float32's tolerance (that of
+    # its own dtype), also when the other operand makes the result float64.
+    func64 = functools.partial(case.func, tol=rk.rotation_tolerance(np.float32)) if case.name in TAKES_TOL else case.func
+    ref = func64(a.astype(np.float32).astype(np.float64), b)
     out = case.func(a.astype(np.float32), b)
     assert out.dtype == np.float64
     assert_bitwise_equal(out, ref)

@@ -2,6 +2,7 @@
 
 Rotation matrices, unit quaternions, axis-angle and rotation vectors, Euler
 angles in all 24 conventions,
+homogeneous transforms (poses) with the exponential and logarithm of SE(3),
 cylindrical and spherical coordinates, and the change of coordinates between
 frames, as NumPy gufuncs that broadcast over any batch shape, keep float32 and
 float64, report singular cases with a per-element Status, and reject bad input
@@ -71,6 +72,18 @@ from .quaternions import (
     quat_normalize,
     slerp,
 )
+from .poses import (
+    TransformParts,
+    is_transform,
+    transform_apply,
+    transform_exp,
+    transform_from,
+    transform_interp,
+    transform_inv,
+    transform_log,
+    transform_mul,
+    transform_parts,
+)
 
 __version__ = "0.1.0"
 
@@ -114,6 +127,16 @@ __all__ = [
     "quat_mul",
     "quat_normalize",
     "slerp",
+    "TransformParts",
+    "transform_from",
+    "transform_parts",
+    "is_transform",
+    "transform_mul",
+    "transform_inv",
+    "transform_apply",
+    "transform_exp",
+    "transform_log",
+    "transform_interp",
     "EulerSolutions",
     "matrix_from_euler",
     "quat_from_euler",

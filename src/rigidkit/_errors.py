@@ -125,3 +125,23 @@ def norm_overflows(func, name, a, n, label):
     if index is None:
         return None
     return ValueError(f"{func}: {name} is so large that {label} overflows{_at(index)}")
+
+
+def check_transform(func, name, T, tol):
+    """The reason ``T`` fails the library's transform test (finite, last row
+    (0, 0, 0, 1) within ``tol``, rotation block a rotation within ``tol``),
+    or None."""
+    err = _nonfinite(func, name, T, 2)
+    if err is not None:
+        return err
+    T = np.asarray(T)
+    T = T.astype(_dispatch._float_dtype_for(T.dtype), copy=False)
+    row = np.abs(T[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0], T.dtype)).max(axis=-1)
+    index = _first(~(row <= tol))
+    if index is not None:
+        return ValueError(
+            f"{func}: {name} is not a homogeneous transform{_at(index)}: its last row "
+            f"{T[index + (3,)].tolist()} differs from (0, 0, 0, 1) by {float(row[index]):.3g}, "
+            f"more than the tolerance {float(tol):.3g}"
+        )
+    return check_rotation(func, f"the rotation block {name}[..., :3, :3]", T[..., :3, :3], tol)

@@ -7,6 +7,7 @@ py.install_sources(
   'coordinates.py',
   'euler.py',
   'matrices.py',
+  'poses.py',
   'quaternions.py',
   subdir: 'rigidkit',
 )
@@ -17,6 +18,7 @@ py.install_sources(
   '_xp/coordinates.py',
   '_xp/euler.py',
   '_xp/matrices.py',
+  '_xp/poses.py',
   '_xp/quaternions.py',
   subdir: 'rigidkit/_xp',
 )
@@ -30,6 +32,7 @@ py.extension_module(
   '_kernels/gu_axis_angle.cpp',
   '_kernels/gu_coords.cpp',
   '_kernels/gu_euler.cpp',
+  '_kernels/gu_pose.cpp',
   dependencies: [numpy_dep, dependency('threads')],
   cpp_args: kernel_args,
   install: true,

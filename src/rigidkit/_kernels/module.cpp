@@ -9,6 +9,7 @@ extern const GufuncTable quat_table;
 extern const GufuncTable axis_angle_table;
 extern const GufuncTable coords_table;
 extern const GufuncTable euler_table;
+extern const GufuncTable pose_table;
 }  // namespace rigidkit
 
 namespace {
@@ -21,6 +22,7 @@ const GufuncTable* const tables[] = {
     &rigidkit::axis_angle_table,
     &rigidkit::coords_table,
     &rigidkit::euler_table,
+    &rigidkit::pose_table,
 };
 
 // No loop takes extra data.

@@ -12,7 +12,7 @@ data on the host (a device synchronisation) and cannot work under ``jit``.
 
 from __future__ import annotations
 
-from . import axis_angle, coordinates, euler, matrices, quaternions
+from . import axis_angle, coordinates, euler, matrices, poses, quaternions
 from ._common import all_finite, asarray_float, check_core_shape, common, namespace, nan_where
 
-__all__ = ["axis_angle", "coordinates", "euler", "matrices", "quaternions", "namespace", "asarray_float", "check_core_shape", "common", "nan_where", "all_finite"]
+__all__ = ["axis_angle", "coordinates", "euler", "matrices", "poses", "quaternions", "namespace", "asarray_float", "check_core_shape", "common", "nan_where", "all_finite"]

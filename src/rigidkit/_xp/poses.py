@@ -1,0 +1,175 @@
+"""Poses (homogeneous transforms) on the Array API: the same functions and
+maths as ``_kernels/pose.hpp`` (the rotation part of the logarithm through
+Shepperd's quaternion, as rotvec_from_matrix)."""
+
+from __future__ import annotations
+
+from ._common import all_finite, common, nan_where, scaled_norm2
+from .axis_angle import axis_angle_from_matrix, matrix_from_rotvec
+from .matrices import is_rotation, orthonormality
+
+# Series of (θ − sin θ)/θ³ on θ < 2 and of (sin h − h cos h)/h³ on h < 1: the
+# coefficients, thresholds and error bounds of pose.hpp (pose_detail).
+_SIN_SERIES = (
+    0.16666666666666666, -0.008333333333333333, 0.0001984126984126984, -2.7557319223985893e-06,
+    2.505210838544172e-08, -1.6059043836821613e-10, 7.647163731819816e-13, -2.8114572543455206e-15,
+    8.22063524662433e-18, -1.9572941063391263e-20, 3.868170170630684e-23, -6.446950284384474e-26,
+)  # fmt: skip
+_COT_SERIES = (
+    0.3333333333333333, -0.03333333333333333, 0.0011904761904761906, -2.2045855379188714e-05,
+    2.505210838544172e-07, -1.9270852604185937e-09, 1.0706029224547743e-11, -4.498331606952833e-14,
+    1.4797143443923793e-16, -3.9145882126782523e-19,
+)  # fmt: skip
+
+
+def _horner(coeffs, x):
+    s = coeffs[-1] + 0.0 * x
+    for c in reversed(coeffs[:-1]):
+        s = s * x + c
+    return s
+
+
+def _cross(xp, a, b):
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return xp.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def _join(xp, R, p):
+    """[[R, p], [0 0 0 1]] from (..., 3, 3) and (..., 3), the last row exact."""
+    R, p = _broadcast(xp, R, p)
+    top = xp.concat([R, p[..., None]], axis=-1)
+    last = xp.zeros((*top.shape[:-2], 1, 4), dtype=top.dtype) + xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=top.dtype)
+    return xp.concat([top, last], axis=-2)
+
+
+def _broadcast(xp, R, p):
+    batch = tuple(xp.broadcast_arrays(R[..., 0, 0], p[..., 0])[0].shape)
+    return xp.broadcast_to(R, (*batch, 3, 3)), xp.broadcast_to(p, (*batch, 3))
+
+
+def _finite_or_zero(xp, a, ok, core_ndim):
+    for _ in range(core_ndim):
+        ok = ok[..., None]
+    return xp.where(ok, a, xp.zeros_like(a))
+
+
+def _last_row_deviation(xp, T):
+    row = T[..., 3, :] - xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=T.dtype)
+    return xp.max(xp.abs(row), axis=-1)
+
+
+def transform_from(R, p, tol):
+    xp, (R, p) = common(R, p)
+    ok = is_rotation(R, tol) & all_finite(xp, p, 1)
+    T = _join(xp, R, p)
+    ok = xp.broadcast_to(ok, T.shape[:-2])
+    return nan_where(xp, ok, T, 2)
+
+
+def is_transform(T, tol):
+    xp, (T,) = common(T)
+    finite = all_finite(xp, T, 2)
+    T0 = _finite_or_zero(xp, T, finite, 2)
+    return finite & (_last_row_deviation(xp, T0) <= tol) & is_rotation(T0[..., :3, :3], tol)
+
+
+def transform_parts(T, tol):
+    xp, (T,) = common(T)
+    ok = is_transform(T, tol)
+    return nan_where(xp, ok, T[..., :3, :3], 2), nan_where(xp, ok, T[..., :3, 3], 1)
+
+
+def transform_deviation(T):
+    """(max |last row − (0, 0, 0, 1)|, max |RᵀR − I|, det R); NaN for non-finite T."""
+    xp, (T,) = common(T)
+    ok = all_finite(xp, T, 2)
+    T0 = _finite_or_zero(xp, T, ok, 2)
+    dev = orthonormality(T0[..., :3, :3])
+    # Entries beyond 1e10: (inf, NaN), as the kernel (see there).
+    big = xp.max(xp.reshape(xp.abs(T0[..., :3, :3]), (*T0.shape[:-2], 9)), axis=-1) > 1e10
+    err = xp.where(big, xp.asarray(float("inf"), dtype=T.dtype), dev[..., 0])
+    det = xp.where(big, xp.asarray(float("nan"), dtype=T.dtype), dev[..., 1])
+    out = xp.stack([_last_row_deviation(xp, T0), err, det], axis=-1)
+    return nan_where(xp, ok, out, 1)
+
+
+def transform_mul(A, B):
+    xp, (A, B) = common(A, B)
+    okA, okB = all_finite(xp, A, 2), all_finite(xp, B, 2)
+    A, B = _finite_or_zero(xp, A, okA, 2), _finite_or_zero(xp, B, okB, 2)
+    R = xp.matmul(A[..., :3, :3], B[..., :3, :3])
+    p = xp.matmul(A[..., :3, :3], B[..., :3, 3:])[..., 0] + A[..., :3, 3]
+    return nan_where(xp, okA & okB, _join(xp, R, p), 2)
+
+
+def transform_inv(T):
+    xp, (T,) = common(T)
+    ok = all_finite(xp, T, 2)
+    T = _finite_or_zero(xp, T, ok, 2)
+    Rt = xp.matrix_transpose(T[..., :3, :3])
+    p = 0.0 - xp.matmul(Rt, T[..., :3, 3:])[..., 0]
+    return nan_where(xp, ok, _join(xp, Rt, p), 2)
+
+
+def transform_apply(T, p):
+    xp, (T, p) = common(T, p)
+    okT, okp = all_finite(xp, T, 2), all_finite(xp, p, 1)
+    T, p = _finite_or_zero(xp, T, okT, 2), _finite_or_zero(xp, p, okp, 1)
+    out = xp.matmul(T[..., :3, :3], p[..., None])[..., 0] + T[..., :3, 3]
+    return nan_where(xp, okT & okp, out, 1)
+
+
+def transform_exp(xi):
+    xp, (xi,) = common(xi)
+    ok = all_finite(xp, xi, 1)
+    xi = _finite_or_zero(xp, xi, ok, 1)
+    w, v = xi[..., :3], xi[..., 3:]
+    u, n2, scale = scaled_norm2(xp, w)
+    nonzero = n2 > 0
+    n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
+    theta = xp.where(nonzero, n * scale, xp.zeros_like(n2))
+    ok = ok & xp.isfinite(theta)
+    theta = xp.where(ok, theta, xp.zeros_like(theta))
+    u = u / n[..., None]
+    R = matrix_from_rotvec(w)  # the kernel's R is matrix_from_rotvec's too
+    h = 0.5 * theta
+    sh, ch = xp.sin(h), xp.cos(h)
+    hpos = h > 0
+    sinc = xp.where(hpos, sh / xp.where(hpos, h, xp.ones_like(h)), xp.ones_like(h))
+    b = sh * sinc
+    small = theta < 2.0
+    ts = xp.where(small, theta, xp.zeros_like(theta))
+    t2 = ts * ts
+    c_series = t2 * _horner(_SIN_SERIES, t2)
+    c_direct = 1.0 - (2.0 * sh * ch) / xp.where(small, xp.full_like(theta, 2.0), theta)
+    c = xp.where(small, c_series, c_direct)
+    uv = _cross(xp, u, v)
+    uuv = _cross(xp, u, uv)
+    p = v + (b[..., None] * uv + c[..., None] * uuv)
+    return nan_where(xp, ok, _join(xp, R, p), 2)
+
+
+def transform_log(T, tol):
+    xp, (T,) = common(T)
+    finite = all_finite(xp, T, 2)
+    T0 = _finite_or_zero(xp, T, finite, 2)
+    theta, r = axis_angle_from_matrix(T0[..., :3, :3], tol)
+    ok = finite & (_last_row_deviation(xp, T0) <= tol) & xp.isfinite(theta)
+    theta = xp.where(ok, theta, xp.zeros_like(theta))
+    r = _finite_or_zero(xp, r, ok, 1)
+    p = _finite_or_zero(xp, T0[..., :3, 3], ok, 1)
+    h = 0.5 * theta
+    sh, ch = xp.sin(h), xp.cos(h)
+    small = h < 1.0
+    hs = xp.where(small, h, xp.zeros_like(h))
+    hpos = h > 0
+    h_over_sin = xp.where(hpos, h / xp.where(hpos, sh, xp.ones_like(sh)), xp.ones_like(h))
+    d_series = (hs * hs) * _horner(_COT_SERIES, hs * hs) * h_over_sin
+    d_direct = 1.0 - (h * ch) / xp.where(small, xp.ones_like(sh), sh)
+    d = xp.where(small, d_series, d_direct)
+    rp = _cross(xp, r, p)
+    rrp = _cross(xp, r, rp)
+    v = p + (d[..., None] * rrp - h[..., None] * rp)
+    xi = xp.concat([theta[..., None] * r, v], axis=-1)
+    return nan_where(xp, ok, xi, 1)

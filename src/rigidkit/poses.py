@@ -1,0 +1,423 @@
+"""Poses as homogeneous transforms: building and splitting them, the
+transform test, composition, inverse, the action on points, and the
+exponential and logarithm of SE(3) in twist coordinates, with screw
+interpolation on top.
+
+Conventions: ``T_AB`` is the 4×4 matrix ``[[R_AB, p_AB], [0, 0, 0, 1]]``,
+with ``R_AB`` the orientation of B in A and ``p_AB`` the origin of B
+expressed in A; it acts on column vectors, so points change frames as
+``p_A = T_AB · (p_B, 1)`` and the inner letters cancel in a product,
+``T_AC = T_AB T_BC``.  Twists (exponential coordinates) are 6-vectors ordered
+rotation first, ``ξ = (ω, v)``, as in GTSAM, pytransform3d and Lynch & Park's
+"Modern Robotics", with ``T = exp([ξ])``, ``[ξ] = [[skew(ω), v], [0, 0]]``.
+Arrays have shape ``(..., 4, 4)`` and ``(..., 6)``; every function broadcasts.
+
+Validation follows the rotation matrices': functions that need a transform
+(:func:`transform_from` for its rotation, :func:`transform_parts`,
+:func:`transform_log`, :func:`transform_interp`) check it with
+:func:`is_transform` at :func:`rotation_tolerance`; products, inverses and
+applications (:func:`transform_mul`, :func:`transform_inv`,
+:func:`transform_apply`) are plain algebra and only check that their
+operands are finite, as :func:`matrix_mul` does.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from . import _dispatch, _errors, _xp
+from ._kernels import _gufuncs as _gu
+from .matrices import _tol
+
+__all__ = [
+    "TransformParts",
+    "transform_from",
+    "transform_parts",
+    "is_transform",
+    "transform_mul",
+    "transform_inv",
+    "transform_apply",
+    "transform_exp",
+    "transform_log",
+    "transform_interp",
+]
+
+_call = _dispatch.call
+_Invalid = _dispatch.InvalidInput
+_xpp = _xp.poses
+
+
+class TransformParts(NamedTuple):
+    """The rotation ``R`` (..., 3, 3) and translation ``p`` (..., 3) of a transform."""
+
+    R: object
+    p: object
+
+
+def transform_from(R_AB, p_AB, /, *, tol=None):
+    """The homogeneous transform ``T_AB = [[R_AB, p_AB], [0, 0, 0, 1]]``.
+
+    Signature: (3,3),(3),()->(4,4)
+
+    Parameters
+    ----------
+    R_AB : array_like, shape (..., 3, 3)
+        Orientation of B in A: a rotation (:func:`is_rotation` with ``tol``,
+        the test of :func:`quat_from_matrix`), copied as given (not
+        re-orthonormalised).
+    p_AB : array_like, shape (..., 3)
+        The origin of B expressed in A; batch shapes broadcast with ``R_AB``'s.
+    tol : float, optional
+        Orthonormality tolerance, default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+        The last row exactly (0, 0, 0, 1).
+
+    Raises
+    ------
+    ValueError
+        If ``R_AB`` is not a rotation (naming how far it is and the batch
+        index) or either operand holds NaN or inf.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.transform_from(rk.rotz(90, degrees=True), [1.0, 2.0, 3.0])
+    array([[ 0., -1.,  0.,  1.],
+           [ 1.,  0.,  0.,  2.],
+           [ 0.,  0.,  1.,  3.],
+           [ 0.,  0.,  0.,  1.]])
+    """
+    tol = _tol(R_AB, tol)
+    try:
+        return _call(_gu.transform_from, _xpp.transform_from, R_AB, p_AB, tol)
+    except _Invalid:
+        f = "transform_from"
+        _errors.raise_invalid(
+            f,
+            _errors.check_finite(f, "R_AB", R_AB, 2),
+            _errors.check_finite(f, "p_AB", p_AB, 1),
+            _errors.check_rotation(f, "R_AB", R_AB, tol),
+        )
+
+
+def transform_parts(T_AB, /, *, tol=None):
+    """Split a transform into its rotation and translation.
+
+    Signature: (4,4),()->(3,3),(3)
+
+    Parameters
+    ----------
+    T_AB : array_like, shape (..., 4, 4)
+        A transform (:func:`is_transform` with ``tol``).
+    tol : float, optional
+        Default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    TransformParts
+        ``R`` (..., 3, 3), the orientation of B in A, and ``p`` (..., 3), the
+        origin of B in A: new arrays (copies, not views of ``T_AB``).
+
+    Raises
+    ------
+    ValueError
+        If ``T_AB`` is not a transform.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> R, p = rk.transform_parts(rk.transform_from(rk.rotx(0.3), [1.0, 2.0, 3.0]))
+    >>> p
+    array([1., 2., 3.])
+    """
+    tol = _tol(T_AB, tol)
+    try:
+        return TransformParts(*_call(_gu.transform_parts, _xpp.transform_parts, T_AB, tol))
+    except _Invalid:
+        f = "transform_parts"
+        _errors.raise_invalid(f, _errors.check_transform(f, "T_AB", T_AB, tol))
+
+
+def is_transform(T, /, *, tol=None):
+    """Whether each matrix is a homogeneous transform: finite, its last row
+    (0, 0, 0, 1) to within ``tol`` (max |Δ| ≤ tol), and its rotation block a
+    rotation to within ``tol`` (the meaning of ``tol`` in :func:`is_rotation`).
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+    tol : float, optional
+        Default :func:`rotation_tolerance` of T's dtype.
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+        Never raises for bad values: NaN, inf, a reflection or a wrong last
+        row give False.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> bool(rk.is_transform(np.eye(4))), bool(rk.is_transform(2 * np.eye(4)))
+    (True, False)
+    """
+    dev = _call(_gu.transform_deviation, _xpp.transform_deviation, T)
+    tol = _tol(dev, tol)
+    return (dev[..., 0] <= tol) & (dev[..., 1] <= tol) & (dev[..., 2] > 0)
+
+
+def transform_mul(T_AB, T_BC, /):
+    """Compose transforms: ``T_AC = T_AB T_BC`` (inner letters cancel).
+
+    Signature: (4,4),(4,4)->(4,4)
+
+    ``R_AC = R_AB R_BC`` and ``p_AC = R_AB p_BC + p_AB``, from the top three
+    rows of each operand; the last row of the result is written exactly as
+    (0, 0, 0, 1).  Like :func:`matrix_mul` this is plain algebra: the
+    operands are checked to be finite, not to be transforms (use
+    :func:`is_transform`), and their last rows are not read.
+
+    Parameters
+    ----------
+    T_AB, T_BC : array_like, shape (..., 4, 4)
+        Batch shapes broadcast.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+        ``T_AC``.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> T_AB = rk.transform_from(rk.rotz(90, degrees=True), [1.0, 0.0, 0.0])
+    >>> T_BC = rk.transform_from(rk.rotz(0.0), [0.0, 2.0, 0.0])
+    >>> rk.transform_mul(T_AB, T_BC)[:3, 3]     # C's origin: 2 along B's y = A's −x
+    array([-1.,  0.,  0.])
+    """
+    try:
+        return _call(_gu.transform_mul, _xpp.transform_mul, T_AB, T_BC)
+    except _Invalid:
+        f = "transform_mul"
+        _errors.raise_invalid(
+            f, _errors.check_finite(f, "T_AB", T_AB, 2), _errors.check_finite(f, "T_BC", T_BC, 2)
+        )
+
+
+def transform_inv(T_AB, /):
+    """Inverse transform ``T_BA = [[R_ABᵀ, −R_ABᵀ p_AB], [0, 0, 0, 1]]``.
+
+    Signature: (4,4)->(4,4)
+
+    The rotation block is taken to be a rotation (its inverse is its
+    transpose, as in :func:`matrix_inv`); only finiteness is checked.
+
+    Parameters
+    ----------
+    T_AB : array_like, shape (..., 4, 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+        ``T_BA``, with the exact last row (0, 0, 0, 1).
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> T = rk.transform_from(rk.rotx(0.4), [1.0, -2.0, 0.5])
+    >>> bool(np.allclose(rk.transform_mul(rk.transform_inv(T), T), np.eye(4)))
+    True
+    """
+    try:
+        return _call(_gu.transform_inv, _xpp.transform_inv, T_AB)
+    except _Invalid:
+        _errors.raise_invalid("transform_inv", _errors.check_finite("transform_inv", "T_AB", T_AB, 2))
+
+
+def transform_apply(T_AB, p_B, /):
+    """Change the frame of points: ``p_A = R_AB p_B + p_AB``, the top three
+    entries of ``T_AB · (p_B, 1)``.
+
+    Signature: (4,4),(3)->(3)
+
+    This is for **points** (positions), which the translation moves.  Free
+    vectors (directions, velocities, forces) change frame by the rotation
+    alone: ``matrix_apply(T_AB[..., :3, :3], v_B)``.  The last row of
+    ``T_AB`` is not read; only finiteness is checked.
+
+    Parameters
+    ----------
+    T_AB : array_like, shape (..., 4, 4)
+    p_B : array_like, shape (..., 3)
+        Points expressed in B; batch shapes broadcast.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The same points expressed in A.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> T_AB = rk.transform_from(rk.rotz(90, degrees=True), [1.0, 0.0, 0.0])
+    >>> rk.transform_apply(T_AB, [1.0, 0.0, 0.0])
+    array([1., 1., 0.])
+    """
+    try:
+        return _call(_gu.transform_apply, _xpp.transform_apply, T_AB, p_B)
+    except _Invalid:
+        f = "transform_apply"
+        _errors.raise_invalid(f, _errors.check_finite(f, "T_AB", T_AB, 2), _errors.check_finite(f, "p_B", p_B, 1))
+
+
+def transform_exp(xi, /):
+    """The exponential map of SE(3): the transform ``exp([ξ])`` of the twist
+    ``ξ = (ω, v)``, rotation first.
+
+    Signature: (6)->(4,4)
+
+    ``R = exp(S(ω))`` (:func:`matrix_from_rotvec`) and ``p = V v`` with
+    ``V = I + (1 − cos θ)/θ² S(ω) + (θ − sin θ)/θ³ S(ω)²``, θ = |ω| (Lynch &
+    Park, "Modern Robotics" eq. 3.88).  The coefficients are evaluated
+    without cancellation (a half-angle form and, for θ < 2, a series), so
+    small twists keep their full relative accuracy; any finite ω is accepted.
+
+    Parameters
+    ----------
+    xi : array_like, shape (..., 6)
+        ``(ω, v)``: the rotation vector ω and the translational part v.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    A quarter turn about the vertical line through (0, 1, 0) (a screw of zero pitch):
+
+    >>> import numpy as np, rigidkit as rk
+    >>> T = rk.transform_exp([0.0, 0.0, np.pi / 2, np.pi / 2, 0.0, 0.0])
+    >>> np.round(T, 12) + 0.0
+    array([[ 0., -1.,  0.,  1.],
+           [ 1.,  0.,  0.,  1.],
+           [ 0.,  0.,  1.,  0.],
+           [ 0.,  0.,  0.,  1.]])
+    """
+    try:
+        return _call(_gu.transform_exp, _xpp.transform_exp, xi)
+    except _Invalid:
+        f = "transform_exp"
+        _errors.raise_invalid(f, _errors.check_finite(f, "xi", xi, 1), ValueError(f"{f}: the norm of xi[..., :3] overflows"))
+
+
+def transform_log(T_AB, /, *, tol=None):
+    """The logarithm of SE(3): the canonical twist ``ξ = (ω, v)`` with
+    ``transform_exp(ξ) == T_AB`` and ``|ω| ≤ π``.
+
+    Signature: (4,4),()->(6)
+
+    ω is :func:`rotvec_from_matrix` of the rotation block (θ = |ω| from an
+    atan2, exact at θ = π) and ``v = V⁻¹ p`` with
+    ``V⁻¹ = I − ½ S(ω) + (1 − (θ/2) cot(θ/2))/θ² S(ω)²`` (Lynch & Park eq.
+    3.92), evaluated without cancellation near θ = 0 and well defined at
+    θ = π.  At a half turn (θ = π) both ±ω are logarithms, each with its own
+    v; the one returned has ω = π r with r the axis whose first non-zero
+    component is positive (rotvec_from_matrix's canonical sign), and the v
+    that goes with it.  At the identity ω = 0 and v = p.
+
+    Parameters
+    ----------
+    T_AB : array_like, shape (..., 4, 4)
+        A transform (:func:`is_transform` with ``tol``).
+    tol : float, optional
+        Default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+        ``(ω, v)``.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> xi = np.array([0.1, -0.2, 0.3, 1.0, 2.0, 3.0])
+    >>> bool(np.allclose(rk.transform_log(rk.transform_exp(xi)), xi))
+    True
+    """
+    tol = _tol(T_AB, tol)
+    try:
+        return _call(_gu.transform_log, _xpp.transform_log, T_AB, tol)
+    except _Invalid:
+        f = "transform_log"
+        _errors.raise_invalid(f, _errors.check_transform(f, "T_AB", T_AB, tol))
+
+
+# The relative transform T0⁻¹T1 of two transforms that pass with tol is
+# orthonormal to within about 2 tol (plus rounding): its log gets 4 tol.
+_RELATIVE_TOL = 4
+
+
+def transform_interp(T0, T1, t, /, *, tol=None):
+    """Screw interpolation: ``T0 · exp(t · log(T0⁻¹ T1))``.
+
+    The path has a constant twist in T0's body frame: the rotation turns at
+    a constant rate about a fixed screw axis while translating along it
+    (Lynch & Park §3.3.3), which for a pure rotation is slerp and for a pure
+    translation is linear.  ``t = 0`` gives ``T0`` exactly, ``t = 1`` gives
+    ``T1`` to rounding; ``t`` outside [0, 1] extrapolates.  For a relative
+    half turn (θ = π) the screw is the one of :func:`transform_log`'s
+    canonical twist.
+
+    Parameters
+    ----------
+    T0, T1 : array_like, shape (..., 4, 4)
+        Transforms (:func:`is_transform` with ``tol``).
+    t : array_like, shape (...)
+        Broadcasts with the batch shapes, e.g. ``t[:, None]`` for a path.
+    tol : float, optional
+        Default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> T1 = rk.transform_from(rk.rotz(1.0), [2.0, 0.0, 0.0])
+    >>> mid = rk.transform_interp(np.eye(4), T1, 0.5)
+    >>> bool(np.allclose(rk.transform_mul(mid, mid), T1))
+    True
+    """
+    f = "transform_interp"
+    tol = _tol(T0, tol)
+    numpy = not any(_dispatch._is_dask(a) for a in (T0, T1, t)) and _xp.namespace(T0, T1, t) is np
+    if numpy:
+        T0, T1 = np.asarray(T0), np.asarray(T1)
+        if not (np.all(is_transform(T0, tol=tol)) and np.all(is_transform(T1, tol=tol)) and np.isfinite(t).all()):
+            _errors.raise_invalid(
+                f,
+                _errors.check_finite(f, "T0", T0, 2),
+                _errors.check_finite(f, "T1", T1, 2),
+                _errors.check_finite(f, "t", t, 0),
+                _errors.check_transform(f, "T0", T0, tol),
+                _errors.check_transform(f, "T1", T1, tol),
+            )
+    if type(t) not in (float, int):
+        t = _xp.asarray_float(t)[..., None]
+    try:
+        D = _call(_gu.transform_mul, _xpp.transform_mul, _call(_gu.transform_inv, _xpp.transform_inv, T0), T1)
+        xi = _call(_gu.transform_log, _xpp.transform_log, D, _RELATIVE_TOL * tol)
+        out = _call(_gu.transform_mul, _xpp.transform_mul, T0, _call(_gu.transform_exp, _xpp.transform_exp, xi * t))
+    except _Invalid:  # pragma: no cover - the operands were checked above
+        _errors.raise_invalid(f)
+    if not numpy and not any(_dispatch._is_dask(a) for a in (T0, T1)):
+        xp = _xp.namespace(out)
+        ok = is_transform(T0, tol=tol) & is_transform(T1, tol=tol)
+        out = _xp.nan_where(xp, ok, out, 2)
+    return out
