@@ -278,3 +278,81 @@ def euler_middle_angle(q, seq):
         return mp.atan2(mp.sqrt(R[i][j] ** 2 + R[i][m] ** 2), R[i][i])
     eps = 1 if (j - i) % 3 == 1 else -1
     return mp.atan2(eps * R[i][k], mp.sqrt(R[i][i] ** 2 + R[i][j] ** 2))
+
+
+# -- poses (homogeneous transforms) ------------------------------------------
+
+BUDGET.update(
+    {
+        "transform_exp_R": 4,  # entries of R: relative to their terms for θ < 1, else absolute (in ulp of θ/π beyond π)
+        "transform_exp_p": 4,  # |Δp| / |v|
+        "transform_log_omega": 4,  # |Δω| / θ: relative for small θ, absolute (over π) near π
+        "transform_log_v": 4,  # |Δv| / |p|
+    }
+)
+
+
+def _extra_digits(theta):
+    """Digits (θ − sin θ) and 1 − (θ/2) cot(θ/2) lose to cancellation at small θ."""
+    return 0 if theta == 0 else max(0, int(-2 * mp.log10(theta))) + 10
+
+
+def _skew_apply(w, x):
+    return [w[1] * x[2] - w[2] * x[1], w[2] * x[0] - w[0] * x[2], w[0] * x[1] - w[1] * x[0]]
+
+
+def transform_exp(xi):
+    """Exact exp([ξ]) for ξ = (ω, v): (R as matrix_from_axis_angle's (R, scale), p)."""
+    w, v = [_mpf(c) for c in xi[:3]], [_mpf(c) for c in xi[3:]]
+    theta = mp.sqrt(sum(c * c for c in w))
+    with mp.workdps(mp.mp.dps + _extra_digits(theta)):
+        if theta == 0:
+            R, scale = matrix_from_axis_angle(0.0, [1.0, 0.0, 0.0])
+            return (R, scale), v
+        B = (1 - mp.cos(theta)) / theta**2
+        C = (theta - mp.sin(theta)) / theta**3
+        wv = _skew_apply(w, v)
+        wwv = _skew_apply(w, wv)
+        p = [v[i] + B * wv[i] + C * wwv[i] for i in range(3)]
+        u = [c / theta for c in w]
+        t, x, y, z = theta, u[0], u[1], u[2]
+        c, s = mp.cos(t), mp.sin(t)
+        Cc = 2 * mp.sin(t / 2) ** 2
+        R = [
+            [1 - (y * y + z * z) * Cc, x * y * Cc - z * s, x * z * Cc + y * s],
+            [x * y * Cc + z * s, 1 - (x * x + z * z) * Cc, y * z * Cc - x * s],
+            [x * z * Cc - y * s, y * z * Cc + x * s, 1 - (x * x + y * y) * Cc],
+        ]
+        scale = [
+            [1, abs(x * y * Cc) + abs(z * s), abs(x * z * Cc) + abs(y * s)],
+            [abs(x * y * Cc) + abs(z * s), 1, abs(y * z * Cc) + abs(x * s)],
+            [abs(x * z * Cc) + abs(y * s), abs(y * z * Cc) + abs(x * s), 1],
+        ]
+        return (R, scale), p
+
+
+def transform_log(T, sign=1):
+    """Exact log of the float transform T: (θ, ω, v) with ω the rotation
+    vector of the rotation nearest to T's block (canonical, θ ∈ [0, π]; with
+    ``sign=-1`` the other half-turn answer −ω) and v = V(ω)⁻¹ p."""
+    R = [[T[i][j] for j in range(3)] for i in range(3)]
+    theta, r = axis_angle_of_quat(quat_of_nearest_rotation(R))
+    p = [_mpf(T[i][3]) for i in range(3)]
+    if theta == 0:
+        return theta, [mp.mpf(0)] * 3, p
+    w = [sign * theta * c for c in r]
+    with mp.workdps(mp.mp.dps + _extra_digits(theta)):
+        D = (1 - (theta / 2) * mp.cot(theta / 2)) / theta**2
+        wp = _skew_apply(w, p)
+        wwp = _skew_apply(w, wp)
+        v = [p[i] - wp[i] / 2 + D * wwp[i] for i in range(3)]
+    return theta, w, v
+
+
+def vec_err_eps(got, ref, scale, dtype):
+    """|got − ref|₂ / scale in eps of ``dtype`` (scales below the normal range
+    count as the smallest normal number)."""
+    eps = mp.mpf(float(np.finfo(dtype).eps))
+    scale = max(_mpf(scale), _mpf(np.finfo(dtype).tiny))
+    d = [_mpf(g) - r for g, r in zip(np.ravel(got), ref)]
+    return float(mp.sqrt(sum(x * x for x in d)) / scale / eps)
