@@ -9,9 +9,9 @@ import re
 import pytest
 
 import rigidkit
-from rigidkit import _dispatch, _status, _xp, coordinates, euler, matrices, poses, quaternions
+from rigidkit import _dispatch, _status, _xp, coordinates, euler, frames, matrices, pose, poses, quaternions, rotation
 
-MODULES = [rigidkit, matrices, quaternions, coordinates, euler, poses, _status, _dispatch, _xp]
+MODULES = [rigidkit, matrices, quaternions, coordinates, euler, poses, _status, _dispatch, _xp, frames, rotation, pose]
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 

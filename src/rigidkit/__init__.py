@@ -85,6 +85,11 @@ from .poses import (
     transform_parts,
 )
 
+# The objects, thin over the functional API above.
+from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
+from .pose import Pose
+from .rotation import Rotation
+
 __version__ = "0.1.0"
 
 __all__ = [
@@ -148,4 +153,11 @@ __all__ = [
     "cartesian_from_cylindrical",
     "spherical_from_cartesian",
     "cartesian_from_spherical",
+    "FrameGraph",
+    "FrameGraphError",
+    "FrameMismatchError",
+    "Point",
+    "Pose",
+    "Rotation",
+    "Vector",
 ]

@@ -6,9 +6,12 @@ py.install_sources(
   'axis_angle.py',
   'coordinates.py',
   'euler.py',
+  'frames.py',
   'matrices.py',
+  'pose.py',
   'poses.py',
   'quaternions.py',
+  'rotation.py',
   subdir: 'rigidkit',
 )
 py.install_sources(

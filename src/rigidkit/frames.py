@@ -1,0 +1,693 @@
+"""Frame labels, and the vectors and points that carry one.
+
+The lecture writes every quantity with its frames: ᴬR_B is the orientation of
+frame B relative to frame A, ᴬp is a position expressed in A, and a product
+is only meaningful when the inner labels agree (ᵏR_i ⁱR_j = ᵏR_j).  rigidkit's
+objects carry those labels and check them:
+
+- a :class:`~rigidkit.Rotation` or :class:`~rigidkit.Pose` has ``frames =
+  (A, B)`` meaning ᴬR_B / ᴬT_B (B relative to A; it maps B-coordinates to
+  A-coordinates);
+- a :class:`Vector` or :class:`Point` has one ``frame``, the frame its
+  coordinates are expressed in.  A vector (a direction, a velocity, a
+  difference of points) only rotates under a change of frame; a point (a
+  position) also translates under a pose.
+
+A label is a string or ``None`` (unknown).  An unknown label agrees with
+anything, and a result keeps whatever labels are known; two known labels
+that differ where they must agree raise :class:`FrameMismatchError`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["FrameMismatchError", "FrameGraphError", "FrameGraph", "Vector", "Point"]
+
+
+class FrameMismatchError(ValueError):
+    """Two frame labels that must agree (the inner frames of a product, the
+    frame of a vector and the frame a rotation expects) are both known and
+    differ."""
+
+
+def check_frames(frames, where):
+    """``frames`` as a ``(str | None, str | None)`` tuple, or a TypeError."""
+    if frames is None:
+        return (None, None)
+    if isinstance(frames, str) or not isinstance(frames, tuple | list) or len(frames) != 2:
+        raise TypeError(
+            f"{where}: frames must be a pair (A, B) meaning the orientation of B relative to A, "
+            f"e.g. frames=('world', 'camera'); got {frames!r}"
+        )
+    return (check_label(frames[0], where), check_label(frames[1], where))
+
+
+def check_label(label, where):
+    """One frame label: a non-empty string or None."""
+    if label is None or (isinstance(label, str) and label):
+        return label
+    raise TypeError(f"{where}: a frame label is a non-empty string or None; got {label!r}")
+
+
+def copy_array(a):
+    """A copy of ``a``, for NumPy and for any Array API array."""
+    if isinstance(a, np.ndarray):
+        return a.copy()
+    from ._xp import namespace
+
+    return namespace(a).asarray(a, copy=True)
+
+
+def _fmt(frames):
+    return "(" + ", ".join("?" if f is None else repr(f) for f in frames) + ")"
+
+
+def compose_frames(left, right, kind):
+    """Frames of ``left @ right`` for two frame pairs: ``(left[0], right[1])``,
+    after checking that the inner labels agree."""
+    inner_l, inner_r = left[1], right[0]
+    if inner_l is not None and inner_r is not None and inner_l != inner_r:
+        raise FrameMismatchError(
+            f"cannot compose {kind}s with frames {_fmt(left)} @ {_fmt(right)}: the inner frames "
+            f"{inner_l!r} and {inner_r!r} differ (a product of frames (A, B) @ (B, C) needs the same B)"
+        )
+    return (left[0], right[1])
+
+
+def same_frames(a, b, what):
+    """The frames shared by two objects that must be labelled alike (the end
+    points of an interpolation, the members of a concatenation): known labels
+    must be equal; an unknown one takes the other's."""
+    out = []
+    for x, y in zip(a, b):
+        if x is not None and y is not None and x != y:
+            raise FrameMismatchError(f"{what}: frames {_fmt(a)} and {_fmt(b)} differ")
+        out.append(x if x is not None else y)
+    return tuple(out)
+
+
+def apply_frame(frames, frame, kind, what):
+    """The frame of ``T @ x`` where ``T`` has ``frames`` and ``x`` is a
+    ``what`` expressed in ``frame``."""
+    if frames[1] is not None and frame is not None and frames[1] != frame:
+        raise FrameMismatchError(
+            f"cannot apply a {kind} with frames {_fmt(frames)} to a {what} expressed in {frame!r}: "
+            f"it maps coordinates in {frames[1]!r} to coordinates in "
+            f"{'?' if frames[0] is None else repr(frames[0])}"
+        )
+    return frames[0]
+
+
+def _as_coords(coords, where):
+    a = coords if isinstance(coords, np.ndarray) else np.asarray(coords)
+    if a.dtype.char not in "fd":
+        if a.dtype.kind not in "biuf":
+            raise TypeError(f"{where}: coordinates must be real numbers; got dtype {a.dtype}")
+        a = a.astype(np.float32 if a.dtype.kind == "f" and a.dtype.itemsize < 4 else np.float64)
+    if a.ndim < 1 or a.shape[-1] != 3:
+        raise ValueError(f"{where}: coordinates must have shape (..., 3); got {a.shape}")
+    return a
+
+
+class _Located:
+    """What Vector and Point share: coordinates ``(..., 3)`` and one frame."""
+
+    __slots__ = ("_coords", "_frame")
+    __array_ufunc__ = None  # NumPy defers to our operators instead of broadcasting over us
+
+    def __init__(self, coords, frame=None):
+        name = type(self).__name__
+        self._coords = _as_coords(coords, name)
+        self._frame = check_label(frame, name)
+
+    @classmethod
+    def _new(cls, coords, frame):
+        obj = object.__new__(cls)
+        obj._coords = coords
+        obj._frame = frame
+        return obj
+
+    @property
+    def coords(self):
+        """The coordinates, an array of shape ``(..., 3)`` (a copy)."""
+        return copy_array(self._coords)
+
+    @property
+    def frame(self):
+        """The frame the coordinates are expressed in, or None."""
+        return self._frame
+
+    @property
+    def shape(self):
+        """The batch shape (the coordinates' shape without the last axis)."""
+        return self._coords.shape[:-1]
+
+    @property
+    def dtype(self):
+        return self._coords.dtype
+
+    def __len__(self):
+        if not self.shape:
+            raise TypeError(f"a single {type(self).__name__} has no len()")
+        return self.shape[0]
+
+    def __getitem__(self, key):
+        if not self.shape:
+            raise TypeError(f"a single {type(self).__name__} cannot be indexed")
+        return self._new(index_batch(self._coords, 1, key, self.shape), self._frame)
+
+    def __iter__(self):
+        for i in range(len(self)):
+            yield self[i]
+
+    def __array__(self, dtype=None, copy=None):
+        if copy is False:
+            raise ValueError(f"a {type(self).__name__}'s coordinates cannot be read without a copy")
+        return np.array(self._coords, dtype=dtype)
+
+    def _frame_with(self, other, op):
+        return same_frames((self._frame,), (other._frame,), f"{type(self).__name__} {op} {type(other).__name__}")[0]
+
+    def __repr__(self):
+        body = np.array2string(self._coords, precision=6, separator=", ", threshold=12)
+        return f"{type(self).__name__}({body}, frame={self._frame!r})"
+
+    def __reduce__(self):
+        return (type(self)._new, (self._coords, self._frame))
+
+
+class Vector(_Located):
+    """A free vector (a direction, a velocity, a difference of two points)
+    with coordinates expressed in ``frame``.
+
+    A change of frame only rotates it: ``R_AB @ v_B`` and ``T_AB @ v_B`` give
+    the same :class:`Vector` in A.  Vectors in the same frame add and
+    subtract; a scalar scales one.
+
+    Parameters
+    ----------
+    coords : array_like, shape (..., 3)
+    frame : str, optional
+        The frame the coordinates are expressed in; None if unknown.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> R_AB = rk.Rotation.from_euler([90.0, 0.0, 0.0], "ZYX", degrees=True, frames=("A", "B"))
+    >>> v_A = R_AB @ rk.Vector([1.0, 0.0, 0.0], frame="B")
+    >>> v_A.frame, v_A.coords.round(12) + 0.0
+    ('A', array([0., 1., 0.]))
+    """
+
+    __slots__ = ()
+
+    def __add__(self, other):
+        if type(other) is Vector:
+            return Vector._new(self._coords + other._coords, self._frame_with(other, "+"))
+        if type(other) is Point:
+            return other.__add__(self)
+        return NotImplemented
+
+    def __sub__(self, other):
+        if type(other) is Vector:
+            return Vector._new(self._coords - other._coords, self._frame_with(other, "-"))
+        return NotImplemented
+
+    def __neg__(self):
+        return Vector._new(-self._coords, self._frame)
+
+    def __mul__(self, s):
+        if isinstance(s, _Located) or hasattr(s, "frames"):
+            return NotImplemented
+        s = np.asarray(s)
+        return Vector._new(self._coords * s[..., None], self._frame)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, s):
+        if isinstance(s, _Located) or hasattr(s, "frames"):
+            return NotImplemented
+        return Vector._new(self._coords / np.asarray(s)[..., None], self._frame)
+
+    def norm(self):
+        """The Euclidean length of each vector (frame-independent)."""
+        return np.linalg.vector_norm(self._coords, axis=-1)
+
+
+class Point(_Located):
+    """A point (a position) with coordinates expressed in ``frame``.
+
+    A pose moves it with its translation: ``T_AB @ p_B`` is ``R_AB p_B +
+    p_AB``, the lecture's ⁰p = ⁰R₁ ¹p + ⁰o₁.  A rotation alone refuses to
+    act on a point, since the result depends on where the two frames'
+    origins are (use a :class:`~rigidkit.Pose` with zero translation when
+    they coincide).  ``Point − Point`` is a :class:`Vector`, ``Point ±
+    Vector`` is a Point; two points do not add.
+
+    Parameters
+    ----------
+    coords : array_like, shape (..., 3)
+    frame : str, optional
+        The frame the coordinates are expressed in; None if unknown.
+    """
+
+    __slots__ = ()
+
+    def __add__(self, other):
+        if type(other) is Vector:
+            return Point._new(self._coords + other._coords, self._frame_with(other, "+"))
+        if type(other) is Point:
+            raise TypeError("two Points do not add (a point plus a Vector is a Point)")
+        return NotImplemented
+
+    __radd__ = __add__
+
+    def __sub__(self, other):
+        if type(other) is Point:
+            return Vector._new(self._coords - other._coords, self._frame_with(other, "-"))
+        if type(other) is Vector:
+            return Point._new(self._coords - other._coords, self._frame_with(other, "-"))
+        return NotImplemented
+
+
+def index_batch(data, core_ndim, key, shape):
+    """``data[key]`` where ``key`` indexes only the batch axes of ``data``
+    (the last ``core_ndim`` axes hold one element)."""
+    if not isinstance(key, tuple):
+        key = (key,)
+    full = (*key, *(slice(None),) * core_ndim) if any(k is Ellipsis for k in key) else (*key, Ellipsis)
+    out = data[full]
+    if out.ndim < core_ndim or out.shape[out.ndim - core_ndim :] != data.shape[data.ndim - core_ndim :]:
+        raise IndexError(f"too many indices for a batch of shape {shape}")
+    return out
+
+
+class FramedBatch:
+    """What Rotation and Pose share: one stored array whose last
+    ``_CORE`` axes hold an element, a batch shape in front, and a frame pair.
+    Subclasses set ``_CORE`` and ``_KIND`` and implement ``_new``."""
+
+    __slots__ = ("_data", "_frames")
+    __array_ufunc__ = None  # NumPy defers ``array @ obj`` to us (and we refuse it)
+    _CORE = 1
+    _KIND = "object"
+
+    @classmethod
+    def _new(cls, data, frames):
+        obj = object.__new__(cls)
+        obj._data = data
+        obj._frames = frames
+        return obj
+
+    @property
+    def frames(self):
+        """``(A, B)``: this is ᴬX_B, B relative to A; None for an unknown label."""
+        return self._frames
+
+    @property
+    def shape(self):
+        """The batch shape: ``()`` for a single element."""
+        return self._data.shape[: self._data.ndim - self._CORE]
+
+    @property
+    def ndim(self):
+        return self._data.ndim - self._CORE
+
+    @property
+    def size(self):
+        return int(np.prod(self.shape))
+
+    @property
+    def dtype(self):
+        return self._data.dtype
+
+    def __len__(self):
+        if not self.shape:
+            raise TypeError(f"a single {self._KIND} has no len()")
+        return self.shape[0]
+
+    def __getitem__(self, key):
+        if not self.shape:
+            raise TypeError(f"a single {self._KIND} cannot be indexed")
+        return self._new(index_batch(self._data, self._CORE, key, self.shape), self._frames)
+
+    def __iter__(self):
+        if not self.shape:
+            raise TypeError(f"a single {self._KIND} is not iterable")
+        for i in range(self.shape[0]):
+            yield self[i]
+
+    def reshape(self, *shape):
+        """The same elements with batch shape ``shape``."""
+        shape = shape[0] if len(shape) == 1 and not isinstance(shape[0], int) else shape
+        core = self._data.shape[self._data.ndim - self._CORE :]
+        return self._new(self._data.reshape(*shape, *core), self._frames)
+
+    @classmethod
+    def concatenate(cls, items, axis=0):
+        """Join batches along an existing batch ``axis``; frames must agree
+        (an unknown label takes the others' known one).  Single elements are
+        read as batches of one."""
+        items = list(items)
+        if not items or any(type(x) is not cls for x in items):
+            raise TypeError(f"{cls.__name__}.concatenate takes a non-empty sequence of {cls.__name__}s")
+        frames = items[0]._frames
+        for x in items[1:]:
+            frames = same_frames(frames, x._frames, f"{cls.__name__}.concatenate")
+        arrays = [x._data if x.ndim else x._data[None] for x in items]
+        ndim = max(a.ndim for a in arrays) - cls._CORE
+        if not -ndim <= axis < ndim:
+            raise ValueError(f"{cls.__name__}.concatenate: axis {axis} is out of range for batches of {ndim} dimensions")
+        axis = axis % ndim
+        from ._xp import namespace
+
+        return cls._new(namespace(arrays[0]).concat(arrays, axis=axis), frames)
+
+    def __reduce__(self):
+        return (type(self)._new, (self._data, self._frames))
+
+    def __copy__(self):
+        return self  # immutable
+
+    def __deepcopy__(self, memo):
+        return self._new(copy_array(self._data), self._frames)
+
+    def __rmatmul__(self, other):
+        return NotImplemented
+
+    def __eq__(self, other):
+        # Rounding makes exact equality of rotations meaningless, and
+        # object identity would be a silent wrong answer: refuse.
+        raise TypeError(
+            f"{self._KIND}s are compared with a tolerance: use isclose(other, atol=...) or allclose(other, atol=...)"
+        )
+
+    __ne__ = __eq__
+    __hash__ = object.__hash__
+
+
+class FrameGraphError(ValueError):
+    """A FrameGraph lookup or edge that cannot be honoured: an unknown
+    frame, no path between two frames, or an edge inconsistent with the
+    poses already in the graph."""
+
+
+class FrameGraph:
+    """A graph of frames joined by poses: add ᴬT_B, ask for any ᴬT_C.
+
+    Every pose added must carry both frame labels.  An edge that joins two
+    frames already connected closes a loop: it is checked against the pose
+    the graph already implies and refused with :class:`FrameGraphError` if
+    the two differ by more than the tolerance (rotation angle ≤ ``tol``,
+    distance between origins ≤ ``tol · (1 + |p|)``); a consistent loop edge
+    is kept (and listed) but lookups use the first path found.
+
+    Lookups: the edges that do not close loops form a spanning forest, kept
+    as parent pointers and depths (rebuilt lazily, O(frames), after an edge
+    joins two trees).  ``get(a, b)`` walks from both ends to their lowest
+    common ancestor and composes the edges along the path, in path order
+    (inverting those walked backwards); results are cached per (a, b) pair
+    (least recently used, 4096 pairs), which stays valid as edges are added
+    because a path in a tree never changes.
+
+    Parameters
+    ----------
+    poses : iterable of Pose, optional
+        Edges to :meth:`add` at once.
+    tol : float, optional
+        The loop-consistency tolerance, default
+        :func:`rigidkit.rotation_tolerance` (√eps of float64).
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> g = rk.FrameGraph([
+    ...     rk.Pose(rk.Rotation.identity(), [1.0, 0.0, 0.0], frames=("world", "base")),
+    ...     rk.Pose(rk.Rotation.from_euler([90.0, 0, 0], "ZYX", degrees=True), [0.0, 0.0, 2.0], frames=("base", "camera")),
+    ... ])
+    >>> g.get("camera", "world").frames
+    ('camera', 'world')
+    >>> print(g)
+    FrameGraph: 3 frames, 2 edges
+    world
+    └── base
+        └── camera
+    """
+
+    _CACHE_SIZE = 4096
+
+    def __init__(self, poses=(), *, tol=None):
+        from collections import OrderedDict
+
+        self._tol = tol
+        self._order = []  # frames in the order first seen
+        self._edges = []  # (parent, child, pose) as added
+        self._adj = {}  # frame -> list of (neighbour, edge index) over tree edges
+        self._uf = {}  # union-find parent
+        self._tree = None  # frame -> (parent or None, edge index, depth); None when stale
+        self._cache = OrderedDict()
+        for T in poses:
+            self.add(T)
+
+    # -- building ---------------------------------------------------------------
+
+    def _find(self, x):
+        uf = self._uf
+        while uf[x] != x:
+            uf[x] = uf[uf[x]]
+            x = uf[x]
+        return x
+
+    def _ensure(self, f):
+        if f not in self._uf:
+            self._uf[f] = f
+            self._adj[f] = []
+            self._order.append(f)
+
+    def add(self, T_AB, *, tol=None):
+        """Add the pose ᴬT_B (a :class:`~rigidkit.Pose` with both frames
+        labelled) as an edge A → B.
+
+        Raises
+        ------
+        FrameGraphError
+            If the edge closes a loop whose poses disagree by more than the
+            tolerance; the graph is left unchanged.
+        """
+        from .pose import Pose
+
+        if type(T_AB) is not Pose:
+            raise TypeError(f"FrameGraph.add takes a Pose; got {type(T_AB).__name__}")
+        a, b = T_AB.frames
+        if a is None or b is None:
+            raise ValueError(f"FrameGraph.add: the pose must name both frames; got frames {_fmt(T_AB.frames)}")
+        if a == b:
+            raise ValueError(f"FrameGraph.add: a pose from {a!r} to itself is not an edge")
+        if a in self._uf and b in self._uf and self._find(a) == self._find(b):
+            self._check_loop(T_AB, tol)
+            self._edges.append((a, b, T_AB))
+            return
+        self._ensure(a)
+        self._ensure(b)
+        index = len(self._edges)
+        self._edges.append((a, b, T_AB))
+        self._adj[a].append((b, index))
+        self._adj[b].append((a, index))
+        self._uf[self._find(b)] = self._find(a)
+        self._tree = None
+
+    def _check_loop(self, T_AB, tol):
+        a, b = T_AB.frames
+        have = self.get(a, b)
+        tol = tol if tol is not None else self._tol
+        if tol is None:
+            from .matrices import rotation_tolerance
+
+            tol = rotation_tolerance(np.float64)
+        angle = np.asarray(have.rotation.angle_between(T_AB.rotation))
+        p0, p1 = have.translation, T_AB.translation
+        dist = np.asarray(np.linalg.vector_norm(p0 - p1, axis=-1))
+        scale = 1 + np.maximum(np.linalg.vector_norm(p0, axis=-1), np.linalg.vector_norm(p1, axis=-1))
+        if not ((angle <= tol).all() and (dist <= tol * scale).all()):
+            raise FrameGraphError(
+                f"FrameGraph.add: the pose {a!r} -> {b!r} closes a loop inconsistently: it differs from the "
+                f"pose the graph already gives by {float(angle.max()):.3g} rad in rotation and "
+                f"{float(dist.max()):.3g} in translation (tolerance {tol:.3g}); the edge was not added"
+            )
+
+    # -- lookups ----------------------------------------------------------------
+
+    def _build_tree(self):
+        tree = {}
+        for root in self._order:
+            if root in tree:
+                continue
+            tree[root] = (None, -1, 0)
+            stack = [root]
+            while stack:
+                u = stack.pop()
+                depth = tree[u][2] + 1
+                for v, e in self._adj[u]:
+                    if v not in tree:
+                        tree[v] = (u, e, depth)
+                        stack.append(v)
+        self._tree = tree
+        return tree
+
+    def _edge_pose(self, e, frm):
+        """Edge ``e`` as a pose from frame ``frm`` to its other end."""
+        a, b, T = self._edges[e]
+        return T if frm == a else T.inv()
+
+    def _check_frame(self, f):
+        if f not in self._uf:
+            known = ", ".join(repr(x) for x in self._order[:10]) + (", ..." if len(self._order) > 10 else "")
+            raise FrameGraphError(f"unknown frame {f!r}; the graph has frames {known or '(none)'}")
+
+    def get(self, a, b):
+        """ᴬT_B composed along the path from ``a`` to ``b``, with frames (a, b).
+
+        Raises
+        ------
+        FrameGraphError
+            If a frame is unknown or no path joins them.
+        """
+        key = (a, b)
+        hit = self._cache.get(key)
+        if hit is not None:
+            self._cache.move_to_end(key)
+            return hit
+        self._check_frame(a)
+        self._check_frame(b)
+        if a == b:
+            from .pose import Pose
+
+            out = Pose.identity(frames=(a, a))
+        else:
+            if self._find(a) != self._find(b):
+                raise FrameGraphError(f"no path from frame {a!r} to frame {b!r}: they are in separate trees")
+            out = self._compose_path(a, b)
+        self._cache[key] = out
+        if len(self._cache) > self._CACHE_SIZE:
+            self._cache.popitem(last=False)
+        return out
+
+    def path(self, a, b):
+        """The frames along the path from ``a`` to ``b``, both included."""
+        self._check_frame(a)
+        self._check_frame(b)
+        if self._find(a) != self._find(b):
+            raise FrameGraphError(f"no path from frame {a!r} to frame {b!r}: they are in separate trees")
+        up, down = self._walk(a, b)
+        return [a, *(f for f, _ in up), *(f for f, _ in reversed(down))]
+
+    def _walk(self, a, b):
+        """Edges from a up to the common ancestor, and from b up to it:
+        lists of (frame reached, edge index)."""
+        tree = self._tree or self._build_tree()
+        up, down = [], []
+        x, y = a, b
+        while tree[x][2] > tree[y][2]:
+            p, e, _ = tree[x]
+            up.append((p, e))
+            x = p
+        while tree[y][2] > tree[x][2]:
+            p, e, _ = tree[y]
+            down.append((y, e))
+            y = p
+        while x != y:
+            p, e, _ = tree[x]
+            up.append((p, e))
+            x = p
+            q, f, _ = tree[y]
+            down.append((y, f))
+            y = q
+        return up, down
+
+    def _compose_path(self, a, b):
+        up, down = self._walk(a, b)
+        steps = []
+        frm = a
+        for to, e in up:
+            steps.append(self._edge_pose(e, frm))
+            frm = to
+        for to, e in reversed(down):
+            steps.append(self._edge_pose(e, frm))
+            frm = to
+        out = steps[0]
+        for T in steps[1:]:
+            out = out @ T
+        return out
+
+    # -- listing and printing ---------------------------------------------------
+
+    def frames(self):
+        """The frames, in the order they were first added."""
+        return list(self._order)
+
+    def edges(self):
+        """The edges as (parent, child) pairs, in the order added (loop edges included)."""
+        return [(a, b) for a, b, _ in self._edges]
+
+    def edge(self, a, b):
+        """The pose stored for the edge a → b (as added), or FrameGraphError."""
+        for x, y, T in self._edges:
+            if (x, y) == (a, b):
+                return T
+        raise FrameGraphError(f"no edge {a!r} -> {b!r} was added (get({a!r}, {b!r}) composes a path)")
+
+    def __contains__(self, frame):
+        return frame in self._uf
+
+    def __len__(self):
+        return len(self._order)
+
+    def __repr__(self):
+        return f"<FrameGraph: {len(self._order)} frames, {len(self._edges)} edges>"
+
+    def __str__(self):
+        tree = self._tree or self._build_tree()
+        children = {f: [] for f in self._order}
+        for f in self._order:  # insertion order, so the print is deterministic
+            parent = tree[f][0]
+            if parent is not None:
+                children[parent].append(f)
+        lines = [f"FrameGraph: {len(self._order)} frames, {len(self._edges)} edges"]
+
+        def show(f, prefix, last, top):
+            line = f if top else f"{prefix}{'└── ' if last else '├── '}{f}"
+            if not top:
+                a, b, _ = self._edges[tree[f][1]]
+                if a == f:  # stored child -> parent: the lookup inverts it
+                    line += f"  (pose given as {a} -> {b})"
+            lines.append(line)
+            inner = "" if top else prefix + ("    " if last else "│   ")
+            kids = children[f]
+            for i, c in enumerate(kids):
+                show(c, inner, i == len(kids) - 1, False)
+
+        for f in self._order:
+            if tree[f][0] is None:
+                show(f, "", True, True)
+        tree_edges = {tree[f][1] for f in self._order if tree[f][0] is not None}
+        loops = [f"{a} -> {b}" for i, (a, b, _) in enumerate(self._edges) if i not in tree_edges]
+        if loops:
+            lines.append("loop edges (checked for consistency; not used for lookups): " + ", ".join(loops))
+        return "\n".join(lines)
+
+    def to_dot(self):
+        """The graph in Graphviz dot: one node per frame, one arrow A -> B
+        per pose ᴬT_B (loop edges dashed)."""
+        tree_edges = {e for f in self._order for _, e in self._adj[f]}
+
+        def q(s):  # a dot ID in double quotes
+            return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+        lines = ["digraph frames {"]
+        lines += [f"  {q(f)};" for f in self._order]
+        for i, (a, b, _) in enumerate(self._edges):
+            style = "" if i in tree_edges else " [style=dashed]"
+            lines.append(f"  {q(a)} -> {q(b)}{style};")
+        lines.append("}")
+        return "\n".join(lines)

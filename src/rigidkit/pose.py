@@ -1,0 +1,195 @@
+"""``Pose``: a batch of rigid transforms ᴬT_B with frame labels.
+
+A Pose holds one array, the 4×4 homogeneous matrices ``T_AB = [[R_AB, p_AB],
+[0, 0, 0, 1]]`` (p_AB the origin of B expressed in A), and a frame pair
+``(A, B)``.  All maths is in :mod:`rigidkit.poses` (the functional API).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import matrices as _mx
+from . import poses as _ps
+from .frames import FramedBatch, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, same_frames
+from .rotation import Rotation, _renamed
+
+__all__ = ["Pose"]
+
+
+class Pose(FramedBatch):
+    """A batch of poses ᴬT_B: the orientation ᴬR_B and position ᴬp_B of frame
+    B relative to frame A (any batch shape, possibly a single one).
+
+    ``Pose(R_AB, p_AB)`` builds one from a :class:`~rigidkit.Rotation` (or
+    rotation matrices (..., 3, 3)) and translations (..., 3); frames come from
+    ``frames=`` or, if not given, from the Rotation.  ``T_AB @ T_BC`` composes
+    (frames ("A", "C"), checked as for Rotation); ``T_AB @ p_B`` moves points
+    (a :class:`~rigidkit.Point` or a plain array (..., 3), read as points),
+    and ``T_AB @ v_B`` only rotates a :class:`~rigidkit.Vector`.  Poses are
+    immutable.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> T_AB = rk.Pose(rk.Rotation.from_euler([90.0, 0, 0], "ZYX", degrees=True), [1.0, 0, 0], frames=("A", "B"))
+    >>> p_A = T_AB @ rk.Point([1.0, 0.0, 0.0], frame="B")      # moved and turned
+    >>> p_A.frame, p_A.coords.round(12) + 0.0
+    ('A', array([1., 1., 0.]))
+    >>> v_A = T_AB @ rk.Vector([1.0, 0.0, 0.0], frame="B")     # only turned
+    >>> v_A.frame, v_A.coords.round(12) + 0.0
+    ('A', array([0., 1., 0.]))
+    """
+
+    __slots__ = ()
+    _CORE = 2
+    _KIND = "Pose"
+
+    def __init__(self, rotation, translation, *, frames=None):
+        if type(rotation) is Rotation:
+            if frames is None:
+                frames = rotation.frames
+            else:
+                frames = same_frames(check_frames(frames, "Pose"), rotation.frames, "Pose(rotation, translation)")
+            R = rotation.as_matrix()
+        else:
+            R = rotation
+        if type(translation) is Vector:
+            if translation.frame is not None and frames is not None and frames[0] not in (None, translation.frame):
+                raise ValueError(
+                    f"Pose: the translation is a Vector in {translation.frame!r}, but p_AB is expressed in "
+                    f"A = {frames[0]!r}"
+                )
+            translation = translation._coords
+        try:
+            self._data = _ps.transform_from(R, translation)
+        except ValueError as err:
+            raise _renamed("Pose", err) from None
+        self._frames = check_frames(frames, "Pose")
+
+    @classmethod
+    def from_matrix(cls, T_AB, *, tol=None, frames=None):
+        """From homogeneous matrices (..., 4, 4), validated: the last row
+        (0, 0, 0, 1) and the rotation block by the library's one policy,
+        within ``tol`` (default :func:`rigidkit.rotation_tolerance`)."""
+        frames = check_frames(frames, "Pose.from_matrix")
+        try:
+            R, p = _ps.transform_parts(T_AB, tol=tol)
+            return cls._new(_ps.transform_from(R, p), frames)
+        except ValueError as err:
+            raise _renamed("Pose.from_matrix", err) from None
+
+    @classmethod
+    def identity(cls, shape=(), *, dtype=np.float64, frames=None):
+        """The identity pose, in a batch of ``shape``."""
+        shape = (shape,) if isinstance(shape, int) else tuple(shape)
+        T = np.zeros((*shape, 4, 4), dtype=dtype)
+        T[..., [0, 1, 2, 3], [0, 1, 2, 3]] = 1
+        return cls._new(T, check_frames(frames, "Pose.identity"))
+
+    @classmethod
+    def random(cls, shape=(), rng=None, *, scale=1.0, dtype=np.float64, frames=None):
+        """Poses with uniformly random rotations (see
+        :meth:`Rotation.random`) and translations whose components are
+        normal with standard deviation ``scale``."""
+        gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        shape = (shape,) if isinstance(shape, int) else tuple(shape)
+        R = Rotation.random(shape, gen, dtype=dtype).as_matrix()
+        p = (scale * gen.standard_normal((*shape, 3))).astype(dtype, copy=False)
+        return cls._new(_ps.transform_from(R, p), check_frames(frames, "Pose.random"))
+
+    @classmethod
+    def exp(cls, xi, *, frames=None):
+        """The pose exp([ξ]) of twists ξ = (ω, v) (..., 6), rotation first:
+        see :func:`rigidkit.transform_exp`."""
+        frames = check_frames(frames, "Pose.exp")
+        try:
+            return cls._new(_ps.transform_exp(xi), frames)
+        except ValueError as err:
+            raise _renamed("Pose.exp", err) from None
+
+    # -- readers --------------------------------------------------------------
+
+    def as_matrix(self):
+        """Homogeneous matrices ᴬT_B, shape (..., 4, 4)."""
+        return copy_array(self._data)
+
+    @property
+    def rotation(self):
+        """The orientation ᴬR_B, a :class:`~rigidkit.Rotation` with the same frames."""
+        return Rotation.from_matrix(self._data[..., :3, :3], frames=self._frames)
+
+    @property
+    def translation(self):
+        """ᴬp_B, the origin of B expressed in A, an array (..., 3)."""
+        return copy_array(self._data[..., :3, 3])
+
+    def log(self):
+        """Twists ξ = (ω, v) (..., 6) with |ω| ≤ π such that exp([ξ]) is this
+        pose: see :func:`rigidkit.transform_log`."""
+        return _ps.transform_log(self._data)
+
+    # -- group operations -----------------------------------------------------
+
+    def inv(self):
+        """The inverse ᴮT_A = (R_ABᵀ, −R_ABᵀ p_AB), frames swapped."""
+        return self._new(_ps.transform_inv(self._data), (self._frames[1], self._frames[0]))
+
+    def __matmul__(self, other):
+        t = type(other)
+        if t is Pose:
+            frames = self._frames
+            if frames != (None, None) or other._frames != (None, None):
+                frames = compose_frames(frames, other._frames, "Pose")
+            return self._new(_ps.transform_mul(self._data, other._data), frames)
+        if t is Point:
+            frame = apply_frame(self._frames, other._frame, "Pose", "Point")
+            return Point._new(_ps.transform_apply(self._data, other._coords), frame)
+        if t is Vector:
+            frame = apply_frame(self._frames, other._frame, "Pose", "Vector")
+            return Vector._new(_mx.matrix_apply(self._data[..., :3, :3], other._coords), frame)
+        if isinstance(other, FramedBatch):
+            return NotImplemented
+        try:
+            return _ps.transform_apply(self._data, other)
+        except ValueError as err:
+            raise _renamed("Pose @ p", err) from None
+
+    def interp(self, other, t):
+        """Screw interpolation from ``self`` (t = 0) to ``other`` (t = 1):
+        ``T0 exp(t log(T0⁻¹ T1))``, a constant twist, so the origin moves
+        along a helix about the screw axis while the frame turns at constant
+        speed (see :func:`rigidkit.transform_interp`).  Frames must agree and
+        are kept."""
+        if type(other) is not Pose:
+            raise TypeError("Pose.interp takes a Pose")
+        frames = same_frames(self._frames, other._frames, "Pose.interp")
+        t = np.asarray(t, dtype=np.result_type(self.dtype, np.float32))
+        return self._new(_ps.transform_interp(self._data, other._data, t), frames)
+
+    def isclose(self, other, *, atol=None):
+        """Whether each element is within ``atol`` of ``other``'s: rotation
+        angle of the difference and distance between origins both ≤ ``atol``
+        (default :func:`rigidkit.rotation_tolerance` of the dtype; scale
+        ``atol`` with your translations' magnitude)."""
+        if type(other) is not Pose:
+            raise TypeError("Pose.isclose takes a Pose")
+        same_frames(self._frames, other._frames, "Pose.isclose")
+        if atol is None:
+            atol = _mx.rotation_tolerance(np.result_type(self.dtype, other.dtype))
+        angle = self.rotation.angle_between(other.rotation)
+        dist = np.linalg.vector_norm(self._data[..., :3, 3] - other._data[..., :3, 3], axis=-1)
+        return (angle <= atol) & (dist <= atol)
+
+    def allclose(self, other, *, atol=None):
+        """Whether every element is close (see :meth:`isclose`)."""
+        return bool(np.all(self.isclose(other, atol=atol)))
+
+    def __repr__(self):
+        frames = "" if self._frames == (None, None) else f", frames={self._frames!r}"
+        if self.shape:
+            return f"Pose(shape={self.shape}{frames}, dtype={self.dtype})"
+        body = np.array2string(
+            np.asarray(self._data), precision=4, suppress_small=True, separator=", ", prefix="Pose(matrix="
+        )
+        return f"Pose(matrix={body}{frames})"

@@ -1,0 +1,352 @@
+"""``Rotation``: a batch of rotations with frame labels, over the functional API.
+
+A Rotation holds one array, the canonical unit quaternion (w, x, y, z) of
+each element (``w ≥ 0``; see :func:`rigidkit.quat_canonical`), and a frame
+pair ``(A, B)`` meaning ᴬR_B.  Every operation is one or two calls of the
+functional API, so a Rotation has its accuracy, its batching and broadcasting,
+its dtypes (float32 stays float32) and its backends (a Rotation built from a
+Dask or torch array stays one).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import axis_angle as _aa
+from . import euler as _eu
+from . import matrices as _mx
+from . import quaternions as _qt
+from .frames import FramedBatch, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, same_frames
+
+__all__ = ["Rotation"]
+
+_XYZW = np.array([1, 2, 3, 0])
+_WXYZ = np.array([3, 0, 1, 2])
+
+
+def _renamed(where, err):
+    """``err`` (a functional API ValueError) re-raised under the method's name."""
+    msg = str(err)
+    head, sep, tail = msg.partition(": ")
+    return ValueError(f"{where}: {tail if sep else msg}")
+
+
+def _reorder(q, order):
+    if isinstance(q, np.ndarray):
+        # Fancy indexing of a single quaternion is the fastest reorder; take
+        # beats q[..., order] on batches.
+        return q[order] if q.ndim == 1 else q.take(order, axis=-1)
+    from . import _xp
+
+    xp = _xp.namespace(q)
+    return xp.stack([q[..., int(i)] for i in order], axis=-1)
+
+
+class Rotation(FramedBatch):
+    """A batch of rotations ᴬR_B (any batch shape, possibly a single one).
+
+    Build one with a ``from_*`` constructor, :meth:`identity` or
+    :meth:`random`; read it with the ``as_*`` methods.  Quaternion order is
+    always in the name (``from_quat_wxyz``, ``as_quat_xyzw``): there is no
+    plain ``from_quat``, so a scalar-last habit is never silently misread.
+
+    ``R_AB @ R_BC`` composes (frames ``("A", "C")``; known inner frames that
+    differ raise :class:`~rigidkit.FrameMismatchError`), ``R_AB @ v_B``
+    changes the coordinates of vectors (an array ``(..., 3)`` or a
+    :class:`~rigidkit.Vector`), batch shapes broadcast.  Rotations are
+    immutable.
+
+    Examples
+    --------
+    The lecture's chain rule, with labels:
+
+    >>> import rigidkit as rk
+    >>> R_AB = rk.Rotation.from_euler([30.0, 0.0, 0.0], "ZYX", degrees=True, frames=("A", "B"))
+    >>> R_BC = rk.Rotation.from_euler([0.0, 45.0, 0.0], "ZYX", degrees=True, frames=("B", "C"))
+    >>> (R_AB @ R_BC).frames
+    ('A', 'C')
+    >>> R_AB @ R_AB
+    Traceback (most recent call last):
+    ...
+    rigidkit.frames.FrameMismatchError: cannot compose Rotations with frames ('A', 'B') @ ('A', 'B'): the inner frames 'B' and 'A' differ (a product of frames (A, B) @ (B, C) needs the same B)
+    """
+
+    __slots__ = ()
+    _CORE = 1
+    _KIND = "Rotation"
+
+    def __init__(self, *args, **kwargs):
+        raise TypeError(
+            "build a Rotation with Rotation.from_matrix, from_quat_wxyz, from_quat_xyzw, from_axis_angle, "
+            "from_rotvec, from_euler, identity or random"
+        )
+
+    # -- constructors ---------------------------------------------------------
+
+    @classmethod
+    def from_quat_wxyz(cls, q_AB, *, frames=None):
+        """From quaternions in scalar-first order (w, x, y, z), shape (..., 4).
+
+        Any finite non-zero quaternion is accepted and normalised (the
+        library's quaternion policy); zero, NaN and inf raise ValueError."""
+        frames = check_frames(frames, "Rotation.from_quat_wxyz")
+        try:
+            return cls._new(_qt.quat_canonical(q_AB), frames)
+        except ValueError as err:
+            raise _renamed("Rotation.from_quat_wxyz", err) from None
+
+    @classmethod
+    def from_quat_xyzw(cls, q_AB, *, frames=None):
+        """From quaternions in scalar-last order (x, y, z, w), shape (..., 4),
+        the order of scipy, ROS and Eigen's coefficient storage."""
+        frames = check_frames(frames, "Rotation.from_quat_xyzw")
+        q = q_AB if isinstance(q_AB, np.ndarray) or hasattr(q_AB, "__array_namespace__") else np.asarray(q_AB)
+        if q.ndim < 1 or q.shape[-1] != 4:
+            raise ValueError(f"Rotation.from_quat_xyzw: q_AB must have shape (..., 4); got {q.shape}")
+        try:
+            return cls._new(_qt.quat_canonical(_reorder(q, _WXYZ)), frames)
+        except ValueError as err:
+            raise _renamed("Rotation.from_quat_xyzw", err) from None
+
+    @classmethod
+    def from_matrix(cls, R_AB, *, tol=None, frames=None):
+        """From rotation matrices (..., 3, 3), validated by the library's one
+        policy: max |RᵀR − I| within ``tol`` (default
+        :func:`rigidkit.rotation_tolerance`) and det R > 0, else ValueError
+        (:func:`rigidkit.project_to_rotation` gives the nearest rotation)."""
+        frames = check_frames(frames, "Rotation.from_matrix")
+        try:
+            return cls._new(_qt.quat_from_matrix(R_AB, tol=tol), frames)
+        except ValueError as err:
+            raise _renamed("Rotation.from_matrix", err) from None
+
+    @classmethod
+    def from_axis_angle(cls, angle, axis, *, degrees=False, frames=None):
+        """From an angle (...) and an axis (..., 3), the lecture's R(θ, r),
+        counter-clockwise about the axis.  The axis need not be unit; a zero
+        axis is a ValueError unless the angle is zero."""
+        frames = check_frames(frames, "Rotation.from_axis_angle")
+        if degrees:
+            angle = np.deg2rad(angle)
+        try:
+            return cls._new(_qt.quat_canonical(_qt.quat_from_axis_angle(angle, axis)), frames)
+        except ValueError as err:
+            raise _renamed("Rotation.from_axis_angle", err) from None
+
+    @classmethod
+    def from_rotvec(cls, rotvec, *, degrees=False, frames=None):
+        """From rotation vectors θr (..., 3) (any norm)."""
+        frames = check_frames(frames, "Rotation.from_rotvec")
+        if degrees:
+            rotvec = np.deg2rad(rotvec)
+        try:
+            return cls._new(_qt.quat_canonical(_aa.quat_from_rotvec(rotvec)), frames)
+        except ValueError as err:
+            raise _renamed("Rotation.from_rotvec", err) from None
+
+    @classmethod
+    def from_euler(cls, angles, seq, *, degrees=False, frames=None):
+        """From Euler angles (..., 3) in sequence ``seq`` (uppercase intrinsic,
+        lowercase extrinsic, read as :func:`rigidkit.matrix_from_euler`)."""
+        frames = check_frames(frames, "Rotation.from_euler")
+        try:
+            return cls._new(_eu.quat_from_euler(angles, seq, degrees=degrees), frames)
+        except ValueError as err:
+            raise _renamed("Rotation.from_euler", err) from None
+
+    @classmethod
+    def identity(cls, shape=(), *, dtype=np.float64, frames=None):
+        """The identity, in a batch of ``shape``.  With frames ("A", "A") it
+        is ᴬR_A."""
+        return cls._new(_qt.quat_identity(shape, dtype), check_frames(frames, "Rotation.identity"))
+
+    @classmethod
+    def random(cls, shape=(), rng=None, *, dtype=np.float64, frames=None):
+        """Rotations drawn uniformly (Haar measure) on SO(3).
+
+        A quaternion with four independent standard normal components has a
+        uniformly distributed direction on S³, and the double cover maps the
+        uniform measure on S³ to the Haar measure on SO(3) (Shoemake,
+        "Uniform random rotations", Graphics Gems III, 1992).
+
+        Parameters
+        ----------
+        shape : int or tuple of int
+            The batch shape.
+        rng : numpy.random.Generator or int, optional
+            A generator, or a seed for ``numpy.random.default_rng``.
+        """
+        gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        shape = (shape,) if isinstance(shape, int) else tuple(shape)
+        while True:
+            g = gen.standard_normal((*shape, 4))
+            # A norm below 1e-150 has probability far below 1e-300: redraw
+            # rather than ever hand a zero quaternion to the normaliser.
+            if (np.einsum("...i,...i", g, g) > 1e-300).all():
+                break
+        return cls._new(_qt.quat_canonical(g.astype(dtype, copy=False)), check_frames(frames, "Rotation.random"))
+
+    # -- readers --------------------------------------------------------------
+
+    def as_quat_wxyz(self):
+        """Canonical unit quaternions (w, x, y, z), ``w ≥ 0``, shape (..., 4)."""
+        return copy_array(self._data)
+
+    def as_quat_xyzw(self):
+        """Canonical unit quaternions in scalar-last order (x, y, z, w)."""
+        return _reorder(self._data, _XYZW)
+
+    def as_matrix(self):
+        """Rotation matrices ᴬR_B, shape (..., 3, 3): columns are B's axes in A."""
+        return _qt.matrix_from_quat(self._data)
+
+    def as_axis_angle(self, *, degrees=False):
+        """``(angle, axis)`` with angle in [0, π] (shape (...)) and a unit
+        axis (..., 3).  For every solution, the undefined axis at θ = 0 and the
+        two at θ = π, use :func:`rigidkit.axis_angle_solutions` on
+        :meth:`as_matrix`."""
+        angle, axis = _aa.axis_angle_from_quat(self._data)
+        return (np.rad2deg(angle) if degrees else angle), axis
+
+    def as_rotvec(self, *, degrees=False):
+        """Rotation vectors θr, norm in [0, π], shape (..., 3)."""
+        rv = _aa.rotvec_from_quat(self._data)
+        return np.rad2deg(rv) if degrees else rv
+
+    def as_euler(self, seq, *, degrees=False):
+        """Euler angles (..., 3) in ``seq``, in the canonical ranges of
+        :func:`rigidkit.euler_from_quat`.  Both branches and the gimbal-lock
+        status: :func:`rigidkit.euler_solutions` on :meth:`as_matrix`."""
+        return _eu.euler_from_quat(self._data, seq, degrees=degrees)
+
+    def magnitude(self):
+        """The rotation angle of each element, in [0, π]."""
+        return _aa.axis_angle_from_quat(self._data)[0]
+
+    # -- group operations -----------------------------------------------------
+
+    def inv(self):
+        """The inverse ᴮR_A (frames swapped)."""
+        return self._new(_qt.quat_conj(self._data), (self._frames[1], self._frames[0]))
+
+    def __matmul__(self, other):
+        t = type(other)
+        if t is Rotation:
+            frames = self._frames
+            if frames != (None, None) or other._frames != (None, None):
+                frames = compose_frames(frames, other._frames, "Rotation")
+            return self._new(_qt.quat_canonical(_qt.quat_mul(self._data, other._data)), frames)
+        if t is Vector:
+            frame = apply_frame(self._frames, other._frame, "Rotation", "Vector")
+            return Vector._new(_qt.quat_apply(self._data, other._coords), frame)
+        if t is Point:
+            raise TypeError(
+                "a Rotation does not act on a Point: where the point goes depends on the frames' origins; "
+                "use a Pose (a Pose with zero translation if the origins coincide)"
+            )
+        if isinstance(other, FramedBatch):
+            return NotImplemented
+        try:
+            return _qt.quat_apply(self._data, other)
+        except ValueError as err:
+            raise _renamed("Rotation @ v", err) from None
+
+    def angle_between(self, other):
+        """The geodesic distance to ``other``: the angle in [0, π] of
+        ``self.inv() @ other`` (frames must agree)."""
+        if type(other) is not Rotation:
+            raise TypeError("angle_between takes a Rotation")
+        same_frames(self._frames, other._frames, "Rotation.angle_between")
+        return _aa.axis_angle_from_quat(_qt.quat_mul(_qt.quat_conj(self._data), other._data))[0]
+
+    def isclose(self, other, *, atol=None):
+        """Whether each element is within the angle ``atol`` of ``other``'s
+        (broadcast), as a bool array.  Default ``atol``:
+        :func:`rigidkit.rotation_tolerance` of the dtype (√eps), the library's
+        one tolerance for "is a rotation"."""
+        if atol is None:
+            atol = _mx.rotation_tolerance(np.result_type(self.dtype, other.dtype))
+        return self.angle_between(other) <= atol
+
+    def allclose(self, other, *, atol=None):
+        """Whether every element is within the angle ``atol`` of ``other``'s
+        and the frames agree (see :meth:`isclose`)."""
+        return bool(np.all(self.isclose(other, atol=atol)))
+
+    # -- statistics and interpolation -----------------------------------------
+
+    def mean(self, weights=None):
+        """The chordal L2 mean of the whole batch: the rotation R minimising
+        Σ wᵢ ‖R − Rᵢ‖²_F, which is the rotation nearest to Σ wᵢ Rᵢ
+        (Hartley, Trumpf, Dai & Li, "Rotation averaging", IJCV 2013, §5.3),
+        computed with :func:`rigidkit.project_to_rotation`.
+
+        Raises ValueError when the mean is not unique (the weighted sum of
+        matrices has a degenerate nearest rotation, e.g. two rotations half a
+        turn apart with equal weights)."""
+        R = self.as_matrix().reshape(-1, 3, 3)
+        if R.shape[0] == 0:
+            raise ValueError("Rotation.mean: the batch is empty")
+        if weights is None:
+            M = R.sum(axis=0)
+        else:
+            w = np.asarray(weights, dtype=R.dtype)
+            if w.shape != self.shape:
+                raise ValueError(f"Rotation.mean: weights must have the batch shape {self.shape}; got {w.shape}")
+            if not np.isfinite(w).all() or (w < 0).any() or not w.sum() > 0:
+                raise ValueError("Rotation.mean: weights must be finite, non-negative and not all zero")
+            M = np.einsum("n,nij->ij", w.reshape(-1), R)
+        # Procrustes is unique iff σ₂ + sign(det M)·σ₃ > 0 (the flipped
+        # direction, if any, must be strictly the weakest).
+        s = np.linalg.svd(M, compute_uv=False)
+        gap = s[1] + np.sign(np.linalg.det(M)) * s[2]
+        if not gap > 64 * np.finfo(M.dtype).eps * max(s[0], np.finfo(M.dtype).tiny):
+            raise ValueError("Rotation.mean: the mean is not unique (the rotations are spread too widely)")
+        return self.from_matrix(_mx.project_to_rotation(M), frames=self._frames)
+
+    def slerp(self, other, t):
+        """Spherical linear interpolation from ``self`` (t = 0) to ``other``
+        (t = 1) along the shorter arc, at constant angular speed; ``t``
+        broadcasts with the batch shapes.  Frames must agree and are kept.
+        See :func:`rigidkit.slerp`."""
+        if type(other) is not Rotation:
+            raise TypeError("Rotation.slerp takes a Rotation")
+        frames = same_frames(self._frames, other._frames, "Rotation.slerp")
+        t = np.asarray(t, dtype=np.result_type(self.dtype, np.float32))
+        return self._new(_qt.quat_canonical(_qt.slerp(self._data, other._data, t)), frames)
+
+    def interpolate(self, times, t):
+        """Piecewise slerp through this 1-D batch of key rotations at strictly
+        increasing ``times``, evaluated at ``t`` (any shape, within
+        [times[0], times[-1]]).  Returns a Rotation of shape ``t.shape``."""
+        if self.ndim != 1 or len(self) < 2:
+            raise ValueError("Rotation.interpolate: the key rotations must be a 1-D batch of at least 2")
+        times = np.asarray(times, dtype=np.float64)
+        t = np.asarray(t, dtype=np.float64)
+        if times.shape != self.shape:
+            raise ValueError(f"Rotation.interpolate: times must have shape {self.shape}; got {times.shape}")
+        if not (np.isfinite(times).all() and (np.diff(times) > 0).all()):
+            raise ValueError("Rotation.interpolate: times must be finite and strictly increasing")
+        if not np.isfinite(t).all() or (t < times[0]).any() or (t > times[-1]).any():
+            raise ValueError(
+                f"Rotation.interpolate: t must lie within [{times[0]!r}, {times[-1]!r}] (no extrapolation)"
+            )
+        i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
+        u = (t - times[i]) / (times[i + 1] - times[i])
+        q = self._data
+        return self._new(
+            _qt.quat_canonical(_qt.slerp(q[i], q[i + 1], u.astype(q.dtype, copy=False))), self._frames
+        )
+
+    # -- display --------------------------------------------------------------
+
+    def __repr__(self):
+        frames = "" if self._frames == (None, None) else f", frames={self._frames!r}"
+        if self.shape:
+            return f"Rotation(shape={self.shape}{frames}, dtype={self.dtype})"
+        try:
+            M = np.asarray(self.as_matrix())
+        except Exception:  # a lazy backend: do not compute for a repr
+            return f"Rotation(quat_wxyz={self._data!r}{frames})"
+        body = np.array2string(M, precision=4, suppress_small=True, separator=", ", prefix="Rotation(matrix=")
+        return f"Rotation(matrix={body}{frames})"

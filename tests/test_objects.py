@@ -1,0 +1,417 @@
+"""Rotation and Pose: the group axioms written once and run over both
+classes, batch shapes and dtypes; frame labels; array-like batch behaviour.
+
+Tolerances are multiples of the dtype's eps.  A composition of k unit
+quaternions (or k rigid transforms) is within about k·(a few) eps of the exact
+product, and the distance measures used here (the rotation angle from
+atan2(|ε|, |η|), the distance between origins) are themselves accurate to an
+eps or two, so 16 eps covers every check below with room to spare while still
+catching any real error (a wrong sign or order is off by O(1))."""
+
+from __future__ import annotations
+
+import copy
+import pickle
+
+import numpy as np
+import pytest
+
+import rigidkit as rk
+from rigidkit import FrameMismatchError, Point, Pose, Rotation, Vector
+
+DTYPES = [np.float64, np.float32]
+SHAPES = [(), (3,), (2, 3)]
+K = 16  # eps multiple for the axioms (see the module docstring)
+
+
+def _eps(dtype):
+    return float(np.finfo(dtype).eps)
+
+
+class RotationGroup:
+    cls = Rotation
+
+    @staticmethod
+    def random(shape, rng, dtype):
+        return Rotation.random(shape, rng, dtype=dtype)
+
+    @staticmethod
+    def identity(shape, dtype):
+        return Rotation.identity(shape, dtype=dtype)
+
+    @staticmethod
+    def exp(tangent, dtype):
+        return Rotation.from_rotvec(tangent[..., :3].astype(dtype))
+
+    @staticmethod
+    def log(x):
+        return x.as_rotvec()
+
+    @staticmethod
+    def tangent_dim():
+        return 3
+
+    @staticmethod
+    def interp(a, b, t):
+        return a.slerp(b, t)
+
+    @staticmethod
+    def distance(a, b):
+        """An error measure in units of 'one' (radians, or lengths relative to 1 + |p|)."""
+        return np.asarray(a.angle_between(b), dtype=np.float64)
+
+
+class PoseGroup:
+    cls = Pose
+
+    @staticmethod
+    def random(shape, rng, dtype):
+        return Pose.random(shape, rng, dtype=dtype)
+
+    @staticmethod
+    def identity(shape, dtype):
+        return Pose.identity(shape, dtype=dtype)
+
+    @staticmethod
+    def exp(tangent, dtype):
+        return Pose.exp(tangent.astype(dtype))
+
+    @staticmethod
+    def log(x):
+        return x.log()
+
+    @staticmethod
+    def tangent_dim():
+        return 6
+
+    @staticmethod
+    def interp(a, b, t):
+        return a.interp(b, t)
+
+    @staticmethod
+    def distance(a, b):
+        angle = np.asarray(a.rotation.angle_between(b.rotation), dtype=np.float64)
+        pa, pb = a.translation.astype(np.float64), b.translation.astype(np.float64)
+        scale = 1 + np.maximum(np.linalg.norm(pa, axis=-1), np.linalg.norm(pb, axis=-1))
+        return np.maximum(angle, np.linalg.norm(pa - pb, axis=-1) / scale)
+
+
+GROUPS = [RotationGroup, PoseGroup]
+
+
+def _id(x):
+    return getattr(x, "__name__", None) or str(x)
+
+
+axioms = pytest.mark.parametrize(
+    "G, shape, dtype",
+    [(G, s, d) for G in GROUPS for s in SHAPES for d in DTYPES],
+    ids=lambda x: x.cls.__name__ if hasattr(x, "cls") else (np.dtype(x).name if isinstance(x, type) else str(x)),
+)
+
+
+@axioms
+def test_identity_is_neutral(G, shape, dtype):
+    a = G.random(shape, 1, dtype)
+    e = G.identity((), dtype)
+    # Multiplying by exact 0s and 1s is exact: no tolerance needed.
+    np.testing.assert_array_equal((e @ a).as_matrix(), a.as_matrix())
+    np.testing.assert_array_equal((a @ e).as_matrix(), a.as_matrix())
+    assert (e @ a).dtype == dtype
+
+
+@axioms
+def test_inverse(G, shape, dtype):
+    a = G.random(shape, 2, dtype)
+    e = G.identity(shape, dtype)
+    assert G.distance(a @ a.inv(), e).max() <= K * _eps(dtype)
+    assert G.distance(a.inv() @ a, e).max() <= K * _eps(dtype)
+    assert G.distance(a.inv().inv(), a).max() <= K * _eps(dtype)
+
+
+@axioms
+def test_associativity(G, shape, dtype):
+    a, b, c = (G.random(shape, s, dtype) for s in (3, 4, 5))
+    assert G.distance((a @ b) @ c, a @ (b @ c)).max() <= K * _eps(dtype)
+
+
+@axioms
+def test_exp_log(G, shape, dtype):
+    a = G.random(shape, 6, dtype)
+    assert G.distance(G.exp(G.log(a), dtype), a).max() <= K * _eps(dtype)
+    # log∘exp on tangents inside the injectivity radius (|ω| < π)
+    rng = np.random.default_rng(7)
+    xi = rng.uniform(-1.0, 1.0, (*shape, G.tangent_dim()))
+    back = np.asarray(G.log(G.exp(xi, dtype)), dtype=np.float64)
+    assert np.abs(back - xi.astype(dtype)).max() <= K * _eps(dtype) * 4
+
+
+@axioms
+def test_interpolation_end_points(G, shape, dtype):
+    a, b = G.random(shape, 8, dtype), G.random(shape, 9, dtype)
+    assert G.distance(G.interp(a, b, 0.0), a).max() <= K * _eps(dtype)
+    assert G.distance(G.interp(a, b, 1.0), b).max() <= K * _eps(dtype)
+    # the midpoint twice from a is b: (a⁻¹ m)² = a⁻¹ b for a one-parameter subgroup
+    m = G.interp(a, b, 0.5)
+    step = a.inv() @ m
+    assert G.distance(a @ step @ step, b).max() <= K * _eps(dtype) * 4
+
+
+@axioms
+def test_pickle_and_batch_behaviour(G, shape, dtype):
+    a = G.random(shape, 10, dtype)
+    b = pickle.loads(pickle.dumps(a))
+    np.testing.assert_array_equal(b.as_matrix(), a.as_matrix())
+    assert copy.deepcopy(a).shape == a.shape == shape
+    if shape:
+        assert len(a) == shape[0]
+        np.testing.assert_array_equal(a[0].as_matrix(), a.as_matrix()[0])
+        np.testing.assert_array_equal([x.as_matrix() for x in a], a.as_matrix())
+        joined = G.cls.concatenate([a, a])
+        assert joined.shape == (2 * shape[0], *shape[1:])
+        with pytest.raises(IndexError):
+            a[(0,) * (len(shape) + 1)]
+    else:
+        with pytest.raises(TypeError):
+            len(a)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("shape", SHAPES)
+def test_mean_of_identical_rotations(shape, dtype):
+    r = Rotation.random((), 11, dtype=dtype)
+    batch = Rotation.from_quat_wxyz(np.broadcast_to(r.as_quat_wxyz(), (*shape, 4)).copy())
+    assert float(batch.mean().angle_between(r)) <= K * _eps(dtype)
+
+
+def test_mean_is_the_chordal_l2_mean():
+    rng = np.random.default_rng(12)
+    center = Rotation.random((), rng)
+    batch = center @ Rotation.from_rotvec(rng.normal(scale=0.2, size=(50, 3)))
+    w = rng.uniform(0.1, 1.0, 50)
+    m = batch.mean(weights=w)
+    # Stationarity of Σ wᵢ‖R − Rᵢ‖²_F on SO(3): Rᵀ M is symmetric, M = Σ wᵢ Rᵢ.
+    M = np.einsum("n,nij->ij", w, batch.as_matrix())
+    S = m.as_matrix().T @ M
+    assert np.abs(S - S.T).max() <= 64 * _eps(np.float64) * w.sum()
+    # and any small perturbation of the mean is no better
+    cost = lambda R: np.einsum("n,nij->", w, (R - batch.as_matrix()) ** 2)  # noqa: E731
+    base = cost(m.as_matrix())
+    for dv in np.eye(3) * 1e-4:
+        assert cost((m @ Rotation.from_rotvec(dv)).as_matrix()) > base
+
+
+def test_mean_refuses_an_ambiguous_mean():
+    half_turns = Rotation.from_rotvec([[0.0, 0.0, 0.0], [0.0, 0.0, np.pi]])
+    with pytest.raises(ValueError, match="not unique"):
+        half_turns.mean()
+
+
+# -- frames -------------------------------------------------------------------
+
+
+def _lecture_R01():
+    s3, s6, s2 = np.sqrt(3.0), np.sqrt(6.0), np.sqrt(2.0)
+    return np.array([[1 / s3, 1 / s3, 1 / s3], [1 / s6, -2 / s6, 1 / s6], [1 / s2, 0.0, -1 / s2]])
+
+
+def test_lecture_change_of_coordinates_with_labels():
+    R_01 = Rotation.from_matrix(_lecture_R01(), frames=("0", "1"))
+    p_0 = R_01 @ Vector([1.0, 1.0, 1.0], frame="1")
+    assert p_0.frame == "0"
+    np.testing.assert_allclose(p_0.coords, [np.sqrt(3.0), 0.0, 0.0], rtol=0, atol=8 * _eps(np.float64))
+    with pytest.raises(FrameMismatchError, match="'0'"):
+        R_01 @ Vector([1.0, 1.0, 1.0], frame="0")
+
+
+def test_lecture_chain_rule_with_labels():
+    rng = np.random.default_rng(13)
+    R_01, R_12, R_23 = (Rotation.random((), rng, frames=f) for f in [("0", "1"), ("1", "2"), ("2", "3")])
+    R_03 = R_01 @ R_12 @ R_23
+    assert R_03.frames == ("0", "3")
+    direct = Rotation.from_matrix(R_01.as_matrix() @ R_12.as_matrix() @ R_23.as_matrix())
+    assert R_03.allclose(direct, atol=K * _eps(np.float64))
+    I = R_01 @ R_01.inv()
+    assert I.frames == ("0", "0") and float(I.magnitude()) <= 4 * _eps(np.float64)
+    with pytest.raises(FrameMismatchError) as err:
+        R_01 @ R_23
+    for label in ("'0'", "'1'", "'2'", "'3'"):
+        assert label in str(err.value)
+
+
+@pytest.mark.parametrize("G", GROUPS, ids=lambda G: G.cls.__name__)
+def test_unlabelled_sides_compose_and_keep_what_is_known(G):
+    a = G.random((), 14, np.float64)
+    ab = G.cls.concatenate([a])[0]  # an unlabelled copy
+    l = type(a)._new(a._data, ("A", None))
+    r = type(a)._new(a._data, (None, "C"))
+    assert (l @ r).frames == ("A", "C")
+    assert (ab @ r).frames == (None, "C")
+    assert (l @ ab).frames == ("A", None)
+    assert (ab @ ab).frames == (None, None)
+
+
+def test_labels_survive_where_meaning_is_kept():
+    r = Rotation.random((4,), 15, frames=("A", "B"))
+    s = Rotation.random((4,), 16, frames=("A", "B"))
+    assert r[1:3].frames == ("A", "B")
+    assert r.inv().frames == ("B", "A")
+    assert r.slerp(s, 0.3).frames == ("A", "B")
+    assert r.interpolate(np.arange(4.0), [0.5, 2.5]).frames == ("A", "B")
+    assert Rotation.concatenate([r, s]).frames == ("A", "B")
+    assert r.mean().frames == ("A", "B")
+    other = Rotation.random((4,), 17, frames=("A", "C"))
+    for refuse in (lambda: r.slerp(other, 0.5), lambda: Rotation.concatenate([r, other]), lambda: r.angle_between(other)):
+        with pytest.raises(FrameMismatchError):
+            refuse()
+
+
+def test_vectors_and_points():
+    T_AB = Pose(Rotation.from_euler([90.0, 0.0, 0.0], "ZYX", degrees=True), [1.0, 2.0, 3.0], frames=("A", "B"))
+    R_AB = T_AB.rotation
+    assert R_AB.frames == ("A", "B")
+    v = Vector([1.0, 0.0, 0.0], frame="B")
+    p = Point([1.0, 0.0, 0.0], frame="B")
+    tol = 4 * _eps(np.float64)
+    np.testing.assert_allclose((T_AB @ v).coords, [0.0, 1.0, 0.0], atol=tol)  # vectors only rotate
+    np.testing.assert_allclose((R_AB @ v).coords, [0.0, 1.0, 0.0], atol=tol)
+    np.testing.assert_allclose((T_AB @ p).coords, [1.0, 3.0, 3.0], atol=tol)  # points also translate
+    assert (T_AB @ p).frame == "A" and (T_AB @ v).frame == "A"
+    with pytest.raises(TypeError, match="Pose"):
+        R_AB @ p
+    with pytest.raises(FrameMismatchError):
+        T_AB @ Point([0.0, 0.0, 0.0], frame="A")
+    # the difference of two moved points is the rotated difference
+    q = Point([0.0, 5.0, -1.0], frame="B")
+    d = (T_AB @ p) - (T_AB @ q)
+    assert type(d) is Vector
+    np.testing.assert_allclose(d.coords, (R_AB @ (p - q)).coords, atol=8 * tol)
+    with pytest.raises(TypeError):
+        p + q
+    with pytest.raises(FrameMismatchError):
+        v + Vector([0.0, 0.0, 1.0], frame="A")
+    # plain arrays keep working, unlabelled, as vectors for a Rotation and points for a Pose
+    np.testing.assert_allclose(R_AB @ np.array([1.0, 0.0, 0.0]), [0.0, 1.0, 0.0], atol=tol)
+    np.testing.assert_allclose(T_AB @ np.array([1.0, 0.0, 0.0]), [1.0, 3.0, 3.0], atol=tol)
+
+
+def test_products_broadcast_like_arrays():
+    a = Rotation.random((5, 1), 18)
+    b = Rotation.random((4,), 19)
+    assert (a @ b).shape == (5, 4)
+    v = np.random.default_rng(20).normal(size=(5, 4, 3))
+    w = (a @ b) @ v
+    np.testing.assert_allclose(w, np.einsum("...ij,...j->...i", (a @ b).as_matrix(), v), atol=16 * _eps(np.float64) * 4)
+
+
+# -- construction and reading -------------------------------------------------
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_constructors_agree(dtype):
+    rng = np.random.default_rng(21)
+    r = Rotation.random((6,), rng, dtype=dtype)
+    tol = K * _eps(dtype)
+    q = r.as_quat_wxyz()
+    assert q.dtype == dtype and (q[..., 0] >= 0).all()
+    np.testing.assert_array_equal(r.as_quat_xyzw(), q[..., [1, 2, 3, 0]])
+    for other in (
+        Rotation.from_quat_xyzw(r.as_quat_xyzw()),
+        Rotation.from_matrix(r.as_matrix()),
+        Rotation.from_axis_angle(*r.as_axis_angle()),
+        Rotation.from_rotvec(r.as_rotvec()),
+        Rotation.from_rotvec(r.as_rotvec(degrees=True), degrees=True),
+        Rotation.from_axis_angle(*r.as_axis_angle(degrees=True), degrees=True),
+        Rotation.from_euler(r.as_euler("zxz"), "zxz"),
+        Rotation.from_euler(r.as_euler("XYZ", degrees=True), "XYZ", degrees=True),
+    ):
+        assert other.dtype == dtype
+        assert r.allclose(other, atol=tol)
+
+
+def test_random_is_uniform():
+    # For the Haar measure the rotation angle θ has density (1 − cos θ)/π on
+    # [0, π], so E[cos θ] = −1/2 and E[θ] = π/2 + 2/π; the quaternion
+    # components each have mean 0 and E[w²] = 1/4.  With n = 20000 draws the
+    # sample means are within ~4 standard errors (≈0.01) of these.
+    r = Rotation.random(20000, 22)
+    theta = r.magnitude()
+    assert abs(np.cos(theta).mean() + 0.5) < 0.015
+    assert abs(theta.mean() - (np.pi / 2 + 2 / np.pi)) < 0.03
+    q = Rotation.random(20000, 23).as_matrix()
+    assert np.abs(q.mean(axis=0)).max() < 0.02  # E[R] = 0 for the Haar measure
+
+
+def test_identity_and_repr():
+    e = Rotation.identity((2,), frames=("A", "A"))
+    assert (e.magnitude() == 0).all() and e.frames == ("A", "A")
+    text = repr(Rotation.identity(frames=("world", "camera")))
+    assert "world" in text and "camera" in text and "1." in text
+    assert "shape=(2,)" in repr(e)
+
+
+def test_bad_input_is_named():
+    with pytest.raises(ValueError, match="Rotation.from_matrix: .*not a rotation"):
+        Rotation.from_matrix(2 * np.eye(3))
+    with pytest.raises(ValueError, match="Rotation.from_quat_wxyz: .*zero quaternion"):
+        Rotation.from_quat_wxyz([0.0, 0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="Rotation.from_quat_xyzw: .*shape"):
+        Rotation.from_quat_xyzw([0.0, 0.0, 1.0])
+    with pytest.raises(ValueError, match="NaN"):
+        Rotation.from_rotvec([np.nan, 0.0, 0.0])
+    with pytest.raises(TypeError, match="frames"):
+        Rotation.identity(frames="AB")
+    with pytest.raises(TypeError, match="from_matrix"):
+        Rotation([1.0, 0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="last row|not a rotation|homogeneous"):
+        Pose.from_matrix(np.ones((4, 4)))
+    with pytest.raises(TypeError):
+        np.eye(3) @ Rotation.identity()
+    with pytest.raises(ValueError, match="increasing"):
+        Rotation.random(3, 1).interpolate([0.0, 2.0, 1.0], 0.5)
+    with pytest.raises(ValueError, match="within"):
+        Rotation.random(3, 1).interpolate([0.0, 1.0, 2.0], 2.5)
+
+
+def test_interpolate_along_a_batch():
+    keys = Rotation.from_rotvec([[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.5]])
+    times = np.array([0.0, 1.0, 3.0])
+    out = keys.interpolate(times, [0.0, 0.5, 1.0, 2.0, 3.0])
+    expected = Rotation.from_rotvec([[0, 0, 0.0], [0, 0, 0.5], [0, 0, 1.0], [0, 0, 1.25], [0, 0, 1.5]])
+    assert out.allclose(expected, atol=K * _eps(np.float64))
+    assert out.shape == (5,)
+
+
+@pytest.mark.parametrize("backend", ["array_api_strict", "dask"])
+def test_objects_keep_the_backend(backend):
+    """A Rotation built from another array type stays one: its maths runs
+    through the functional API's dispatch (the _xp code or Dask's gufunc
+    application), and results match the NumPy ones."""
+    q = Rotation.random((5,), 24).as_quat_wxyz()
+    v = np.random.default_rng(25).normal(size=(5, 3))
+    if backend == "dask":
+        da = pytest.importorskip("dask.array")
+        wrap, unwrap = (lambda a: da.from_array(a, chunks=(2,) + a.shape[1:])), (lambda a: a.compute())
+        kind = da.Array
+    else:
+        xp = pytest.importorskip("array_api_strict")
+        wrap, unwrap = xp.asarray, np.asarray
+        kind = xp.Array if hasattr(xp, "Array") else type(xp.asarray(0.0))
+    r_np = Rotation.from_quat_wxyz(q, frames=("A", "B"))
+    r = Rotation.from_quat_wxyz(wrap(q), frames=("A", "B"))
+    composed = r @ r[::-1].inv()
+    assert composed.frames == ("A", "A")
+    assert isinstance(composed.as_matrix(), kind)
+    tol = K * _eps(np.float64)
+    np.testing.assert_allclose(unwrap(composed.as_matrix()), (r_np @ r_np[::-1].inv()).as_matrix(), atol=tol)
+    np.testing.assert_allclose(unwrap(r @ wrap(v)), r_np @ v, atol=tol)
+    np.testing.assert_allclose(unwrap(r.as_quat_xyzw()), r_np.as_quat_xyzw(), atol=0)
+    np.testing.assert_allclose(unwrap(Rotation.concatenate([r, r]).as_quat_wxyz()), np.concatenate([q, q]), atol=0)
+
+
+@pytest.mark.parametrize("G", GROUPS, ids=lambda G: G.cls.__name__)
+def test_equality_needs_a_tolerance(G):
+    a = G.random((), 26, np.float64)
+    with pytest.raises(TypeError, match="allclose"):
+        a == a  # noqa: B015
+    assert a.allclose(a) and len({a}) == 1
