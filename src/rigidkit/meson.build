@@ -1,12 +1,15 @@
 py.install_sources(
   '__init__.py',
+  '__main__.py',
   '_dispatch.py',
   '_errors.py',
   '_status.py',
   'axis_angle.py',
+  'cli.py',
   'coordinates.py',
   'euler.py',
   'matrices.py',
+  'plot.py',
   'quaternions.py',
   subdir: 'rigidkit',
 )
