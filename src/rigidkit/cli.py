@@ -488,7 +488,8 @@ def _save_plot(path, R, *, degrees):
         raise CLIError(str(err)) from None
     sol = axis_angle_from_matrix(R)
     try:
-        ax = plot.plot_axis_angle(float(sol.angle), sol.axis, labels=("reference", "input"))
+        angle = float(np.degrees(sol.angle)) if degrees else float(sol.angle)
+        ax = plot.plot_axis_angle(angle, sol.axis, degrees=degrees, labels=("reference", "input"))
         plot.save(ax, path)
     except ImportError as err:
         raise CLIError(f"--plot: {err}") from None
