@@ -71,6 +71,9 @@ def new_axes(*, figsize=FIGSIZE, dpi=DPI):
     fig = Figure(figsize=figsize, dpi=dpi)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d")
+    # Draw in the order drawn (the frames over the rotation axis), not by a
+    # depth sort that lets a thick arrow hide a frame axis it runs along.
+    ax.computed_zorder = False
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel("z")
@@ -130,12 +133,13 @@ def _as_frames(func, frame):
     return R, p, label, batch
 
 
-def _draw(ax, R, p, label, length, *, alpha=1.0, linestyle="-", linewidth=2.5, label_at=-0.08):
+def _draw(ax, R, p, label, length, *, alpha=1.0, linestyle="-", linewidth=2.5, label_at=-0.08, zorder=3):
     """One triad: frame axes R's columns from origin p; the label at
     ``label_at`` times the diagonal x + y + z of the frame."""
     for k in range(3):
         tip = p + length * R[:, k]
-        ax.plot(*zip(p, tip), color=AXIS_COLORS[k], alpha=alpha, linestyle=linestyle, linewidth=linewidth)
+        ax.plot(*zip(p, tip), color=AXIS_COLORS[k], alpha=alpha, linestyle=linestyle, linewidth=linewidth,
+                zorder=zorder)
         ax.text(*(p + 1.08 * length * R[:, k]), _AXIS_LETTERS[k], color=AXIS_COLORS[k], alpha=alpha,
                 ha="center", va="center")
     if label is not None:
@@ -337,19 +341,19 @@ def plot_axis_angle(angle, axis, *, ax=None, degrees=False, length=1.0, labels=(
     if ax is None:
         ax = new_axes()
     origin = np.zeros(3)
-    _draw(ax, np.eye(3), origin, labels[0], length, alpha=0.5, linestyle="--", linewidth=1.5, label_at=0.25)
-    _draw(ax, R, origin, labels[1], length)
     scale = np.abs(axis).max()
     if scale > 0:
         r = axis / scale / np.linalg.norm(axis / scale)
         tip = 1.3 * length * r
-        ax.quiver(0, 0, 0, *tip, color=_AXIS_COLOR, arrow_length_ratio=0.12, linewidth=2.0)
+        ax.quiver(0, 0, 0, *tip, color=_AXIS_COLOR, arrow_length_ratio=0.12, linewidth=2.0, zorder=1)
         text = f"θ = {angle:.4g}°" if degrees else f"θ = {theta:.4g} rad"
         ax.text(*(1.4 * length * r), text, color=_AXIS_COLOR, ha="center", va="bottom")
         # The tip of the reference axis least aligned with r sweeps a circle about r into the rotated one.
         k = int(np.argmin(np.abs(r)))
         t = np.linspace(0.0, 1.0, 33)
         arc = axis_angle_apply(t * theta, r, 0.6 * length * np.eye(3)[k])
-        ax.plot(arc[:, 0], arc[:, 1], arc[:, 2], color=_AXIS_COLOR, linewidth=1.0)
+        ax.plot(arc[:, 0], arc[:, 1], arc[:, 2], color=_AXIS_COLOR, linewidth=1.0, zorder=1)
+    _draw(ax, np.eye(3), origin, labels[0], length, alpha=0.5, linestyle="--", linewidth=1.5, label_at=0.25, zorder=2)
+    _draw(ax, R, origin, labels[1], length)
     _fit(ax, np.zeros((1, 3)), 1.2 * length)
     return ax

@@ -1,0 +1,208 @@
+"""rigidkit.plot: render to PNG and check what is in the picture."""
+
+from __future__ import annotations
+
+import doctest
+import io
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matplotlib")
+
+import matplotlib.image  # noqa: E402
+from mpl_toolkits.mplot3d import proj3d  # noqa: E402
+
+import rigidkit as rk  # noqa: E402
+from rigidkit import plot  # noqa: E402
+
+PURE = {"red": (1.0, 0.0, 0.0), "green": (0.0, 1.0, 0.0), "blue": (0.0, 0.0, 1.0)}
+SIZE = (int(plot.FIGSIZE[1] * plot.DPI), int(plot.FIGSIZE[0] * plot.DPI))  # (rows, columns)
+
+
+def png(ax):
+    buf = io.BytesIO()
+    plot.save(ax, buf, format="png")
+    return buf.getvalue()
+
+
+def pixels(data):
+    return matplotlib.image.imread(io.BytesIO(data), format="png")[..., :3]
+
+
+def count(img, colour, box=None):
+    """Pixels within 0.1 of a pure colour in each channel, in box = (row0, row1, col0, col1)."""
+    if box is not None:
+        r0, r1, c0, c1 = (max(int(v), 0) for v in box)
+        img = img[r0:r1, c0:c1]
+    return int((np.abs(img - np.array(PURE[colour])) < 0.1).all(axis=-1).sum())
+
+
+def pixel_of(ax, point):
+    """(row, column) in the saved image of a 3-D point of the axes."""
+    ax.figure.canvas.draw()
+    x, y, _ = proj3d.proj_transform(*point, ax.get_proj())
+    col, row_up = ax.transData.transform((x, y))
+    return SIZE[0] - row_up, col
+
+
+def box_around(ax, point, half):
+    row, col = pixel_of(ax, point)
+    return row - half, row + half, col - half, col + half
+
+
+def test_one_frame_has_its_three_colours_where_it_is_drawn():
+    empty = pixels(png(plot.new_axes()))
+    assert empty.shape[:2] == SIZE
+    assert all(count(empty, c) == 0 for c in PURE)  # nothing pure red, green or blue but the axes
+
+    ax = plot.plot_frame(None, rk.matrix_from_euler([30, 20, 10], "ZYX", degrees=True), label="B")
+    img = pixels(png(ax))
+    assert img.shape[:2] == SIZE
+    near = box_around(ax, (0.0, 0.0, 0.0), 120)
+    for c in PURE:
+        assert count(img, c, near) > 100, c
+        assert count(img, c, near) > 0.9 * count(img, c)  # and only there
+
+
+def test_transform_is_drawn_at_its_origin_and_batches_at_theirs():
+    T = np.eye(4)
+    T[:3, :3] = rk.rotx(0.5)
+    T[:3, 3] = [3.0, 0.0, 0.0]
+    ax = plot.plot_frame(None, T, label="B", length=0.8)
+    ax = plot.plot_frame(ax, np.eye(3), label="A", length=0.8)
+    img = pixels(png(ax))
+    for origin in ((0.0, 0.0, 0.0), (3.0, 0.0, 0.0)):
+        near = box_around(ax, origin, 60)
+        assert all(count(img, c, near) > 30 for c in PURE), origin
+
+    Rs = rk.rotz(np.radians([0.0, 45.0, 90.0]))
+    ax = plot.plot_frames(None, Rs, origins=[[0, 0, 0], [3, 0, 0], [0, 3, 0]], length=0.8)
+    img = pixels(png(ax))
+    for origin in ((0, 0, 0), (3, 0, 0), (0, 3, 0)):
+        near = box_around(ax, origin, 50)
+        assert all(count(img, c, near) > 20 for c in PURE), origin
+
+
+def test_rendering_is_deterministic():
+    def render():
+        ax = plot.plot_axis_angle(120.0, [1.0, 1.0, 1.0], degrees=True)
+        return png(ax)
+
+    a, b = render(), render()
+    assert a == b
+    assert b"matplotlib" not in a.lower()  # no software name (nor a version) in the metadata
+
+
+def test_axis_angle_picture():
+    ax = plot.plot_axis_angle(60.0, [1.0, 2.0, 3.0], degrees=True)
+    img = pixels(png(ax))
+    near = box_around(ax, (0.0, 0.0, 0.0), 150)
+    assert all(count(img, c, near) > 100 for c in PURE)
+    texts = [t.get_text() for t in ax.texts]
+    assert "θ = 60°" in texts and "A" in texts and "B" in texts
+    purple = (np.abs(img - np.array([0x7F, 0x3F, 0xBF]) / 255) < 0.1).all(axis=-1).sum()
+    assert purple > 50  # the axis arrow
+
+
+# Stand-ins with the duck-typed interface of rigidkit.Rotation, Pose and FrameGraph.
+
+
+class Rotation:
+    def __init__(self, R, frames=(None, None)):
+        self._R, self.frames = np.asarray(R), frames
+
+    def as_matrix(self):
+        return self._R
+
+
+class Pose:
+    def __init__(self, R, p, frames=(None, None)):
+        self._T = np.eye(4)
+        self._T[:3, :3], self._T[:3, 3] = R, p
+        self.frames = frames
+
+    def as_matrix(self):
+        return self._T
+
+
+class FrameGraph:
+    """world -> base (at x = 3, turned 90° about z) -> tool (at (0, -2, 1) in base)."""
+
+    def __init__(self):
+        self._edges = {("world", "base"): Pose(rk.rotz(90, degrees=True), [3.0, 0.0, 0.0], ("world", "base")),
+                       ("base", "tool"): Pose(np.eye(3), [0.0, -2.0, 1.0], ("base", "tool"))}
+
+    def frames(self):
+        return ["world", "base", "tool"]
+
+    def edges(self):
+        return list(self._edges)
+
+    def get(self, a, b):
+        T = {("world", "base"): self._edges["world", "base"].as_matrix(),
+             ("world", "tool"): self._edges["world", "base"].as_matrix() @ self._edges["base", "tool"].as_matrix()}
+        return Pose(T[a, b][:3, :3], T[a, b][:3, 3], (a, b))
+
+
+def test_objects_are_drawn_with_their_frame_names():
+    ax = plot.plot_frame(None, Rotation(rk.rotx(0.3), ("A", "B")))
+    assert "B" in [t.get_text() for t in ax.texts]
+    ax = plot.plot_frame(None, Pose(np.eye(3), [1.0, 2.0, 3.0], ("A", "C")))
+    assert "C" in [t.get_text() for t in ax.texts]
+    img = pixels(png(ax))
+    assert all(count(img, c, box_around(ax, (1.0, 2.0, 3.0), 120)) > 50 for c in PURE)
+    ax = plot.plot_frames(None, [Rotation(np.eye(3), ("A", "B")), Pose(np.eye(3), [2.0, 0, 0], ("A", "C"))])
+    assert {"B", "C"} <= {t.get_text() for t in ax.texts}
+
+
+def test_frame_graph_frames_at_their_poses_and_edges():
+    ax = plot.plot_graph(FrameGraph())
+    img = pixels(png(ax))
+    names = {t.get_text() for t in ax.texts}
+    assert {"world", "base", "tool"} <= names
+    # base is turned 90° about z, so its −y axis is world's +x: tool is at (3, 0, 0) + (2, 0, 1)
+    for origin in ((0.0, 0.0, 0.0), (3.0, 0.0, 0.0), (5.0, 0.0, 1.0)):
+        near = box_around(ax, origin, 40)
+        assert all(count(img, c, near) > 10 for c in PURE), origin
+    grey = (np.abs(img - 0x80 / 255) < 0.05).all(axis=-1).sum()
+    assert grey > 20  # the edges
+    assert len(ax.lines) == 3 * 3 + 2  # three triads and two edges
+    ax = plot.plot_graph(FrameGraph(), root="world")
+    with pytest.raises(ValueError, match="root 'nowhere' is not a frame"):
+        plot.plot_graph(FrameGraph(), root="nowhere")
+
+
+def test_bad_frames_are_errors():
+    with pytest.raises(ValueError, match="use plot_frames"):
+        plot.plot_frame(None, np.stack([np.eye(3)] * 2))
+    with pytest.raises(ValueError, match="is not a rotation"):
+        plot.plot_frame(None, 2 * np.eye(3))
+    with pytest.raises(ValueError, match=r"\(\.\.\., 3, 3\)"):
+        plot.plot_frame(None, np.eye(2))
+    with pytest.raises(ValueError, match=r"last row \[0, 0, 0, 1\]"):
+        plot.plot_frame(None, 2 * np.eye(4))
+
+
+def test_without_matplotlib_the_error_names_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    with pytest.raises(ImportError, match=r'pip install "rigidkit\[plot\]"'):
+        plot.new_axes()
+
+
+def test_docstring_examples():
+    assert doctest.testmod(plot, optionflags=doctest.NORMALIZE_WHITESPACE).failed == 0
+
+
+def test_cli_plot(tmp_path):
+    out = tmp_path / "frame.png"
+    proc = subprocess.run(
+        [sys.executable, "-m", "rigidkit", "convert", "--euler", "ZYX", "30", "20", "10", "--degrees", "--plot", str(out)],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert f"plot: {out}" in proc.stdout
+    img = pixels(out.read_bytes())
+    assert img.shape[:2] == SIZE and all(count(img, c) > 100 for c in PURE)
