@@ -88,9 +88,9 @@ def test_gimbal_lock_and_half_turn_in_words():
     rc, out, err = run("convert", "--axis-angle", "180", "0", "0", "2", "--degrees", "--to-euler", "zxz", "--digits", "6")
     assert rc == 0 and err == ""
     assert "[HALF_TURN]" in out and "half turn (θ = π)" in out
-    assert "the axis was normalised (its length was 2.0)" in out
+    assert "the axis was normalised, its length was 2.0" in out
     # zxz (extrinsic) of a half turn about z: β = 0, where only α + γ is determined
-    assert "gimbal lock in zxz (β = 0°): only α + γ is determined (α + γ = 180°)" in out
+    assert "gimbal lock in zxz (β = 0°): only α + γ is determined (= 180°)" in out
     assert "   180   0   0   1" in out  # 6 significant digits: the exact half turn prints as 180
 
 

@@ -293,7 +293,7 @@ def _angle_names(seq):
 
 
 def _seq_words(seq):
-    return f"{seq} ({'intrinsic, rotating axes' if seq.isupper() else 'extrinsic, fixed axes'})"
+    return f"{seq}, {'intrinsic' if seq.isupper() else 'extrinsic'}"
 
 
 def _gimbal_note(seq, row0, degrees, digits):
@@ -307,9 +307,8 @@ def _gimbal_note(seq, row0, degrees, digits):
     value = math.degrees(row0[0]) if degrees else row0[0]
     return (
         f"gimbal lock in {seq} ({middle} = {_fmt(beta, digits)}{unit}): only {combo} is determined "
-        f"({combo} = {_fmt(value, digits)}{unit}); all pairs ({first}, {third}) with that "
-        f"{'sum' if sigma > 0 else 'difference'} give the same rotation. "
-        f"Shown: the one with {third} = 0 and the one with {first} = 0"
+        f"(= {_fmt(value, digits)}{unit}); every {first} and {third} with that "
+        f"{'sum' if sigma > 0 else 'difference'} is the same rotation; shown: {third} = 0, and {first} = 0"
     )
 
 
@@ -385,22 +384,22 @@ def _validity(form, rot):
         }
         if rot.fixed[0]:
             note = (
-                f"not a rotation matrix (max |RᵀR − I| = {info['orthonormality_error']:.3g} > {tol:.3g}, "
-                f"det = {info['det']:.6g}): using the nearest rotation, at Frobenius distance "
-                f"{info['frobenius_distance']!r}"
+                f"max |RᵀR − I| = {info['orthonormality_error']:.3g} > {tol:.3g}, det = {info['det']:.6g}: "
+                f"using the nearest rotation, at Frobenius distance {info['frobenius_distance']!r}"
             )
             return False, note, measures
-        return True, f"a rotation matrix (max |RᵀR − I| = {info['orthonormality_error']:.3g})", measures
+        return True, f"max |RᵀR − I| = {info['orthonormality_error']:.3g}, det = {info['det']:.17g}", measures
     if form.startswith("quat"):
         measures = {"norm": info["norm"]}
         if rot.fixed[0]:
-            return False, f"not a unit quaternion (|q| = {info['norm']!r}): normalised", measures
-        return True, f"a unit quaternion (|q| = {info['norm']!r})", measures
+            return False, f"not a unit quaternion, |q| = {info['norm']!r}: normalised", measures
+        return True, f"a unit quaternion, |q| = {info['norm']!r}", measures
     if form == "axis-angle" and info["axis_norm"] not in (0.0, 1.0):
-        return True, f"a rotation; the axis was normalised (its length was {info['axis_norm']!r})", {
+        return True, f"all angles with a non-zero axis are; the axis was normalised, its length was {info['axis_norm']!r}", {
             "axis_norm": info["axis_norm"]
         }
-    return True, "a rotation", {}
+    what = {"axis-angle": "angles with a non-zero axis", "rotvec": "rotation vectors", "euler": "Euler angles"}
+    return True, f"all finite {what[form]} are", {}
 
 
 def _convert_one(args):
@@ -460,25 +459,34 @@ def _text(r, digits):
     inp = r["input"]
     lines = [f"input: {_describe_input(inp['form'], inp.get('seq'), inp['values'], r['degrees'])}: "
              f"{_row(inp['values'], None)}"]
-    lines.append(f"  {'valid' if r['valid_rotation'] else 'NOT valid'}: {r['input_check']['note']}")
+    lines.append(f"valid rotation: {'yes' if r['valid_rotation'] else 'no'} ({r['input_check']['note']})")
     lines.append("matrix R (rows; its columns are the frame's axes in the reference frame):")
     lines += _aligned(r["matrix"], digits, "  ")
     lines.append(f"quaternion (w, x, y, z): {_row(r['quat_wxyz'], digits)}")
     lines.append(f"quaternion (x, y, z, w): {_row(r['quat_xyzw'], digits)}")
     aa = r["axis_angle"]
-    lines.append(f"axis-angle ({unit}), both solutions [{aa['status']}]: angle | axis")
+    lines.append(f"axis-angle (angle, {unit} | axis), both solutions [{aa['status']}]:")
     lines += _aligned([[s["angle"], *s["axis"]] for s in aa["solutions"]], digits, "  ")
     if aa["note"]:
-        lines.append(f"  note: {aa['note']}")
+        lines += _wrapped("note: " + aa["note"])
     lines.append(f"rotation vector ({unit}): {_row(r['rotvec'], digits)}")
     eu = r["euler"]
-    lines.append(f"Euler {_seq_words(eu['seq'])} ({unit}), both branches [{eu['status']}]:")
+    names = " | ".join(_angle_names(eu["seq"]))
+    lines.append(f"Euler {_seq_words(eu['seq'])} ({names}, {unit}), both branches [{eu['status']}]:")
     lines += _aligned(eu["solutions"], digits, "  ")
     if eu["note"]:
-        lines.append(f"  note: {eu['note']}")
+        lines += _wrapped("note: " + eu["note"])
     if "plot" in r:
         lines.append(f"plot: {r['plot']}")
     return "\n".join(lines)
+
+
+def _wrapped(text):
+    """A note as lines: one clause (up to "; ") per line."""
+    parts = text.split("; ")
+    return ["  " + p + ";" if i == 0 else "    " + p + ";" for i, p in enumerate(parts[:-1])] + [
+        ("  " if len(parts) == 1 else "    ") + parts[-1]
+    ]
 
 
 def _save_plot(path, R, *, degrees):
