@@ -6,6 +6,9 @@ import io
 import itertools
 import json
 import math
+import pathlib
+import re
+import shlex
 import subprocess
 import sys
 
@@ -234,3 +237,12 @@ def test_progress_only_on_a_terminal(monkeypatch):
     assert quiet.stream.getvalue() == ""
     assert "reading [" in tty.stream.getvalue() and "50.0%" in tty.stream.getvalue()
     assert tty.stream.getvalue().endswith("\r\033[K")
+
+
+def test_readme_main_command_prints_what_the_readme_shows():
+    text = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text()
+    m = re.search(r"```bash\npip install \. && rigidkit (convert [^\n]*)\n```\n(.*?)```text\n(.*?)```", text, re.S)
+    assert m, "README's main command is a rigidkit convert call followed by its output"
+    rc, out, err = run(*shlex.split(m.group(1)))
+    assert rc == 0 and err == ""
+    assert out == m.group(3)
