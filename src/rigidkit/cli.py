@@ -27,10 +27,10 @@ from . import __version__
 from ._status import Status
 from .axis_angle import (
     axis_angle_from_matrix,
-    matrix_from_axis_angle,
-    matrix_from_rotvec,
     axis_angle_from_quat,
     axis_angle_solutions,
+    matrix_from_axis_angle,
+    matrix_from_rotvec,
     rotvec_from_matrix,
     rotvec_from_quat,
 )
@@ -158,33 +158,10 @@ def _interpret(form, seq, data, *, degrees, strict):
     info = {}
     tol = rotation_tolerance(np.float64)
     if form == "matrix":
-        M = data.reshape(n, 3, 3)
-        R = M.copy()
-        ok = is_rotation(M)
-        info["orthonormality_error"] = np.abs(matrix_mul(matrix_inv(M), M) - np.eye(3)).max(axis=(-2, -1))
-        info["det"] = np.linalg.det(M)
-        info["frobenius_distance"] = np.zeros(n)
-        idx = np.flatnonzero(~ok)
-        if idx.size:
-            singular = np.linalg.matrix_rank(M[idx]) < 3
-            for i in idx[singular]:
-                bad[int(i)] = "a singular matrix is not a rotation and has no unique nearest rotation"
-            idx = idx[~singular]
-        if idx.size:
-            if strict:
-                for i in idx:
-                    orth, det = info["orthonormality_error"][i], info["det"][i]
-                    bad[int(i)] = (
-                        f"not a rotation matrix: max |RᵀR − I| = {orth:.3g} exceeds the tolerance {tol:.3g}"
-                        if orth > tol
-                        else f"not a rotation matrix: det = {det:.6g} (a reflection: rotations have det = +1)"
-                    )
-            else:
-                R[idx], info["frobenius_distance"][idx] = project_to_rotation(M[idx], return_distance=True)
-                fixed[idx] = True
-        for i in bad:
-            R[i] = np.eye(3)
-        return _Rotations("matrix", R, bad, fixed, info)
+        # Entries near the top of the float range overflow RᵀR, det and the
+        # distance: those are then inf (reported so), with no NumPy warning.
+        with np.errstate(over="ignore", invalid="ignore"):
+            return _interpret_matrices(data.reshape(n, 3, 3), bad, fixed, info, strict=strict)
 
     if form in ("quat-wxyz", "quat-xyzw"):
         q = data if form == "quat-wxyz" else data[:, [3, 0, 1, 2]]
@@ -220,6 +197,38 @@ def _interpret(form, seq, data, *, degrees, strict):
         return _convert_rows(lambda a: matrix_from_euler(a, seq, degrees=degrees), (data,), bad, fixed, info)
 
     raise AssertionError(form)  # pragma: no cover - _parse_form admits only FORMS
+
+
+def _interpret_matrices(M, bad, fixed, info, *, strict):
+    """The matrix case of :func:`_interpret`."""
+    n = M.shape[0]
+    tol = rotation_tolerance(np.float64)
+    R = M.copy()
+    ok = is_rotation(M)
+    info["orthonormality_error"] = np.abs(matrix_mul(matrix_inv(M), M) - np.eye(3)).max(axis=(-2, -1))
+    info["det"] = np.linalg.det(M)
+    info["frobenius_distance"] = np.zeros(n)
+    idx = np.flatnonzero(~ok)
+    if idx.size:
+        singular = np.linalg.matrix_rank(M[idx]) < 3
+        for i in idx[singular]:
+            bad[int(i)] = "a singular matrix is not a rotation and has no unique nearest rotation"
+        idx = idx[~singular]
+    if idx.size:
+        if strict:
+            for i in idx:
+                orth, det = info["orthonormality_error"][i], info["det"][i]
+                bad[int(i)] = (
+                    f"not a rotation matrix: max |RᵀR − I| = {orth:.3g} exceeds the tolerance {tol:.3g}"
+                    if orth > tol
+                    else f"not a rotation matrix: det = {det:.6g} (a reflection: rotations have det = +1)"
+                )
+        else:
+            R[idx], info["frobenius_distance"][idx] = project_to_rotation(M[idx], return_distance=True)
+            fixed[idx] = True
+    for i in bad:
+        R[i] = np.eye(3)
+    return _Rotations("matrix", R, bad, fixed, info)
 
 
 def _convert_rows(func, args, bad, fixed, info):
@@ -303,8 +312,7 @@ def _gimbal_note(seq, row0, degrees, digits):
     sigma = _gimbal_lock_combination(seq, row0[1])
     combo = f"{first} {'+' if sigma > 0 else '−'} {third}"
     unit = "°" if degrees else " rad"
-    beta = math.degrees(row0[1]) if degrees else row0[1]
-    value = math.degrees(row0[0]) if degrees else row0[0]
+    beta, value = (np.degrees(row0[1]), np.degrees(row0[0])) if degrees else (row0[1], row0[0])
     return (
         f"gimbal lock in {seq} ({middle} = {_fmt(beta, digits)}{unit}): only {combo} is determined "
         f"(= {_fmt(value, digits)}{unit}); every {first} and {third} with that "
@@ -358,7 +366,7 @@ def _single_input(args):
     return form, seq, values
 
 
-def _describe_input(form, seq, values, degrees):
+def _describe_input(form, seq, degrees):
     words = {
         "matrix": "rotation matrix (row-major)",
         "quat-wxyz": "quaternion (w, x, y, z)",
@@ -395,9 +403,8 @@ def _validity(form, rot):
             return False, f"not a unit quaternion, |q| = {info['norm']!r}: normalised", measures
         return True, f"a unit quaternion, |q| = {info['norm']!r}", measures
     if form == "axis-angle" and info["axis_norm"] not in (0.0, 1.0):
-        return True, f"all angles with a non-zero axis are; the axis was normalised, its length was {info['axis_norm']!r}", {
-            "axis_norm": info["axis_norm"]
-        }
+        note = f"all angles with a non-zero axis are; the axis was normalised, its length was {info['axis_norm']!r}"
+        return True, note, {"axis_norm": info["axis_norm"]}
     what = {"axis-angle": "angles with a non-zero axis", "rotvec": "rotation vectors", "euler": "Euler angles"}
     return True, f"all finite {what[form]} are", {}
 
@@ -410,8 +417,8 @@ def _convert_one(args):
     if rot.bad:
         raise CLIError(f"{_SINGLE_OPTS[form]}: {rot.bad[0]}")
     valid, validity_note, measures = _validity(form, rot)
-    if args.strict and not valid:  # pragma: no cover - _interpret already made it bad
-        raise CLIError(validity_note)
+    # JSON has no inf: a measure that overflowed (entries near 1e308) is null, and the note says inf.
+    measures = {k: v if math.isfinite(v) else None for k, v in measures.items()}
     R = rot.matrix()[0]
     q = quat_from_matrix(R) if rot.kind == "matrix" else quat_canonical(rot.value[0])
     aa = axis_angle_solutions(R)
@@ -420,7 +427,8 @@ def _convert_one(args):
     aa_status, eu_status = Status(int(aa.status)), Status(int(eu.status))
 
     to_unit = np.degrees if degrees else (lambda a: a)
-    eu_note = _gimbal_note(to_seq, eu.angles[0], degrees, digits) if eu_status == Status.GIMBAL_LOCK else None
+    note_digits = None if args.json else digits  # JSON carries every digit, in its notes too
+    eu_note = _gimbal_note(to_seq, eu.angles[0], degrees, note_digits) if eu_status == Status.GIMBAL_LOCK else None
     result = {
         "input": {"form": form, **({"seq": seq} if seq else {}), "values": values.tolist(), "degrees": degrees},
         "valid_rotation": bool(valid),
@@ -448,7 +456,7 @@ def _convert_one(args):
         _save_plot(args.plot, R, degrees=degrees)
         result["plot"] = args.plot
     if args.json:
-        sys.stdout.write(json.dumps(result, ensure_ascii=False) + "\n")
+        sys.stdout.write(json.dumps(result, ensure_ascii=False, allow_nan=False) + "\n")
     else:
         sys.stdout.write(_text(result, digits) + "\n")
 
@@ -457,7 +465,7 @@ def _text(r, digits):
     """The human-readable report of one conversion."""
     unit = "degrees" if r["degrees"] else "radians"
     inp = r["input"]
-    lines = [f"input: {_describe_input(inp['form'], inp.get('seq'), inp['values'], r['degrees'])}: "
+    lines = [f"input: {_describe_input(inp['form'], inp.get('seq'), r['degrees'])}: "
              f"{_row(inp['values'], None)}"]
     lines.append(f"valid rotation: {'yes' if r['valid_rotation'] else 'no'} ({r['input_check']['note']})")
     lines.append("matrix R (rows; its columns are the frame's axes in the reference frame):")
