@@ -527,7 +527,7 @@ class _Progress:
         self.start = self.last = time.monotonic()
         self.drawn = False
 
-    def update(self, what, done, total=None):
+    def update(self, what, done=None, total=None):
         if not self.enabled:
             return
         now = time.monotonic()
@@ -538,8 +538,10 @@ class _Progress:
             frac = min(done / total, 1.0)
             bar = "#" * int(30 * frac)
             text = f"{PROG}: {what} [{bar:<30}] {100 * frac:5.1f}%"
-        else:
+        elif done is not None:
             text = f"{PROG}: {what} {done}"
+        else:
+            text = f"{PROG}: {what} ..."
         self.stream.write("\r" + text + "\033[K")
         self.stream.flush()
         self.drawn = True
@@ -718,7 +720,7 @@ def _convert_batch(args):
         raise CLIError(f"cannot read {source}: {err.strerror or err}") from None
     except UnicodeDecodeError:
         raise CLIError(f"cannot read {source}: not UTF-8 text") from None
-    progress.update("converting", 0)
+    progress.update("converting")
     for i in bad:  # rows that could not be read: a placeholder that converts (the identity)
         data[i] = _IDENTITY[form_from]
     rot = _interpret(form_from, seq_from, data, degrees=args.degrees, strict=args.strict)
