@@ -26,6 +26,7 @@ import numpy as np
 
 from .axis_angle import axis_angle_apply, matrix_from_axis_angle
 from .matrices import is_rotation
+from .quaternions import quat_normalize
 
 __all__ = ["AXIS_COLORS", "plot_frame", "plot_frames", "plot_graph", "plot_axis_angle", "new_axes", "save"]
 
@@ -341,9 +342,8 @@ def plot_axis_angle(angle, axis, *, ax=None, degrees=False, length=1.0, labels=(
     if ax is None:
         ax = new_axes()
     origin = np.zeros(3)
-    scale = np.abs(axis).max()
-    if scale > 0:
-        r = axis / scale / np.linalg.norm(axis / scale)
+    if np.any(axis != 0):
+        r = quat_normalize(np.concatenate([[0.0], axis]))[1:]  # the unit axis, at any scale of the input
         tip = 1.3 * length * r
         ax.quiver(0, 0, 0, *tip, color=_AXIS_COLOR, arrow_length_ratio=0.12, linewidth=2.0, zorder=1)
         text = f"θ = {angle:.4g}°" if degrees else f"θ = {theta:.4g} rad"
