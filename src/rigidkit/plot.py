@@ -253,7 +253,7 @@ def plot_frames(ax, frames, *, labels=None, length=1.0, origins=None):
     elif len(labels) != n:
         raise ValueError(f"plot_frames: {n} frames but {len(labels)} labels")
     if origins is not None:
-        p = p + np.broadcast_to(np.asarray(origins, dtype=np.float64), (*np.shape(origins)[:-1], 3)).reshape(-1, 3)
+        p = p + np.asarray(origins, dtype=np.float64).reshape(-1, 3)  # one origin for all, or one each
     if ax is None:
         ax = new_axes()
     for i in range(n):
