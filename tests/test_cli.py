@@ -74,10 +74,11 @@ def test_each_input_form_gives_every_representation_at_full_precision(args, R, q
 
 
 def test_json_numbers_are_repr_digits():
-    rc, out, err = run("convert", "--rotvec", "0.1", "0.2", "0.3", "--json", "--digits", "3")
+    # "-2e-3": a negative number in exponent notation is a value, not an option
+    rc, out, err = run("convert", "--rotvec", "0.1", "-2e-3", "0.3", "--json", "--digits", "3")
     assert rc == 0, err
     r = json.loads(out)
-    v = rk.rotvec_from_matrix(rk.matrix_from_rotvec([0.1, 0.2, 0.3]))
+    v = rk.rotvec_from_matrix(rk.matrix_from_rotvec([0.1, -2e-3, 0.3]))
     assert r["rotvec"] == v.tolist()  # --digits is for display; JSON keeps every digit
     for x in v:
         assert repr(float(x)) in out and float(repr(float(x))) == x

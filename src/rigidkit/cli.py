@@ -850,7 +850,8 @@ def main(argv=None):
     except CLIError as err:
         sys.stderr.write(f"{PROG}: error: {err}\n")
         return 2
-    except BrokenPipeError:  # e.g. piped into head: not an error
-        sys.stderr.close()
+    except BrokenPipeError:  # piped into e.g. head, which stopped reading: not an error
+        # Python flushes stdout again at exit; point it at /dev/null so that says nothing.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     return 0
