@@ -43,7 +43,11 @@ FORMS = [
     (["--quat-xyzw", "0", "0", repr(-S), repr(-S)], None, [-S, 0.0, 0.0, -S]),
     (["--axis-angle", "0.7", "1", "2", "3"], rk.matrix_from_axis_angle(0.7, [1.0, 2.0, 3.0]), None),
     (["--rotvec", "0.1", "-0.2", "0.3"], rk.matrix_from_rotvec([0.1, -0.2, 0.3]), None),
-    (["--euler", "xyz", "10", "-20", "30", "--degrees"], rk.matrix_from_euler([10.0, -20.0, 30.0], "xyz", degrees=True), None),
+    (
+        ["--euler", "xyz", "10", "-20", "30", "--degrees"],
+        rk.matrix_from_euler([10.0, -20.0, 30.0], "xyz", degrees=True),
+        None,
+    ),
 ]
 
 
@@ -89,7 +93,9 @@ def test_gimbal_lock_and_half_turn_in_words():
     assert rc == 0 and err == ""
     assert "[GIMBAL_LOCK]" in out
     assert "gimbal lock in ZYX (pitch = 90.0°): only yaw − roll is determined" in out
-    rc, out, err = run("convert", "--axis-angle", "180", "0", "0", "2", "--degrees", "--to-euler", "zxz", "--digits", "6")
+    rc, out, err = run(
+        "convert", "--axis-angle", "180", "0", "0", "2", "--degrees", "--to-euler", "zxz", "--digits", "6"
+    )
     assert rc == 0 and err == ""
     assert "[HALF_TURN]" in out and "half turn (θ = π)" in out
     assert "the axis was normalised, its length was 2.0" in out

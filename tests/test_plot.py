@@ -198,10 +198,8 @@ def test_docstring_examples():
 
 def test_cli_plot(tmp_path):
     out = tmp_path / "frame.png"
-    proc = subprocess.run(
-        [sys.executable, "-m", "rigidkit", "convert", "--euler", "ZYX", "30", "20", "10", "--degrees", "--plot", str(out)],
-        capture_output=True, text=True, timeout=120,
-    )
+    args = ["convert", "--euler", "ZYX", "30", "20", "10", "--degrees", "--plot", str(out)]
+    proc = subprocess.run([sys.executable, "-m", "rigidkit", *args], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert f"plot: {out}" in proc.stdout
     img = pixels(out.read_bytes())

@@ -117,7 +117,9 @@ def _as_frames(func, frame):
         frame = frame.as_matrix()
     M = np.asarray(frame, dtype=np.float64)
     if M.ndim < 2 or M.shape[-2:] not in ((3, 3), (4, 4)):
-        raise ValueError(f"{func}: a frame is a (..., 3, 3) rotation matrix or a (..., 4, 4) transform; got shape {M.shape}")
+        raise ValueError(
+            f"{func}: a frame is a (..., 3, 3) rotation matrix or a (..., 4, 4) transform; got shape {M.shape}"
+        )
     batch = M.shape[:-2]
     M = M.reshape(-1, *M.shape[-2:])
     if M.shape[-1] == 4:
@@ -291,7 +293,8 @@ def plot_graph(graph, root=None, *, ax=None, length=1.0):
         raise ValueError("plot_graph: the graph has no frames")
     root = names[0] if root is None else root
     if root not in names:
-        raise ValueError(f"plot_graph: root {root!r} is not a frame of the graph (frames: {', '.join(map(str, names))})")
+        known = ", ".join(map(str, names))
+        raise ValueError(f"plot_graph: root {root!r} is not a frame of the graph (frames: {known})")
     if ax is None:
         ax = new_axes()
     origins = {}
