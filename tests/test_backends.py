@@ -870,6 +870,7 @@ DASK_UNARY = {
     "quat_canonical": (rk.quat_canonical, lambda r: r.normal(size=(10, 4)), (3, 4)),
     "vee": (rk.vee, lambda r: r.normal(size=(10, 3, 3)), (5, 3, 3)),
     "cylindrical_from_cartesian": (rk.cylindrical_from_cartesian, lambda r: r.normal(size=(10, 3)), (4, 3)),
+    "transform_log": (rk.transform_log, lambda r: transforms(r, np.float64, n=10), (4, 4, 4)),
     # The int8 status output of a two-output gufunc, lazily too.
     "spherical_from_cartesian.status": (
         lambda p: rk.spherical_from_cartesian(p, return_status=True).status,
@@ -898,6 +899,8 @@ DASK_BINARY = {
     "quat_mul_outer": (rk.quat_mul, _normal(5, 1, 4), (2, 1, 4), _normal(1, 3, 4), True),
     "quat_mul_outer_rev": (rk.quat_mul, _normal(5, 1, 4), (2, 1, 4), _normal(1, 3, 4), False),
     "quat_apply": (rk.quat_apply, _normal(10, 4), (3, 4), _normal(1, 3), True),
+    "transform_mul": (rk.transform_mul, lambda r: transforms(r, np.float64, n=10), (4, 4, 4), lambda r: transforms(r, np.float64, n=1)[0], False),
+    "transform_apply": (rk.transform_apply, lambda r: transforms(r, np.float64, n=10), (4, 4, 4), _normal(3), True),
     "axis_angle_angle": (rk.quat_from_axis_angle, lambda r: r.uniform(-4, 4, 10), (3,), _normal(3), True),
     "axis_angle_axis": (rk.quat_from_axis_angle, _normal(10, 3), (4, 3), lambda r: np.float64(0.7), False),
 }

@@ -2,7 +2,6 @@
 
 Rotation matrices, unit quaternions, axis-angle and rotation vectors, Euler
 angles in all 24 conventions,
-homogeneous transforms (poses) with the exponential and logarithm of SE(3),
 cylindrical and spherical coordinates, and the change of coordinates between
 frames, as NumPy gufuncs that broadcast over any batch shape, keep float32 and
 float64, report singular cases with a per-element Status, and reject bad input
