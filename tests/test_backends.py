@@ -680,8 +680,7 @@ PUBLIC_GUFUNC += [
     Public("transform_exp", rk.transform_exp, ("twist",), 2),
     Public("transform_log", rk.transform_log, ("tf",), 1),
 ]
-PUBLIC_OTHER = [  # public functions without a kernel of their own
-    Public("transform_interp", rk.transform_interp, ("tf", "tf", "angle"), 2),
+PUBLIC_OTHER = [  # public functions without a kernel of their own (transform_interp: test_poses.py)
     Public("project_to_rotation", rk.project_to_rotation, ("mat",), 2),
     Public("sym_skew.skew", lambda A: rk.sym_skew(A).skew, ("mat",), 2),
     Public("matrix_from_axes", lambda R: rk.matrix_from_axes(R[..., 0], R[..., 1], R[..., 2]), ("rot",), 2),

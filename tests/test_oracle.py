@@ -109,6 +109,12 @@ def _translations(rng, axis):
 def _twists(dtype, angles):
     rng = np.random.default_rng(99)
     xi = [np.concatenate([t * a, v]) for t in angles for a in POSE_AXES for v in _translations(rng, a)]
+    # And random axes, uniform in θ and within 1e-16 .. 0.1 of π (where the
+    # rounding of θ and u weighs most on R's entries).
+    n = 200
+    t = np.concatenate([rng.uniform(0.0, math.pi, n), math.pi - 10.0 ** rng.uniform(-16, -1, n)])
+    a = random_axes(rng, 2 * n)
+    xi += list(np.concatenate([t[:, None] * a, rng.standard_normal((2 * n, 3))], axis=-1))
     return np.array(xi).astype(dtype)
 
 

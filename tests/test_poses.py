@@ -229,8 +229,9 @@ def test_exp_special_cases():
     T = rk.transform_exp(np.concatenate([np.zeros(3), v]))  # pure translation: exact
     np.testing.assert_array_equal(T, rk.transform_from(np.eye(3), v))
     w = np.array([0.3, -0.2, 0.9])
-    T = rk.transform_exp(np.concatenate([w, np.zeros(3)]))  # pure rotation: R exactly matrix_from_rotvec's
-    np.testing.assert_array_equal(T, rk.transform_from(rk.matrix_from_rotvec(w), np.zeros(3)))
+    T = rk.transform_exp(np.concatenate([w, np.zeros(3)]))  # pure rotation: matrix_from_rotvec's R
+    np.testing.assert_array_equal(T[:3, 3], 0.0)
+    np.testing.assert_allclose(T[:3, :3], rk.matrix_from_rotvec(w), rtol=0, atol=4 * EPS)
     # Along the axis the translation is v itself (a screw's pitch part).
     T = rk.transform_exp(np.concatenate([w, 2.0 * w]))
     np.testing.assert_allclose(T[:3, 3], 2.0 * w, rtol=0, atol=4 * EPS)
@@ -326,3 +327,26 @@ def test_interp_checks_its_operands():
         rk.transform_interp(T, np.diag([1.0, 2.0, 1.0, 1.0]), 0.5)
     with pytest.raises(ValueError, match=r"transform_interp: t contains NaN or inf at batch index \(1,\)"):
         rk.transform_interp(T, T, [0.0, np.nan])
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_interp_array_api_strict(dtype):
+    """transform_interp on array_api_strict arrays: same type and dtype, the
+    NumPy values within 16 eps (five operations composed, which _xp rounds to
+    the dtype one by one, float32 included, where the kernels compute each in
+    double), and NaN for an operand that is not a transform."""
+    xs = pytest.importorskip("array_api_strict")
+    rng = np.random.default_rng(4)
+    T0 = transform(rng.normal(size=(7, 4)), rng.normal(size=(7, 3))).astype(dtype)
+    T1 = transform(rng.normal(size=(7, 4)), rng.normal(size=(7, 3))).astype(dtype)
+    t = rng.uniform(-0.5, 1.5, 7).astype(dtype)
+    out = rk.transform_interp(xs.asarray(T0), xs.asarray(T1), xs.asarray(t))
+    assert out.__array_namespace__() is xs
+    assert out.dtype == {np.float32: xs.float32, np.float64: xs.float64}[dtype]
+    expected = rk.transform_interp(T0, T1, t)
+    eps = np.finfo(dtype).eps
+    scale = 1.0 + np.abs(expected[..., :3, 3]).max(axis=-1)[..., None, None]
+    assert (np.abs(np.asarray(out) - expected) <= 16 * eps * scale).all()
+    T1[2, 0, 0] = 2.0
+    out = np.asarray(rk.transform_interp(xs.asarray(T0), xs.asarray(T1), xs.asarray(t)))
+    np.testing.assert_array_equal(np.isnan(out).all(axis=(-2, -1)), np.arange(7) == 2)

@@ -281,11 +281,12 @@ def transform_exp(xi, /):
 
     Signature: (6)->(4,4)
 
-    ``R = exp(S(ω))`` (:func:`matrix_from_rotvec`) and ``p = V v`` with
-    ``V = I + (1 − cos θ)/θ² S(ω) + (θ − sin θ)/θ³ S(ω)²``, θ = |ω| (Lynch &
-    Park, "Modern Robotics" eq. 3.88).  The coefficients are evaluated
-    without cancellation (a half-angle form and, for θ < 2, a series), so
-    small twists keep their full relative accuracy; any finite ω is accepted.
+    ``R = exp(S(ω))``, the rotation of :func:`matrix_from_rotvec` (by the
+    same formula, with θ = |ω| correctly rounded), and ``p = V v`` with
+    ``V = I + (1 − cos θ)/θ² S(ω) + (θ − sin θ)/θ³ S(ω)²`` (Lynch & Park,
+    "Modern Robotics" eq. 3.88).  The coefficients are evaluated without
+    cancellation (a half-angle form and, for θ < 2, a series), so small
+    twists keep their full relative accuracy; any finite ξ is accepted.
 
     Parameters
     ----------
