@@ -284,7 +284,7 @@ def transform_exp(xi, /):
     ``R = exp(S(ω))``, the rotation of :func:`matrix_from_rotvec` (by the
     same formula, with θ = |ω| correctly rounded), and ``p = V v`` with
     ``V = I + (1 − cos θ)/θ² S(ω) + (θ − sin θ)/θ³ S(ω)²`` (Lynch & Park,
-    "Modern Robotics" eq. 3.88).  The coefficients are evaluated without
+    "Modern Robotics" §3.3.3).  The coefficients are evaluated without
     cancellation (a half-angle form and, for θ < 2, a series), so small
     twists keep their full relative accuracy; any finite ξ is accepted.
 
@@ -324,8 +324,8 @@ def transform_log(T_AB, /, *, tol=None):
 
     ω is :func:`rotvec_from_matrix` of the rotation block (θ = |ω| from an
     atan2, exact at θ = π) and ``v = V⁻¹ p`` with
-    ``V⁻¹ = I − ½ S(ω) + (1 − (θ/2) cot(θ/2))/θ² S(ω)²`` (Lynch & Park eq.
-    3.92), evaluated without cancellation near θ = 0 and well defined at
+    ``V⁻¹ = I − ½ S(ω) + (1 − (θ/2) cot(θ/2))/θ² S(ω)²`` (Lynch & Park
+    §3.3.3), evaluated without cancellation near θ = 0 and well defined at
     θ = π.  At a half turn (θ = π) both ±ω are logarithms, each with its own
     v; the one returned has ω = π r with r the axis whose first non-zero
     component is positive (rotvec_from_matrix's canonical sign), and the v

@@ -2,7 +2,9 @@
 // T[16], T[4*i + j] = T_ij, acting on column vectors), their products,
 // inverse and action on points, and the exponential and logarithm of SE(3)
 // in twist coordinates ξ = (ω, v), rotation first (Lynch & Park, "Modern
-// Robotics" §3.3.3; Barfoot, "State Estimation for Robotics" §7.1.9).
+// Robotics" §3.3.3, exponential coordinates of rigid-body motion; Sophus
+// se3.hpp, exp and log; Barfoot, "State Estimation for Robotics" §7.1, the
+// same maps with the translation first).
 #pragma once
 
 #include <cmath>
@@ -153,7 +155,7 @@ RK_INLINE V horner(const double (&c)[N], V x) noexcept {
 }  // namespace pose_detail
 
 /// exp of se(3): T = exp([ξ]) for the twist ξ = (ω, v), [ξ] = [[S(ω), v], [0, 0]]
-/// (Lynch & Park eq. 3.88; Barfoot eq. 7.86).  With θ = |ω| and the unit axis
+/// (Lynch & Park §3.3.3, the exponential of a twist).  With θ = |ω| and the unit axis
 /// u = ω/θ, R = R(θ, u) (matrix_from_unit_axis_angle, as matrix_from_rotvec) and
 ///   p = V v = v + b (u × v) + c u × (u × v),
 ///   b = (1 − cos θ)/θ = θ·(1 − cos θ)/θ²,   c = (θ − sin θ)/θ = θ²·(θ − sin θ)/θ³.
@@ -180,7 +182,8 @@ RK_INLINE Mask<V> transform_exp(const V xi_in[6], V T[16]) noexcept {
   // (one rounding per component, not two), unlike matrix_from_rotvec: near
   // θ = π the entries u_i u_j (1 − cos θ) carry u's relative error twice
   // with 1 − cos θ ≈ 2, and against mpmath (random axes, θ up to 1e-16 from
-  // π) the worst entry error is 3.6 eps this way, 4.8 eps matrix_from_rotvec's.
+  // π; tests/test_oracle.py) the worst entry error is 3.8 eps this way, 4.8
+  // eps with matrix_from_rotvec's θ and u.
   for (int i = 0; i < 3; ++i) u[i] /= n;  // the zero vector at θ = 0: R = I, p = v
   V R[9];
   matrix_from_unit_axis_angle(theta, u, R);
@@ -213,7 +216,8 @@ RK_INLINE Mask<V> transform_exp(const V xi_in[6], V T[16]) noexcept {
 /// atan2 on Shepperd's quaternion, exact at π, where r is the one of ±r whose
 /// first non-zero component is positive), and v = V⁻¹ p with
 ///   V⁻¹ = I − ½ S(ω) + (1 − (θ/2) cot(θ/2))/θ² S(ω)²
-/// (Lynch & Park eq. 3.92; Sophus se3.hpp's leftJacobianInverse of SO(3)),
+/// (Lynch & Park §3.3.3, the matrix logarithm's G⁻¹; Sophus se3.hpp's log,
+/// through SO(3)'s inverse left Jacobian),
 /// applied on the unit axis: v = p − h (r × p) + d r × (r × p), h = θ/2,
 /// d = 1 − h cot h = (sin h − h cos h)/sin h.  d → 0 as θ → 0 and
 /// d = 1 − (π/2) cot(π/2) = 1 at θ = π: no 0/0 and well defined at π.  For
