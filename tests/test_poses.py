@@ -319,6 +319,10 @@ def test_interp_broadcasts_and_keeps_float32():
     out32 = rk.transform_interp(T0.astype(np.float32), T1.astype(np.float32), 0.25)
     assert out32.dtype == np.float32
     assert rk.transform_interp(T0.astype(np.float32), T1.astype(np.float32), t.astype(np.float32)[:, None]).dtype == np.float32
+    # Each operand is checked at its own dtype's tolerance: a float32 transform
+    # (orthonormal to float32 rounding) with a float64 one gives float64.
+    assert rk.transform_interp(T0, T1.astype(np.float32), 0.5).dtype == np.float64
+    assert rk.transform_interp(T0.astype(np.float32), T1, 0.5).dtype == np.float64
 
 
 def test_interp_checks_its_operands():

@@ -396,19 +396,20 @@ def transform_interp(T0, T1, t, /, *, tol=None):
     True
     """
     f = "transform_interp"
-    tol = _tol(T0, tol)
+    tol0, tol1 = _tol(T0, tol), _tol(T1, tol)  # each operand at its own dtype's default
     numpy = not any(_dispatch._is_dask(a) for a in (T0, T1, t)) and _xp.namespace(T0, T1, t) is np
     if numpy:
         T0, T1 = np.asarray(T0), np.asarray(T1)
-        if not (np.all(is_transform(T0, tol=tol)) and np.all(is_transform(T1, tol=tol)) and np.isfinite(t).all()):
+        if not (np.all(is_transform(T0, tol=tol0)) and np.all(is_transform(T1, tol=tol1)) and np.isfinite(t).all()):
             _errors.raise_invalid(
                 f,
                 _errors.check_finite(f, "T0", T0, 2),
                 _errors.check_finite(f, "T1", T1, 2),
                 _errors.check_finite(f, "t", t, 0),
-                _errors.check_transform(f, "T0", T0, tol),
-                _errors.check_transform(f, "T1", T1, tol),
+                _errors.check_transform(f, "T0", T0, tol0),
+                _errors.check_transform(f, "T1", T1, tol1),
             )
+    tol = max(tol0, tol1)
     if type(t) not in (float, int):
         t = _xp.asarray_float(t)[..., None]
     try:
@@ -419,6 +420,6 @@ def transform_interp(T0, T1, t, /, *, tol=None):
         _errors.raise_invalid(f)
     if not numpy and not any(_dispatch._is_dask(a) for a in (T0, T1)):
         xp = _xp.namespace(out)
-        ok = is_transform(T0, tol=tol) & is_transform(T1, tol=tol)
+        ok = is_transform(T0, tol=tol0) & is_transform(T1, tol=tol1)
         out = _xp.nan_where(xp, ok, out, 2)
     return out
