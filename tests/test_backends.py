@@ -680,8 +680,7 @@ PUBLIC_GUFUNC += [
     Public("transform_exp", rk.transform_exp, ("twist",), 2),
     Public("transform_log", rk.transform_log, ("tf",), 1),
 ]
-PUBLIC_OTHER = [  # public functions without a kernel of their own
-    Public("transform_interp", rk.transform_interp, ("tf", "tf", "angle"), 2),
+PUBLIC_OTHER = [  # public functions without a kernel of their own (transform_interp: test_poses.py)
     Public("project_to_rotation", rk.project_to_rotation, ("mat",), 2),
     Public("sym_skew.skew", lambda A: rk.sym_skew(A).skew, ("mat",), 2),
     Public("matrix_from_axes", lambda R: rk.matrix_from_axes(R[..., 0], R[..., 1], R[..., 2]), ("rot",), 2),
@@ -870,6 +869,7 @@ DASK_UNARY = {
     "quat_canonical": (rk.quat_canonical, lambda r: r.normal(size=(10, 4)), (3, 4)),
     "vee": (rk.vee, lambda r: r.normal(size=(10, 3, 3)), (5, 3, 3)),
     "cylindrical_from_cartesian": (rk.cylindrical_from_cartesian, lambda r: r.normal(size=(10, 3)), (4, 3)),
+    "transform_log": (rk.transform_log, lambda r: transforms(r, np.float64, n=10), (4, 4, 4)),
     # The int8 status output of a two-output gufunc, lazily too.
     "spherical_from_cartesian.status": (
         lambda p: rk.spherical_from_cartesian(p, return_status=True).status,
@@ -898,6 +898,8 @@ DASK_BINARY = {
     "quat_mul_outer": (rk.quat_mul, _normal(5, 1, 4), (2, 1, 4), _normal(1, 3, 4), True),
     "quat_mul_outer_rev": (rk.quat_mul, _normal(5, 1, 4), (2, 1, 4), _normal(1, 3, 4), False),
     "quat_apply": (rk.quat_apply, _normal(10, 4), (3, 4), _normal(1, 3), True),
+    "transform_mul": (rk.transform_mul, lambda r: transforms(r, np.float64, n=10), (4, 4, 4), lambda r: transforms(r, np.float64, n=1)[0], False),
+    "transform_apply": (rk.transform_apply, lambda r: transforms(r, np.float64, n=10), (4, 4, 4), _normal(3), True),
     "axis_angle_angle": (rk.quat_from_axis_angle, lambda r: r.uniform(-4, 4, 10), (3,), _normal(3), True),
     "axis_angle_axis": (rk.quat_from_axis_angle, _normal(10, 3), (4, 3), lambda r: np.float64(0.7), False),
 }

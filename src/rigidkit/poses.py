@@ -281,11 +281,12 @@ def transform_exp(xi, /):
 
     Signature: (6)->(4,4)
 
-    ``R = exp(S(ω))`` (:func:`matrix_from_rotvec`) and ``p = V v`` with
-    ``V = I + (1 − cos θ)/θ² S(ω) + (θ − sin θ)/θ³ S(ω)²``, θ = |ω| (Lynch &
-    Park, "Modern Robotics" eq. 3.88).  The coefficients are evaluated
-    without cancellation (a half-angle form and, for θ < 2, a series), so
-    small twists keep their full relative accuracy; any finite ω is accepted.
+    ``R = exp(S(ω))``, the rotation of :func:`matrix_from_rotvec` (by the
+    same formula, with θ = |ω| correctly rounded), and ``p = V v`` with
+    ``V = I + (1 − cos θ)/θ² S(ω) + (θ − sin θ)/θ³ S(ω)²`` (Lynch & Park,
+    "Modern Robotics" §3.3.3).  The coefficients are evaluated without
+    cancellation (a half-angle form and, for θ < 2, a series), so small
+    twists keep their full relative accuracy; any finite ξ is accepted.
 
     Parameters
     ----------
@@ -323,8 +324,8 @@ def transform_log(T_AB, /, *, tol=None):
 
     ω is :func:`rotvec_from_matrix` of the rotation block (θ = |ω| from an
     atan2, exact at θ = π) and ``v = V⁻¹ p`` with
-    ``V⁻¹ = I − ½ S(ω) + (1 − (θ/2) cot(θ/2))/θ² S(ω)²`` (Lynch & Park eq.
-    3.92), evaluated without cancellation near θ = 0 and well defined at
+    ``V⁻¹ = I − ½ S(ω) + (1 − (θ/2) cot(θ/2))/θ² S(ω)²`` (Lynch & Park
+    §3.3.3), evaluated without cancellation near θ = 0 and well defined at
     θ = π.  At a half turn (θ = π) both ±ω are logarithms, each with its own
     v; the one returned has ω = π r with r the axis whose first non-zero
     component is positive (rotvec_from_matrix's canonical sign), and the v
@@ -395,19 +396,20 @@ def transform_interp(T0, T1, t, /, *, tol=None):
     True
     """
     f = "transform_interp"
-    tol = _tol(T0, tol)
+    tol0, tol1 = _tol(T0, tol), _tol(T1, tol)  # each operand at its own dtype's default
     numpy = not any(_dispatch._is_dask(a) for a in (T0, T1, t)) and _xp.namespace(T0, T1, t) is np
     if numpy:
         T0, T1 = np.asarray(T0), np.asarray(T1)
-        if not (np.all(is_transform(T0, tol=tol)) and np.all(is_transform(T1, tol=tol)) and np.isfinite(t).all()):
+        if not (np.all(is_transform(T0, tol=tol0)) and np.all(is_transform(T1, tol=tol1)) and np.isfinite(t).all()):
             _errors.raise_invalid(
                 f,
                 _errors.check_finite(f, "T0", T0, 2),
                 _errors.check_finite(f, "T1", T1, 2),
                 _errors.check_finite(f, "t", t, 0),
-                _errors.check_transform(f, "T0", T0, tol),
-                _errors.check_transform(f, "T1", T1, tol),
+                _errors.check_transform(f, "T0", T0, tol0),
+                _errors.check_transform(f, "T1", T1, tol1),
             )
+    tol = max(tol0, tol1)
     if type(t) not in (float, int):
         t = _xp.asarray_float(t)[..., None]
     try:
@@ -418,6 +420,6 @@ def transform_interp(T0, T1, t, /, *, tol=None):
         _errors.raise_invalid(f)
     if not numpy and not any(_dispatch._is_dask(a) for a in (T0, T1)):
         xp = _xp.namespace(out)
-        ok = is_transform(T0, tol=tol) & is_transform(T1, tol=tol)
+        ok = is_transform(T0, tol=tol0) & is_transform(T1, tol=tol1)
         out = _xp.nan_where(xp, ok, out, 2)
     return out
