@@ -1,0 +1,407 @@
+"""Measure the accuracy of rigidkit, scipy and pytransform3d against mpmath.
+
+For each conversion and each regime (random rotations, θ near 0, θ near π,
+θ = fl(π), and for Euler angles the gimbal lock and its neighbourhood) the
+script draws inputs, computes the exact answer at 50 digits from the
+floating-point input itself (``tests/oracle.py``), and prints the largest
+error of each library in units of the dtype's eps, as markdown tables.
+
+Errors (in eps of the dtype the library computed in):
+
+- matrices and quaternions: max absolute error of an entry (quaternions up to
+  sign, since q and −q are one rotation);
+- axis-angle: the angle's error relative to min(θ, 1) (relative for small
+  angles, absolute for large ones) and the axis's absolute error;
+- rotation vectors: |Δv| / |v|;
+- Euler angles: the round trip R → angles → R, with the rebuilt matrix exact
+  (mpmath from the returned angles), compared with the exact rotation nearest
+  to the input R: only the inverse conversion's error counts.
+
+Within 8 eps of π (θ = fl(π), and θ = π − 1e-8 in float32) the sign of the
+axis of a rounded matrix is fixed only by its rounding noise, so r and −r are
+both accepted there (rigidkit reports ``Status.HALF_TURN`` in that band).  "raises" counts inputs
+a library rejected; a NaN result counts as an infinite error.
+
+    python benchmarks/bench_accuracy.py            # default run (about 2 minutes)
+    python benchmarks/bench_accuracy.py --quick    # smoke run
+    python benchmarks/bench_accuracy.py -n 2000    # more samples per regime
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import math
+import pathlib
+import platform
+import subprocess
+import sys
+import time
+import warnings
+
+import mpmath as mp
+import numpy as np
+
+import rigidkit as rk
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+import oracle  # noqa: E402  (the test suite's mpmath references, 50 digits)
+
+try:
+    import scipy
+    from scipy.spatial.transform import Rotation
+except ImportError:  # pragma: no cover
+    scipy = None
+try:
+    import pytransform3d
+    import pytransform3d.rotations as pr
+except ImportError:  # pragma: no cover
+    pytransform3d = None
+
+F64, F32 = np.float64, np.float32
+
+
+# -- exact references (mpmath, from the float input) ---------------------------
+
+
+def mpf(x):
+    return mp.mpf(float(x))
+
+
+def ref_matrix_of_rotvec(v):
+    """Exact exp(S(v)) = I + sin θ/θ S + (1 − cos θ)/θ² S², θ = |v|."""
+    x, y, z = (mpf(c) for c in v)
+    t = mp.sqrt(x * x + y * y + z * z)
+    a = mp.sin(t) / t
+    b = 2 * mp.sin(t / 2) ** 2 / (t * t)
+    S = mp.matrix([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    M = mp.eye(3) + a * S + b * S * S
+    return [[M[i, j] for j in range(3)] for i in range(3)]
+
+
+def ref_of_matrix(R):
+    """(canonical quaternion, θ, axis, rotvec, matrix) of the exact rotation
+    nearest to the float matrix R."""
+    q = oracle.quat_of_nearest_rotation(np.asarray(R, dtype=F64).tolist())
+    theta, axis = oracle.axis_angle_of_quat(q)
+    w, x, y, z = q
+    M = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ]
+    return q, theta, axis, [theta * a for a in axis], M
+
+
+# -- error measures, in eps of dtype --------------------------------------------
+
+
+def _eps(dtype):
+    return mp.mpf(float(np.finfo(dtype).eps))
+
+
+def _finite(a):
+    return bool(np.all(np.isfinite(np.asarray(a, dtype=F64))))
+
+
+def err_abs(got, ref, dtype):
+    if not _finite(got):
+        return math.inf
+    ref = [r for row in ref for r in row] if isinstance(ref[0], list) else list(ref)
+    return float(max(abs(mpf(g) - r) for g, r in zip(np.ravel(got), ref)) / _eps(dtype))
+
+
+def err_quat(got, ref, dtype):
+    return min(err_abs(got, ref, dtype), err_abs(-np.asarray(got, dtype=F64), ref, dtype))
+
+
+def err_angle(got, ref, dtype):
+    if not _finite(got):
+        return math.inf
+    return float(abs(mpf(got) - ref) / min(ref, mp.mpf(1)) / _eps(dtype)) if ref else float(abs(mpf(got)) / _eps(dtype))
+
+
+def err_axis(got, ref, theta, dtype):
+    if not any(ref):  # identity: no axis to compare
+        return 0.0
+    e = err_abs(got, ref, dtype)
+    if mp.pi - theta <= 8 * _eps(dtype):
+        e = min(e, err_abs(-np.asarray(got, dtype=F64), ref, dtype))
+    return e
+
+
+def err_roundtrip(angles, seq, ref, dtype):
+    """The exact matrix of the returned angles against the exact ``ref``."""
+    if not _finite(angles):
+        return math.inf
+    return float(
+        max(abs(x - y) for rx, ry in zip(oracle.matrix_from_euler(np.asarray(angles, F64).tolist(), seq), ref) for x, y in zip(rx, ry))
+        / _eps(dtype)
+    )
+
+
+def err_rotvec(got, ref, theta, dtype):
+    if not _finite(got):
+        return math.inf
+    if theta == 0:
+        return float(max(abs(mpf(g)) for g in np.ravel(got)) / _eps(dtype))
+    d = float(max(abs(mpf(g) - r) for g, r in zip(np.ravel(got), ref)) / theta / _eps(dtype))
+    if mp.pi - theta <= 8 * _eps(dtype):
+        d = min(d, float(max(abs(mpf(g) + r) for g, r in zip(np.ravel(got), ref)) / theta / _eps(dtype)))
+    return d
+
+
+# -- inputs -------------------------------------------------------------------------
+
+ROT_REGIMES = {
+    "random": None,
+    "θ = 1e-8": 1e-8,
+    "θ = π − 1e-8": math.pi - 1e-8,
+    "θ = fl(π)": math.pi,
+}
+# Euler regimes: the middle angle; Tait–Bryan locks at β = ±π/2, proper
+# Euler sequences at β = 0 (and π).
+LOCKS = {"ZYX": math.pi / 2, "ZXZ": 0.0}
+EULER_REGIMES = ["random", "β at the lock", "lock − 1e-7", "lock − 1e-12"]
+
+
+def unit_axes(rng, n):
+    a = rng.standard_normal((n, 3))
+    return a / np.linalg.norm(a, axis=-1, keepdims=True)
+
+
+def rotation_inputs(regime, rng, n):
+    """(quaternions, matrices, rotation vectors), float64."""
+    theta = ROT_REGIMES[regime]
+    if theta is None:
+        q = rk.quat_normalize(rng.standard_normal((n, 4)))
+        return q, rk.matrix_from_quat(q), rk.rotvec_from_quat(q)
+    axes = unit_axes(rng, n)
+    return rk.quat_from_axis_angle(theta, axes), rk.matrix_from_axis_angle(theta, axes), theta * axes
+
+
+def euler_inputs(seq, regime, rng, n):
+    a = rng.uniform(-math.pi, math.pi, (n, 3))
+    if seq == "ZYX":
+        a[:, 1] = rng.uniform(-math.pi / 2, math.pi / 2, n)
+    else:
+        a[:, 1] = rng.uniform(0, math.pi, n)
+    lock = LOCKS[seq]
+    sign = -1 if seq == "ZXZ" else 1  # ZXZ: approach β = 0 from above
+    if regime == "β at the lock":
+        a[:, 1] = lock
+    elif regime == "lock − 1e-7":
+        a[:, 1] = lock - sign * 1e-7
+    elif regime == "lock − 1e-12":
+        a[:, 1] = lock - sign * 1e-12
+    return a
+
+
+# -- the libraries, one call per sample ---------------------------------------------
+
+
+def _pt3d_axes(seq):
+    return ["xyz".index(c) for c in seq.lower()] + [seq.islower()]
+
+
+def libraries(dtype):
+    """name -> {function -> callable on one float64 input (cast to dtype inside)}."""
+    c = lambda x: np.asarray(x, dtype=dtype)  # noqa: E731
+    libs = {
+        "rigidkit": {
+            "quat → matrix": lambda q: rk.matrix_from_quat(c(q)),
+            "matrix → quat": lambda R: rk.quat_from_matrix(c(R)),
+            "matrix → axis-angle": lambda R: rk.axis_angle_from_matrix(c(R)),
+            "rotvec → matrix": lambda v: rk.matrix_from_rotvec(c(v)),
+            "matrix → rotvec": lambda R: rk.rotvec_from_matrix(c(R)),
+            "Euler → matrix": lambda a, seq: rk.matrix_from_euler(c(a), seq),
+            "matrix → Euler": lambda R, seq: rk.euler_from_matrix(c(R), seq),
+        }
+    }
+    if dtype is F32:
+        return libs
+    if scipy is not None:
+
+        def sp_axis_angle(R):
+            v = Rotation.from_matrix(R).as_rotvec()
+            t = np.linalg.norm(v)
+            return t, (v / t if t else v)
+
+        libs["scipy"] = {
+            "quat → matrix": lambda q: Rotation.from_quat(np.roll(q, -1)).as_matrix(),
+            "matrix → quat": lambda R: np.roll(Rotation.from_matrix(R).as_quat(), 1),
+            "matrix → axis-angle": sp_axis_angle,
+            "rotvec → matrix": lambda v: Rotation.from_rotvec(v).as_matrix(),
+            "matrix → rotvec": lambda R: Rotation.from_matrix(R).as_rotvec(),
+            "Euler → matrix": lambda a, seq: Rotation.from_euler(seq, a).as_matrix(),
+            "matrix → Euler": lambda R, seq: Rotation.from_matrix(R).as_euler(seq),
+        }
+    if pytransform3d is not None:
+
+        def pt_axis_angle(R):
+            a = pr.axis_angle_from_matrix(R)
+            return a[3], a[:3]
+
+        libs["pytransform3d"] = {
+            "quat → matrix": lambda q: pr.matrix_from_quaternion(q),
+            "matrix → quat": lambda R: pr.quaternion_from_matrix(R),
+            "matrix → axis-angle": pt_axis_angle,
+            "rotvec → matrix": lambda v: pr.matrix_from_compact_axis_angle(v),
+            "matrix → rotvec": lambda R: pr.compact_axis_angle_from_matrix(R),
+            "Euler → matrix": lambda a, seq: pr.matrix_from_euler(a, *_pt3d_axes(seq)),
+            "matrix → Euler": lambda R, seq: pr.euler_from_matrix(R, *_pt3d_axes(seq)),
+        }
+    return libs
+
+
+class Worst:
+    """Largest error over the samples of one cell, and how many raised."""
+
+    def __init__(self):
+        self.err, self.raised = 0.0, 0
+
+    def run(self, fn, measure):
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # scipy warns at gimbal lock; we measure
+                got = fn()
+        except Exception:  # noqa: BLE001  (a rejected input is a result here)
+            self.raised += 1
+            return
+        self.err = max(self.err, measure(got))
+
+    def __str__(self):
+        s = "NaN/inf" if math.isinf(self.err) else (f"{self.err:.2f}" if self.err < 100 else f"{self.err:.3g}")
+        return s + (f" ({self.raised} raise)" if self.raised else "")
+
+
+def measure_rotations(libs, dtype, n, rng):
+    """{(function, regime): {library: Worst}}."""
+    out = {}
+    for regime in ROT_REGIMES:
+        Q, Rm, V = rotation_inputs(regime, rng, n)
+        Q, Rm, V = (np.asarray(x, dtype=dtype).astype(F64) for x in (Q, Rm, V))  # what the library sees
+        cells = {f: {lib: Worst() for lib in libs} for f in ROT_FUNCS}
+        for q, R, v in zip(Q, Rm, V):
+            ref_q, theta, axis, rotvec, _ = ref_of_matrix(R)
+            ref_R_of_q = oracle.matrix_from_quat(q.tolist())
+            ref_R_of_v = ref_matrix_of_rotvec(v)
+            for lib, f in libs.items():
+                cells["quat → matrix"][lib].run(lambda: f["quat → matrix"](q), lambda g: err_abs(g, ref_R_of_q, dtype))
+                cells["matrix → quat"][lib].run(lambda: f["matrix → quat"](R), lambda g: err_quat(g, ref_q, dtype))
+                cells["matrix → axis-angle"][lib].run(
+                    lambda: f["matrix → axis-angle"](R),
+                    lambda g: max(err_angle(g[0], theta, dtype), err_axis(g[1], axis, theta, dtype)),
+                )
+                cells["rotvec → matrix"][lib].run(lambda: f["rotvec → matrix"](v), lambda g: err_abs(g, ref_R_of_v, dtype))
+                cells["matrix → rotvec"][lib].run(
+                    lambda: f["matrix → rotvec"](R), lambda g: err_rotvec(g, rotvec, theta, dtype)
+                )
+        for fn, row in cells.items():
+            out[(fn, regime)] = row
+    return out
+
+
+ROT_FUNCS = ["quat → matrix", "matrix → quat", "matrix → axis-angle", "rotvec → matrix", "matrix → rotvec"]
+
+
+def measure_euler(libs, dtype, n, rng):
+    out = {}
+    for seq in LOCKS:
+        for regime in EULER_REGIMES:
+            A = np.asarray(euler_inputs(seq, regime, rng, n), dtype=dtype).astype(F64)
+            Rm = np.asarray(rk.matrix_from_euler(A, seq), dtype=dtype).astype(F64)
+            fwd = {lib: Worst() for lib in libs}
+            back = {lib: Worst() for lib in libs}
+            for a, R in zip(A, Rm):
+                ref_fwd = oracle.matrix_from_euler(a.tolist(), seq)
+                ref_back = ref_of_matrix(R)[4]
+                for lib, f in libs.items():
+                    fwd[lib].run(lambda: f["Euler → matrix"](a, seq), lambda g: err_abs(g, ref_fwd, dtype))
+                    back[lib].run(lambda: f["matrix → Euler"](R, seq), lambda g: err_roundtrip(g, seq, ref_back, dtype))
+            out[(f"Euler {seq} → matrix", regime)] = fwd
+            out[(f"matrix → Euler {seq} → matrix", regime)] = back
+    return out
+
+
+def check_conventions():
+    """The peers' calls above mean what rigidkit's do (a wrong reading would
+    show up as a huge error; fail loudly instead)."""
+    rng = np.random.default_rng(1)
+    q = rk.quat_normalize(rng.standard_normal(4))
+    R = rk.matrix_from_quat(q)
+    a = np.array([0.3, -0.4, 1.1])
+    for name, f in libraries(F64).items():
+        for seq in LOCKS:
+            assert np.allclose(f["Euler → matrix"](a, seq), rk.matrix_from_euler(a, seq)), (name, seq)
+        assert np.allclose(f["quat → matrix"](q), R), name
+        assert np.allclose(f["matrix → rotvec"](R), rk.rotvec_from_matrix(R)), name
+
+
+def table(results, libs, dtype):
+    regimes = list(dict.fromkeys(r for _, r in results))
+    funcs = list(dict.fromkeys(f for f, _ in results))
+    lines = []
+    head = "| conversion | regime | " + " | ".join(libs) + " |"
+    lines += [head, "|---|---|" + "---:|" * len(libs)]
+    for fn in funcs:
+        for regime in regimes:
+            if (fn, regime) in results:
+                row = results[(fn, regime)]
+                lines.append(f"| {fn} | {regime} | " + " | ".join(str(row[lib]) for lib in libs) + " |")
+    return "\n".join(lines)
+
+
+def header(n):
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=pathlib.Path(__file__).parent
+        ).stdout.strip()
+    except OSError:
+        commit = "?"
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    peers = []
+    if scipy is not None:
+        peers.append(f"SciPy {scipy.__version__}")
+    if pytransform3d is not None:
+        peers.append(f"pytransform3d {pytransform3d.__version__}")
+    return (
+        f"Run on {now}, rigidkit commit `{commit}`, {n} samples per regime, "
+        f"Python {platform.python_version()}, NumPy {np.__version__}, {', '.join(peers)}, mpmath {mp.__version__}."
+    )
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("-n", type=int, default=1000, help="samples per regime (default 1000)")
+    ap.add_argument("--quick", action="store_true", help="smoke run: 10 samples per regime")
+    ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--no-float32", action="store_true", help="skip rigidkit's float32 tables")
+    args = ap.parse_args(argv)
+    n = 10 if args.quick else args.n
+    check_conventions()
+    t0 = time.perf_counter()
+    print(header(n))
+    print()
+    print("Max error in eps of float64 (2.2e-16), over all samples of a regime:")
+    print()
+    libs = libraries(F64)
+    res = measure_rotations(libs, F64, n, np.random.default_rng(args.seed))
+    print(table(res, libs, F64))
+    print()
+    res = measure_euler(libs, F64, n, np.random.default_rng(args.seed + 1))
+    print(table(res, libs, F64))
+    print()
+    if not args.no_float32:
+        print("rigidkit on float32 input, max error in eps of float32 (1.2e-7); scipy and pytransform3d compute in float64 only:")
+        print()
+        libs = libraries(F32)
+        res = measure_rotations(libs, F32, n, np.random.default_rng(args.seed))
+        res.update(measure_euler(libs, F32, n, np.random.default_rng(args.seed + 1)))
+        print(table(res, libs, F32))
+        print()
+    print(f"({time.perf_counter() - t0:.0f} s)", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
