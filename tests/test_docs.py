@@ -1,8 +1,23 @@
-"""The examples in docstrings and in the README run as tests."""
+"""The examples in docstrings, in the README and in docs/*.md run as tests.
+
+A docs page may need something that is optional (a peer library such as
+pytransform3d, or a rigidkit name not merged yet).  It says so in an HTML
+comment, which the rendered page hides:
+
+- ``<!-- requires: scipy pytransform3d -->`` before the first code block
+  applies to the whole page;
+- the same comment on the line just above a ```` ```python ```` block applies
+  to that block only.
+
+A requirement is a module name (``transforms3d``) or a module attribute
+(``rigidkit.Pose``).  What is missing is skipped, and the skip says why.
+The blocks of one page run in order in one namespace, like a session.
+"""
 
 from __future__ import annotations
 
 import doctest
+import importlib
 import pathlib
 import re
 
@@ -13,6 +28,11 @@ from rigidkit import _dispatch, _status, _xp, coordinates, euler, matrices, quat
 
 MODULES = [rigidkit, matrices, quaternions, coordinates, euler, _status, _dispatch, _xp]
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+DOCS = sorted((ROOT / "docs").glob("*.md"))
+FLAGS = doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS
+
+_REQUIRES = re.compile(r"<!--\s*requires:\s*(.*?)\s*-->")
+_BLOCK = re.compile(r"^```python\n(.*?)^```", re.S | re.M)
 
 
 @pytest.mark.parametrize("module", MODULES, ids=lambda m: m.__name__)
@@ -36,3 +56,74 @@ def test_readme_examples():
     for i, block in enumerate(blocks):
         runner.run(parser.get_doctest(block, {}, f"README block {i}", "README.md", 0))
     assert runner.failures == 0 and runner.tries > 0
+
+
+def missing(requirements):
+    """The requirements (``module`` or ``module.attr``) that are not available."""
+    out = []
+    for req in requirements:
+        try:
+            importlib.import_module(req)
+            continue
+        except ImportError:
+            pass
+        mod, _, attr = req.rpartition(".")
+        try:
+            if mod and hasattr(importlib.import_module(mod), attr):
+                continue
+        except ImportError:
+            pass
+        out.append(req)
+    return out
+
+
+def doc_blocks(text):
+    """(requirements of the page, [(line, requirements of the block, code)])."""
+    first = _BLOCK.search(text)
+    head = text[: first.start()] if first else text
+    page = [r for m in _REQUIRES.finditer(head) for r in m.group(1).split()]
+    blocks = []
+    for m in _BLOCK.finditer(text):
+        before = text[: m.start()].rstrip("\n").rsplit("\n", 1)[-1]
+        own = _REQUIRES.fullmatch(before.strip())
+        reqs = own.group(1).split() if own and m.start() != first.start() else []
+        blocks.append((text.count("\n", 0, m.start()) + 1, reqs, m.group(1)))
+    return page, blocks
+
+
+def test_doc_blocks_reads_requirements():
+    text = "<!-- requires: scipy -->\n# t\n```python\n>>> 1\n1\n```\n<!-- requires: rigidkit.Nope -->\n```python\n>>> 2\n2\n```\n"
+    page, blocks = doc_blocks(text)
+    assert page == ["scipy"]
+    assert [b[1] for b in blocks] == [[], ["rigidkit.Nope"]]
+    assert missing(["rigidkit.Nope", "no_such_module_xyz", "rigidkit.rotx", "numpy"]) == [
+        "rigidkit.Nope",
+        "no_such_module_xyz",
+    ]
+
+
+def test_docs_exist():
+    names = {p.name for p in DOCS}
+    assert {"index.md", "conventions.md", "tour.md", "accuracy.md", "speed.md", "coming-from.md"} <= names
+
+
+@pytest.mark.parametrize("path", DOCS, ids=lambda p: p.name)
+def test_docs_examples(path):
+    text = path.read_text()
+    page, blocks = doc_blocks(text)
+    if gone := missing(page):
+        pytest.skip(f"{path.name} needs {', '.join(gone)}")
+    parser = doctest.DocTestParser()
+    runner = doctest.DocTestRunner(optionflags=FLAGS)
+    globs = {"__name__": f"docs_{path.stem}"}
+    skipped = []
+    for line, reqs, code in blocks:
+        if gone := missing(reqs):
+            skipped.append(f"line {line} needs {', '.join(gone)}")
+            continue
+        test = parser.get_doctest(code, globs, f"{path.name}:{line}", str(path), line - 1)
+        runner.run(test, clear_globs=False)
+        globs = test.globs  # DocTest copies its globals: carry them to the next block
+    assert runner.failures == 0
+    if blocks and runner.tries == 0:
+        pytest.skip(f"{path.name}: no examples ran ({'; '.join(skipped) or 'none written'})")
