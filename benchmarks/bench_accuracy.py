@@ -171,13 +171,15 @@ def unit_axes(rng, n):
 
 
 def rotation_inputs(regime, rng, n):
-    """(quaternions, matrices, rotation vectors), float64."""
+    """(quaternions, matrices, rotation vectors, angles, unit axes), float64."""
     theta = ROT_REGIMES[regime]
     if theta is None:
         q = rk.quat_normalize(rng.standard_normal((n, 4)))
-        return q, rk.matrix_from_quat(q), rk.rotvec_from_quat(q)
+        angle, axes = rk.axis_angle_from_quat(q)
+        return q, rk.matrix_from_quat(q), rk.rotvec_from_quat(q), angle, axes
     axes = unit_axes(rng, n)
-    return rk.quat_from_axis_angle(theta, axes), rk.matrix_from_axis_angle(theta, axes), theta * axes
+    angle = np.full(n, theta)
+    return rk.quat_from_axis_angle(theta, axes), rk.matrix_from_axis_angle(theta, axes), theta * axes, angle, axes
 
 
 def euler_inputs(seq, regime, rng, n):
@@ -212,6 +214,7 @@ def libraries(dtype):
             "quat → matrix": lambda q: rk.matrix_from_quat(c(q)),
             "matrix → quat": lambda R: rk.quat_from_matrix(c(R)),
             "matrix → axis-angle": lambda R: rk.axis_angle_from_matrix(c(R)),
+            "axis-angle → matrix": lambda t, a: rk.matrix_from_axis_angle(c(t), c(a)),
             "rotvec → matrix": lambda v: rk.matrix_from_rotvec(c(v)),
             "matrix → rotvec": lambda R: rk.rotvec_from_matrix(c(R)),
             "Euler → matrix": lambda a, seq: rk.matrix_from_euler(c(a), seq),
@@ -231,6 +234,7 @@ def libraries(dtype):
             "quat → matrix": lambda q: Rotation.from_quat(np.roll(q, -1)).as_matrix(),
             "matrix → quat": lambda R: np.roll(Rotation.from_matrix(R).as_quat(), 1),
             "matrix → axis-angle": sp_axis_angle,
+            "axis-angle → matrix": lambda t, a: Rotation.from_rotvec(t * a).as_matrix(),
             "rotvec → matrix": lambda v: Rotation.from_rotvec(v).as_matrix(),
             "matrix → rotvec": lambda R: Rotation.from_matrix(R).as_rotvec(),
             "Euler → matrix": lambda a, seq: Rotation.from_euler(seq, a).as_matrix(),
@@ -246,6 +250,7 @@ def libraries(dtype):
             "quat → matrix": lambda q: pr.matrix_from_quaternion(q),
             "matrix → quat": lambda R: pr.quaternion_from_matrix(R),
             "matrix → axis-angle": pt_axis_angle,
+            "axis-angle → matrix": lambda t, a: pr.matrix_from_axis_angle(np.r_[a, t]),
             "rotvec → matrix": lambda v: pr.matrix_from_compact_axis_angle(v),
             "matrix → rotvec": lambda R: pr.compact_axis_angle_from_matrix(R),
             "Euler → matrix": lambda a, seq: pr.matrix_from_euler(a, *_pt3d_axes(seq)),
@@ -279,19 +284,23 @@ def measure_rotations(libs, dtype, n, rng):
     """{(function, regime): {library: Worst}}."""
     out = {}
     for regime in ROT_REGIMES:
-        Q, Rm, V = rotation_inputs(regime, rng, n)
-        Q, Rm, V = (np.asarray(x, dtype=dtype).astype(F64) for x in (Q, Rm, V))  # what the library sees
+        inputs = rotation_inputs(regime, rng, n)
+        Q, Rm, V, Th, Ax = (np.asarray(x, dtype=dtype).astype(F64) for x in inputs)  # what the library sees
         cells = {f: {lib: Worst() for lib in libs} for f in ROT_FUNCS}
-        for q, R, v in zip(Q, Rm, V):
+        for q, R, v, th, ax in zip(Q, Rm, V, Th, Ax):
             ref_q, theta, axis, rotvec, _ = ref_of_matrix(R)
             ref_R_of_q = oracle.matrix_from_quat(q.tolist())
             ref_R_of_v = ref_matrix_of_rotvec(v)
+            ref_R_of_aa = oracle.matrix_from_axis_angle(th, ax)[0]  # R(θ, ax/|ax|), exact
             for lib, f in libs.items():
                 cells["quat → matrix"][lib].run(lambda: f["quat → matrix"](q), lambda g: err_abs(g, ref_R_of_q, dtype))
                 cells["matrix → quat"][lib].run(lambda: f["matrix → quat"](R), lambda g: err_quat(g, ref_q, dtype))
                 cells["matrix → axis-angle"][lib].run(
                     lambda: f["matrix → axis-angle"](R),
                     lambda g: max(err_angle(g[0], theta, dtype), err_axis(g[1], axis, theta, dtype)),
+                )
+                cells["axis-angle → matrix"][lib].run(
+                    lambda: f["axis-angle → matrix"](th, ax), lambda g: err_abs(g, ref_R_of_aa, dtype)
                 )
                 cells["rotvec → matrix"][lib].run(lambda: f["rotvec → matrix"](v), lambda g: err_abs(g, ref_R_of_v, dtype))
                 cells["matrix → rotvec"][lib].run(
@@ -302,7 +311,14 @@ def measure_rotations(libs, dtype, n, rng):
     return out
 
 
-ROT_FUNCS = ["quat → matrix", "matrix → quat", "matrix → axis-angle", "rotvec → matrix", "matrix → rotvec"]
+ROT_FUNCS = [
+    "quat → matrix",
+    "matrix → quat",
+    "axis-angle → matrix",
+    "matrix → axis-angle",
+    "rotvec → matrix",
+    "matrix → rotvec",
+]
 
 
 def measure_euler(libs, dtype, n, rng):
