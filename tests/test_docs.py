@@ -4,8 +4,8 @@ A docs page may need something that is optional (a peer library such as
 pytransform3d, or a rigidkit name not merged yet).  It says so in an HTML
 comment, which the rendered page hides:
 
-- ``<!-- requires: scipy pytransform3d -->`` before the first code block
-  applies to the whole page;
+- ``<!-- requires: scipy pytransform3d -->`` on a line of its own before the
+  first code block applies to the whole page;
 - the same comment on the line just above a ```` ```python ```` block applies
   to that block only.
 
@@ -31,7 +31,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 DOCS = sorted((ROOT / "docs").glob("*.md"))
 FLAGS = doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS
 
-_REQUIRES = re.compile(r"<!--\s*requires:\s*(.*?)\s*-->")
+_REQUIRES = re.compile(r"^<!--\s*requires:\s*(.*?)\s*-->\s*$", re.M)  # on a line of its own
 _BLOCK = re.compile(r"^```python\n(.*?)^```", re.S | re.M)
 
 
@@ -92,7 +92,10 @@ def doc_blocks(text):
 
 
 def test_doc_blocks_reads_requirements():
-    text = "<!-- requires: scipy -->\n# t\n```python\n>>> 1\n1\n```\n<!-- requires: rigidkit.Nope -->\n```python\n>>> 2\n2\n```\n"
+    text = (
+        "<!-- requires: scipy -->\n# t\nsay `<!-- requires: x -->` inline\n```python\n>>> 1\n1\n```\n"
+        "<!-- requires: rigidkit.Nope -->\n```python\n>>> 2\n2\n```\n"
+    )
     page, blocks = doc_blocks(text)
     assert page == ["scipy"]
     assert [b[1] for b in blocks] == [[], ["rigidkit.Nope"]]
