@@ -22,7 +22,7 @@ axis of a rounded matrix is fixed only by its rounding noise, so r and −r are
 both accepted there (rigidkit reports ``Status.HALF_TURN`` in that band).  "raises" counts inputs
 a library rejected; a NaN result counts as an infinite error.
 
-    python benchmarks/bench_accuracy.py            # default run (about 2 minutes)
+    python benchmarks/bench_accuracy.py            # default run (1-2 minutes on 2 cores)
     python benchmarks/bench_accuracy.py --quick    # smoke run
     python benchmarks/bench_accuracy.py -n 2000    # more samples per regime
 """
