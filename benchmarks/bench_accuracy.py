@@ -27,6 +27,7 @@ a library rejected; a NaN result counts as an infinite error.
     python benchmarks/bench_accuracy.py -n 2000    # more samples per regime
 """
 
+# ruff: noqa: B023  (the measuring lambdas are called at once, within their iteration)
 from __future__ import annotations
 
 import argparse
@@ -45,7 +46,7 @@ import numpy as np
 import rigidkit as rk
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
-import oracle  # noqa: E402  (the test suite's mpmath references, 50 digits)
+import oracle  # the test suite's mpmath references, 50 digits
 
 try:
     import scipy
@@ -116,9 +117,11 @@ def err_quat(got, ref, dtype):
 
 
 def err_angle(got, ref, dtype):
+    """|Δθ| / min(θ, 1): relative for small angles, absolute for large ones."""
     if not _finite(got):
         return math.inf
-    return float(abs(mpf(got) - ref) / min(ref, mp.mpf(1)) / _eps(dtype)) if ref else float(abs(mpf(got)) / _eps(dtype))
+    scale = min(ref, mp.mpf(1)) if ref else mp.mpf(1)
+    return float(abs(mpf(got) - ref) / scale / _eps(dtype))
 
 
 def err_axis(got, ref, theta, dtype):
@@ -134,10 +137,8 @@ def err_roundtrip(angles, seq, ref, dtype):
     """The exact matrix of the returned angles against the exact ``ref``."""
     if not _finite(angles):
         return math.inf
-    return float(
-        max(abs(x - y) for rx, ry in zip(oracle.matrix_from_euler(np.asarray(angles, F64).tolist(), seq), ref) for x, y in zip(rx, ry))
-        / _eps(dtype)
-    )
+    rebuilt = oracle.matrix_from_euler(np.asarray(angles, F64).tolist(), seq)
+    return float(max(abs(x - y) for rx, ry in zip(rebuilt, ref) for x, y in zip(rx, ry)) / _eps(dtype))
 
 
 def err_rotvec(got, ref, theta, dtype):
@@ -208,7 +209,10 @@ def _pt3d_axes(seq):
 
 def libraries(dtype):
     """name -> {function -> callable on one float64 input (cast to dtype inside)}."""
-    c = lambda x: np.asarray(x, dtype=dtype)  # noqa: E731
+
+    def c(x):
+        return np.asarray(x, dtype=dtype)
+
     libs = {
         "rigidkit": {
             "quat → matrix": lambda q: rk.matrix_from_quat(c(q)),
@@ -280,6 +284,16 @@ class Worst:
         return s + (f" ({self.raised} raise)" if self.raised else "")
 
 
+ROT_FUNCS = [
+    "quat → matrix",
+    "matrix → quat",
+    "axis-angle → matrix",
+    "matrix → axis-angle",
+    "rotvec → matrix",
+    "matrix → rotvec",
+]
+
+
 def measure_rotations(libs, dtype, n, rng):
     """{(function, regime): {library: Worst}}."""
     out = {}
@@ -302,23 +316,15 @@ def measure_rotations(libs, dtype, n, rng):
                 cells["axis-angle → matrix"][lib].run(
                     lambda: f["axis-angle → matrix"](th, ax), lambda g: err_abs(g, ref_R_of_aa, dtype)
                 )
-                cells["rotvec → matrix"][lib].run(lambda: f["rotvec → matrix"](v), lambda g: err_abs(g, ref_R_of_v, dtype))
+                cells["rotvec → matrix"][lib].run(
+                    lambda: f["rotvec → matrix"](v), lambda g: err_abs(g, ref_R_of_v, dtype)
+                )
                 cells["matrix → rotvec"][lib].run(
                     lambda: f["matrix → rotvec"](R), lambda g: err_rotvec(g, rotvec, theta, dtype)
                 )
         for fn, row in cells.items():
             out[(fn, regime)] = row
     return out
-
-
-ROT_FUNCS = [
-    "quat → matrix",
-    "matrix → quat",
-    "axis-angle → matrix",
-    "matrix → axis-angle",
-    "rotvec → matrix",
-    "matrix → rotvec",
-]
 
 
 def measure_euler(libs, dtype, n, rng):
@@ -354,7 +360,7 @@ def check_conventions():
         assert np.allclose(f["matrix → rotvec"](R), rk.rotvec_from_matrix(R)), name
 
 
-def table(results, libs, dtype):
+def table(results, libs):
     regimes = list(dict.fromkeys(r for _, r in results))
     funcs = list(dict.fromkeys(f for f, _ in results))
     lines = []
@@ -371,11 +377,15 @@ def table(results, libs, dtype):
 def header(n):
     try:
         commit = subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=pathlib.Path(__file__).parent
+            ["git", "rev-parse", "--short", "HEAD"],
+            check=False,
+            capture_output=True,
+            text=True,
+            cwd=pathlib.Path(__file__).parent,
         ).stdout.strip()
     except OSError:
         commit = "?"
-    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     peers = []
     if scipy is not None:
         peers.append(f"SciPy {scipy.__version__}")
@@ -403,18 +413,21 @@ def main(argv=None):
     print()
     libs = libraries(F64)
     res = measure_rotations(libs, F64, n, np.random.default_rng(args.seed))
-    print(table(res, libs, F64))
+    print(table(res, libs))
     print()
     res = measure_euler(libs, F64, n, np.random.default_rng(args.seed + 1))
-    print(table(res, libs, F64))
+    print(table(res, libs))
     print()
     if not args.no_float32:
-        print("rigidkit on float32 input, max error in eps of float32 (1.2e-7); scipy and pytransform3d compute in float64 only:")
+        print(
+            "rigidkit on float32 input, max error in eps of float32 (1.2e-7); "
+            "scipy and pytransform3d compute in float64 only:"
+        )
         print()
         libs = libraries(F32)
         res = measure_rotations(libs, F32, n, np.random.default_rng(args.seed))
         res.update(measure_euler(libs, F32, n, np.random.default_rng(args.seed + 1)))
-        print(table(res, libs, F32))
+        print(table(res, libs))
         print()
     print(f"({time.perf_counter() - t0:.0f} s)", file=sys.stderr)
 

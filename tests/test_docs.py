@@ -31,8 +31,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 DOCS = sorted((ROOT / "docs").glob("*.md"))
 FLAGS = doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS
 
-_REQUIRES = re.compile(r"^<!--\s*requires:\s*(.*?)\s*-->\s*$", re.M)  # on a line of its own
-_BLOCK = re.compile(r"^```python\n(.*?)^```", re.S | re.M)
+_REQUIRES = re.compile(r"^<!--\s*requires:\s*(.*?)\s*-->\s*$", re.MULTILINE)  # on a line of its own
+_BLOCK = re.compile(r"^```python\n(.*?)^```", re.DOTALL | re.MULTILINE)
 
 
 @pytest.mark.parametrize("module", MODULES, ids=lambda m: m.__name__)
