@@ -130,3 +130,19 @@ def test_docs_examples(path):
     assert runner.failures == 0
     if blocks and runner.tries == 0:
         pytest.skip(f"{path.name}: no examples ran ({'; '.join(skipped) or 'none written'})")
+
+
+def test_convention_pictures_are_made_by_the_plotting_code(tmp_path):
+    """docs/make_pictures.py draws every picture docs/conventions.md shows."""
+    pytest.importorskip("matplotlib")
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_pictures", ROOT / "docs" / "make_pictures.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    made = module.main(tmp_path)
+    shown = re.findall(r"\]\(img/([^)]+\.png)\)", (ROOT / "docs" / "conventions.md").read_text())
+    assert shown and set(shown) <= set(made)
+    for name in made:
+        assert (ROOT / "docs" / "img" / name).exists(), f"docs/img/{name} is not committed"
+        assert (tmp_path / name).stat().st_size > 10_000  # a real picture, not an empty canvas
