@@ -107,44 +107,21 @@ def test_axis_angle_picture():
     assert purple > 50  # the axis arrow
 
 
-# Stand-ins with the duck-typed interface of rigidkit.Rotation, Pose and FrameGraph.
+# The library's own objects, built the way the tests below use them.
 
 
-class Rotation:
-    def __init__(self, R, frames=(None, None)):
-        self._R, self.frames = np.asarray(R), frames
-
-    def as_matrix(self):
-        return self._R
+def Rotation(R, frames=(None, None)):
+    return rk.Rotation.from_matrix(R, frames=frames)
 
 
-class Pose:
-    def __init__(self, R, p, frames=(None, None)):
-        self._T = np.eye(4)
-        self._T[:3, :3], self._T[:3, 3] = R, p
-        self.frames = frames
-
-    def as_matrix(self):
-        return self._T
+def Pose(R, p, frames=(None, None)):
+    return rk.Pose(R, p, frames=frames)
 
 
-class FrameGraph:
+def FrameGraph():
     """world -> base (at x = 3, turned 90° about z) -> tool (at (0, -2, 1) in base)."""
-
-    def __init__(self):
-        self._edges = {("world", "base"): Pose(rk.rotz(90, degrees=True), [3.0, 0.0, 0.0], ("world", "base")),
-                       ("base", "tool"): Pose(np.eye(3), [0.0, -2.0, 1.0], ("base", "tool"))}
-
-    def frames(self):
-        return ["world", "base", "tool"]
-
-    def edges(self):
-        return list(self._edges)
-
-    def get(self, a, b):
-        T = {("world", "base"): self._edges["world", "base"].as_matrix(),
-             ("world", "tool"): self._edges["world", "base"].as_matrix() @ self._edges["base", "tool"].as_matrix()}
-        return Pose(T[a, b][:3, :3], T[a, b][:3, 3], (a, b))
+    return rk.FrameGraph([Pose(rk.rotz(90, degrees=True), [3.0, 0.0, 0.0], ("world", "base")),
+                          Pose(np.eye(3), [0.0, -2.0, 1.0], ("base", "tool"))])
 
 
 def test_objects_are_drawn_with_their_frame_names():
@@ -204,3 +181,12 @@ def test_cli_plot(tmp_path):
     assert f"plot: {out}" in proc.stdout
     img = pixels(out.read_bytes())
     assert img.shape[:2] == SIZE and all(count(img, c) > 100 for c in PURE)
+
+
+def test_a_batch_object_draws_every_element():
+    batch = rk.Pose(rk.Rotation.random((3,), 1), [[0.0, 0, 0], [2.0, 0, 0], [0.0, 2.0, 0]], frames=("A", "B"))
+    ax = plot.plot_frames(None, batch)
+    assert len(ax.lines) == 3 * 3
+    img = pixels(png(ax))
+    for origin in ((0.0, 0.0, 0.0), (2.0, 0.0, 0.0), (0.0, 2.0, 0.0)):
+        assert all(count(img, c, box_around(ax, origin, 60)) > 10 for c in PURE), origin
