@@ -415,3 +415,17 @@ def test_equality_needs_a_tolerance(G):
     with pytest.raises(TypeError, match="allclose"):
         a == a  # noqa: B015
     assert a.allclose(a) and len({a}) == 1
+
+
+def test_vector_and_point_input_is_checked():
+    with pytest.raises(ValueError, match="NaN"):
+        Vector([np.nan, 0.0, 0.0], frame="A")
+    with pytest.raises(ValueError, match=r"\(\.\.\., 3\)"):
+        Point([1.0, 2.0], frame="A")
+    with pytest.raises(TypeError, match="frame label"):
+        Vector([1.0, 2.0, 3.0], frame=3)
+    v = Vector([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]], frame="A")
+    assert v.shape == (2,) and v[1].frame == "A" and np.asarray(v).shape == (2, 3)
+    np.testing.assert_array_equal((2 * v - v).coords, v.coords)  # exact: 2x − x = x in floating point
+    with pytest.raises(TypeError, match="tolerance"):
+        v == v  # noqa: B015

@@ -100,6 +100,11 @@ def apply_frame(frames, frame, kind, what):
 
 
 def _as_coords(coords, where):
+    if not isinstance(coords, np.ndarray) and hasattr(coords, "__array_namespace__"):
+        # another Array API backend (torch, JAX, ...): kept as it is, checked when used
+        if coords.ndim < 1 or coords.shape[-1] != 3:
+            raise ValueError(f"{where}: coordinates must have shape (..., 3); got {tuple(coords.shape)}")
+        return coords
     a = coords if isinstance(coords, np.ndarray) else np.asarray(coords)
     if a.dtype.char not in "fd":
         if a.dtype.kind not in "biuf":
@@ -107,6 +112,8 @@ def _as_coords(coords, where):
         a = a.astype(np.float32 if a.dtype.kind == "f" and a.dtype.itemsize < 4 else np.float64)
     if a.ndim < 1 or a.shape[-1] != 3:
         raise ValueError(f"{where}: coordinates must have shape (..., 3); got {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError(f"{where}: coordinates contain NaN or inf")
     return a
 
 
@@ -165,6 +172,15 @@ class _Located:
         if copy is False:
             raise ValueError(f"a {type(self).__name__}'s coordinates cannot be read without a copy")
         return np.array(self._coords, dtype=dtype)
+
+    def __eq__(self, other):
+        raise TypeError(
+            f"{type(self).__name__}s are compared with a tolerance: compare their coords "
+            "(e.g. numpy.allclose(a.coords, b.coords)) after checking their frames"
+        )
+
+    __ne__ = __eq__
+    __hash__ = object.__hash__
 
     def _frame_with(self, other, op):
         return same_frames((self._frame,), (other._frame,), f"{type(self).__name__} {op} {type(other).__name__}")[0]
