@@ -25,12 +25,17 @@ SEQS = [s for t in _TRIPLES for s in (t, t.upper())]  # all 24 conventions
 K = np.arange(1, 16)
 HP = math.pi / 2
 
-# The round trip matrix → angles → matrix: Shepperd's quaternion is within
-# about 1 eps per component and R depends on it quadratically (2 eps), each
-# of the three angles is then rounded (up to 1 eps each near ±π, where an ulp
-# is 2 eps), and R is rebuilt (≤ 1 eps): measured worst 5.25 eps over the
-# sweep below with 300 draws per middle angle, 3 eps on random rotations.
-ROUND_TRIP = 6
+# The round trip matrix → angles → matrix, max-abs entry error in eps of the
+# dtype: within 4 eps in every regime (the issue's acceptance), for a matrix
+# rounded entry by entry from an exact rotation (matrix_from_euler's, or the
+# oracle's).  Measured with benchmarks/euler_round_trip_error.py (all 24
+# conventions, 300 draws per middle angle of the sweep below and 3000
+# random): worst 2.5 eps (first branch) and 2.75 (second) in float64, 1.21
+# and 1.96 in float32; 2000 draws per angle: 2.75.  What remains: each angle
+# correctly rounded is still off by up to half an ulp (1 eps near ±π), which
+# moves R by up to about that per angle (correctly rounded angles rebuilt
+# exactly: 2.0 eps), and the rebuild rounds (up to 1.3 eps).
+ROUND_TRIP = 4
 
 
 def is_proper(seq):
@@ -52,6 +57,51 @@ def random_angles(rng, seq, n):
     a = rng.uniform(-math.pi, math.pi, (n, 3))
     a[:, 1] = rng.uniform(0, math.pi, n) if is_proper(seq) else rng.uniform(-HP, HP, n)
     return a
+
+
+def _two_prod(a, b):
+    """a·b = p + e exactly (Dekker, with Veltkamp's split; float64)."""
+    p = a * b
+    c = 134217729.0
+    ah = c * a - (c * a - a)
+    bh = c * b - (c * b - b)
+    return p, ((ah * bh - p) + ah * (b - bh) + (a - ah) * bh) + (a - ah) * (b - bh)
+
+
+def _dd_sum(*terms):
+    """Σ of (hi, lo) pairs as (hi, lo), to about 2⁻¹⁰⁰ relative here."""
+    hi, lo = terms[0]
+    for h, low in terms[1:]:
+        s = hi + h
+        bb = s - hi
+        lo = lo + low + ((hi - (s - bb)) + (h - bb))
+        hi = s + lo
+        lo = lo - (hi - s)
+    return hi, lo
+
+
+def matrix_of_quat_rounded(q):
+    """R(q/|q|) rounded to q's dtype (to about half an ulp): the homogeneous
+    form in double-double (float64 for float32 q)."""
+    dtype = q.dtype
+    w, x, y, z = np.moveaxis(q.astype(np.float64), -1, 0)
+    sq = [_two_prod(v, v) for v in (w, x, y, z)]
+    n2 = _dd_sum(*sq)
+    neg = lambda t: (-t[0], -t[1])  # noqa: E731
+    pr = {k: _two_prod(*v) for k, v in dict(xy=(x, y), wz=(w, z), xz=(x, z), wy=(w, y), yz=(y, z), wx=(w, x)).items()}
+    ww, xx, yy, zz = sq
+    num = [
+        _dd_sum(ww, xx, neg(yy), neg(zz)), _dd_sum(pr["xy"], neg(pr["wz"])), _dd_sum(pr["xz"], pr["wy"]),
+        _dd_sum(pr["xy"], pr["wz"]), _dd_sum(ww, neg(xx), yy, neg(zz)), _dd_sum(pr["yz"], neg(pr["wx"])),
+        _dd_sum(pr["xz"], neg(pr["wy"])), _dd_sum(pr["yz"], pr["wx"]), _dd_sum(ww, neg(xx), neg(yy), zz),
+    ]  # fmt: skip
+    out = []
+    for n, (a, b) in enumerate(num):
+        f = 1.0 if n in (0, 4, 8) else 2.0
+        r1 = f * a / n2[0]  # one Newton correction of the quotient
+        p, e = _two_prod(r1, n2[0])
+        out.append(r1 + ((((f * a - p) - e) + f * b) - r1 * n2[1]) / n2[0])
+    return np.stack(out, axis=-1).reshape(q.shape[:-1] + (3, 3)).astype(dtype)
 
 
 def rebuild_err(R, angles, seq):
@@ -93,11 +143,15 @@ def test_round_trip_random(seq, dtype):
     far = np.abs(np.cos(a[:, 1].astype(float))) > 0.1 if not is_proper(seq) else np.abs(np.sin(a[:, 1].astype(float))) > 0.1
     diff = np.angle(np.exp(1j * (angles[far].astype(float) - a[far].astype(float))))
     assert np.abs(diff).max() < 1e3 * EPS[dtype]
-    # Quaternions: the same answer as through the matrix, and a round trip.
+    # Quaternions: the round trip against R(q) correctly rounded.  (Not
+    # against matrix_from_quat(q): that is itself up to 3.2 eps from R(q), its
+    # oracle budget 4, and not orthogonal to better, so no angles rebuild it
+    # to 4 eps: measured 4.5 with correctly rounded angles.)
     q = rk.quat_from_euler(a, seq)
-    from_q = rk.euler_from_quat(q, seq)
-    assert rebuild_err(rk.matrix_from_quat(q), from_q, seq).max() <= ROUND_TRIP
-    assert rebuild_err(rk.matrix_from_quat(-3.0 * q), rk.euler_from_quat(-3.0 * q, seq), seq).max() <= ROUND_TRIP
+    Rq = matrix_of_quat_rounded(q)
+    assert rebuild_err(Rq, rk.euler_from_quat(q, seq), seq).max() <= ROUND_TRIP
+    assert rebuild_err(Rq, rk.euler_from_quat(-3.0 * q, seq), seq).max() <= ROUND_TRIP
+
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -278,3 +332,15 @@ def test_oracle(seq, dtype):
         worst_mid = max(worst_mid, float(abs(mp.mpf(float(angles[i, 1])) - beta) / eps))
     assert worst_mid <= oracle.BUDGET["euler_middle_angle"], worst_mid
     assert rebuild_err(Rx, angles, seq).max() <= ROUND_TRIP
+
+
+def test_matrix_of_quat_rounded_is_the_rounded_exact_matrix():
+    # The reference of the quaternion round trips above, against mpmath.
+    rng = np.random.default_rng(8)
+    q = np.concatenate([rng.normal(size=(200, 4)), 1e-3 * rng.normal(size=(20, 4)), [[1.0, 1e-9, -2e-9, 0.0]]])
+    for dtype in DTYPES:
+        qd = q.astype(dtype)
+        R = matrix_of_quat_rounded(qd)
+        worst = max(oracle.abs_err_eps(R[n], oracle.matrix_from_quat(qd[n]), dtype) for n in range(len(q)))
+        assert worst <= 0.5 + 1e-6, worst
+

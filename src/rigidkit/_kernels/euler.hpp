@@ -15,20 +15,19 @@
 // (t0, t1, t2) is the same rotation as the intrinsic "KJI" with (t2, t1, t0)
 // (R_k(t2) R_j(t1) R_i(t0) read both ways), which is how it is decoded.
 //
-// The inverse problem is one method for all sequences: Bernardes & Viollet,
-// "Quaternion to Euler angles conversion: A direct, general and
-// computationally efficient method", PLoS ONE 17(11) e0276302, 2022, applied
-// to the quaternion of Shepperd's method (quat_from_matrix), with atan2 for
-// every angle.  Derived here for the intrinsic product (the paper writes the
-// extrinsic one): for a proper sequence (i, j, i), with m the third axis and
-// ε = ±1 the parity of (i, j, m) (e_i × e_j = ε e_m),
-//   w = cos(β/2) cos((α+γ)/2),  q_i = cos(β/2) sin((α+γ)/2),
-//   q_j = sin(β/2) cos((α−γ)/2),  ε q_m = sin(β/2) sin((α−γ)/2),
-// so with (a, b, c, d) = (w, q_i, q_j, ε q_m):  β = 2 atan2(|(c, d)|, |(a, b)|),
-// α = arg((a + ib)(c + id)), γ = arg((a + ib)(c − id)).  A Tait–Bryan
-// sequence (i, j, k) becomes the proper (i, j, i) by q' = q ⊗ q_j(π/2), which
-// turns R_k(γ) into R_i(−εγ) and β into β + π/2:
-//   (a, b, c, d) = (w − q_j, q_i − ε q_k, w + q_j, q_i + ε q_k)  (times √2).
+// The inverse problem is one method for all sequences, read off the matrix
+// entries (euler_of_matrix; a quaternion goes through its matrix): the matrix
+// form of Shuster & Markley, "General formula for extracting the Euler
+// angles", J. Guidance, Control, and Dynamics 29(1), 215–221, 2006, with
+// atan2 for every angle, and near gimbal lock the determined combination of
+// the first and third angles from the 2×2 block sums that correspond to the
+// half-angle pairs of Bernardes & Viollet, "Quaternion to Euler angles
+// conversion: A direct, general and computationally efficient method", PLoS
+// ONE 17(11) e0276302, 2022.  (An earlier version applied Bernardes &
+// Viollet to Shepperd's quaternion of R: the quaternion's own rounding and
+// the sums of its reduction of Tait–Bryan sequences, w − q_j etc., cost up to
+// 5 eps in the round trip matrix → angles → matrix; this form stays within
+// 3, see benchmarks/euler_round_trip_error.py.)
 #pragma once
 
 #include <cmath>
@@ -128,13 +127,16 @@ inline bool quat_from_euler(const T t[3], T code, T q[4]) noexcept {
 
 
 /// The lock threshold, in eps of the storage type S: a lock is declared when
-/// sin(d/2) ≤ eps, d the distance of the middle angle from the lock, i.e.
-/// when the middle angle is within about 2 eps of it.  There the first/third
-/// split is not determined to working precision (the direction of the small
-/// pair, rounding noise of about eps, is off by about eps/sin(d/2) ≥ 1 rad),
-/// and setting the third angle to 0 moves R by at most about
-/// 4 sin(d/2) |sin(γ/2)|: measured, the round trip matrix → angles → matrix is
-/// as accurate at the lock as off it (a threshold of 2 or 4 eps is not).
+/// sin d ≤ eps, d the distance of the middle angle from the lock (sin d is
+/// the size h of the first and third angles' own pairs of entries, see
+/// euler_of_matrix), i.e. when the middle angle is within about an eps of it.
+/// There the first/third split is not determined to working precision (those
+/// pairs are all rounding), and the representative (third angle 0, the
+/// middle angle fitted to that member) leaves a residual of at most about
+/// d |sin γ| ≤ eps.  Measured over the lock sweep of tests/test_euler.py: a
+/// threshold of 2 eps (d up to 2 eps locked) gives round trips of 2.55 eps at
+/// d = 1.7 eps where the middle angle must be clamped into its range; 1 eps
+/// leaves the locks as accurate as the regular cases.
 inline constexpr double kLockEps = 1.0;
 
 /// An angle in (−π, π] (or (−180, 180]) as it will be stored in S: atan2
@@ -155,100 +157,232 @@ inline T add_half_turn(T x) noexcept {
   return x > T(0) ? (x - hi) - lo : (x + hi) + lo;
 }
 
-/// Every Euler-angle answer of a unit quaternion (either sign):
-/// ang[0..2] the canonical solution (the first branch), ang[3..5] the second
-/// branch (radians only: NaN-free but unused in degrees), in the caller's
-/// angle order; locked tells whether the middle angle is at a lock, where
-/// both rows are representatives of the one-parameter family (first row:
-/// third angle 0; second row: first angle 0).
-template <class S, bool Degrees, class T>
-inline void euler_of_unit_quat(const T q[4], const EulerSeq& s, T ang[6], bool& locked) noexcept {
-  const T w = q[0], qi = q[1 + s.i], qj = q[1 + s.j];
-  const T eps = T(s.parity);
-  const T qk = q[1 + (s.proper ? 3 - s.i - s.j : s.k)];  // the third axis, m for proper sequences
-  T a, b, c, d, beta, n;
+/// (t + tl) − a wrapped into [−π, π] (degrees: [−180, 180]) for
+/// |t + tl − a| ≤ 2π (2π plus a float32 ulp for angles stored in float32),
+/// |tl| ≤ ulp(t)/2, rounded once: the difference is taken exactly as s + err
+/// (Knuth's TwoSum), s ∓ 2π is exact (Sterbenz: π < |s| ≤ 2π + tiny), and 2π
+/// is taken in two parts.  Pass the result through canonical_angle (−π → π).
+template <bool Degrees, class T>
+inline T wrapped_difference(T t, T a, T tl = T(0)) noexcept {
+  const T s = t - a;
+  const T bb = s - t;
+  const T err = ((t - (s - bb)) + ((T(0) - a) - bb)) + tl;
+  constexpr T half = half_turn<T, Degrees>();
+  constexpr T hi = Degrees ? T(360) : T(6.283185307179586232);  // fl(2π)
+  constexpr T lo = Degrees ? T(0) : T(2.4492935982947064e-16);  // 2π − fl(2π)
+  T r;
+  if (s > half) r = (s - hi) + (err - lo);
+  else if (s <= -half) r = (s + hi) + (err + lo);
+  else r = s + err;
+  return r > half ? half : r;  // (π, π + ulp]: −π to rounding, returned as π
+}
+
+/// Every Euler-angle answer of a rotation matrix, read off its entries (the
+/// matrix form of the inverse problem, Shuster & Markley, "General formula
+/// for extracting the Euler angles", J. Guidance, Control, and Dynamics
+/// 29(1), 2006, with atan2 for every angle; the half-angle pairs of
+/// Bernardes & Viollet 2022 become the 2×2 block sums below).  ang[0..2] is
+/// the canonical solution, ang[3..5] the second branch (when Both; radians),
+/// in the caller's order; locked tells whether the middle angle is at a lock
+/// (kLockEps), where both rows are members of the one-parameter family (row
+/// 0: the caller's third angle 0; row 1: the first angle 0).
+///
+/// In the frame (e_i, e_j, ε e_m), right-handed, the product is
+/// R_x(α) R_y(β) R_x(γ) (proper) or R_x(α) R_y(β) R_z(εγ) (Tait–Bryan), an
+/// entry R_ab picking up a factor ε for each index equal to m.  Then, writing
+/// g = γ (proper) or εγ (Tait–Bryan):
+///   proper:  cos β = R_ii,  sin β (sin g, cos g) = (R_ij, ε R_im),
+///            sin β (sin α, −cos α) = (R_ji, ε R_mi),
+///            (1 ± cos β) (sin, cos)(α ± g) = (ε (R_mj ∓ R_jm), R_jj ± R_mm);
+///   T–B:     sin β = ε R_im,  cos β (sin g, cos g) = (−R_ij, R_ii),
+///            cos β (sin α, cos α) = (−ε R_jm, R_mm),
+///            (1 + sin β) (sin, cos)(α + g) = (R_ji + ε R_mj, R_jj − ε R_mi),
+///            (1 − sin β) (sin, cos)(g − α) = (R_ji − ε R_mj, R_jj + ε R_mi).
+/// The middle angle is one atan2 of (sin β, cos β) with the one of size
+/// sin β (proper) or cos β (Tait–Bryan) the norm h of two entries: accurate
+/// to about an eps everywhere, the lock included.  The first and third angles
+/// come each from its own pair of size h (α from a column, γ from a row):
+/// away from the lock each is then a single rounding of the matrix entries
+/// it is read from, which for a matrix rounded entry by entry (the small
+/// entries small in absolute error) gives angles within about an ulp.  Near
+/// the lock (|sin β| > 1/2 for Tait–Bryan, |cos β| > 1/2 for proper; there
+/// ρ = 1 ± sin β or 1 ± cos β, the size of the block sum, is ≥ 3/2) the pairs of
+/// size h are as noisy as any error in the entries divided by h, but R depends
+/// on their noise only through the combination θ = α + σγ, which the block
+/// sum of size ρ gives to an eps: the third angle is taken as σ(θ − α) from
+/// the first one as it is stored (float32 included), so that whatever the
+/// split, α + σγ is θ to one rounding (absorb, don't zero), and the rounding
+/// of α itself is absorbed into γ.
+template <class S, bool Degrees, bool Both, class T>
+inline void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& locked) noexcept {
+  const int i = s.i, j = s.j, m = 3 - s.i - s.j;
+  const T e = T(s.parity);
+  const T Rii = R[4 * i], Rij = R[3 * i + j], Rim = R[3 * i + m];
+  const T Rji = R[3 * j + i], Rjj = R[4 * j], Rjm = R[3 * j + m];
+  const T Rmi = R[3 * m + i], Rmj = R[3 * m + j], Rmm = R[4 * m];
+  // (y, x) of α and of g = γ (proper) or εγ (Tait–Bryan), both of size h;
+  // (sin β, cos β) unnormalised; the block sum (ty, tx) of α + σγ.
+  T h, sb, cb, ya, xa, yg, xg, ty, tx, sigma, gsign, frac, beta_row, beta_col;
   if (s.proper) {
-    a = w; b = qi; c = qj; d = eps * qk;
-    n = T(1);
+    h = std::sqrt(Rij * Rij + Rim * Rim);
+    sb = h;
+    cb = Rii;
+    ya = Rji; xa = T(0) - e * Rmi;
+    yg = Rij; xg = e * Rim;
+    gsign = T(1);
+    const bool pos = Rii >= T(0);  // β ≤ π/2: α + γ; else α − γ
+    ty = pos ? e * (Rmj - Rjm) : e * (Rmj + Rjm);
+    tx = pos ? Rjj + Rmm : Rjj - Rmm;
+    sigma = pos ? T(1) : T(-1);
+    frac = std::fabs(Rii);
+    // At the lock, the β that best fits R for the member with γ = 0 (from row
+    // i: R_i(α) R_j(β) has row i of R_j(β)) and for the one with α = 0 (from
+    // column i), kept in range.
+    beta_row = atan2_in<Degrees>(std::fmax(e * Rim, T(0)), Rii);
+    beta_col = atan2_in<Degrees>(std::fmax(T(0) - e * Rmi, T(0)), Rii);
   } else {
-    a = w - qj; b = qi - eps * qk; c = w + qj; d = qi + eps * qk;
-    n = T(1.4142135623730950488016887242096981L);  // |(a, b, c, d)| = √2 |q|
+    h = std::sqrt(Rii * Rii + Rij * Rij);
+    sb = e * Rim;
+    cb = h;
+    ya = T(0) - e * Rjm; xa = Rmm;
+    yg = T(0) - Rij; xg = Rii;
+    gsign = e;
+    const bool pos = sb >= T(0);  // β ≥ 0: α + εγ; else α − εγ
+    ty = pos ? Rji + e * Rmj : e * Rmj - Rji;
+    tx = pos ? Rjj - e * Rmi : Rjj + e * Rmi;
+    sigma = pos ? e : T(0) - e;
+    frac = std::fabs(sb);
+    beta_row = atan2_in<Degrees>(sb, std::fmax(Rii, T(0)));
+    beta_col = atan2_in<Degrees>(sb, std::fmax(Rmm, T(0)));
   }
-  const T hab = std::hypot(a, b), hcd = std::hypot(c, d);  // √2·(cos, sin)(β'/2) for TB, β' = β + π/2
-  if (s.proper) {
-    beta = T(2) * atan2_in<Degrees>(hcd, hab);  // β ∈ [0, π]; doubling is exact
-  } else {
-    // sin β = (c² + d² − a² − b²)/2 = 2(w q_j + ε q_i q_k) without the
-    // cancellation, cos β = sin β' = |(a, b)| |(c, d)|: β ∈ [−π/2, π/2] to
-    // full relative accuracy near 0 and to an eps near ±π/2.
-    beta = atan2_in<Degrees>(T(2) * (w * qj + eps * (qi * qk)), hab * hcd);
-  }
-  const T lock = T(kLockEps) * T(std::numeric_limits<S>::epsilon()) * n;
-  const bool lock0 = hcd <= lock, lock_pi = hab <= lock;  // β' ≈ 0 or β' ≈ π
-  locked = lock0 || lock_pi;
-  T alpha, gp;  // α and γ' (γ' = γ for proper sequences, −εγ for Tait–Bryan)
-  T sigma = T(1);  // at a lock only α + σγ is determined
+  const T beta = atan2_in<Degrees>(sb, cb) + T(0);
+  locked = h <= T(kLockEps) * T(std::numeric_limits<S>::epsilon());
   if (locked) {
-    // The determined combination goes to α (γ' = 0): at β' ≈ 0, α + γ' =
-    // arg((a + ib)²); at β' ≈ π, α − γ' = arg((c + id)²).  Each is read off the
-    // pair of unit size, so it is accurate; the other pair is rounding noise.
-    alpha = lock0 ? atan2_in<Degrees>(T(2) * a * b, (a - b) * (a + b))
-                  : atan2_in<Degrees>(T(2) * c * d, (c - d) * (c + d));
-    gp = T(0);
-    const T sgp = lock0 ? T(1) : T(-1);  // α + sgp·γ' is determined
-    sigma = s.proper ? sgp : -eps * sgp;
-  } else {
-    // θ± = arg(a + ib) ± arg(c + id), each as one atan2 of a complex product:
-    // already in (−π, π], no wrap to round.  Near (not at) a lock the small
-    // pair's direction is noisy, but R depends on it only through the small
-    // pair itself, so the rebuilt R stays within rounding.
-    alpha = atan2_in<Degrees>(a * d + b * c, a * c - b * d);
-    gp = atan2_in<Degrees>(b * c - a * d, a * c + b * d);
-  }
-  T gamma = s.proper ? gp : -eps * gp;
-  if (locked) {
-    // The caller's (u1, u3): u1 + σ u3 = cu is determined.  Row 0: (cu, β, 0),
-    // row 1: (0, β, σ cu).
-    const T cu = s.extrinsic ? sigma * alpha : alpha;
+    // Only θ = α + σγ is determined.  Row 0: the member with the caller's
+    // third angle 0, row 1: with the first angle 0 (intrinsic γ = 0 is the
+    // caller's third for an intrinsic sequence, the first for an extrinsic one).
+    const T th = atan2_in<Degrees>(ty, tx);
+    const T cu = s.extrinsic ? sigma * th : th;
     ang[0] = canonical_angle<S, Degrees>(cu);
-    ang[1] = beta + T(0);
+    ang[1] = canonical_angle<S, Degrees>(s.extrinsic ? beta_col : beta_row);
     ang[2] = T(0);
     ang[3] = T(0);
-    ang[4] = beta + T(0);
+    ang[4] = canonical_angle<S, Degrees>(s.extrinsic ? beta_row : beta_col);
     ang[5] = canonical_angle<S, Degrees>(sigma * cu);
     return;
   }
-  alpha = canonical_angle<S, Degrees>(alpha);
-  gamma = canonical_angle<S, Degrees>(gamma);
-  const T u1 = s.extrinsic ? gamma : alpha, u3 = s.extrinsic ? alpha : gamma;
-  ang[0] = u1;
-  ang[1] = beta + T(0);
-  ang[2] = u3;
-  if constexpr (!Degrees) {
-    // The second branch: (α + π, π − β, γ + π) for Tait–Bryan, (α + π, −β,
-    // γ + π) for proper sequences, wrapped into (−π, π].
-    ang[3] = canonical_angle<S, false>(add_half_turn(u1));
-    ang[5] = canonical_angle<S, false>(add_half_turn(u3));
-    if (s.proper) {
-      ang[4] = T(0) - beta;
+  const bool near = frac > T(0.5);
+  // α as it will be stored (S), so that near the lock γ absorbs its rounding.
+  const T alpha_t = canonical_angle<S, Degrees>(atan2_in<Degrees>(ya, xa));
+  const T alpha = static_cast<S>(alpha_t);
+  T gamma = near ? sigma * wrapped_difference<Degrees>(atan2_in<Degrees>(ty, tx), alpha)
+                 : gsign * atan2_in<Degrees>(yg, xg);
+  gamma = static_cast<S>(canonical_angle<S, Degrees>(gamma));
+  ang[0] = s.extrinsic ? gamma : alpha;
+  ang[1] = beta;
+  ang[2] = s.extrinsic ? alpha : gamma;
+  if constexpr (Both) {
+    // The second branch (α + π, −β, γ + π) (proper) or (α + π, π − β, γ + π),
+    // wrapped into (−π, π].  Near the lock γ + π absorbs the rounding of
+    // α + π: α2 + σγ2 = α + σγ exactly (mod 2π) before γ2 is rounded.
+    T alpha2, gamma2;
+    if (near) {
+      alpha2 = static_cast<S>(canonical_angle<S, false>(add_half_turn(alpha_t)));  // one rounding to S
+      const T sg = sigma * gamma, ch = alpha + sg, bb = ch - alpha;
+      const T cl = (alpha - (ch - bb)) + (sg - bb);  // α + σγ = ch + cl exactly
+      gamma2 = sigma * wrapped_difference<false>(ch, alpha2, cl);
     } else {
-      const T m = add_half_turn(beta);  // β − π or β + π; π − β = −(β − π)
-      ang[4] = canonical_angle<S, false>(T(0) - m);
+      // Away from the lock each angle of the second branch is read off its
+      // pair negated, a single rounding as in the first branch.
+      alpha2 = canonical_angle<S, false>(std::atan2(T(0) - ya, T(0) - xa));
+      gamma2 = gsign * std::atan2(T(0) - yg, T(0) - xg);
     }
+    ang[3 + (s.extrinsic ? 2 : 0)] = alpha2;
+    ang[3 + (s.extrinsic ? 0 : 2)] = canonical_angle<S, false>(gamma2);
+    ang[4] = s.proper ? T(0) - beta : canonical_angle<S, false>(std::atan2(sb, T(0) - cb));
   } else {
     ang[3] = ang[4] = ang[5] = T(0);
   }
 }
 
-/// Canonical Euler angles of a quaternion (any finite non-zero norm, either sign).
+namespace euler_detail {
+
+// Error-free transformations in double, FMA-free (the build contracts
+// nothing): Knuth's TwoSum, and Dekker's product with Veltkamp's split
+// (T. J. Dekker, "A floating-point technique for extending the available
+// precision", Numer. Math. 18, 224–242, 1971), for operands of unit scale.
+struct DD {
+  double hi, lo;
+};
+inline DD two_sum(double a, double b) noexcept {
+  const double s = a + b, bb = s - a;
+  return {s, (a - (s - bb)) + (b - bb)};
+}
+inline DD two_prod(double a, double b) noexcept {
+  constexpr double split = 134217729.0;  // 2^27 + 1
+  const double p = a * b;
+  const double ta = split * a, ah = ta - (ta - a), al = a - ah;
+  const double tb = split * b, bh = tb - (tb - b), bl = b - bh;
+  return {p, ((ah * bh - p) + ah * bl + al * bh) + al * bl};
+}
+inline DD dd_add(DD a, DD b) noexcept {
+  const DD s = two_sum(a.hi, b.hi);
+  const double lo = s.lo + (a.lo + b.lo), hi = s.hi + lo;
+  return {hi, lo - (hi - s.hi)};
+}
+inline DD dd_sub(DD a, DD b) noexcept { return dd_add(a, DD{-b.hi, -b.lo}); }
+/// a / b rounded to double (within about half an ulp): one Newton correction.
+inline double dd_div(DD a, DD b) noexcept {
+  const double q1 = a.hi / b.hi;
+  const DD p = two_prod(q1, b.hi);
+  const double r = (((a.hi - p.hi) - p.lo) + a.lo) - q1 * b.lo;
+  return q1 + r / b.hi;
+}
+
+}  // namespace euler_detail
+
+/// R(q/|q|) for a finite non-zero q, each entry within about half an ulp of
+/// the exact one: the homogeneous form (R_00 = (w² + x² − y² − z²)/|q|²,
+/// R_01 = 2(xy − wz)/|q|², ...; orthogonal for any q) in double-double, on q
+/// at unit scale (scaled_norm2: an exact power-of-two scaling).  It gives
+/// the inverse problem a matrix as good as a correctly rounded rotation;
+/// matrix_from_quat, single double, is within about 3 eps and not
+/// orthogonal to better than that.  False for non-finite or zero q.
+inline bool matrix_from_quat_exact(const double q_in[4], double R[9]) noexcept {
+  using namespace euler_detail;
+  if (!all_finite(q_in, 4)) return false;
+  double q[4], scale;
+  if (!(scaled_norm2(q_in, 4, q, scale) > 0.0)) return false;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const DD ww = two_prod(w, w), xx = two_prod(x, x), yy = two_prod(y, y), zz = two_prod(z, z);
+  const DD n2 = dd_add(dd_add(ww, xx), dd_add(yy, zz)), h2 = {0.5 * n2.hi, 0.5 * n2.lo};  // |q|², |q|²/2
+  const DD wx = two_prod(w, x), wy = two_prod(w, y), wz = two_prod(w, z);
+  const DD xy = two_prod(x, y), xz = two_prod(x, z), yz = two_prod(y, z);
+  const DD wpx = dd_add(ww, xx), wmx = dd_sub(ww, xx), ypz = dd_add(yy, zz), ymz = dd_sub(yy, zz);
+  R[0] = dd_div(dd_sub(wpx, ypz), n2);
+  R[4] = dd_div(dd_add(wmx, ymz), n2);
+  R[8] = dd_div(dd_sub(wmx, ymz), n2);
+  R[1] = dd_div(dd_sub(xy, wz), h2);
+  R[3] = dd_div(dd_add(xy, wz), h2);
+  R[2] = dd_div(dd_add(xz, wy), h2);
+  R[6] = dd_div(dd_sub(xz, wy), h2);
+  R[5] = dd_div(dd_sub(yz, wx), h2);
+  R[7] = dd_div(dd_add(yz, wx), h2);
+  return true;
+}
+
+/// Canonical Euler angles of a quaternion (any finite non-zero norm, either
+/// sign): those of its matrix, formed to about half an ulp
+/// (matrix_from_quat_exact), so that the answer is euler_from_matrix's of the
+/// correctly rounded matrix of q.
 template <class S, bool Degrees, class T>
-inline bool euler_from_quat(const T q_in[4], T code, T out[3]) noexcept {
+inline bool euler_from_quat(const T q[4], T code, T out[3]) noexcept {
   EulerSeq s;
-  T q[4];
-  if (!decode_euler_seq(code, s) || !quat_normalize(q_in, q)) return false;
+  T R[9];
+  if (!decode_euler_seq(code, s) || !matrix_from_quat_exact(q, R)) return false;
   T ang[6];
   bool locked;
-  euler_of_unit_quat<S, Degrees>(q, s, ang, locked);
+  euler_of_matrix<S, Degrees, false>(R, s, ang, locked);
   for (int n = 0; n < 3; ++n) out[n] = ang[n];
   return true;
 }
@@ -257,11 +391,10 @@ inline bool euler_from_quat(const T q_in[4], T code, T out[3]) noexcept {
 template <class S, bool Degrees, class T>
 inline bool euler_from_matrix(const T R[9], T code, T tol, T out[3]) noexcept {
   EulerSeq s;
-  T q[4];
-  if (!decode_euler_seq(code, s) || !quat_from_matrix(R, tol, q)) return false;
+  if (!decode_euler_seq(code, s) || !is_rotation(R, tol)) return false;
   T ang[6];
   bool locked;
-  euler_of_unit_quat<S, Degrees>(q, s, ang, locked);
+  euler_of_matrix<S, Degrees, false>(R, s, ang, locked);
   for (int n = 0; n < 3; ++n) out[n] = ang[n];
   return true;
 }
@@ -270,10 +403,9 @@ inline bool euler_from_matrix(const T R[9], T code, T tol, T out[3]) noexcept {
 template <class S, class T>
 inline bool euler_solutions(const T R[9], T code, T tol, T ang[6], T& status) noexcept {
   EulerSeq s;
-  T q[4];
-  if (!decode_euler_seq(code, s) || !quat_from_matrix(R, tol, q)) return false;
+  if (!decode_euler_seq(code, s) || !is_rotation(R, tol)) return false;
   bool locked;
-  euler_of_unit_quat<S, false>(q, s, ang, locked);
+  euler_of_matrix<S, false, true>(R, s, ang, locked);
   status = status_code<T>(locked ? Status::gimbal_lock : Status::regular);
   return true;
 }

@@ -1,21 +1,24 @@
 """Euler angles on the Array API: the same functions, arguments and maths as
-``_kernels/euler.hpp`` (Bernardes & Viollet's method on Shepperd's
-quaternion, every angle one atan2).  The sequence code is a Python number
-(one sequence per call), decoded here once; branches of the kernels become
-``where`` selections."""
+``_kernels/euler.hpp`` (the angles read off the matrix entries, Shuster &
+Markley's form with atan2 everywhere, the determined combination near the
+lock from the 2×2 block sums; a quaternion through its matrix formed in
+double-double).  The sequence code is a Python number (one sequence per
+call), decoded here once; branches of the kernels become ``where``
+selections.  Computed in the input's dtype (the kernels compute float32 in
+double)."""
 
 from __future__ import annotations
 
 import math
 
-from ._common import all_finite, common, nan_where
+from ._common import all_finite, common, nan_where, scaled_norm2
 from .coordinates import _atan2_deg
-from .matrices import _stack_matrix, sincos_deg
-from .quaternions import canonicalize, hamilton, quat_from_matrix, quat_normalize
+from .matrices import _stack_matrix, is_rotation, sincos_deg
+from .quaternions import canonicalize, hamilton
 
 _REGULAR, _GIMBAL_LOCK = 0, 3
 _LOCK_EPS = 1.0  # as kLockEps in euler.hpp
-_SQRT2 = math.sqrt(2.0)
+_TWO_PI_LO = 2.4492935982947064e-16  # 2π − fl(2π)
 
 
 def _decode(code):
@@ -93,74 +96,159 @@ def _add_half_turn(xp, x):
     return xp.where(x > 0, (x - math.pi) - 1.2246467991473532e-16, (x + math.pi) + 1.2246467991473532e-16)
 
 
-def _euler_of_unit_quat(xp, q, seq, degrees):
-    """(first branch (..., 3), second branch (..., 3), locked (...)), as
-    euler_of_unit_quat in euler.hpp."""
-    i, j, k, proper, extrinsic, eps = seq
-    m = 3 - i - j if proper else k
-    w, qi, qj, qk = q[..., 0], q[..., 1 + i], q[..., 1 + j], q[..., 1 + m]
+def _two_sum(a, b):
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _wrapped_difference(xp, t, a, degrees, tl=0.0):
+    """(t + tl) − a wrapped into [−π, π], rounded once (wrapped_difference in euler.hpp)."""
+    s, err = _two_sum(t, 0.0 - a)
+    err = err + tl
+    half = 180.0 if degrees else math.pi
+    hi, lo = (360.0, 0.0) if degrees else (2 * math.pi, _TWO_PI_LO)
+    r = xp.where(s > half, (s - hi) + (err - lo), xp.where(s <= -half, (s + hi) + (err + lo), s + err))
+    return xp.where(r > half, xp.full_like(r, half), r)
+
+
+def _euler_of_matrix(xp, R, seq, degrees):
+    """(first branch (..., 3), second branch (..., 3) or None in degrees,
+    locked (...)), as euler_of_matrix in euler.hpp."""
+    i, j, _, proper, extrinsic, e = seq
+    m = 3 - i - j
+    eps = float(xp.finfo(R.dtype).eps)
+
+    def E(r, c):
+        return R[..., r, c]
+
+    Rii, Rij, Rim, Rji, Rjj, Rjm, Rmi, Rmj, Rmm = (E(i, i), E(i, j), E(i, m), E(j, i), E(j, j), E(j, m), E(m, i), E(m, j), E(m, m))  # fmt: skip
+    zero = xp.zeros_like(Rii)
     if proper:
-        a, b, c, d, n = w, qi, qj, eps * qk, 1.0
+        h = xp.sqrt(Rij * Rij + Rim * Rim)
+        sb, cb = h, Rii
+        ya, xa, yg, xg, gsign = Rji, 0.0 - e * Rmi, Rij, e * Rim, 1.0
+        pos = Rii >= 0
+        ty = xp.where(pos, e * (Rmj - Rjm), e * (Rmj + Rjm))
+        tx = xp.where(pos, Rjj + Rmm, Rjj - Rmm)
+        sigma = xp.where(pos, 1.0 + zero, -1.0 + zero)
+        frac = xp.abs(Rii)
+        beta_row = _atan2(xp, xp.maximum(e * Rim, zero), Rii, degrees)
+        beta_col = _atan2(xp, xp.maximum(0.0 - e * Rmi, zero), Rii, degrees)
     else:
-        a, b, c, d, n = w - qj, qi - eps * qk, w + qj, qi + eps * qk, _SQRT2
-    hab = xp.sqrt(a * a + b * b)
-    hcd = xp.sqrt(c * c + d * d)
-    if proper:
-        beta = 2.0 * _atan2(xp, hcd, hab, degrees)
-    else:
-        beta = _atan2(xp, 2.0 * (w * qj + eps * (qi * qk)), hab * hcd, degrees)
-    lock = _LOCK_EPS * float(xp.finfo(q.dtype).eps) * n
-    lock0, lock_pi = hcd <= lock, hab <= lock
-    locked = lock0 | lock_pi
-    alpha_lock = xp.where(lock0, _atan2(xp, 2.0 * a * b, (a - b) * (a + b), degrees),
-                          _atan2(xp, 2.0 * c * d, (c - d) * (c + d), degrees))  # fmt: skip
-    sgp = xp.where(lock0, xp.ones_like(a), -xp.ones_like(a))
-    sigma = sgp if proper else -eps * sgp
-    alpha = _atan2(xp, a * d + b * c, a * c - b * d, degrees)
-    gp = _atan2(xp, b * c - a * d, a * c + b * d, degrees)
-    gamma = gp if proper else -eps * gp
-    alpha, gamma = _canonical_angle(xp, alpha, degrees), _canonical_angle(xp, gamma, degrees)
+        h = xp.sqrt(Rii * Rii + Rij * Rij)
+        sb, cb = e * Rim, h
+        ya, xa, yg, xg, gsign = 0.0 - e * Rjm, Rmm, 0.0 - Rij, Rii, e
+        pos = sb >= 0
+        ty = xp.where(pos, Rji + e * Rmj, e * Rmj - Rji)
+        tx = xp.where(pos, Rjj - e * Rmi, Rjj + e * Rmi)
+        sigma = xp.where(pos, e + zero, -e + zero)
+        frac = xp.abs(sb)
+        beta_row = _atan2(xp, sb, xp.maximum(Rii, zero), degrees)
+        beta_col = _atan2(xp, sb, xp.maximum(Rmm, zero), degrees)
+    beta = _atan2(xp, sb, cb, degrees) + 0.0
+    locked = h <= _LOCK_EPS * eps
+    near = frac > 0.5
+    th = _atan2(xp, ty, tx, degrees)
+    alpha = _canonical_angle(xp, _atan2(xp, ya, xa, degrees), degrees)
+    gamma = xp.where(near, sigma * _wrapped_difference(xp, th, alpha, degrees), gsign * _atan2(xp, yg, xg, degrees))
+    gamma = _canonical_angle(xp, gamma, degrees)
+    # At the lock: row 0 the member with the caller's third angle 0, row 1 with the first 0.
+    cu = _canonical_angle(xp, sigma * th if extrinsic else th, degrees)
+    cu3 = _canonical_angle(xp, sigma * cu, degrees)
+    b_first = _canonical_angle(xp, beta_col if extrinsic else beta_row, degrees)
+    b_second = _canonical_angle(xp, beta_row if extrinsic else beta_col, degrees)
     u1, u3 = (gamma, alpha) if extrinsic else (alpha, gamma)
-    beta = beta + 0.0
-    cu = _canonical_angle(xp, sigma * alpha_lock if extrinsic else alpha_lock, degrees)
-    zero = xp.zeros_like(beta)
-    first = xp.stack([xp.where(locked, cu, u1), beta, xp.where(locked, zero, u3)], axis=-1)
+    first = xp.stack([xp.where(locked, cu, u1), xp.where(locked, b_first, beta), xp.where(locked, zero, u3)], axis=-1)
     if degrees:
         return first, None, locked
-    b2 = 0.0 - beta if proper else _canonical_angle(xp, 0.0 - _add_half_turn(xp, beta), False)
-    second = xp.stack(
-        [
-            xp.where(locked, zero, _canonical_angle(xp, _add_half_turn(xp, u1), False)),
-            xp.where(locked, beta, b2),
-            xp.where(locked, _canonical_angle(xp, sigma * cu, False), _canonical_angle(xp, _add_half_turn(xp, u3), False)),
-        ],
-        axis=-1,
-    )
+    alpha2_near = _canonical_angle(xp, _add_half_turn(xp, alpha), False)
+    ch, cl = _two_sum(alpha, sigma * gamma)
+    gamma2_near = sigma * _wrapped_difference(xp, ch, alpha2_near, False, cl)
+    alpha2 = xp.where(near, alpha2_near, _canonical_angle(xp, xp.atan2(0.0 - ya, 0.0 - xa), False))
+    gamma2 = _canonical_angle(xp, xp.where(near, gamma2_near, gsign * xp.atan2(0.0 - yg, 0.0 - xg)), False)
+    beta2 = 0.0 - beta if proper else _canonical_angle(xp, xp.atan2(sb, 0.0 - cb), False)
+    v1, v3 = (gamma2, alpha2) if extrinsic else (alpha2, gamma2)
+    second = xp.stack([xp.where(locked, zero, v1), xp.where(locked, b_second, beta2), xp.where(locked, cu3, v3)], axis=-1)
     return first, second, locked
+
+
+def _split(xp, a, c):
+    """Veltkamp's split of a into (high, low) halves, c = 2^⌈p/2⌉ + 1."""
+    t = c * a
+    hi = t - (t - a)
+    return hi, a - hi
+
+
+def _two_prod(xp, a, b, c):
+    p = a * b
+    ah, al = _split(xp, a, c)
+    bh, bl = _split(xp, b, c)
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def _dd_add(a, b):
+    s, e = _two_sum(a[0], b[0])
+    lo = e + (a[1] + b[1])
+    hi = s + lo
+    return hi, lo - (hi - s)
+
+
+def _dd_sub(a, b):
+    return _dd_add(a, (-b[0], -b[1]))
+
+
+def _dd_div(xp, a, b, c):
+    q1 = a[0] / b[0]
+    p, pe = _two_prod(xp, q1, b[0], c)
+    r = (((a[0] - p) - pe) + a[1]) - q1 * b[1]
+    return q1 + r / b[0]
+
+
+def _matrix_from_quat_exact(xp, q):
+    """R(q/|q|) in double-double (matrix_from_quat_exact in euler.hpp), for
+    finite non-zero q (others give garbage, masked by the caller)."""
+    qs, _, _ = scaled_norm2(xp, q)
+    c = 134217729.0 if q.dtype == xp.float64 else 4097.0  # 2^27 + 1, 2^12 + 1
+    w, x, y, z = qs[..., 0], qs[..., 1], qs[..., 2], qs[..., 3]
+    ww, xx, yy, zz = (_two_prod(xp, v, v, c) for v in (w, x, y, z))
+    n2 = _dd_add(_dd_add(ww, xx), _dd_add(yy, zz))
+    n2 = (xp.where(n2[0] > 0, n2[0], xp.ones_like(n2[0])), n2[1])
+    h2 = (0.5 * n2[0], 0.5 * n2[1])
+    wx, wy, wz = _two_prod(xp, w, x, c), _two_prod(xp, w, y, c), _two_prod(xp, w, z, c)
+    xy, xz, yz = _two_prod(xp, x, y, c), _two_prod(xp, x, z, c), _two_prod(xp, y, z, c)
+    wpx, wmx, ypz, ymz = _dd_add(ww, xx), _dd_sub(ww, xx), _dd_add(yy, zz), _dd_sub(yy, zz)
+    rows = [
+        _dd_div(xp, _dd_sub(wpx, ypz), n2, c), _dd_div(xp, _dd_sub(xy, wz), h2, c), _dd_div(xp, _dd_add(xz, wy), h2, c),
+        _dd_div(xp, _dd_add(xy, wz), h2, c), _dd_div(xp, _dd_add(wmx, ymz), n2, c), _dd_div(xp, _dd_sub(yz, wx), h2, c),
+        _dd_div(xp, _dd_sub(xz, wy), h2, c), _dd_div(xp, _dd_add(yz, wx), h2, c), _dd_div(xp, _dd_sub(wmx, ymz), n2, c),
+    ]  # fmt: skip
+    return _stack_matrix(xp, rows)
+
+
+_SEQ0 = (0, 1, 2, False, False, 1)
 
 
 def _from_quat(q, code, degrees):
     xp, (q,) = common(q)
     seq = _decode(code)
-    u = quat_normalize(q)
-    ok = xp.isfinite(u[..., 0]) & (seq is not None)
-    u = xp.where(ok[..., None], u, xp.zeros_like(u) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=u.dtype))
-    first, _, _ = _euler_of_unit_quat(xp, u, seq or (0, 1, 2, False, False, 1), degrees)
+    ok = all_finite(xp, q, 1) & xp.any(q != 0, axis=-1) & (seq is not None)
+    q = xp.where(ok[..., None], q, xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype))
+    first, _, _ = _euler_of_matrix(xp, _matrix_from_quat_exact(xp, q), seq or _SEQ0, degrees)
     return nan_where(xp, ok, first, 1)
 
 
 def _of_matrix(R, code, tol):
     xp, (R,) = common(R)
     seq = _decode(code)
-    q = quat_from_matrix(R, tol)
-    ok = xp.isfinite(q[..., 0]) & (seq is not None)
-    q = xp.where(ok[..., None], q, xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype))
-    return xp, q, ok, seq or (0, 1, 2, False, False, 1)
+    ok = is_rotation(R, tol) & (seq is not None)
+    R = xp.where(ok[..., None, None], R, xp.eye(3, dtype=R.dtype))
+    return xp, R, ok, seq or _SEQ0
 
 
 def _from_matrix(R, code, tol, degrees):
-    xp, q, ok, seq = _of_matrix(R, code, tol)
-    first, _, _ = _euler_of_unit_quat(xp, q, seq, degrees)
+    xp, R, ok, seq = _of_matrix(R, code, tol)
+    first, _, _ = _euler_of_matrix(xp, R, seq, degrees)
     return nan_where(xp, ok, first, 1)
 
 
@@ -197,8 +285,8 @@ def euler_from_quat_deg(q, code):
 
 
 def euler_solutions(R, code, tol):
-    xp, q, ok, seq = _of_matrix(R, code, tol)
-    first, second, locked = _euler_of_unit_quat(xp, q, seq, False)
+    xp, R, ok, seq = _of_matrix(R, code, tol)
+    first, second, locked = _euler_of_matrix(xp, R, seq, False)
     angles = xp.stack([first, second], axis=-2)
     zero = xp.zeros(locked.shape, dtype=xp.int8)
     status = xp.where(ok & locked, zero + _GIMBAL_LOCK, zero + _REGULAR)
