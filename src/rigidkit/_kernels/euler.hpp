@@ -222,7 +222,7 @@ inline void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& loc
   const T Rmi = R[3 * m + i], Rmj = R[3 * m + j], Rmm = R[4 * m];
   // (y, x) of α and of g = γ (proper) or εγ (Tait–Bryan), both of size h;
   // (sin β, cos β) unnormalised; the block sum (ty, tx) of α + σγ.
-  T h, sb, cb, ya, xa, yg, xg, ty, tx, sigma, gsign, frac, beta_row, beta_col;
+  T h, sb, cb, ya, xa, yg, xg, ty, tx, sigma, gsign, frac, row_y, row_x, col_y, col_x;
   if (s.proper) {
     h = std::sqrt(Rij * Rij + Rim * Rim);
     sb = h;
@@ -235,11 +235,11 @@ inline void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& loc
     tx = pos ? Rjj + Rmm : Rjj - Rmm;
     sigma = pos ? T(1) : T(-1);
     frac = std::fabs(Rii);
-    // At the lock, the β that best fits R for the member with γ = 0 (from row
-    // i: R_i(α) R_j(β) has row i of R_j(β)) and for the one with α = 0 (from
-    // column i), kept in range.
-    beta_row = atan2_in<Degrees>(std::fmax(e * Rim, T(0)), Rii);
-    beta_col = atan2_in<Degrees>(std::fmax(T(0) - e * Rmi, T(0)), Rii);
+    // At the lock, (sin β, cos β) of the β that best fits R for the member
+    // with γ = 0 (from row i: R_i(α) R_j(β) has row i of R_j(β)) and for the
+    // one with α = 0 (from column i), kept in range.
+    row_y = std::fmax(e * Rim, T(0)); row_x = Rii;
+    col_y = std::fmax(T(0) - e * Rmi, T(0)); col_x = Rii;
   } else {
     h = std::sqrt(Rii * Rii + Rij * Rij);
     sb = e * Rim;
@@ -252,8 +252,8 @@ inline void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& loc
     tx = pos ? Rjj - e * Rmi : Rjj + e * Rmi;
     sigma = pos ? e : T(0) - e;
     frac = std::fabs(sb);
-    beta_row = atan2_in<Degrees>(sb, std::fmax(Rii, T(0)));
-    beta_col = atan2_in<Degrees>(sb, std::fmax(Rmm, T(0)));
+    row_y = sb; row_x = std::fmax(Rii, T(0));  // (row i, column m)
+    col_y = sb; col_x = std::fmax(Rmm, T(0));
   }
   const T beta = atan2_in<Degrees>(sb, cb) + T(0);
   locked = h <= T(kLockEps) * T(std::numeric_limits<S>::epsilon());
@@ -263,6 +263,7 @@ inline void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& loc
     // caller's third for an intrinsic sequence, the first for an extrinsic one).
     const T th = atan2_in<Degrees>(ty, tx);
     const T cu = s.extrinsic ? sigma * th : th;
+    const T beta_row = atan2_in<Degrees>(row_y, row_x), beta_col = atan2_in<Degrees>(col_y, col_x);
     ang[0] = canonical_angle<S, Degrees>(cu);
     ang[1] = canonical_angle<S, Degrees>(s.extrinsic ? beta_col : beta_row);
     ang[2] = T(0);
