@@ -161,16 +161,22 @@ def euler_from_matrix(R_AB, seq, /, *, degrees=False, tol=None):
 
     Signature: (3,3),(),()->(3)
 
-    One method for all 24 conventions: Bernardes & Viollet (PLoS ONE 2022) on
-    the quaternion of Shepperd's method, every angle one atan2.  The middle
-    angle is in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper Euler), the first
-    and third in (−π, π].  Of the two branches (see :func:`euler_solutions`)
-    this is the one with the middle angle in that range.  Near gimbal lock
-    the first and third angles are still the ones that rebuild R; at the lock
-    (the middle angle within about 2 eps of ±π/2, or of 0 or π for proper
-    Euler sequences) the third angle is 0 and the first carries the
-    determined combination, as in :func:`euler_solutions`.  No warning is
-    ever emitted: :func:`euler_solutions` reports the lock per element.
+    One method for all 24 conventions, every angle one atan2 of matrix
+    entries (Shuster & Markley's matrix form; near gimbal lock the determined
+    combination of the first and third angles from 2×2 block sums, the matrix
+    form of Bernardes & Viollet's half-angle pairs, PLoS ONE 2022).  The
+    middle angle is in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper Euler), the
+    first and third in (−π, π].  Of the two branches (see
+    :func:`euler_solutions`) this is the one with the middle angle in that
+    range.  The angles rebuild R (:func:`matrix_from_euler`) to within 4 eps
+    for a matrix rounded from an exact rotation, in every regime: near gimbal
+    lock, where the split between the first and third angles is ill
+    conditioned, the third is taken as the determined combination minus the
+    first, so any error of the split cancels in R.  At the lock (the middle
+    angle within about an eps of ±π/2, or of 0 or π for proper Euler
+    sequences) the third angle is 0 and the first carries the determined
+    combination, as in :func:`euler_solutions`.  No warning is ever emitted:
+    :func:`euler_solutions` reports the lock per element.
 
     Parameters
     ----------
@@ -208,8 +214,9 @@ def euler_from_matrix(R_AB, seq, /, *, degrees=False, tol=None):
 
 def euler_from_quat(q_AB, seq, /, *, degrees=False):
     """Canonical Euler angles of a quaternion (w, x, y, z), any finite non-zero
-    norm and either sign; the same answer as :func:`euler_from_matrix` of its
-    matrix.
+    norm and either sign: :func:`euler_from_matrix` of its matrix, formed in
+    double-double (as good as the exact R(q) rounded entry by entry, where
+    :func:`matrix_from_quat` is within a few eps).
 
     Signature: (4),()->(3)
 
@@ -258,10 +265,11 @@ def euler_solutions(R_AB, seq, /, *, tol=None):
       the cyclic sequences (xyz, yzx, zxy) and −1 for the others; e.g. for
       "ZYX" at β = +π/2 only α − γ is determined.  Row 0 is the member with
       u3 = 0, row 1 the member with u1 = 0; both rebuild R.
-      Declared when the middle angle is within about 2 eps of the dtype of
-      the lock (sin of half the distance ≤ eps), where the split of u1 and u3
-      is not determined to working precision; closer to the lock than that a
-      rounded matrix cannot tell β from the lock.
+      Declared when the middle angle is within about an eps of the dtype of
+      the lock (sin of the distance ≤ eps), where the split of u1 and u3 is
+      not determined to working precision; closer to the lock than that a
+      rounded matrix cannot tell β from the lock.  Each row's β is the one
+      that best fits R for its member (they may differ by an eps).
 
     Parameters
     ----------
