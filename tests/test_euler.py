@@ -244,7 +244,7 @@ def test_gimbal_lock_family(seq):
 
 def test_lock_threshold_scales_with_dtype():
     # 10⁻⁵ from the lock is 80 float32 eps: regular in both dtypes; 10⁻⁸ is
-    # within float32's 2 eps, a lock there only.
+    # 0.08 float32 eps (within its 1 eps threshold), a lock there only.
     for d, want32 in [(1e-5, Status.REGULAR), (1e-8, Status.GIMBAL_LOCK)]:
         R = rk.matrix_from_euler([0.4, HP - d, -0.3], "ZYX")
         assert rk.euler_solutions(R, "ZYX").status == Status.REGULAR
