@@ -332,23 +332,18 @@ inline DD dd_add(DD a, DD b) noexcept {
   return {hi, lo - (hi - s.hi)};
 }
 inline DD dd_sub(DD a, DD b) noexcept { return dd_add(a, DD{-b.hi, -b.lo}); }
-/// a / b rounded to double (within about half an ulp): one Newton correction.
-inline double dd_div(DD a, DD b) noexcept {
-  const double q1 = a.hi / b.hi;
-  const DD p = two_prod(q1, b.hi);
-  const double r = (((a.hi - p.hi) - p.lo) + a.lo) - q1 * b.lo;
-  return q1 + r / b.hi;
-}
-
 }  // namespace euler_detail
 
 /// R(q/|q|) for a finite non-zero q, each entry within about half an ulp of
 /// the exact one: the homogeneous form (R_00 = (w² + x² − y² − z²)/|q|²,
 /// R_01 = 2(xy − wz)/|q|², ...; orthogonal for any q) in double-double, on q
-/// at unit scale (scaled_norm2: an exact power-of-two scaling).  It gives
-/// the inverse problem a matrix as good as a correctly rounded rotation;
-/// matrix_from_quat, single double, is within about 3 eps and not
-/// orthogonal to better than that.  False for non-finite or zero q.
+/// at unit scale (scaled_norm2: an exact power-of-two scaling, so still
+/// exactly along q).  The division by |q|² = n is a product with r = fl(1/n)
+/// and its correction: 1/n = r (1 + e + e² + ...), e = 1 − n r ≈ eps exactly
+/// (TwoProd), to within e² ≈ 2⁻¹⁰⁴.  It gives the inverse problem a matrix as
+/// good as a correctly rounded rotation; matrix_from_quat, single double, is
+/// within about 3 eps and not orthogonal to better than that.  False for
+/// non-finite or zero q.
 inline bool matrix_from_quat_exact(const double q_in[4], double R[9]) noexcept {
   using namespace euler_detail;
   if (!all_finite(q_in, 4)) return false;
@@ -356,19 +351,27 @@ inline bool matrix_from_quat_exact(const double q_in[4], double R[9]) noexcept {
   if (!(scaled_norm2(q_in, 4, q, scale) > 0.0)) return false;
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   const DD ww = two_prod(w, w), xx = two_prod(x, x), yy = two_prod(y, y), zz = two_prod(z, z);
-  const DD n2 = dd_add(dd_add(ww, xx), dd_add(yy, zz)), h2 = {0.5 * n2.hi, 0.5 * n2.lo};  // |q|², |q|²/2
+  const DD wpx = dd_add(ww, xx), wmx = dd_sub(ww, xx), ypz = dd_add(yy, zz), ymz = dd_sub(yy, zz);
+  const DD n = dd_add(wpx, ypz);
+  const double r = 1.0 / n.hi;
+  const DD nr = two_prod(n.hi, r);
+  const double e = ((1.0 - nr.hi) - nr.lo) - n.lo * r;  // 1 − n r (1 − nr.hi exact: Sterbenz)
+  // f N / n rounded once, for N a double-double and f ∈ {1, 2}.
+  const auto entry = [r, e](DD num, double f) {
+    const DD p = two_prod(num.hi, r);
+    return f * p.hi + f * (p.lo + (num.lo * r + p.hi * e));
+  };
   const DD wx = two_prod(w, x), wy = two_prod(w, y), wz = two_prod(w, z);
   const DD xy = two_prod(x, y), xz = two_prod(x, z), yz = two_prod(y, z);
-  const DD wpx = dd_add(ww, xx), wmx = dd_sub(ww, xx), ypz = dd_add(yy, zz), ymz = dd_sub(yy, zz);
-  R[0] = dd_div(dd_sub(wpx, ypz), n2);
-  R[4] = dd_div(dd_add(wmx, ymz), n2);
-  R[8] = dd_div(dd_sub(wmx, ymz), n2);
-  R[1] = dd_div(dd_sub(xy, wz), h2);
-  R[3] = dd_div(dd_add(xy, wz), h2);
-  R[2] = dd_div(dd_add(xz, wy), h2);
-  R[6] = dd_div(dd_sub(xz, wy), h2);
-  R[5] = dd_div(dd_sub(yz, wx), h2);
-  R[7] = dd_div(dd_add(yz, wx), h2);
+  R[0] = entry(dd_sub(wpx, ypz), 1.0);
+  R[4] = entry(dd_add(wmx, ymz), 1.0);
+  R[8] = entry(dd_sub(wmx, ymz), 1.0);
+  R[1] = entry(dd_sub(xy, wz), 2.0);
+  R[3] = entry(dd_add(xy, wz), 2.0);
+  R[2] = entry(dd_add(xz, wy), 2.0);
+  R[6] = entry(dd_sub(xz, wy), 2.0);
+  R[5] = entry(dd_sub(yz, wx), 2.0);
+  R[7] = entry(dd_add(yz, wx), 2.0);
   return true;
 }
 

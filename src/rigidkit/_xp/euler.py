@@ -198,13 +198,6 @@ def _dd_sub(a, b):
     return _dd_add(a, (-b[0], -b[1]))
 
 
-def _dd_div(xp, a, b, c):
-    q1 = a[0] / b[0]
-    p, pe = _two_prod(xp, q1, b[0], c)
-    r = (((a[0] - p) - pe) + a[1]) - q1 * b[1]
-    return q1 + r / b[0]
-
-
 def _matrix_from_quat_exact(xp, q):
     """R(q/|q|) in double-double (matrix_from_quat_exact in euler.hpp), for
     finite non-zero q (others give garbage, masked by the caller)."""
@@ -212,16 +205,23 @@ def _matrix_from_quat_exact(xp, q):
     c = 134217729.0 if q.dtype == xp.float64 else 4097.0  # 2^27 + 1, 2^12 + 1
     w, x, y, z = qs[..., 0], qs[..., 1], qs[..., 2], qs[..., 3]
     ww, xx, yy, zz = (_two_prod(xp, v, v, c) for v in (w, x, y, z))
-    n2 = _dd_add(_dd_add(ww, xx), _dd_add(yy, zz))
-    n2 = (xp.where(n2[0] > 0, n2[0], xp.ones_like(n2[0])), n2[1])
-    h2 = (0.5 * n2[0], 0.5 * n2[1])
+    wpx, wmx, ypz, ymz = _dd_add(ww, xx), _dd_sub(ww, xx), _dd_add(yy, zz), _dd_sub(yy, zz)
+    n = _dd_add(wpx, ypz)
+    n_hi = xp.where(n[0] > 0, n[0], xp.ones_like(n[0]))
+    r = 1.0 / n_hi
+    p, pe = _two_prod(xp, n_hi, r, c)
+    e = ((1.0 - p) - pe) - n[1] * r  # 1 − n r
+
+    def entry(num, f):
+        ph, pl = _two_prod(xp, num[0], r, c)
+        return f * ph + f * (pl + (num[1] * r + ph * e))
+
     wx, wy, wz = _two_prod(xp, w, x, c), _two_prod(xp, w, y, c), _two_prod(xp, w, z, c)
     xy, xz, yz = _two_prod(xp, x, y, c), _two_prod(xp, x, z, c), _two_prod(xp, y, z, c)
-    wpx, wmx, ypz, ymz = _dd_add(ww, xx), _dd_sub(ww, xx), _dd_add(yy, zz), _dd_sub(yy, zz)
     rows = [
-        _dd_div(xp, _dd_sub(wpx, ypz), n2, c), _dd_div(xp, _dd_sub(xy, wz), h2, c), _dd_div(xp, _dd_add(xz, wy), h2, c),
-        _dd_div(xp, _dd_add(xy, wz), h2, c), _dd_div(xp, _dd_add(wmx, ymz), n2, c), _dd_div(xp, _dd_sub(yz, wx), h2, c),
-        _dd_div(xp, _dd_sub(xz, wy), h2, c), _dd_div(xp, _dd_add(yz, wx), h2, c), _dd_div(xp, _dd_sub(wmx, ymz), n2, c),
+        entry(_dd_sub(wpx, ypz), 1.0), entry(_dd_sub(xy, wz), 2.0), entry(_dd_add(xz, wy), 2.0),
+        entry(_dd_add(xy, wz), 2.0), entry(_dd_add(wmx, ymz), 1.0), entry(_dd_sub(yz, wx), 2.0),
+        entry(_dd_sub(xz, wy), 2.0), entry(_dd_add(yz, wx), 2.0), entry(_dd_sub(wmx, ymz), 1.0),
     ]  # fmt: skip
     return _stack_matrix(xp, rows)
 
