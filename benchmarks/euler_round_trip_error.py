@@ -34,6 +34,8 @@ import numpy as np
 import rigidkit as rk
 
 LD = np.longdouble
+if np.finfo(LD).nmant < 63:
+    raise SystemExit("needs np.longdouble with a 64-bit significand (x87 extended precision, e.g. Linux on x86-64)")
 HP = math.pi / 2
 K = np.arange(1, 16)
 _TRIPLES = ["".join(p) for p in itertools.product("xyz", repeat=3) if p[0] != p[1] and p[1] != p[2]]
