@@ -30,13 +30,13 @@ HP = math.pi / 2
 # rounded entry by entry from an exact rotation (matrix_from_euler's, or the
 # oracle's).  Measured with benchmarks/euler_round_trip_error.py (all 24
 # conventions, 300 draws per middle angle of the sweep below and 3000
-# random): worst 2.5 eps (first branch) and 2.75 (second) in float64, 1.21
-# and 1.96 in float32; 2000 draws per angle: 2.75 and 3.0 in float64, 1.21
-# and 2.0 in float32 (it was 4.25 and 4.75 in float64, through Shepperd's
-# quaternion).  What remains: each angle
-# correctly rounded is still off by up to half an ulp (1 eps near ±π), which
-# moves R by up to about that per angle (correctly rounded angles rebuilt
-# exactly: 2.0 eps), and the rebuild rounds (up to 1.3 eps).
+# random): worst 2.5 eps (first branch) and 2.75 (second) in float64, where
+# the angles through Shepperd's quaternion gave 4.25 and 4.75; 1.21 and 1.96
+# in float32 (was 2.53).  With 2000 draws per angle: 2.75 and 3.0 in float64,
+# 1.21 and 2.0 in float32.  What remains: each angle correctly rounded is
+# still off by up to half an ulp (1 eps near ±π), which moves R by up to
+# about that per angle (correctly rounded angles rebuilt exactly: 2.0 eps),
+# and the rebuild rounds (up to 1.3 eps).
 ROUND_TRIP = 4
 
 
