@@ -378,12 +378,15 @@ inline bool matrix_from_quat_exact(const double q_in[4], double R[9]) noexcept {
 /// Canonical Euler angles of a quaternion (any finite non-zero norm, either
 /// sign): those of its matrix, formed to about half an ulp
 /// (matrix_from_quat_exact), so that the answer is euler_from_matrix's of the
-/// correctly rounded matrix of q.
+/// correctly rounded matrix of q (float64; float32 gets the double matrix).
 template <class S, bool Degrees, class T>
 inline bool euler_from_quat(const T q[4], T code, T out[3]) noexcept {
   EulerSeq s;
   T R[9];
-  if (!decode_euler_seq(code, s) || !matrix_from_quat_exact(q, R)) return false;
+  if (!decode_euler_seq(code, s)) return false;
+  // For float32 data the plain double matrix (within about 3 double eps) is
+  // already exact to the float32 result.
+  if (!(sizeof(S) < sizeof(T) ? bool(matrix_from_quat(q, R)) : matrix_from_quat_exact(q, R))) return false;
   T ang[6];
   bool locked;
   euler_of_matrix<S, Degrees, false>(R, s, ang, locked);
