@@ -212,7 +212,10 @@ inline T wrapped_difference(T t, T a, T tl = T(0)) noexcept {
 /// sum of size ρ gives to an eps: the third angle is taken as σ(θ − α) from
 /// the first one as it is stored (float32 included), so that whatever the
 /// split, α + σγ is θ to one rounding (absorb, don't zero), and the rounding
-/// of α itself is absorbed into γ.
+/// of α itself is absorbed into γ.  (Away from the lock the direct γ is
+/// better: absorbing there moves R by the first angle's error times
+/// |e_i − σ e_k''| > 1.  The switch at 1/2 measured best among 0.5 to 0.97,
+/// both for rounded exact rotations and for matrices with eps-sized noise.)
 template <class S, bool Degrees, bool Both, class T>
 inline void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& locked) noexcept {
   const int i = s.i, j = s.j, m = 3 - s.i - s.j;
