@@ -12,60 +12,101 @@
 
 namespace rigidkit {
 
-/// C = 1 − cos θ = 2 sin²(θ/2) and sin θ = 2 sin(θ/2) cos(θ/2), from one
-/// sine-cosine pair of θ/2 (θ/2 is exact): no cancellation near θ = 0, and
-/// near θ = π, sin θ keeps its relative accuracy through cos(θ/2).
+/// C = 1 − cos θ, c = cos θ and s = sin θ from one sine-cosine pair of θ/2
+/// (θ/2 is exact), each without cancellation.  While sin²(θ/2) ≤ 1/2
+/// (C ≤ 1), C = 2 sin²(θ/2): full relative accuracy as θ → 0.  Beyond,
+/// C = 2 − 2 cos²(θ/2): the computed sin(θ/2) ≈ 1 is off by up to 0.6 ulp,
+/// which 2 sin² doubles and doubles again (C off by up to 1.7 eps near
+/// θ = π), whereas 2 cos²(θ/2) ≤ 1 keeps the relative accuracy of
+/// cos(θ/2) and the subtraction from 2 rounds once, by ≤ eps/2.  c = 1 − C
+/// (exact for C ≥ 1/2, Sterbenz' lemma; used only where C > 1).
+/// s = 2 sin(θ/2) cos(θ/2): near θ = π it keeps its relative accuracy
+/// through cos(θ/2).  ``big`` is C > 1 (θ beyond about π/2).
 template <class V>
-RK_INLINE void half_angle_terms(V theta, V& C, V& s) noexcept {
+RK_INLINE void half_angle_terms(V theta, V& C, V& c, V& s, Mask<V>& big) noexcept {
   V sh, ch;
   vsincos(0.5 * theta, sh, ch);
-  C = 2.0 * sh * sh;
+  const V sh2 = sh * sh;
+  C = select(sh2 <= 0.5, 2.0 * sh2, 2.0 - 2.0 * (ch * ch));
+  c = 1.0 - C;
   s = 2.0 * sh * ch;
+  big = C > 1.0;
 }
 
 /// R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ for a unit axis r, entry by
-/// entry accurate near θ = 0: with C = 1 − cos θ computed as 2 sin²(θ/2)
-/// (no cancellation), R_ii = 1 − (1 − r_i²) C and R_ij = r_i r_j C ∓ r_k sin θ.
+/// entry within a few eps in every regime (R_ij relative to the size of its
+/// terms r_i r_j C and r_k s, so that near θ = 0 the off-diagonal entries
+/// ≈ ±r_k θ keep their relative accuracy), with C, c and s from
+/// half_angle_terms:
+///   R_ij = r_i r_j C ∓ r_k s (i ≠ j),
+///   R_ii = 1 − P_i C        while C ≤ 1,   P_i = 1 − r_i² = r_j² + r_k²,
+///   R_ii = r_i² + P_i c     beyond.
+/// P_i is a sum of two squares: no cancellation.  Near θ = π the first
+/// diagonal form rounds P_i C ≈ 2 P_i, up to 2 in size, and then its
+/// difference from 1; the second rounds terms of size ≤ 1 only (|c| ≤ 1), so
+/// each rounding costs at most half as much (and at θ = 0 the first is I
+/// exactly).  Against long double on 20000 random axes per regime the worst
+/// entry is 2.3 eps abs (2.8 relative to its terms) this way, with the axis
+/// from normalize3_accurate, and 6.6 eps with 1 − P_i C throughout, C =
+/// 2 sin²(θ/2) and normalize's axis (benchmarks/measure_axis_angle.py).
 template <class V>
 RK_INLINE void matrix_from_unit_axis_angle(V theta, const V r[3], V R[9]) noexcept {
-  V C, s;
-  half_angle_terms(theta, C, s);
+  V C, c, s;
+  Mask<V> big;
+  half_angle_terms(theta, C, c, s, big);
   const V x = r[0], y = r[1], z = r[2];
+  const V xx = x * x, yy = y * y, zz = z * z;
   const V xyC = x * y * C, xzC = x * z * C, yzC = y * z * C;
-  R[0] = 1.0 - (y * y + z * z) * C;  // 1 − r_i² = the other two squares: no cancellation
-  R[4] = 1.0 - (x * x + z * z) * C;
-  R[8] = 1.0 - (x * x + y * y) * C;
+  const V P0 = yy + zz, P1 = xx + zz, P2 = xx + yy;
+  R[0] = select(big, xx + P0 * c, 1.0 - P0 * C);
+  R[4] = select(big, yy + P1 * c, 1.0 - P1 * C);
+  R[8] = select(big, zz + P2 * c, 1.0 - P2 * C);
   R[1] = xyC - z * s; R[3] = xyC + z * s;
   R[2] = xzC + y * s; R[6] = xzC - y * s;
   R[5] = yzC - x * s; R[7] = yzC + x * s;
 }
 
-/// R(θ, r) for r = axis/|axis|.  A zero axis is allowed only with θ = 0 (the
-/// identity, which the formula gives with r = 0).
+/// R(θ, r) for r = axis/|axis| (normalize3_accurate).  A zero axis is
+/// allowed only with θ = 0 (the identity, which the formula gives with r = 0).
 template <class V>
 RK_INLINE Mask<V> matrix_from_axis_angle(V theta, const V axis[3], V R[9]) noexcept {
   Mask<V> ok = mand(vfinite(theta), all_finite(axis, 3));
-  V r[3];
-  const Mask<V> nonzero = normalize(axis, 3, r);
+  V a[3];
+  for (int i = 0; i < 3; ++i) a[i] = select(ok, axis[i], splat<V>(0.0));
+  V r[3], n, scale;
+  const Mask<V> nonzero = normalize3_accurate(a, r, n, scale);
   ok = mand(ok, mor(nonzero, theta == 0.0));
   matrix_from_unit_axis_angle(select(ok, theta, splat<V>(0.0)), r, R);
   return ok;
 }
 
-/// Rodrigues' formula v' = v cos θ + (r × v) sin θ + (1 − cos θ)(rᵀv) r,
-/// rewritten as v' = v + (r × v) sin θ + C (r (rᵀv) − v) with C = 2 sin²(θ/2),
-/// so that small angles lose nothing to cancellation.
+/// v' = R(θ, r) v for r = axis/|axis| (normalize3_accurate).  While C ≤ 1
+/// (θ up to about π/2), Rodrigues' formula v' = v cos θ + (r × v) sin θ +
+/// (1 − cos θ)(rᵀv) r, rewritten as v' = v + (r × v) sin θ + C (r (rᵀv) − v)
+/// with C = 2 sin²(θ/2), so that small angles lose nothing to cancellation
+/// (the correction to v is small and its rounding is relative to itself).
+/// Beyond, v' is about 2 r (rᵀv) − v near θ = π, and Rodrigues' rounding of
+/// rᵀv, r (rᵀv) − v and C (...) each counts twice (C ≈ 2): up to 4.1 eps of
+/// |v| against long double on 20000 random axes; there R(θ, r) v with the
+/// matrix of matrix_from_unit_axis_angle (entries within 2.3 eps) gives 2.4.
 template <class T>
 inline bool axis_angle_apply(T theta, const T axis[3], const T v[3], T out[3]) noexcept {
   if (!std::isfinite(theta) || !all_finite(axis, 3) || !all_finite(v, 3)) return false;
-  T r[3];
-  if (!normalize(axis, 3, r)) {
+  T r[3], n, scale;
+  if (!normalize3_accurate(axis, r, n, scale)) {
     if (theta != T(0)) return false;
     for (int i = 0; i < 3; ++i) out[i] = v[i];
     return true;
   }
-  T C, s;
-  half_angle_terms(theta, C, s);
+  T C, c, s;
+  bool big;
+  half_angle_terms(theta, C, c, s, big);
+  if (big) {
+    T R[9];
+    matrix_from_unit_axis_angle(theta, r, R);
+    for (int i = 0; i < 3; ++i) out[i] = (R[3 * i] * v[0] + R[3 * i + 1] * v[1]) + R[3 * i + 2] * v[2];
+    return true;
+  }
   const T rv = r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
   const T cx = r[1] * v[2] - r[2] * v[1], cy = r[2] * v[0] - r[0] * v[2], cz = r[0] * v[1] - r[1] * v[0];
   out[0] = v[0] + (cx * s + C * (r[0] * rv - v[0]));
@@ -159,17 +200,19 @@ RK_INLINE Mask<V> axis_angle_from_quat(const V q_in[4], V& theta, V r[3]) noexce
 /// exp of so(3): R(|v|, v/|v|).  The norm is formed without overflow or
 /// underflow, so v of norm 1e-300 keeps full relative accuracy (the
 /// off-diagonal entries are ≈ ±v_k) and a norm of 1e160 is a valid rotation.
+/// θ = |v| correctly rounded and u = v/θ by division (normalize3_accurate, as
+/// transform_exp): near θ = π the entries carry u's relative error twice
+/// with 1 − cos θ ≈ 2; with the plain norm and u = v·(1/|v|) the worst entry
+/// was 6.5 eps over 20000 random axes near π, 2.3 this way.
 template <class V>
-RK_INLINE Mask<V> matrix_from_rotvec(const V v[3], V R[9]) noexcept {
-  Mask<V> ok = all_finite(v, 3);
-  V u[3], scale;
-  const V n2 = safe_norm2(v, 3, u, scale);
-  const Mask<V> nonzero = n2 > 0.0;
-  const V n = vsqrt(select(nonzero, n2, splat<V>(1.0)));
+RK_INLINE Mask<V> matrix_from_rotvec(const V v_in[3], V R[9]) noexcept {
+  Mask<V> ok = all_finite(v_in, 3);
+  V v[3];
+  for (int i = 0; i < 3; ++i) v[i] = select(ok, v_in[i], splat<V>(0.0));
+  V u[3], n, scale;
+  const Mask<V> nonzero = normalize3_accurate(v, u, n, scale);  // u = 0 for the zero vector: R = I
   const V theta = select(nonzero, n * scale, splat<V>(0.0));
   ok = mand(ok, vfinite(theta));  // |v| beyond the largest float is invalid
-  const V inv = 1.0 / n;
-  for (int i = 0; i < 3; ++i) u[i] *= inv;  // zero for the zero vector: R = I
   matrix_from_unit_axis_angle(select(ok, theta, splat<V>(0.0)), u, R);
   return ok;
 }

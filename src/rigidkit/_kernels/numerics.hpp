@@ -62,6 +62,45 @@ RK_INLINE V safe_norm2(const V* a, int n, V* scaled, V& scale) noexcept {
   return scaled_norm2(a, n, scaled, scale, 0x1p-400, 0x1p400);
 }
 
+/// a² = hi + lo exactly: Dekker's product with Veltkamp's split (2²⁷ + 1),
+/// exact without an FMA for |a| within 2^±400 (the build never contracts
+/// a*b + c into one, -ffp-contract=off, which this relies on).
+template <class V>
+RK_INLINE void two_square(V a, V& hi, V& lo) noexcept {
+  const V c = 134217729.0 * a;
+  const V ah = c - (c - a), al = a - ah;
+  hi = a * a;
+  lo = ((ah * ah - hi) + 2.0 * ah * al) + al * al;
+}
+
+/// a + b = s + e exactly (Knuth's TwoSum).
+template <class V>
+RK_INLINE void two_sum(V a, V b, V& s, V& e) noexcept {
+  s = a + b;
+  const V bb = s - a;
+  e = (a - (s - bb)) + (b - bb);
+}
+
+/// |a| of a 3-vector with components within 2^±400 (safe_norm2's scaled
+/// vector), correctly rounded but for a few units in the 100th bit: the sum
+/// of squares in double-double, then one Newton step on its square root.
+/// (The plain sqrt of the rounded sum is off by up to 1.75 ulp, and near
+/// θ = π that error, through u = ω/θ, weighs twice on the entries of R(θ, u).)
+template <class V>
+RK_INLINE V accurate_norm3(const V a[3]) noexcept {
+  V h[3], l[3];
+  for (int i = 0; i < 3; ++i) two_square(a[i], h[i], l[i]);
+  V s1, e1, s2, e2;
+  two_sum(h[0], h[1], s1, e1);
+  two_sum(s1, h[2], s2, e2);
+  const V lo = ((l[0] + l[1]) + (l[2] + e1)) + e2;
+  const V r = vsqrt(s2);
+  V rh, rl;
+  two_square(r, rh, rl);
+  const Mask<V> nonzero = r > 0.0;
+  return r + select(nonzero, (((s2 - rh) - rl) + lo) / select(nonzero, 2.0 * r, splat<V>(1.0)), splat<V>(0.0));
+}
+
 /// Unit vector along a[0..n) (into u); false for a zero vector.
 template <class V>
 RK_INLINE Mask<V> normalize(const V* a, int n, V* u) noexcept {
@@ -70,6 +109,24 @@ RK_INLINE Mask<V> normalize(const V* a, int n, V* u) noexcept {
   const Mask<V> nonzero = n2 > 0.0;
   const V inv = 1.0 / vsqrt(select(nonzero, n2, splat<V>(1.0)));
   for (int i = 0; i < n; ++i) u[i] *= inv;
+  return nonzero;
+}
+
+/// Unit vector along a 3-vector (into u) and its norm |a| = n·scale: the
+/// norm of safe_norm2's scaled vector correctly rounded but for a few units
+/// in the 100th bit (accurate_norm3), and u = a/n by division, one rounding
+/// per component (a·(1/n) would round twice).  Each u_i is then within
+/// about 1 ulp of the exact a_i/|a| (1/2 ulp from n, 1/2 from the division)
+/// instead of about 2.5 with normalize's rounded sum, square root and
+/// reciprocal; near θ = π, where R(θ, u) carries u's error twice with a
+/// factor 1 − cos θ ≈ 2, that is the difference between about 2 and 3.5 eps
+/// on the entries.  For the zero vector: false, u = 0, n = 1, scale = 1.
+template <class V>
+RK_INLINE Mask<V> normalize3_accurate(const V a[3], V u[3], V& n, V& scale) noexcept {
+  const V n2 = safe_norm2(a, 3, u, scale);
+  const Mask<V> nonzero = n2 > 0.0;
+  n = select(nonzero, accurate_norm3(u), splat<V>(1.0));
+  for (int i = 0; i < 3; ++i) u[i] /= n;
   return nonzero;
 }
 

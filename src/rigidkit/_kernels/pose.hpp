@@ -107,45 +107,6 @@ inline constexpr double kCotSeries[10] = {
     2.505210838544172e-07,   -1.9270852604185937e-09, 1.0706029224547743e-11, -4.498331606952833e-14,
     1.4797143443923793e-16,  -3.9145882126782523e-19};
 
-/// a² = hi + lo exactly: Dekker's product with Veltkamp's split (2²⁷ + 1),
-/// exact without an FMA for |a| within 2^±400 (the build never contracts
-/// a*b + c into one, -ffp-contract=off, which this relies on).
-template <class V>
-RK_INLINE void two_square(V a, V& hi, V& lo) noexcept {
-  const V c = 134217729.0 * a;
-  const V ah = c - (c - a), al = a - ah;
-  hi = a * a;
-  lo = ((ah * ah - hi) + 2.0 * ah * al) + al * al;
-}
-
-/// a + b = s + e exactly (Knuth's TwoSum).
-template <class V>
-RK_INLINE void two_sum(V a, V b, V& s, V& e) noexcept {
-  s = a + b;
-  const V bb = s - a;
-  e = (a - (s - bb)) + (b - bb);
-}
-
-/// |a| of a 3-vector with components within 2^±400 (safe_norm2's scaled
-/// vector), correctly rounded but for a few units in the 100th bit: the sum
-/// of squares in double-double, then one Newton step on its square root.
-/// (The plain sqrt of the rounded sum is off by up to 1.75 ulp, and near
-/// θ = π that error, through u = ω/θ, is most of the error of exp's R.)
-template <class V>
-RK_INLINE V accurate_norm3(const V a[3]) noexcept {
-  V h[3], l[3];
-  for (int i = 0; i < 3; ++i) two_square(a[i], h[i], l[i]);
-  V s1, e1, s2, e2;
-  two_sum(h[0], h[1], s1, e1);
-  two_sum(s1, h[2], s2, e2);
-  const V lo = ((l[0] + l[1]) + (l[2] + e1)) + e2;
-  const V r = vsqrt(s2);
-  V rh, rl;
-  two_square(r, rh, rl);
-  const Mask<V> nonzero = r > 0.0;
-  return r + select(nonzero, (((s2 - rh) - rl) + lo) / select(nonzero, 2.0 * r, splat<V>(1.0)), splat<V>(0.0));
-}
-
 template <int N, class V>
 RK_INLINE V horner(const double (&c)[N], V x) noexcept {
   V s = splat<V>(c[N - 1]);
@@ -174,16 +135,17 @@ RK_INLINE Mask<V> transform_exp(const V xi_in[6], V T[16]) noexcept {
   V u[3], scale;
   const V n2 = safe_norm2(xi, 3, u, scale);
   const Mask<V> nonzero = n2 > 0.0;
-  const V n = select(nonzero, pose_detail::accurate_norm3(u), splat<V>(1.0));
+  const V n = select(nonzero, accurate_norm3(u), splat<V>(1.0));
   V theta = select(nonzero, n * scale, splat<V>(0.0));
   ok = mand(ok, vfinite(theta));  // |ω| beyond the largest double is invalid
   theta = select(ok, theta, splat<V>(0.0));
   // A correctly rounded θ, and u by division rather than by the reciprocal
-  // (one rounding per component, not two), unlike matrix_from_rotvec: near
-  // θ = π the entries u_i u_j (1 − cos θ) carry u's relative error twice
-  // with 1 − cos θ ≈ 2, and against mpmath (random axes, θ up to 1e-16 from
-  // π; tests/test_oracle.py) the worst entry error is 3.8 eps this way, 4.8
-  // eps with matrix_from_rotvec's θ and u.
+  // (one rounding per component, not two), as normalize3_accurate and
+  // matrix_from_rotvec: near θ = π the entries u_i u_j (1 − cos θ) carry u's
+  // relative error twice with 1 − cos θ ≈ 2 (against mpmath, random axes, θ
+  // up to 1e-16 from π, tests/test_oracle.py: 3.8 eps this way, 4.8 with the
+  // plain norm and reciprocal, before matrix_from_unit_axis_angle's own
+  // formulas were made accurate near π).
   for (int i = 0; i < 3; ++i) u[i] /= n;  // the zero vector at θ = 0: R = I, p = v
   V R[9];
   matrix_from_unit_axis_angle(theta, u, R);

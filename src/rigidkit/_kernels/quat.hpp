@@ -15,7 +15,14 @@
 namespace rigidkit {
 
 /// R(η, ε) of the lecture for q/|q|, written as 1 − 2(y² + z²), ... with the
-/// factor 2/|q|² folded in, which normalises without a square root.
+/// factor s = 2/|q|² folded in, which normalises without a square root.
+/// A diagonal entry is 1 − (yy + zz) = (ww + xx) − 1 (ww + xx + yy + zz = 2
+/// with the factor folded in); of the two, the one whose rounded sum is ≤ 1
+/// is taken: near θ = π (w ≈ 0) yy + zz is up to 2, and its roundings (and
+/// that of s) cost twice what they cost in ww + xx ≤ 1.  Against long double
+/// on 20000 quaternions per regime (scaled by up to 10^±3 too) the worst
+/// entry is 1.9 eps this way, 4.1 eps with 1 − (yy + zz) throughout
+/// (benchmarks/measure_axis_angle.py).
 template <class V>
 RK_INLINE Mask<V> matrix_from_quat(const V q_in[4], V R[9]) noexcept {
   Mask<V> ok = all_finite(q_in, 4);
@@ -28,9 +35,14 @@ RK_INLINE Mask<V> matrix_from_quat(const V q_in[4], V R[9]) noexcept {
   const V wx = w * xs, wy = w * ys, wz = w * zs;
   const V xx = x * xs, xy = x * ys, xz = x * zs;
   const V yy = y * ys, yz = y * zs, zz = z * zs;
-  R[0] = 1.0 - (yy + zz); R[1] = xy - wz;          R[2] = xz + wy;
-  R[3] = xy + wz;         R[4] = 1.0 - (xx + zz);  R[5] = yz - wx;
-  R[6] = xz - wy;         R[7] = yz + wx;          R[8] = 1.0 - (xx + yy);
+  const V ww = w * (w * s);
+  const V p0 = yy + zz, p1 = xx + zz, p2 = xx + yy;
+  const V d0 = select(p0 > 1.0, (ww + xx) - 1.0, 1.0 - p0);
+  const V d1 = select(p1 > 1.0, (ww + yy) - 1.0, 1.0 - p1);
+  const V d2 = select(p2 > 1.0, (ww + zz) - 1.0, 1.0 - p2);
+  R[0] = d0;      R[1] = xy - wz; R[2] = xz + wy;
+  R[3] = xy + wz; R[4] = d1;      R[5] = yz - wx;
+  R[6] = xz - wy; R[7] = yz + wx; R[8] = d2;
   return ok;
 }
 
