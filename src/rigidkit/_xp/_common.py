@@ -97,3 +97,43 @@ def normalize(xp, a):
     ok = n2 > 0
     inv = 1.0 / xp.sqrt(xp.where(ok, n2, xp.ones_like(n2)))
     return s * inv[..., None], ok
+
+
+def _two_square(xp, a, split):
+    """a² = hi + lo exactly (Dekker, Veltkamp's split), as two_square in numerics.hpp."""
+    c = split * a
+    ah = c - (c - a)
+    al = a - ah
+    hi = a * a
+    return hi, ((ah * ah - hi) + 2.0 * ah * al) + al * al
+
+
+def _two_sum(a, b):
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def accurate_norm3(xp, a):
+    """|a| along the last axis, correctly rounded to within a few units of the
+    dtype's doubled precision: accurate_norm3 in numerics.hpp."""
+    split = 4097.0 if a.dtype == xp.float32 else 134217729.0  # 2^⌈p/2⌉ + 1
+    (h0, l0), (h1, l1), (h2, l2) = (_two_square(xp, a[..., i], split) for i in range(3))
+    s1, e1 = _two_sum(h0, h1)
+    s2, e2 = _two_sum(s1, h2)
+    lo = ((l0 + l1) + (l2 + e1)) + e2
+    r = xp.sqrt(s2)
+    rh, rl = _two_square(xp, r, split)
+    nonzero = r > 0
+    corr = (((s2 - rh) - rl) + lo) / xp.where(nonzero, 2.0 * r, xp.ones_like(r))
+    return r + xp.where(nonzero, corr, xp.zeros_like(r))
+
+
+def normalize3_accurate(xp, a):
+    """(a/n, n, scale, ok) along the last axis, as normalize3_accurate in
+    numerics.hpp: n the accurate norm of a at unit scale (|a| = n·scale), the
+    unit vector by division; ok False for a zero vector (u = 0, n = 1)."""
+    s, n2, scale = scaled_norm2(xp, a)
+    ok = n2 > 0
+    n = xp.where(ok, accurate_norm3(xp, s), xp.ones_like(n2))
+    return s / n[..., None], n, scale, ok

@@ -6,18 +6,45 @@ from __future__ import annotations
 
 import math
 
-from ._common import all_finite, common, nan_where, normalize, scaled_norm2
+from ._common import all_finite, common, nan_where, normalize, normalize3_accurate, scaled_norm2
 from .quaternions import canonicalize, quat_canonical, quat_from_matrix
 
 _REGULAR, _AXIS_UNDEFINED, _HALF_TURN = 0, 1, 2
 
 
 def _unit_axis(xp, angle, axis):
-    """(r, ok) for r = axis/|axis|; a zero axis is valid only with θ = 0 (r = 0)."""
+    """(r, ok) for r = axis/|axis| (normalize3_accurate); a zero axis is valid
+    only with θ = 0 (r = 0)."""
     finite = all_finite(xp, axis, 1)
-    r, nonzero = normalize(xp, xp.where(finite[..., None], axis, xp.ones_like(axis)))
+    r, _, _, nonzero = normalize3_accurate(xp, xp.where(finite[..., None], axis, xp.ones_like(axis)))
     ok = finite & (nonzero | (angle == 0))
     return xp.where(nonzero[..., None], r, xp.zeros_like(r)), ok
+
+
+def _half_angle_terms(xp, angle):
+    """(C, c, s, big) as half_angle_terms in axis_angle.hpp: C = 1 − cos θ
+    as 2 sin²(θ/2) up to C = 1 and 2 − 2 cos²(θ/2) beyond, c = 1 − C."""
+    sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
+    sh2 = sh * sh
+    C = xp.where(sh2 <= 0.5, 2.0 * sh2, 2.0 - 2.0 * (ch * ch))
+    return C, 1.0 - C, 2.0 * sh * ch, C > 1.0
+
+
+def rotation_of_unit_axis(xp, angle, r):
+    """R(θ, r) for a unit r, as matrix_from_unit_axis_angle in axis_angle.hpp
+    (see there for the error analysis): R_ii = 1 − P_i C up to C = 1 and
+    r_i² + P_i c beyond, P_i = r_j² + r_k²."""
+    C, c, s, big = _half_angle_terms(xp, angle)
+    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    xx, yy, zz = x * x, y * y, z * z
+    xyC, xzC, yzC = x * y * C, x * z * C, y * z * C
+    P0, P1, P2 = yy + zz, xx + zz, xx + yy
+    rows = [
+        xp.where(big, xx + P0 * c, 1.0 - P0 * C), xyC - z * s, xzC + y * s,
+        xyC + z * s, xp.where(big, yy + P1 * c, 1.0 - P1 * C), yzC - x * s,
+        xzC - y * s, yzC + x * s, xp.where(big, zz + P2 * c, 1.0 - P2 * C),
+    ]  # fmt: skip
+    return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
 
 
 def matrix_from_axis_angle(angle, axis):
@@ -25,30 +52,25 @@ def matrix_from_axis_angle(angle, axis):
     okt = xp.isfinite(angle)
     angle = xp.where(okt, angle, xp.zeros_like(angle))
     r, ok = _unit_axis(xp, angle, axis)
-    sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
-    C, s = 2.0 * sh * sh, 2.0 * sh * ch  # as half_angle_terms in axis_angle.hpp
-    x, y, z = r[..., 0], r[..., 1], r[..., 2]
-    xyC, xzC, yzC = x * y * C, x * z * C, y * z * C
-    rows = [
-        1.0 - (y * y + z * z) * C, xyC - z * s, xzC + y * s,
-        xyC + z * s, 1.0 - (x * x + z * z) * C, yzC - x * s,
-        xzC - y * s, yzC + x * s, 1.0 - (x * x + y * y) * C,
-    ]  # fmt: skip
-    R = xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
-    return nan_where(xp, okt & ok, R, 2)
+    angle = xp.where(ok, angle, xp.zeros_like(angle))
+    return nan_where(xp, okt & ok, rotation_of_unit_axis(xp, angle, r), 2)
 
 
 def axis_angle_apply(angle, axis, v):
+    """Rodrigues' formula up to C = 1, R(θ, r) v beyond, as the kernel."""
     xp, (angle, axis, v) = common(angle, axis, v)
     okt, okv = xp.isfinite(angle), all_finite(xp, v, 1)
     angle = xp.where(okt, angle, xp.zeros_like(angle))
     v = xp.where(okv[..., None], v, xp.zeros_like(v))
     r, ok = _unit_axis(xp, angle, axis)
-    sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
-    C, s = (2.0 * sh * sh)[..., None], (2.0 * sh * ch)[..., None]
+    C, _, s, big = _half_angle_terms(xp, angle)
+    C, s = C[..., None], s[..., None]
     rv = xp.sum(r * v, axis=-1)[..., None]
     cross = xp.linalg.cross(r, v) if hasattr(xp, "linalg") else _cross(xp, r, v)
-    out = v + (cross * s + C * (r * rv - v))
+    rodrigues = v + (cross * s + C * (r * rv - v))
+    R = rotation_of_unit_axis(xp, angle, r)
+    Rv = (R[..., 0] * v[..., 0:1] + R[..., 1] * v[..., 1:2]) + R[..., 2] * v[..., 2:3]
+    out = xp.where(big[..., None], Rv, rodrigues)
     return nan_where(xp, okt & okv & ok, out, 1)
 
 
@@ -110,11 +132,16 @@ def _rotvec_norm(xp, v):
 
 
 def matrix_from_rotvec(v):
+    """R(θ, u) with θ = |v| accurate and u = v/θ by division, as the kernel."""
     xp, (v,) = common(v)
-    v, theta, ok = _rotvec_norm(xp, v)
+    finite = all_finite(xp, v, 1)
+    v = xp.where(finite[..., None], v, xp.zeros_like(v))
+    u, n, scale, nonzero = normalize3_accurate(xp, v)
+    theta = xp.where(nonzero, n * scale, xp.zeros_like(n))
+    ok = finite & xp.isfinite(theta)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
-    R = matrix_from_axis_angle(theta, v)
-    return nan_where(xp, ok, R, 2)
+    u = xp.where(nonzero[..., None], u, xp.zeros_like(u))
+    return nan_where(xp, ok, rotation_of_unit_axis(xp, theta, u), 2)
 
 
 def rotvec_from_matrix(R, tol):

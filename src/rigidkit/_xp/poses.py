@@ -4,8 +4,8 @@ Shepperd's quaternion, as rotvec_from_matrix)."""
 
 from __future__ import annotations
 
-from ._common import all_finite, common, nan_where, scaled_norm2
-from .axis_angle import axis_angle_from_matrix
+from ._common import accurate_norm3, all_finite, common, nan_where, scaled_norm2
+from .axis_angle import axis_angle_from_matrix, rotation_of_unit_axis
 from .matrices import is_rotation, orthonormality
 
 # Series of (θ − sin θ)/θ³ on θ < 2 and of (sin h − h cos h)/h³ on h < 1: the
@@ -20,36 +20,6 @@ _COT_SERIES = (
     2.505210838544172e-07, -1.9270852604185937e-09, 1.0706029224547743e-11, -4.498331606952833e-14,
     1.4797143443923793e-16, -3.9145882126782523e-19,
 )  # fmt: skip
-
-
-def _two_square(xp, a, split):
-    """a² = hi + lo exactly (Dekker, Veltkamp's split), as two_square in pose.hpp."""
-    c = split * a
-    ah = c - (c - a)
-    al = a - ah
-    hi = a * a
-    return hi, ((ah * ah - hi) + 2.0 * ah * al) + al * al
-
-
-def _two_sum(a, b):
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
-
-
-def _accurate_norm3(xp, a):
-    """|a| along the last axis, correctly rounded to within a few units of the
-    dtype's doubled precision: accurate_norm3 in pose.hpp."""
-    split = 4097.0 if a.dtype == xp.float32 else 134217729.0  # 2^⌈p/2⌉ + 1
-    (h0, l0), (h1, l1), (h2, l2) = (_two_square(xp, a[..., i], split) for i in range(3))
-    s1, e1 = _two_sum(h0, h1)
-    s2, e2 = _two_sum(s1, h2)
-    lo = ((l0 + l1) + (l2 + e1)) + e2
-    r = xp.sqrt(s2)
-    rh, rl = _two_square(xp, r, split)
-    nonzero = r > 0
-    corr = (((s2 - rh) - rl) + lo) / xp.where(nonzero, 2.0 * r, xp.ones_like(r))
-    return r + xp.where(nonzero, corr, xp.zeros_like(r))
 
 
 def _horner(coeffs, x):
@@ -150,20 +120,6 @@ def transform_apply(T, p):
     return nan_where(xp, okT & okp, out, 1)
 
 
-def _rotation(xp, theta, u):
-    """R(θ, u) for a unit u, as matrix_from_unit_axis_angle in axis_angle.hpp."""
-    sh, ch = xp.sin(0.5 * theta), xp.cos(0.5 * theta)
-    C, s = 2.0 * sh * sh, 2.0 * sh * ch
-    x, y, z = u[..., 0], u[..., 1], u[..., 2]
-    xyC, xzC, yzC = x * y * C, x * z * C, y * z * C
-    rows = [
-        1.0 - (y * y + z * z) * C, xyC - z * s, xzC + y * s,
-        xyC + z * s, 1.0 - (x * x + z * z) * C, yzC - x * s,
-        xzC - y * s, yzC + x * s, 1.0 - (x * x + y * y) * C,
-    ]  # fmt: skip
-    return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
-
-
 def transform_exp(xi):
     xp, (xi,) = common(xi)
     ok = all_finite(xp, xi, 1)
@@ -171,12 +127,12 @@ def transform_exp(xi):
     w, v = xi[..., :3], xi[..., 3:]
     u, n2, scale = scaled_norm2(xp, w)
     nonzero = n2 > 0
-    n = xp.where(nonzero, _accurate_norm3(xp, u), xp.ones_like(n2))
+    n = xp.where(nonzero, accurate_norm3(xp, u), xp.ones_like(n2))
     theta = xp.where(nonzero, n * scale, xp.zeros_like(n2))
     ok = ok & xp.isfinite(theta)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
     u = u / n[..., None]  # by division, as the kernel (see there)
-    R = _rotation(xp, theta, u)
+    R = rotation_of_unit_axis(xp, theta, u)
     h = 0.5 * theta
     sh, ch = xp.sin(h), xp.cos(h)
     hpos = h > 0

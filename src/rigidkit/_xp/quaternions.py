@@ -32,7 +32,13 @@ def matrix_from_quat(q):
     wx, wy, wz = w * xs, w * ys, w * zs
     xx, xy, xz = x * xs, x * ys, x * zs
     yy, yz, zz = y * ys, y * zs, z * zs
-    rows = [1.0 - (yy + zz), xy - wz, xz + wy, xy + wz, 1.0 - (xx + zz), yz - wx, xz - wy, yz + wx, 1.0 - (xx + yy)]
+    ww = w * (w * s)
+    # 1 − (yy + zz) = (ww + xx) − 1: the form whose sum is ≤ 1, as the kernel (quat.hpp).
+    p0, p1, p2 = yy + zz, xx + zz, xx + yy
+    d0 = xp.where(p0 > 1.0, (ww + xx) - 1.0, 1.0 - p0)
+    d1 = xp.where(p1 > 1.0, (ww + yy) - 1.0, 1.0 - p1)
+    d2 = xp.where(p2 > 1.0, (ww + zz) - 1.0, 1.0 - p2)
+    rows = [d0, xy - wz, xz + wy, xy + wz, d1, yz - wx, xz - wy, yz + wx, d2]
     R = xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
     return nan_where(xp, ok, R, 2)
 
