@@ -113,6 +113,8 @@ BUDGET.update(
         "axis_angle_axis": 4,  # absolute error of the unit axis
         "rotvec": 4,  # |Δv| / |v|, relative, or in ulp of |v| for huge input norms
         "axis_angle_apply": 4,
+        "quat_from_axis_angle": 4,  # absolute error of a component
+        "quat_from_rotvec": 4,  # absolute error of a component
     }
 )
 
@@ -356,3 +358,187 @@ def vec_err_eps(got, ref, scale, dtype):
     scale = max(_mpf(scale), _mpf(np.finfo(dtype).tiny))
     d = [_mpf(g) - r for g, r in zip(np.ravel(got), ref)]
     return float(mp.sqrt(sum(x * x for x in d)) / scale / eps)
+
+
+# -- broad sweeps of the axis-angle family's direct conversions ---------------
+#
+# Thousands of inputs per regime in well under a second: the sines and cosines
+# come from mpmath (at 40 digits, one pair per input), and the algebra (norms,
+# divisions, products and sums) runs vectorised in NumPy in double-word
+# arithmetic, each value an unevaluated sum hi + lo of two float64 (Dekker,
+# "A floating-point technique for extending the available precision", Numer.
+# Math. 18, 1971; the QD library's dd_real, Hida, Li & Bailey 2001), good to
+# about 2^-100 relative: 1e-14 of a float64 eps.  test_axis_angle.py checks
+# these references against the mpf oracle above on a sample.  Inputs must be
+# within about 2^±400 (no overflow or underflow of the splits and squares).
+
+_SPLITTER = 134217729.0  # 2^27 + 1 (Veltkamp)
+
+
+def _two_sum(a, b):
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _fast_two_sum(a, b):  # |a| ≥ |b|
+    s = a + b
+    return s, b - (s - a)
+
+
+def _two_prod(a, b):
+    p = a * b
+    ca, cb = _SPLITTER * a, _SPLITTER * b
+    ah, bh = ca - (ca - a), cb - (cb - b)
+    al, bl = a - ah, b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+class DD:
+    """Arrays of double-word numbers hi + lo, with the four operations and sqrt."""
+
+    __slots__ = ("hi", "lo")
+
+    def __init__(self, hi, lo=None):
+        self.hi = np.asarray(hi, dtype=np.float64)
+        self.lo = np.zeros_like(self.hi) if lo is None else np.asarray(lo, dtype=np.float64)
+
+    def __add__(self, o):
+        o = o if isinstance(o, DD) else DD(o)
+        s, e = _two_sum(self.hi, o.hi)
+        t, f = _two_sum(self.lo, o.lo)
+        s, e = _fast_two_sum(s, e + t)
+        return DD(*_fast_two_sum(s, e + f))
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return DD(-self.hi, -self.lo)
+
+    def __sub__(self, o):
+        return self + (-(o if isinstance(o, DD) else DD(o)))
+
+    def __rsub__(self, o):
+        return DD(o) - self
+
+    def __mul__(self, o):
+        o = o if isinstance(o, DD) else DD(o)
+        p, e = _two_prod(self.hi, o.hi)
+        return DD(*_fast_two_sum(p, e + (self.hi * o.lo + self.lo * o.hi)))
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o):
+        o = o if isinstance(o, DD) else DD(o)
+        q1 = self.hi / o.hi
+        r = self - o * q1
+        q2 = r.hi / o.hi
+        r = r - o * q2
+        q3 = r.hi / o.hi
+        return DD(*_fast_two_sum(q1, q2)) + q3
+
+    def sqrt(self):
+        x = np.sqrt(self.hi)
+        safe = np.where(x > 0, x, 1.0)
+        return DD(x) + (self - DD(*_two_prod(x, x))) / DD(2.0 * safe) * (x > 0)
+
+    def abs(self):
+        return self * np.where(self.hi < 0, -1.0, 1.0)
+
+    def __getitem__(self, k):
+        return DD(self.hi[k], self.lo[k])
+
+
+def _dd_stack(xs):
+    return DD(np.stack([x.hi for x in xs], axis=-1), np.stack([x.lo for x in xs], axis=-1))
+
+
+def _dd_unit(a):
+    """a/|a| along the last axis (a float64 array)."""
+    comps = [DD(a[..., i]) for i in range(a.shape[-1])]
+    n2 = comps[0] * comps[0]
+    for c in comps[1:]:
+        n2 = n2 + c * c
+    n = n2.sqrt()
+    return [c / n for c in comps], n
+
+
+def _mp_half_sincos(t):
+    """sin(t/2) and cos(t/2) of double-word t, from mpmath at 40 digits."""
+    sh, ch = np.empty((2, *t.hi.shape)), np.empty((2, *t.hi.shape))
+    with mp.workdps(40):
+        for i, (h, l) in enumerate(zip(t.hi.tolist(), t.lo.tolist())):
+            x = (mp.mpf(h) + mp.mpf(l)) / 2
+            s, c = mp.sin(x), mp.cos(x)
+            sh[0, i] = float(s)
+            sh[1, i] = float(s - sh[0, i])
+            ch[0, i] = float(c)
+            ch[1, i] = float(c - ch[0, i])
+    return DD(*sh), DD(*ch)
+
+
+def _dd_rotation(sh, ch, r):
+    """R(θ, r) row-major (..., 9) from sin(θ/2), cos(θ/2) and a unit axis, and
+    the size of each entry's terms (float64), as matrix_from_axis_angle above."""
+    x, y, z = r
+    C, s = 2.0 * (sh * sh), 2.0 * (sh * ch)
+    xyC, xzC, yzC = x * y * C, x * z * C, y * z * C
+    zs, ys, xs = z * s, y * s, x * s
+    R = [1.0 - (y * y + z * z) * C, xyC - zs, xzC + ys,
+         xyC + zs, 1.0 - (x * x + z * z) * C, yzC - xs,
+         xzC - ys, yzC + xs, 1.0 - (x * x + y * y) * C]  # fmt: skip
+    a = lambda u: np.abs(u.hi)  # noqa: E731
+    one = np.ones_like(x.hi)
+    scale = [one, a(xyC) + a(zs), a(xzC) + a(ys),
+             a(xyC) + a(zs), one, a(yzC) + a(xs),
+             a(xzC) + a(ys), a(yzC) + a(xs), one]  # fmt: skip
+    return _dd_stack(R), np.stack(scale, axis=-1)
+
+
+def _dd_canonical_quat(w, e):
+    """(w, e) with the canonical sign (w > 0; w = 0 does not occur here)."""
+    assert (w.hi != 0).all()
+    sign = np.where(w.hi < 0, -1.0, 1.0)
+    return _dd_stack([w * sign] + [c * sign for c in e])
+
+
+def axis_angle_sweep(theta, axis, v, rotvec, quat):
+    """Exact answers for arrays of float inputs (any float dtype, read
+    exactly), row by row: R(θ, axis/|axis|) and the size of each entry's
+    terms ("R", "R_scale"), R v ("Rv"), the canonical quaternion of (θ, axis)
+    ("q"), R and the canonical quaternion of the rotation vector rotvec
+    ("Rr", "Rr_scale", "qr"; "Rr_theta" = |rotvec|), and R(quat/|quat|)
+    ("Rq").  Each reference a DD array, the scales and |rotvec| float64."""
+    f = lambda a: np.asarray(a, dtype=np.float64)  # noqa: E731
+    theta, axis, v, rotvec, quat = map(f, (theta, axis, v, rotvec, quat))
+    out = {}
+    r, _ = _dd_unit(axis)
+    sh, ch = _mp_half_sincos(DD(theta))
+    out["R"], out["R_scale"] = _dd_rotation(sh, ch, r)
+    R, vv = out["R"], [DD(v[:, j]) for j in range(3)]
+    out["Rv"] = _dd_stack([R[:, 3 * i] * vv[0] + R[:, 3 * i + 1] * vv[1] + R[:, 3 * i + 2] * vv[2] for i in range(3)])
+    out["q"] = _dd_canonical_quat(ch, [sh * c for c in r])
+    assert (np.abs(rotvec).max(axis=-1) > 0).all()
+    u, th = _dd_unit(rotvec)
+    sh, ch = _mp_half_sincos(th)
+    out["Rr"], out["Rr_scale"] = _dd_rotation(sh, ch, u)
+    out["Rr_theta"] = th.hi
+    out["qr"] = _dd_canonical_quat(ch, [sh * c for c in u])
+    qu, _ = _dd_unit(quat)
+    w, x, y, z = qu
+    out["Rq"] = _dd_stack(
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
+         2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
+         2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)]
+    )  # fmt: skip
+    return out
+
+
+def sweep_err_eps(got, ref, scale, dtype):
+    """Per row, max over components of |got − ref| / scale in eps of
+    ``dtype`` (scales below the normal range count as the smallest normal
+    number); ``ref`` a DD array from axis_angle_sweep."""
+    got = np.asarray(got, dtype=np.float64).reshape(ref.hi.shape)
+    d = np.abs((got - ref.hi) - ref.lo)
+    scale = np.maximum(np.broadcast_to(np.asarray(scale, dtype=np.float64), d.shape), np.finfo(dtype).tiny)
+    return (d / scale).max(axis=-1) / np.finfo(dtype).eps

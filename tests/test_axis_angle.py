@@ -6,6 +6,7 @@ huge norm)."""
 
 from __future__ import annotations
 
+import functools
 import math
 
 import mpmath as mp
@@ -268,3 +269,128 @@ def test_axis_angle_apply_oracle(dtype):
         n = mp.sqrt(sum(c * c for c in vv))
         worst = max(worst, float(max(abs(mp.mpf(float(out[i, j])) - ref[j]) for j in range(3)) / (n * eps)))
     assert worst <= oracle.BUDGET["axis_angle_apply"], worst
+
+
+# -- broad sweeps: thousands of random axes per regime -------------------------
+#
+# The grid above has 4 random axes, too few to reach the worst roundings: the
+# entries of R(θ, r) near θ = π were 6.6 eps off with a formula that passed it.
+# Here 2000 inputs per regime (1000 unit axes, 1000 of norm 10^U(-3, 3)),
+# against references computed once per session (oracle.axis_angle_sweep:
+# mpmath's sines and cosines, double-word algebra).
+
+SWEEP_N = 1000  # axes of each kind per regime
+SWEEP_REGIMES = ["uniform", "theta=1e-8", "pi-1e-4", "pi-1e-8", "fl(pi)"]
+
+
+def _sweep_angles(regime, rng, n):
+    u = rng.uniform(0.5, 2.0, n)
+    return {
+        "uniform": rng.uniform(0.0, math.pi, n),
+        "theta=1e-8": 1e-8 * u,
+        "pi-1e-4": math.pi - 1e-4 * u,
+        "pi-1e-8": math.pi - 1e-8 * u,
+        "fl(pi)": np.full(n, math.pi),
+    }[regime]
+
+
+@functools.cache
+def _sweep(dtype, regime):
+    """(inputs, references) of one regime, for dtype (a NumPy type)."""
+    rng = np.random.default_rng([2026, SWEEP_REGIMES.index(regime)])
+    n = SWEEP_N
+    theta = np.concatenate([_sweep_angles(regime, rng, n)] * 2).astype(dtype)
+    u = random_axes(rng, 2 * n)
+    axis = np.concatenate([u[:n], u[n:] * 10.0 ** rng.uniform(-3, 3, (n, 1))]).astype(dtype)
+    v = (rng.standard_normal((2 * n, 3)) * 10.0 ** rng.integers(-3, 4, (2 * n, 1))).astype(dtype)
+    rotvec = (theta.astype(np.float64)[:, None] * u).astype(dtype)
+    # quaternions of (θ, u), unit and scaled by 10^U(-3, 3)
+    h = 0.5 * theta.astype(np.float64)
+    quat = np.concatenate([np.cos(h)[:, None], np.sin(h)[:, None] * u], axis=-1)
+    quat = (quat * np.concatenate([np.ones((n, 1)), 10.0 ** rng.uniform(-3, 3, (n, 1))])).astype(dtype)
+    inputs = dict(theta=theta, axis=axis, v=v, rotvec=rotvec, quat=quat)
+    return inputs, oracle.axis_angle_sweep(theta, axis, v, rotvec, quat)
+
+
+def _sweep_check(name, dtype, regime, errs):
+    worst = float(errs.max())
+    print(f"{name} {np.dtype(dtype).name} {regime}: {worst:.2f} eps")
+    assert worst <= oracle.BUDGET[name], (name, regime, worst, int(errs.argmax()))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("regime", SWEEP_REGIMES)
+def test_sweep_matrix_from_axis_angle(dtype, regime):
+    inp, ref = _sweep(dtype, regime)
+    R = rk.matrix_from_axis_angle(inp["theta"], inp["axis"])
+    assert R.dtype == dtype
+    # entry by entry relative to the size of its terms (as the grid test)
+    _sweep_check("matrix_from_axis_angle", dtype, regime, oracle.sweep_err_eps(R, ref["R"], ref["R_scale"], dtype))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("regime", SWEEP_REGIMES)
+def test_sweep_axis_angle_apply(dtype, regime):
+    inp, ref = _sweep(dtype, regime)
+    out = rk.axis_angle_apply(inp["theta"], inp["axis"], inp["v"])
+    assert out.dtype == dtype
+    nv = np.linalg.norm(inp["v"].astype(np.float64), axis=-1, keepdims=True)
+    _sweep_check("axis_angle_apply", dtype, regime, oracle.sweep_err_eps(out, ref["Rv"], nv, dtype))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("regime", SWEEP_REGIMES)
+def test_sweep_quat_from_axis_angle(dtype, regime):
+    inp, ref = _sweep(dtype, regime)
+    q = rk.quat_from_axis_angle(inp["theta"], inp["axis"])
+    assert q.dtype == dtype
+    _sweep_check("quat_from_axis_angle", dtype, regime, oracle.sweep_err_eps(q, ref["q"], 1.0, dtype))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("regime", SWEEP_REGIMES)
+def test_sweep_matrix_from_rotvec(dtype, regime):
+    inp, ref = _sweep(dtype, regime)
+    R = rk.matrix_from_rotvec(inp["rotvec"])
+    assert R.dtype == dtype
+    # Relative to the size of the terms below θ = 1; beyond absolute: the
+    # rounding of θ = |v| (half an ulp, correctly rounded) moves an entry by
+    # up to |dR/dθ| · ulp(θ)/2 ≈ eps whatever the size of its terms.
+    scale = np.where(ref["Rr_theta"][:, None] < 1, ref["Rr_scale"], 1.0)
+    _sweep_check("rotvec", dtype, regime, oracle.sweep_err_eps(R, ref["Rr"], scale, dtype))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("regime", SWEEP_REGIMES)
+def test_sweep_quat_from_rotvec(dtype, regime):
+    inp, ref = _sweep(dtype, regime)
+    q = rk.quat_from_rotvec(inp["rotvec"])
+    assert q.dtype == dtype
+    errs = oracle.sweep_err_eps(q, ref["qr"], 1.0, dtype)
+    # |v| rounded beyond π (θ = fl(π) in float32) is a canonical-sign cut: q
+    # and −q are then both within rounding of canonical.
+    flip = oracle.sweep_err_eps(-q, ref["qr"], 1.0, dtype)
+    cut = np.abs(ref["qr"].hi[:, 0]) <= 4 * np.finfo(dtype).eps
+    _sweep_check("quat_from_rotvec", dtype, regime, np.where(cut, np.minimum(errs, flip), errs))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("regime", SWEEP_REGIMES)
+def test_sweep_matrix_from_quat(dtype, regime):
+    inp, ref = _sweep(dtype, regime)
+    R = rk.matrix_from_quat(inp["quat"])
+    assert R.dtype == dtype
+    _sweep_check("matrix_from_quat", dtype, regime, oracle.sweep_err_eps(R, ref["Rq"], 1.0, dtype))
+
+
+def test_sweep_reference_agrees_with_the_mpf_oracle():
+    # The double-word references against the 50-digit mpf oracle, on a sample
+    # of each regime: to far below an eps.
+    for regime in SWEEP_REGIMES:
+        inp, ref = _sweep(np.float64, regime)
+        for i in range(0, 2 * SWEEP_N, 97):
+            R, _ = oracle.matrix_from_axis_angle(inp["theta"][i], inp["axis"][i])
+            Rq = oracle.matrix_from_quat(inp["quat"][i])
+            for k in range(9):
+                for dd, exact in ((ref["R"], R[k // 3][k % 3]), (ref["Rq"], Rq[k // 3][k % 3])):
+                    assert abs(mp.mpf(dd.hi[i, k]) + mp.mpf(dd.lo[i, k]) - exact) < 1e-28, (regime, i, k)
