@@ -476,6 +476,26 @@ def test_is_rotation_false_without_raising(M):
     assert caught == []
 
 
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("value", [2.0, 1e5, 1e10, 1e11, 1e20, 1e30, "max"])
+def test_is_rotation_false_for_huge_finite_input(dtype, value):
+    # Finite entries of any size up to the dtype's largest: a quiet False,
+    # never the private InvalidInput (a float32 matrix of 1e30 raised it when
+    # the kernel's cut-off for huge entries was beyond float32's range).
+    v = np.finfo(dtype).max if value == "max" else value
+    for M in (np.full((3, 3), v, dtype), np.diag([v, 1.0, 1.0]).astype(dtype), np.array([[v, -v, 0], [v, v, 0], [0, 0, 1]], dtype)):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            assert not rk.is_rotation(M)
+            np.testing.assert_array_equal(rk.is_rotation(np.stack([np.eye(3, dtype=dtype), M])), [True, False])
+            if hasattr(rk, "is_transform"):
+                T = np.eye(4, dtype=dtype)
+                T[:3, :3] = M
+                assert not rk.is_transform(T)
+        assert caught == []
+        assert "not a rotation" in raises_cleanly(ValueError, rk.quat_from_matrix, M)
+
+
 # --------------------------------------------------------------------------
 # Non-unit quaternions are normalised.
 # --------------------------------------------------------------------------

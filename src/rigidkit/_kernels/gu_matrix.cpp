@@ -94,7 +94,11 @@ struct Orthonormality {
     }
     // Entries this large are far from a rotation (|R_ij| ≤ 1), and their
     // products would overflow into inf − inf: answer (inf, NaN) directly.
-    if (max_abs(in[0], 9) > 1e100) {
+    // 1e10, as is_transform's check (gu_pose.cpp), keeps RᵀR (≤ 3e20) and
+    // det R (≤ 6e30) within float32: with a cut-off beyond float32's range
+    // a huge finite float32 matrix gave a finite deviation too large for
+    // float32, which the loop reports as invalid (is_rotation raised).
+    if (max_abs(in[0], 9) > 1e10) {
       out[0][0] = std::numeric_limits<T>::infinity();
       out[0][1] = std::numeric_limits<T>::quiet_NaN();
       return true;

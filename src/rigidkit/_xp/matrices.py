@@ -104,10 +104,16 @@ def orthonormality(R):
     xp, (R,) = common(R)
     ok = all_finite(xp, R, 2)
     R = _finite_or_zero(xp, R, ok, 2)
+    # Entries beyond 1e10: (inf, NaN), as the kernel (gu_matrix.cpp), before
+    # RᵀR can overflow the dtype.
+    big = xp.max(xp.reshape(xp.abs(R), (*R.shape[:-2], 9)), axis=-1) > 1e10
+    R = xp.where(big[..., None, None], xp.zeros_like(R), R)
     G = xp.matmul(xp.matrix_transpose(R), R)
     eye = xp.eye(3, dtype=R.dtype)
     err = xp.max(xp.reshape(xp.abs(G - eye), (*G.shape[:-2], 9)), axis=-1)
     det = xp.linalg.det(R) if hasattr(xp, "linalg") else _det3(R)
+    err = xp.where(big, xp.asarray(float("inf"), dtype=R.dtype), err)
+    det = xp.where(big, xp.asarray(float("nan"), dtype=R.dtype), det)
     out = xp.stack([err, det], axis=-1)
     return nan_where(xp, ok, out, 1)
 
