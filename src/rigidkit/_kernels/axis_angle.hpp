@@ -12,71 +12,84 @@
 
 namespace rigidkit {
 
-/// C = 1 − cos θ, c = cos θ and s = sin θ from one sine-cosine pair of θ/2
-/// (θ/2 is exact), each without cancellation.  While sin²(θ/2) ≤ 1/2
-/// (C ≤ 1), C = 2 sin²(θ/2): full relative accuracy as θ → 0.  Beyond,
-/// C = 2 − 2 cos²(θ/2): the computed sin(θ/2) ≈ 1 is off by up to 0.6 ulp,
-/// which 2 sin² doubles and doubles again (C off by up to 1.7 eps near
-/// θ = π), whereas 2 cos²(θ/2) ≤ 1 keeps the relative accuracy of
-/// cos(θ/2) and the subtraction from 2 rounds once, by ≤ eps/2.  c = 1 − C
-/// (exact for C ≥ 1/2, Sterbenz' lemma; used only where C > 1).
-/// s = 2 sin(θ/2) cos(θ/2): near θ = π it keeps its relative accuracy
-/// through cos(θ/2).  ``big`` is C > 1 (θ beyond about π/2).
+/// C = 1 − cos θ = 2 sin²(θ/2), c = cos θ = 1 − C and sin θ = 2 sin(θ/2)
+/// cos(θ/2), from one sine-cosine pair of θ/2 (θ/2 is exact): no
+/// cancellation in C near θ = 0, and near θ = π, sin θ keeps its relative
+/// accuracy through cos(θ/2).  c = 1 − C is exact for C ≥ 1/2 (Sterbenz'
+/// lemma) and within eps/4 below; near θ = π it carries C's error, up to
+/// 1.7 eps (sin(θ/2) ≈ 1 off by 0.6 ulp, doubled by the square and by the
+/// factor 2).  C = 2 − 2 cos²(θ/2) would halve that, but costs a select per
+/// lane and moves the worst entry of R(θ, r) by less than 0.2 eps.
 template <class V>
-RK_INLINE void half_angle_terms(V theta, V& C, V& c, V& s, Mask<V>& big) noexcept {
+RK_INLINE void half_angle_terms(V theta, V& C, V& c, V& s) noexcept {
   V sh, ch;
   vsincos(0.5 * theta, sh, ch);
-  const V sh2 = sh * sh;
-  C = select(sh2 <= 0.5, 2.0 * sh2, 2.0 - 2.0 * (ch * ch));
+  C = 2.0 * sh * sh;
   c = 1.0 - C;
   s = 2.0 * sh * ch;
-  big = C > 1.0;
 }
 
-/// R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ for a unit axis r, entry by
-/// entry within a few eps in every regime (R_ij relative to the size of its
-/// terms r_i r_j C and r_k s, so that near θ = 0 the off-diagonal entries
-/// ≈ ±r_k θ keep their relative accuracy), with C, c and s from
+/// R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ for r = a/|a|, written on
+/// a itself with i2 = 1/|a|² and in = 1/|a| (1 and 1 for a unit a, where
+/// the products by them are exact and vanish), with C, c and s from
 /// half_angle_terms:
-///   R_ij = r_i r_j C ∓ r_k s (i ≠ j),
-///   R_ii = 1 − P_i C        while C ≤ 1,   P_i = 1 − r_i² = r_j² + r_k²,
-///   R_ii = r_i² + P_i c     beyond.
-/// P_i is a sum of two squares: no cancellation.  Near θ = π the first
-/// diagonal form rounds P_i C ≈ 2 P_i, up to 2 in size, and then its
-/// difference from 1; the second rounds terms of size ≤ 1 only (|c| ≤ 1), so
-/// each rounding costs at most half as much (and at θ = 0 the first is I
-/// exactly).  Against long double on 20000 random axes per regime the worst
-/// entry is 2.3 eps abs (2.8 relative to its terms) this way, with the axis
-/// from normalize3_accurate, and 6.6 eps with 1 − P_i C throughout, C =
-/// 2 sin²(θ/2) and normalize's axis (benchmarks/measure_axis_angle.py).
+///   R_ij = a_i a_j (C i2) ∓ a_k (s in)   (i ≠ j),
+///   R_ii = (a_i² + (a_j² + a_k²) c) i2,
+/// the diagonal read off r rᵀ + (I − r rᵀ) c with 1 − r_i² = r_j² + r_k²
+/// (no cancellation).  Every term of R_ii has size ≤ |a|², where the
+/// textbook 1 − (1 − r_i²)(1 − cos θ) rounds a product of size up to 2 near
+/// θ = π (an ulp of 2 eps there) and then its difference from 1.  Not
+/// normalising a first saves the square root's and the reciprocal's
+/// roundings, and the rounding of |a|² itself moves R_ii by that relative
+/// amount once (through r = a/|a| it counts twice, on r_i² and on P_i).
+/// With the textbook diagonal, C = 2 sin²(θ/2) and a normalised axis the
+/// worst entry was 6.6 eps over 20000 random axes near π; this way 2.4
+/// (2.7 relative to the size of its terms), against long double
+/// (benchmarks/measure_axis_angle.py).  Near θ = 0 the diagonal is within
+/// about 2 eps (absolute, as the budget: it is ≈ 1).  At C = 0 (θ = 0, or so
+/// small that 2 sin²(θ/2) underflows) it is 1 exactly: R = I, for a = 0
+/// (with i2 = in = 1) too.  a must be within 2^±400, as safe_norm2 leaves
+/// it, so that nothing here overflows or underflows.
+template <class V>
+RK_INLINE void matrix_from_axis_terms(V theta, const V a[3], V i2, V in, V R[9]) noexcept {
+  V C, c, s;
+  half_angle_terms(theta, C, c, s);
+  const V x = a[0], y = a[1], z = a[2];
+  const V xx = x * x, yy = y * y, zz = z * z;
+  const V Ci = C * i2, si = s * in;
+  const V xyC = (x * y) * Ci, xzC = (x * z) * Ci, yzC = (y * z) * Ci;
+  const V xs = x * si, ys = y * si, zs = z * si;
+  const Mask<V> id = C == 0.0;
+  const V one = splat<V>(1.0);
+  R[0] = select(id, one, (xx + (yy + zz) * c) * i2);
+  R[4] = select(id, one, (yy + (xx + zz) * c) * i2);
+  R[8] = select(id, one, (zz + (xx + yy) * c) * i2);
+  R[1] = xyC - zs; R[3] = xyC + zs;
+  R[2] = xzC + ys; R[6] = xzC - ys;
+  R[5] = yzC - xs; R[7] = yzC + xs;
+}
+
+/// R(θ, r) for a unit axis r (or r = 0 with θ = 0): matrix_from_axis_terms
+/// with i2 = in = 1.
 template <class V>
 RK_INLINE void matrix_from_unit_axis_angle(V theta, const V r[3], V R[9]) noexcept {
-  V C, c, s;
-  Mask<V> big;
-  half_angle_terms(theta, C, c, s, big);
-  const V x = r[0], y = r[1], z = r[2];
-  const V xx = x * x, yy = y * y, zz = z * z;
-  const V xyC = x * y * C, xzC = x * z * C, yzC = y * z * C;
-  const V P0 = yy + zz, P1 = xx + zz, P2 = xx + yy;
-  R[0] = select(big, xx + P0 * c, 1.0 - P0 * C);
-  R[4] = select(big, yy + P1 * c, 1.0 - P1 * C);
-  R[8] = select(big, zz + P2 * c, 1.0 - P2 * C);
-  R[1] = xyC - z * s; R[3] = xyC + z * s;
-  R[2] = xzC + y * s; R[6] = xzC - y * s;
-  R[5] = yzC - x * s; R[7] = yzC + x * s;
+  const V one = splat<V>(1.0);
+  matrix_from_axis_terms(theta, r, one, one, R);
 }
 
-/// R(θ, r) for r = axis/|axis| (normalize3_accurate).  A zero axis is
-/// allowed only with θ = 0 (the identity, which the formula gives with r = 0).
+/// R(θ, r) for r = axis/|axis|, on the axis brought to unit scale by a
+/// power of two (scaled_norm2: exact, and unit axes are left as they are),
+/// with i2 = 1/|a|² and in = sqrt(i2).  A zero axis is allowed only with
+/// θ = 0 (the identity).
 template <class V>
 RK_INLINE Mask<V> matrix_from_axis_angle(V theta, const V axis[3], V R[9]) noexcept {
   Mask<V> ok = mand(vfinite(theta), all_finite(axis, 3));
-  V a[3];
-  for (int i = 0; i < 3; ++i) a[i] = select(ok, axis[i], splat<V>(0.0));
-  V r[3], n, scale;
-  const Mask<V> nonzero = normalize3_accurate(a, r, n, scale);
+  V a[3], scale;
+  const V n2 = scaled_norm2(axis, 3, a, scale);
+  const Mask<V> nonzero = n2 > 0.0;
   ok = mand(ok, mor(nonzero, theta == 0.0));
-  matrix_from_unit_axis_angle(select(ok, theta, splat<V>(0.0)), r, R);
+  const V i2 = 1.0 / select(nonzero, n2, splat<V>(1.0));
+  matrix_from_axis_terms(select(ok, theta, splat<V>(0.0)), a, i2, vsqrt(i2), R);
   return ok;
 }
 
@@ -88,7 +101,7 @@ RK_INLINE Mask<V> matrix_from_axis_angle(V theta, const V axis[3], V R[9]) noexc
 /// Beyond, v' is about 2 r (rᵀv) − v near θ = π, and Rodrigues' rounding of
 /// rᵀv, r (rᵀv) − v and C (...) each counts twice (C ≈ 2): up to 4.1 eps of
 /// |v| against long double on 20000 random axes; there R(θ, r) v with the
-/// matrix of matrix_from_unit_axis_angle (entries within 2.3 eps) gives 2.4.
+/// matrix of matrix_from_unit_axis_angle (entries within 2.4 eps) gives 2.5.
 template <class T>
 inline bool axis_angle_apply(T theta, const T axis[3], const T v[3], T out[3]) noexcept {
   if (!std::isfinite(theta) || !all_finite(axis, 3) || !all_finite(v, 3)) return false;
@@ -99,9 +112,8 @@ inline bool axis_angle_apply(T theta, const T axis[3], const T v[3], T out[3]) n
     return true;
   }
   T C, c, s;
-  bool big;
-  half_angle_terms(theta, C, c, s, big);
-  if (big) {
+  half_angle_terms(theta, C, c, s);
+  if (C > T(1)) {
     T R[9];
     matrix_from_unit_axis_angle(theta, r, R);
     for (int i = 0; i < 3; ++i) out[i] = (R[3 * i] * v[0] + R[3 * i + 1] * v[1]) + R[3 * i + 2] * v[2];
@@ -200,20 +212,24 @@ RK_INLINE Mask<V> axis_angle_from_quat(const V q_in[4], V& theta, V r[3]) noexce
 /// exp of so(3): R(|v|, v/|v|).  The norm is formed without overflow or
 /// underflow, so v of norm 1e-300 keeps full relative accuracy (the
 /// off-diagonal entries are ≈ ±v_k) and a norm of 1e160 is a valid rotation.
-/// θ = |v| correctly rounded and u = v/θ by division (normalize3_accurate, as
-/// transform_exp): near θ = π the entries carry u's relative error twice
-/// with 1 − cos θ ≈ 2; with the plain norm and u = v·(1/|v|) the worst entry
-/// was 6.5 eps over 20000 random axes near π, 2.3 this way.
+/// θ = |v| to about half an ulp (accurate_norm3): near θ = π an entry moves
+/// by up to |dR/dθ| δθ ≈ δθ, and the plain sqrt of the rounded |v|² is off
+/// by up to about 1.75 ulp of θ (2.7 eps there).  The matrix is then
+/// matrix_from_axis_terms on v itself (within 2^±400 by safe_norm2), with
+/// i2 = 1/|v|² and in = 1/|v| from the plain sum of squares.  With
+/// normalize's θ and u and the former formulas the worst entry was 6.5 eps
+/// over 20000 random axes near π.
 template <class V>
-RK_INLINE Mask<V> matrix_from_rotvec(const V v_in[3], V R[9]) noexcept {
-  Mask<V> ok = all_finite(v_in, 3);
-  V v[3];
-  for (int i = 0; i < 3; ++i) v[i] = select(ok, v_in[i], splat<V>(0.0));
-  V u[3], n, scale;
-  const Mask<V> nonzero = normalize3_accurate(v, u, n, scale);  // u = 0 for the zero vector: R = I
+RK_INLINE Mask<V> matrix_from_rotvec(const V v[3], V R[9]) noexcept {
+  Mask<V> ok = all_finite(v, 3);
+  V b[3], scale;
+  const V n2 = safe_norm2(v, 3, b, scale);
+  const Mask<V> nonzero = n2 > 0.0;
+  const V n = vsqrt(select(nonzero, n2, splat<V>(1.0)));
   const V theta = select(nonzero, n * scale, splat<V>(0.0));
   ok = mand(ok, vfinite(theta));  // |v| beyond the largest float is invalid
-  matrix_from_unit_axis_angle(select(ok, theta, splat<V>(0.0)), u, R);
+  const V i2 = 1.0 / select(nonzero, n2, splat<V>(1.0));  // b = 0: R = I
+  matrix_from_axis_terms(select(ok, theta, splat<V>(0.0)), b, i2, vsqrt(i2), R);
   return ok;
 }
 

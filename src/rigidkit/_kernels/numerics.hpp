@@ -112,21 +112,53 @@ RK_INLINE Mask<V> normalize(const V* a, int n, V* u) noexcept {
   return nonzero;
 }
 
-/// Unit vector along a 3-vector (into u) and its norm |a| = n·scale: the
-/// norm of safe_norm2's scaled vector correctly rounded but for a few units
-/// in the 100th bit (accurate_norm3), and u = a/n by division, one rounding
-/// per component (a·(1/n) would round twice).  Each u_i is then within
-/// about 1 ulp of the exact a_i/|a| (1/2 ulp from n, 1/2 from the division)
-/// instead of about 2.5 with normalize's rounded sum, square root and
-/// reciprocal; near θ = π, where R(θ, u) carries u's error twice with a
-/// factor 1 − cos θ ≈ 2, that is the difference between about 2 and 3.5 eps
-/// on the entries.  For the zero vector: false, u = 0, n = 1, scale = 1.
+/// a·b = p + e exactly (Dekker's product, Veltkamp's split; exact without
+/// an FMA for |a|, |b| within 2^±400, as two_square).
+template <class V>
+RK_INLINE void two_prod(V a, V b, V& p, V& e) noexcept {
+  const V ca = 134217729.0 * a, cb = 134217729.0 * b;
+  const V ah = ca - (ca - a), al = a - ah, bh = cb - (cb - b), bl = b - bh;
+  p = a * b;
+  e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+}
+
+/// Unit vector along a 3-vector (into u) and its norm |a| = n·scale, both
+/// to about 1 ulp with a single division.  The sum of squares of
+/// safe_norm2's scaled vector is formed exactly in double-word (s + lo, as
+/// accurate_norm3), r = sqrt(s) and i = 1/r rounded; then, with the residual
+/// d = (s + lo) − r² (exact) and the error e = 1 − r·i (exact by two_prod),
+///   n   = r + d·i/2                   (= accurate_norm3, to a few 2^-100),
+///   1/n = i + i·(e − d·i²/2)          (to first order in e and d, both
+///                                      ≲ 2^-52: the neglected terms ~2^-104),
+/// and u = a·(1/n): u_i within 1/2 ulp (1/n rounded) + 1/2 ulp (the product)
+/// of the exact a_i/|a|, where normalize's rounded sum of squares, square root
+/// and reciprocal give about 2.5 ulp.  Near θ = π, where R(θ, u) carries u's
+/// relative error twice with a factor 1 − cos θ ≈ 2, that is 2.4 eps on the
+/// worst entry against 3.4 (20000 random axes per regime, long double
+/// reference).  Division per component would round once instead of twice
+/// but cost three divisions.  For the zero vector: false, u = 0, n = 1.
 template <class V>
 RK_INLINE Mask<V> normalize3_accurate(const V a[3], V u[3], V& n, V& scale) noexcept {
-  const V n2 = safe_norm2(a, 3, u, scale);
+  V b[3];
+  const V n2 = safe_norm2(a, 3, b, scale);
   const Mask<V> nonzero = n2 > 0.0;
-  n = select(nonzero, accurate_norm3(u), splat<V>(1.0));
-  for (int i = 0; i < 3; ++i) u[i] /= n;
+  V h[3], l[3];
+  for (int k = 0; k < 3; ++k) two_square(b[k], h[k], l[k]);
+  V s1, e1, s2, e2;
+  two_sum(h[0], h[1], s1, e1);
+  two_sum(s1, h[2], s2, e2);
+  const V lo = ((l[0] + l[1]) + (l[2] + e1)) + e2;
+  const V r = vsqrt(select(nonzero, s2, splat<V>(1.0)));
+  const V inv0 = 1.0 / r;
+  V rh, rl, p, pe;
+  two_square(r, rh, rl);
+  two_prod(r, inv0, p, pe);
+  const V d = select(nonzero, ((s2 - rh) - rl) + lo, splat<V>(0.0));
+  const V e = (1.0 - p) - pe;  // 1 − p is exact (p within an ulp of 1)
+  const V hi = 0.5 * inv0;
+  n = r + d * hi;
+  const V inv = inv0 + inv0 * (e - d * (hi * inv0));
+  for (int k = 0; k < 3; ++k) u[k] = b[k] * inv;
   return nonzero;
 }
 

@@ -14,15 +14,16 @@
 
 namespace rigidkit {
 
-/// R(η, ε) of the lecture for q/|q|, written as 1 − 2(y² + z²), ... with the
-/// factor s = 2/|q|² folded in, which normalises without a square root.
-/// A diagonal entry is 1 − (yy + zz) = (ww + xx) − 1 (ww + xx + yy + zz = 2
-/// with the factor folded in); of the two, the one whose rounded sum is ≤ 1
-/// is taken: near θ = π (w ≈ 0) yy + zz is up to 2, and its roundings (and
-/// that of s) cost twice what they cost in ww + xx ≤ 1.  Against long double
-/// on 20000 quaternions per regime (scaled by up to 10^±3 too) the worst
-/// entry is 1.9 eps this way, 4.1 eps with 1 − (yy + zz) throughout
-/// (benchmarks/measure_axis_angle.py).
+/// R(η, ε) of the lecture for q/|q|, with the factor s = 2/|q|² folded in,
+/// which normalises without a square root: the off-diagonal entries
+/// 2(xy − wz)/|q|², ... as xy·s − wz·s, and the diagonal entries not as
+/// 1 − 2(y² + z²)/|q|² but as (w² + x² − y² − z²)/|q|², i.e.
+/// ((w² + x²) − (y² + z²))·(s/2) (s/2 exact): near θ = π (w ≈ 0) the
+/// first form rounds 2(y² + z²)/|q|², up to 2 in size, and the roundings of
+/// s and of the products with it count twice; here each sum is at most |q|²
+/// and the single product by s/2 rounds once.  Against long double on 20000
+/// quaternions per regime (unit, and scaled by 10^±3) the worst entry is
+/// 2.0 eps this way, 4.1 with 1 − (yy + zz) (benchmarks/measure_axis_angle.py).
 template <class V>
 RK_INLINE Mask<V> matrix_from_quat(const V q_in[4], V R[9]) noexcept {
   Mask<V> ok = all_finite(q_in, 4);
@@ -30,19 +31,15 @@ RK_INLINE Mask<V> matrix_from_quat(const V q_in[4], V R[9]) noexcept {
   const V n2 = scaled_norm2(q_in, 4, q, scale);
   ok = mand(ok, n2 > 0.0);
   const V s = 2.0 / select(ok, n2, splat<V>(1.0));
+  const V h = 0.5 * s;
   const V w = q[0], x = q[1], y = q[2], z = q[3];
   const V xs = x * s, ys = y * s, zs = z * s;
   const V wx = w * xs, wy = w * ys, wz = w * zs;
-  const V xx = x * xs, xy = x * ys, xz = x * zs;
-  const V yy = y * ys, yz = y * zs, zz = z * zs;
-  const V ww = w * (w * s);
-  const V p0 = yy + zz, p1 = xx + zz, p2 = xx + yy;
-  const V d0 = select(p0 > 1.0, (ww + xx) - 1.0, 1.0 - p0);
-  const V d1 = select(p1 > 1.0, (ww + yy) - 1.0, 1.0 - p1);
-  const V d2 = select(p2 > 1.0, (ww + zz) - 1.0, 1.0 - p2);
-  R[0] = d0;      R[1] = xy - wz; R[2] = xz + wy;
-  R[3] = xy + wz; R[4] = d1;      R[5] = yz - wx;
-  R[6] = xz - wy; R[7] = yz + wx; R[8] = d2;
+  const V xy = x * ys, xz = x * zs, yz = y * zs;
+  const V ww = w * w, xx = x * x, yy = y * y, zz = z * z;
+  R[0] = ((ww + xx) - (yy + zz)) * h; R[1] = xy - wz; R[2] = xz + wy;
+  R[3] = xy + wz; R[4] = ((ww + yy) - (xx + zz)) * h; R[5] = yz - wx;
+  R[6] = xz - wy; R[7] = yz + wx; R[8] = ((ww + zz) - (xx + yy)) * h;
   return ok;
 }
 

@@ -132,7 +132,8 @@ def accurate_norm3(xp, a):
 def normalize3_accurate(xp, a):
     """(a/n, n, scale, ok) along the last axis, as normalize3_accurate in
     numerics.hpp: n the accurate norm of a at unit scale (|a| = n·scale), the
-    unit vector by division; ok False for a zero vector (u = 0, n = 1)."""
+    unit vector by division (the kernel multiplies by a corrected reciprocal:
+    each within about an ulp); ok False for a zero vector (u = 0, n = 1)."""
     s, n2, scale = scaled_norm2(xp, a)
     ok = n2 > 0
     n = xp.where(ok, accurate_norm3(xp, s), xp.ones_like(n2))

@@ -22,38 +22,50 @@ def _unit_axis(xp, angle, axis):
 
 
 def _half_angle_terms(xp, angle):
-    """(C, c, s, big) as half_angle_terms in axis_angle.hpp: C = 1 − cos θ
-    as 2 sin²(θ/2) up to C = 1 and 2 − 2 cos²(θ/2) beyond, c = 1 − C."""
+    """(C, c, s) as half_angle_terms in axis_angle.hpp: C = 1 − cos θ =
+    2 sin²(θ/2), c = 1 − C, s = 2 sin(θ/2) cos(θ/2)."""
     sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
-    sh2 = sh * sh
-    C = xp.where(sh2 <= 0.5, 2.0 * sh2, 2.0 - 2.0 * (ch * ch))
-    return C, 1.0 - C, 2.0 * sh * ch, C > 1.0
+    C = 2.0 * sh * sh
+    return C, 1.0 - C, 2.0 * sh * ch
+
+
+def _rotation_terms(xp, angle, a, i2, inv):
+    """R(θ, a/|a|) on a itself with i2 = 1/|a|², inv = 1/|a|, as
+    matrix_from_axis_terms in axis_angle.hpp (see there for the error
+    analysis): R_ij = a_i a_j (C i2) ∓ a_k (s inv), R_ii = (a_i² +
+    (a_j² + a_k²) cos θ) i2, exactly 1 where C = 0."""
+    C, c, s = _half_angle_terms(xp, angle)
+    x, y, z = a[..., 0], a[..., 1], a[..., 2]
+    xx, yy, zz = x * x, y * y, z * z
+    Ci, si = C * i2, s * inv
+    xyC, xzC, yzC = (x * y) * Ci, (x * z) * Ci, (y * z) * Ci
+    xs, ys, zs = x * si, y * si, z * si
+    one, identity = xp.ones_like(C), C == 0
+    rows = [
+        xp.where(identity, one, (xx + (yy + zz) * c) * i2), xyC - zs, xzC + ys,
+        xyC + zs, xp.where(identity, one, (yy + (xx + zz) * c) * i2), yzC - xs,
+        xzC - ys, yzC + xs, xp.where(identity, one, (zz + (xx + yy) * c) * i2),
+    ]  # fmt: skip
+    return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
 
 
 def rotation_of_unit_axis(xp, angle, r):
-    """R(θ, r) for a unit r, as matrix_from_unit_axis_angle in axis_angle.hpp
-    (see there for the error analysis): R_ii = 1 − P_i C up to C = 1 and
-    r_i² + P_i c beyond, P_i = r_j² + r_k²."""
-    C, c, s, big = _half_angle_terms(xp, angle)
-    x, y, z = r[..., 0], r[..., 1], r[..., 2]
-    xx, yy, zz = x * x, y * y, z * z
-    xyC, xzC, yzC = x * y * C, x * z * C, y * z * C
-    P0, P1, P2 = yy + zz, xx + zz, xx + yy
-    rows = [
-        xp.where(big, xx + P0 * c, 1.0 - P0 * C), xyC - z * s, xzC + y * s,
-        xyC + z * s, xp.where(big, yy + P1 * c, 1.0 - P1 * C), yzC - x * s,
-        xzC - y * s, yzC + x * s, xp.where(big, zz + P2 * c, 1.0 - P2 * C),
-    ]  # fmt: skip
-    return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
+    """R(θ, r) for a unit r (or r = 0 at θ = 0), as matrix_from_unit_axis_angle."""
+    one = xp.ones_like(angle)
+    return _rotation_terms(xp, angle, r, one, one)
 
 
 def matrix_from_axis_angle(angle, axis):
     xp, (angle, axis) = common(angle, axis)
     okt = xp.isfinite(angle)
     angle = xp.where(okt, angle, xp.zeros_like(angle))
-    r, ok = _unit_axis(xp, angle, axis)
+    finite = all_finite(xp, axis, 1)
+    a, n2, _ = scaled_norm2(xp, xp.where(finite[..., None], axis, xp.zeros_like(axis)))
+    nonzero = n2 > 0
+    ok = okt & finite & (nonzero | (angle == 0))
     angle = xp.where(ok, angle, xp.zeros_like(angle))
-    return nan_where(xp, okt & ok, rotation_of_unit_axis(xp, angle, r), 2)
+    i2 = 1.0 / xp.where(nonzero, n2, xp.ones_like(n2))
+    return nan_where(xp, ok, _rotation_terms(xp, angle, a, i2, xp.sqrt(i2)), 2)
 
 
 def axis_angle_apply(angle, axis, v):
@@ -63,7 +75,8 @@ def axis_angle_apply(angle, axis, v):
     angle = xp.where(okt, angle, xp.zeros_like(angle))
     v = xp.where(okv[..., None], v, xp.zeros_like(v))
     r, ok = _unit_axis(xp, angle, axis)
-    C, _, s, big = _half_angle_terms(xp, angle)
+    C, _, s = _half_angle_terms(xp, angle)
+    big = C > 1.0
     C, s = C[..., None], s[..., None]
     rv = xp.sum(r * v, axis=-1)[..., None]
     cross = xp.linalg.cross(r, v) if hasattr(xp, "linalg") else _cross(xp, r, v)
@@ -132,16 +145,16 @@ def _rotvec_norm(xp, v):
 
 
 def matrix_from_rotvec(v):
-    """R(θ, u) with θ = |v| accurate and u = v/θ by division, as the kernel."""
+    """R(θ, v/θ) on v itself, θ = |v|, as the kernel."""
     xp, (v,) = common(v)
     finite = all_finite(xp, v, 1)
-    v = xp.where(finite[..., None], v, xp.zeros_like(v))
-    u, n, scale, nonzero = normalize3_accurate(xp, v)
-    theta = xp.where(nonzero, n * scale, xp.zeros_like(n))
+    b, n2, scale = scaled_norm2(xp, xp.where(finite[..., None], v, xp.zeros_like(v)))
+    nonzero = n2 > 0
+    theta = xp.sqrt(n2) * scale
     ok = finite & xp.isfinite(theta)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
-    u = xp.where(nonzero[..., None], u, xp.zeros_like(u))
-    return nan_where(xp, ok, rotation_of_unit_axis(xp, theta, u), 2)
+    i2 = 1.0 / xp.where(nonzero, n2, xp.ones_like(n2))
+    return nan_where(xp, ok, _rotation_terms(xp, theta, b, i2, xp.sqrt(i2)), 2)
 
 
 def rotvec_from_matrix(R, tol):

@@ -30,14 +30,13 @@ def matrix_from_quat(q):
     w, x, y, z = _components(qs)
     xs, ys, zs = x * s, y * s, z * s
     wx, wy, wz = w * xs, w * ys, w * zs
-    xx, xy, xz = x * xs, x * ys, x * zs
-    yy, yz, zz = y * ys, y * zs, z * zs
-    ww = w * (w * s)
-    # 1 − (yy + zz) = (ww + xx) − 1: the form whose sum is ≤ 1, as the kernel (quat.hpp).
-    p0, p1, p2 = yy + zz, xx + zz, xx + yy
-    d0 = xp.where(p0 > 1.0, (ww + xx) - 1.0, 1.0 - p0)
-    d1 = xp.where(p1 > 1.0, (ww + yy) - 1.0, 1.0 - p1)
-    d2 = xp.where(p2 > 1.0, (ww + zz) - 1.0, 1.0 - p2)
+    xy, xz, yz = x * ys, x * zs, y * zs
+    # The diagonal as ((w² + x²) − (y² + z²))·(s/2), as the kernel (quat.hpp).
+    h = 0.5 * s
+    ww, xx, yy, zz = w * w, x * x, y * y, z * z
+    d0 = ((ww + xx) - (yy + zz)) * h
+    d1 = ((ww + yy) - (xx + zz)) * h
+    d2 = ((ww + zz) - (xx + yy)) * h
     rows = [d0, xy - wz, xz + wy, xy + wz, d1, yz - wx, xz - wy, yz + wx, d2]
     R = xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
     return nan_where(xp, ok, R, 2)
