@@ -46,11 +46,15 @@ RK_INLINE void half_angle_terms(V theta, V& C, V& c, V& s) noexcept {
 /// worst entry was 6.6 eps over 20000 random axes near π; this way 2.4
 /// (2.7 relative to the size of its terms), against long double
 /// (benchmarks/measure_axis_angle.py).  Near θ = 0 the diagonal is within
-/// about 2 eps (absolute, as the budget: it is ≈ 1).  At C = 0 (θ = 0, or so
-/// small that 2 sin²(θ/2) underflows) it is 1 exactly: R = I, for a = 0
-/// (with i2 = in = 1) too.  a must be within 2^±400, as safe_norm2 leaves
-/// it, so that nothing here overflows or underflows.
-template <class V>
+/// about 2 eps (absolute, as the budget: it is ≈ 1).  With ExactAtZero it is
+/// 1 exactly where C = 0 (θ = 0, or so small that 2 sin²(θ/2) underflows),
+/// so that R = I for a = 0 too; without, (a_i² + (a_j² + a_k²))/|a|² there,
+/// within an ulp or two of 1, and a must be non-zero (the selects cost about
+/// 8% of matrix_from_axis_angle's time, so its callers substitute a = e_x
+/// for a zero axis instead, which gives I exactly).  a must be within
+/// 2^±400, as safe_norm2 leaves it, so that nothing here overflows or
+/// underflows.
+template <bool ExactAtZero, class V>
 RK_INLINE void matrix_from_axis_terms(V theta, const V a[3], V i2, V in, V R[9]) noexcept {
   V C, c, s;
   half_angle_terms(theta, C, c, s);
@@ -59,22 +63,25 @@ RK_INLINE void matrix_from_axis_terms(V theta, const V a[3], V i2, V in, V R[9])
   const V Ci = C * i2, si = s * in;
   const V xyC = (x * y) * Ci, xzC = (x * z) * Ci, yzC = (y * z) * Ci;
   const V xs = x * si, ys = y * si, zs = z * si;
-  const Mask<V> id = C == 0.0;
-  const V one = splat<V>(1.0);
-  R[0] = select(id, one, (xx + (yy + zz) * c) * i2);
-  R[4] = select(id, one, (yy + (xx + zz) * c) * i2);
-  R[8] = select(id, one, (zz + (xx + yy) * c) * i2);
+  R[0] = (xx + (yy + zz) * c) * i2;
+  R[4] = (yy + (xx + zz) * c) * i2;
+  R[8] = (zz + (xx + yy) * c) * i2;
+  if constexpr (ExactAtZero) {
+    const Mask<V> id = C == 0.0;
+    const V one = splat<V>(1.0);
+    for (int k = 0; k < 9; k += 4) R[k] = select(id, one, R[k]);
+  }
   R[1] = xyC - zs; R[3] = xyC + zs;
   R[2] = xzC + ys; R[6] = xzC - ys;
   R[5] = yzC - xs; R[7] = yzC + xs;
 }
 
 /// R(θ, r) for a unit axis r (or r = 0 with θ = 0): matrix_from_axis_terms
-/// with i2 = in = 1.
+/// with i2 = in = 1, exact at θ = 0.
 template <class V>
 RK_INLINE void matrix_from_unit_axis_angle(V theta, const V r[3], V R[9]) noexcept {
   const V one = splat<V>(1.0);
-  matrix_from_axis_terms(theta, r, one, one, R);
+  matrix_from_axis_terms<true>(theta, r, one, one, R);
 }
 
 /// R(θ, r) for r = axis/|axis|, on the axis brought to unit scale by a
@@ -88,8 +95,9 @@ RK_INLINE Mask<V> matrix_from_axis_angle(V theta, const V axis[3], V R[9]) noexc
   const V n2 = scaled_norm2(axis, 3, a, scale);
   const Mask<V> nonzero = n2 > 0.0;
   ok = mand(ok, mor(nonzero, theta == 0.0));
+  a[0] = select(nonzero, a[0], splat<V>(1.0));  // a zero axis (θ = 0): e_x, R = I
   const V i2 = 1.0 / select(nonzero, n2, splat<V>(1.0));
-  matrix_from_axis_terms(select(ok, theta, splat<V>(0.0)), a, i2, vsqrt(i2), R);
+  matrix_from_axis_terms<false>(select(ok, theta, splat<V>(0.0)), a, i2, vsqrt(i2), R);
   return ok;
 }
 
@@ -212,13 +220,14 @@ RK_INLINE Mask<V> axis_angle_from_quat(const V q_in[4], V& theta, V r[3]) noexce
 /// exp of so(3): R(|v|, v/|v|).  The norm is formed without overflow or
 /// underflow, so v of norm 1e-300 keeps full relative accuracy (the
 /// off-diagonal entries are ≈ ±v_k) and a norm of 1e160 is a valid rotation.
-/// θ = |v| to about half an ulp (accurate_norm3): near θ = π an entry moves
-/// by up to |dR/dθ| δθ ≈ δθ, and the plain sqrt of the rounded |v|² is off
-/// by up to about 1.75 ulp of θ (2.7 eps there).  The matrix is then
-/// matrix_from_axis_terms on v itself (within 2^±400 by safe_norm2), with
-/// i2 = 1/|v|² and in = 1/|v| from the plain sum of squares.  With
-/// normalize's θ and u and the former formulas the worst entry was 6.5 eps
-/// over 20000 random axes near π.
+/// The matrix is matrix_from_axis_terms on v itself (within 2^±400 by
+/// safe_norm2), with i2 = 1/|v|² and in = |v|·i2, |v| = θ the plain square
+/// root of the rounded sum of squares.  That θ is off by up to about 1.75
+/// ulp, which near θ = π moves an entry by |dR/dθ| δθ ≈ |r_k| δθ; a
+/// double-word θ (accurate_norm3) would take 0.3 eps off the worst entry
+/// (2.9 → 2.6 eps over 20000 random axes near π, against long double) for
+/// a third more time.  With normalize's u = v·(1/|v|) and the former
+/// formulas of R(θ, u) the worst entry was 6.5 eps.
 template <class V>
 RK_INLINE Mask<V> matrix_from_rotvec(const V v[3], V R[9]) noexcept {
   Mask<V> ok = all_finite(v, 3);
@@ -228,8 +237,9 @@ RK_INLINE Mask<V> matrix_from_rotvec(const V v[3], V R[9]) noexcept {
   const V n = vsqrt(select(nonzero, n2, splat<V>(1.0)));
   const V theta = select(nonzero, n * scale, splat<V>(0.0));
   ok = mand(ok, vfinite(theta));  // |v| beyond the largest float is invalid
-  const V i2 = 1.0 / select(nonzero, n2, splat<V>(1.0));  // b = 0: R = I
-  matrix_from_axis_terms(select(ok, theta, splat<V>(0.0)), b, i2, vsqrt(i2), R);
+  b[0] = select(nonzero, b[0], splat<V>(1.0));  // v = 0 (θ = 0): e_x, R = I
+  const V i2 = 1.0 / select(nonzero, n2, splat<V>(1.0));
+  matrix_from_axis_terms<false>(select(ok, theta, splat<V>(0.0)), b, i2, n * i2, R);
   return ok;
 }
 

@@ -29,22 +29,24 @@ def _half_angle_terms(xp, angle):
     return C, 1.0 - C, 2.0 * sh * ch
 
 
-def _rotation_terms(xp, angle, a, i2, inv):
+def _rotation_terms(xp, angle, a, i2, inv, exact_at_zero=False):
     """R(θ, a/|a|) on a itself with i2 = 1/|a|², inv = 1/|a|, as
     matrix_from_axis_terms in axis_angle.hpp (see there for the error
     analysis): R_ij = a_i a_j (C i2) ∓ a_k (s inv), R_ii = (a_i² +
-    (a_j² + a_k²) cos θ) i2, exactly 1 where C = 0."""
+    (a_j² + a_k²) cos θ) i2, with ``exact_at_zero`` exactly 1 where C = 0."""
     C, c, s = _half_angle_terms(xp, angle)
     x, y, z = a[..., 0], a[..., 1], a[..., 2]
     xx, yy, zz = x * x, y * y, z * z
     Ci, si = C * i2, s * inv
     xyC, xzC, yzC = (x * y) * Ci, (x * z) * Ci, (y * z) * Ci
     xs, ys, zs = x * si, y * si, z * si
-    one, identity = xp.ones_like(C), C == 0
+    d = [(xx + (yy + zz) * c) * i2, (yy + (xx + zz) * c) * i2, (zz + (xx + yy) * c) * i2]
+    if exact_at_zero:
+        d = [xp.where(C == 0, xp.ones_like(C), e) for e in d]
     rows = [
-        xp.where(identity, one, (xx + (yy + zz) * c) * i2), xyC - zs, xzC + ys,
-        xyC + zs, xp.where(identity, one, (yy + (xx + zz) * c) * i2), yzC - xs,
-        xzC - ys, yzC + xs, xp.where(identity, one, (zz + (xx + yy) * c) * i2),
+        d[0], xyC - zs, xzC + ys,
+        xyC + zs, d[1], yzC - xs,
+        xzC - ys, yzC + xs, d[2],
     ]  # fmt: skip
     return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
 
@@ -52,7 +54,7 @@ def _rotation_terms(xp, angle, a, i2, inv):
 def rotation_of_unit_axis(xp, angle, r):
     """R(θ, r) for a unit r (or r = 0 at θ = 0), as matrix_from_unit_axis_angle."""
     one = xp.ones_like(angle)
-    return _rotation_terms(xp, angle, r, one, one)
+    return _rotation_terms(xp, angle, r, one, one, exact_at_zero=True)
 
 
 def matrix_from_axis_angle(angle, axis):
@@ -65,7 +67,14 @@ def matrix_from_axis_angle(angle, axis):
     ok = okt & finite & (nonzero | (angle == 0))
     angle = xp.where(ok, angle, xp.zeros_like(angle))
     i2 = 1.0 / xp.where(nonzero, n2, xp.ones_like(n2))
+    a = _zero_to_ex(xp, a, nonzero)
     return nan_where(xp, ok, _rotation_terms(xp, angle, a, i2, xp.sqrt(i2)), 2)
+
+
+def _zero_to_ex(xp, a, nonzero):
+    """a, with a zero vector replaced by e_x (at θ = 0: R = I exactly), as the kernels."""
+    ex = xp.zeros_like(a) + xp.asarray([1.0, 0.0, 0.0], dtype=a.dtype)
+    return xp.where(nonzero[..., None], a, ex)
 
 
 def axis_angle_apply(angle, axis, v):
@@ -153,8 +162,10 @@ def matrix_from_rotvec(v):
     theta = xp.sqrt(n2) * scale
     ok = finite & xp.isfinite(theta)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
+    n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
     i2 = 1.0 / xp.where(nonzero, n2, xp.ones_like(n2))
-    return nan_where(xp, ok, _rotation_terms(xp, theta, b, i2, xp.sqrt(i2)), 2)
+    b = _zero_to_ex(xp, b, nonzero)
+    return nan_where(xp, ok, _rotation_terms(xp, theta, b, i2, n * i2), 2)
 
 
 def rotvec_from_matrix(R, tol):
