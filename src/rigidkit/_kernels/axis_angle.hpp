@@ -43,9 +43,11 @@ RK_INLINE void half_angle_terms(V theta, V& C, V& c, V& s) noexcept {
 /// roundings, and the rounding of |a|² itself moves R_ii by that relative
 /// amount once (through r = a/|a| it counts twice, on r_i² and on P_i).
 /// With the textbook diagonal, C = 2 sin²(θ/2) and a normalised axis the
-/// worst entry was 6.6 eps over 20000 random axes near π; this way 2.4
-/// (2.7 relative to the size of its terms), against long double
-/// (benchmarks/measure_axis_angle.py).  Near θ = 0 the diagonal is within
+/// worst entry was 6.6 eps over 20000 random axes near π; this way 2.5
+/// (3.2 for axes of norm 1e-3..1e3), against long double
+/// (benchmarks/measure_axis_angle.py; tests/test_axis_angle.py's sweeps
+/// hold it to 4).  Rounding model and Sterbenz' lemma: Higham, "Accuracy
+/// and Stability of Numerical Algorithms" (2nd ed., SIAM 2002), §2.2, §2.4.  Near θ = 0 the diagonal is within
 /// about 2 eps (absolute, as the budget: it is ≈ 1).  With ExactAtZero it is
 /// 1 exactly where C = 0 (θ = 0, or so small that 2 sin²(θ/2) underflows),
 /// so that R = I for a = 0 too; without, (a_i² + (a_j² + a_k²))/|a|² there,
@@ -109,7 +111,7 @@ RK_INLINE Mask<V> matrix_from_axis_angle(V theta, const V axis[3], V R[9]) noexc
 /// Beyond, v' is about 2 r (rᵀv) − v near θ = π, and Rodrigues' rounding of
 /// rᵀv, r (rᵀv) − v and C (...) each counts twice (C ≈ 2): up to 4.1 eps of
 /// |v| against long double on 20000 random axes; there R(θ, r) v with the
-/// matrix of matrix_from_unit_axis_angle (entries within 2.4 eps) gives 2.5.
+/// matrix of matrix_from_unit_axis_angle gives 2.8.
 template <class T>
 inline bool axis_angle_apply(T theta, const T axis[3], const T v[3], T out[3]) noexcept {
   if (!std::isfinite(theta) || !all_finite(axis, 3) || !all_finite(v, 3)) return false;

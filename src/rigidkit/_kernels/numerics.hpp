@@ -132,11 +132,11 @@ RK_INLINE void two_prod(V a, V b, V& p, V& e) noexcept {
 ///                                      ≲ 2^-52: the neglected terms ~2^-104),
 /// and u = a·(1/n): u_i within 1/2 ulp (1/n rounded) + 1/2 ulp (the product)
 /// of the exact a_i/|a|, where normalize's rounded sum of squares, square root
-/// and reciprocal give about 2.5 ulp.  Near θ = π, where R(θ, u) carries u's
-/// relative error twice with a factor 1 − cos θ ≈ 2, that is 2.4 eps on the
-/// worst entry against 3.4 (20000 random axes per regime, long double
-/// reference).  Division per component would round once instead of twice
-/// but cost three divisions.  For the zero vector: false, u = 0, n = 1.
+/// and reciprocal give about 2.5 ulp: for axis_angle_apply near θ = π, where
+/// v' ≈ 2 u (uᵀv) − v carries u's relative error twice.  (R(θ, u) itself is
+/// better and cheaper on the unnormalised axis: matrix_from_axis_terms.)
+/// Division per component would round once instead of twice but cost three
+/// divisions.  For the zero vector: false, u = 0, n = 1.
 template <class V>
 RK_INLINE Mask<V> normalize3_accurate(const V a[3], V u[3], V& n, V& scale) noexcept {
   V b[3];

@@ -140,12 +140,12 @@ RK_INLINE Mask<V> transform_exp(const V xi_in[6], V T[16]) noexcept {
   ok = mand(ok, vfinite(theta));  // |ω| beyond the largest double is invalid
   theta = select(ok, theta, splat<V>(0.0));
   // A correctly rounded θ, and u by division rather than by the reciprocal
-  // (one rounding per component, not two), as normalize3_accurate and
-  // matrix_from_rotvec: near θ = π the entries u_i u_j (1 − cos θ) carry u's
-  // relative error twice with 1 − cos θ ≈ 2 (against mpmath, random axes, θ
-  // up to 1e-16 from π, tests/test_oracle.py: 3.8 eps this way, 4.8 with the
-  // plain norm and reciprocal, before matrix_from_unit_axis_angle's own
-  // formulas were made accurate near π).
+  // (one rounding per component, not two): near θ = π the entries
+  // u_i u_j (1 − cos θ) carry u's relative error twice with 1 − cos θ ≈ 2
+  // (against mpmath, random axes, θ up to 1e-16 from π, tests/test_oracle.py:
+  // 3.8 eps this way, 4.8 with the plain norm and reciprocal, with the
+  // textbook diagonal of R(θ, u); matrix_from_rotvec now works on the
+  // unnormalised ω instead, matrix_from_axis_terms in axis_angle.hpp).
   for (int i = 0; i < 3; ++i) u[i] /= n;  // the zero vector at θ = 0: R = I, p = v
   V R[9];
   matrix_from_unit_axis_angle(theta, u, R);
