@@ -12,60 +12,123 @@
 
 namespace rigidkit {
 
-/// C = 1 − cos θ = 2 sin²(θ/2) and sin θ = 2 sin(θ/2) cos(θ/2), from one
-/// sine-cosine pair of θ/2 (θ/2 is exact): no cancellation near θ = 0, and
-/// near θ = π, sin θ keeps its relative accuracy through cos(θ/2).
+/// C = 1 − cos θ = 2 sin²(θ/2), c = cos θ = 1 − C and sin θ = 2 sin(θ/2)
+/// cos(θ/2), from one sine-cosine pair of θ/2 (θ/2 is exact): no
+/// cancellation in C near θ = 0, and near θ = π, sin θ keeps its relative
+/// accuracy through cos(θ/2).  c = 1 − C is exact for C ≥ 1/2 (Sterbenz'
+/// lemma) and within eps/4 below; near θ = π it carries C's error, up to
+/// 1.7 eps (sin(θ/2) ≈ 1 off by 0.6 ulp, doubled by the square and by the
+/// factor 2).  C = 2 − 2 cos²(θ/2) would halve that, but costs a select per
+/// lane and moves the worst entry of R(θ, r) by less than 0.2 eps.
 template <class V>
-RK_INLINE void half_angle_terms(V theta, V& C, V& s) noexcept {
+RK_INLINE void half_angle_terms(V theta, V& C, V& c, V& s) noexcept {
   V sh, ch;
   vsincos(0.5 * theta, sh, ch);
   C = 2.0 * sh * sh;
+  c = 1.0 - C;
   s = 2.0 * sh * ch;
 }
 
-/// R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ for a unit axis r, entry by
-/// entry accurate near θ = 0: with C = 1 − cos θ computed as 2 sin²(θ/2)
-/// (no cancellation), R_ii = 1 − (1 − r_i²) C and R_ij = r_i r_j C ∓ r_k sin θ.
-template <class V>
-RK_INLINE void matrix_from_unit_axis_angle(V theta, const V r[3], V R[9]) noexcept {
-  V C, s;
-  half_angle_terms(theta, C, s);
-  const V x = r[0], y = r[1], z = r[2];
-  const V xyC = x * y * C, xzC = x * z * C, yzC = y * z * C;
-  R[0] = 1.0 - (y * y + z * z) * C;  // 1 − r_i² = the other two squares: no cancellation
-  R[4] = 1.0 - (x * x + z * z) * C;
-  R[8] = 1.0 - (x * x + y * y) * C;
-  R[1] = xyC - z * s; R[3] = xyC + z * s;
-  R[2] = xzC + y * s; R[6] = xzC - y * s;
-  R[5] = yzC - x * s; R[7] = yzC + x * s;
+/// R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ for r = a/|a|, written on
+/// a itself with i2 = 1/|a|² and in = 1/|a| (1 and 1 for a unit a, where
+/// the products by them are exact and vanish), with C, c and s from
+/// half_angle_terms:
+///   R_ij = a_i a_j (C i2) ∓ a_k (s in)   (i ≠ j),
+///   R_ii = (a_i² + (a_j² + a_k²) c) i2,
+/// the diagonal read off r rᵀ + (I − r rᵀ) c with 1 − r_i² = r_j² + r_k²
+/// (no cancellation).  Every term of R_ii has size ≤ |a|², where the
+/// textbook 1 − (1 − r_i²)(1 − cos θ) rounds a product of size up to 2 near
+/// θ = π (an ulp of 2 eps there) and then its difference from 1.  Not
+/// normalising a first saves the square root's and the reciprocal's
+/// roundings, and the rounding of |a|² itself moves R_ii by that relative
+/// amount once (through r = a/|a| it counts twice, on r_i² and on P_i).
+/// With the textbook diagonal, C = 2 sin²(θ/2) and a normalised axis the
+/// worst entry was 6.6 eps over 20000 random axes near π; this way 2.5
+/// (3.2 for axes of norm 1e-3..1e3), against long double
+/// (benchmarks/measure_axis_angle.py; tests/test_axis_angle.py's sweeps
+/// hold it to 4).  Rounding model and Sterbenz' lemma: Higham, "Accuracy
+/// and Stability of Numerical Algorithms" (2nd ed., SIAM 2002), §2.2, §2.4.  Near θ = 0 the diagonal is within
+/// about 2 eps (absolute, as the budget: it is ≈ 1).  With ExactAtZero it is
+/// 1 exactly where C = 0 (θ = 0, or so small that 2 sin²(θ/2) underflows),
+/// so that R = I for a = 0 too; without, (a_i² + (a_j² + a_k²))/|a|² there,
+/// within an ulp or two of 1, and a must be non-zero (the selects cost about
+/// 8% of matrix_from_axis_angle's time, so its callers substitute a = e_x
+/// for a zero axis instead, which gives I exactly).  a must be within
+/// 2^±400, as safe_norm2 leaves it, so that nothing here overflows or
+/// underflows.
+template <bool ExactAtZero, class V>
+RK_INLINE void matrix_from_axis_terms(V theta, const V a[3], V i2, V in, V R[9]) noexcept {
+  V C, c, s;
+  half_angle_terms(theta, C, c, s);
+  const V x = a[0], y = a[1], z = a[2];
+  const V xx = x * x, yy = y * y, zz = z * z;
+  const V Ci = C * i2, si = s * in;
+  const V xyC = (x * y) * Ci, xzC = (x * z) * Ci, yzC = (y * z) * Ci;
+  const V xs = x * si, ys = y * si, zs = z * si;
+  R[0] = (xx + (yy + zz) * c) * i2;
+  R[4] = (yy + (xx + zz) * c) * i2;
+  R[8] = (zz + (xx + yy) * c) * i2;
+  if constexpr (ExactAtZero) {
+    const Mask<V> id = C == 0.0;
+    const V one = splat<V>(1.0);
+    for (int k = 0; k < 9; k += 4) R[k] = select(id, one, R[k]);
+  }
+  R[1] = xyC - zs; R[3] = xyC + zs;
+  R[2] = xzC + ys; R[6] = xzC - ys;
+  R[5] = yzC - xs; R[7] = yzC + xs;
 }
 
-/// R(θ, r) for r = axis/|axis|.  A zero axis is allowed only with θ = 0 (the
-/// identity, which the formula gives with r = 0).
+/// R(θ, r) for a unit axis r (or r = 0 with θ = 0): matrix_from_axis_terms
+/// with i2 = in = 1, exact at θ = 0.
+template <class V>
+RK_INLINE void matrix_from_unit_axis_angle(V theta, const V r[3], V R[9]) noexcept {
+  const V one = splat<V>(1.0);
+  matrix_from_axis_terms<true>(theta, r, one, one, R);
+}
+
+/// R(θ, r) for r = axis/|axis|, on the axis brought to unit scale by a
+/// power of two (scaled_norm2: exact, and unit axes are left as they are),
+/// with i2 = 1/|a|² and in = sqrt(i2).  A zero axis is allowed only with
+/// θ = 0 (the identity).
 template <class V>
 RK_INLINE Mask<V> matrix_from_axis_angle(V theta, const V axis[3], V R[9]) noexcept {
   Mask<V> ok = mand(vfinite(theta), all_finite(axis, 3));
-  V r[3];
-  const Mask<V> nonzero = normalize(axis, 3, r);
+  V a[3], scale;
+  const V n2 = scaled_norm2(axis, 3, a, scale);
+  const Mask<V> nonzero = n2 > 0.0;
   ok = mand(ok, mor(nonzero, theta == 0.0));
-  matrix_from_unit_axis_angle(select(ok, theta, splat<V>(0.0)), r, R);
+  a[0] = select(nonzero, a[0], splat<V>(1.0));  // a zero axis (θ = 0): e_x, R = I
+  const V i2 = 1.0 / select(nonzero, n2, splat<V>(1.0));
+  matrix_from_axis_terms<false>(select(ok, theta, splat<V>(0.0)), a, i2, vsqrt(i2), R);
   return ok;
 }
 
-/// Rodrigues' formula v' = v cos θ + (r × v) sin θ + (1 − cos θ)(rᵀv) r,
-/// rewritten as v' = v + (r × v) sin θ + C (r (rᵀv) − v) with C = 2 sin²(θ/2),
-/// so that small angles lose nothing to cancellation.
+/// v' = R(θ, r) v for r = axis/|axis| (normalize3_accurate).  While C ≤ 1
+/// (θ up to about π/2), Rodrigues' formula v' = v cos θ + (r × v) sin θ +
+/// (1 − cos θ)(rᵀv) r, rewritten as v' = v + (r × v) sin θ + C (r (rᵀv) − v)
+/// with C = 2 sin²(θ/2), so that small angles lose nothing to cancellation
+/// (the correction to v is small and its rounding is relative to itself).
+/// Beyond, v' is about 2 r (rᵀv) − v near θ = π, and Rodrigues' rounding of
+/// rᵀv, r (rᵀv) − v and C (...) each counts twice (C ≈ 2): up to 4.1 eps of
+/// |v| against long double on 20000 random axes; there R(θ, r) v with the
+/// matrix of matrix_from_unit_axis_angle gives 2.8.
 template <class T>
 inline bool axis_angle_apply(T theta, const T axis[3], const T v[3], T out[3]) noexcept {
   if (!std::isfinite(theta) || !all_finite(axis, 3) || !all_finite(v, 3)) return false;
-  T r[3];
-  if (!normalize(axis, 3, r)) {
+  T r[3], n, scale;
+  if (!normalize3_accurate(axis, r, n, scale)) {
     if (theta != T(0)) return false;
     for (int i = 0; i < 3; ++i) out[i] = v[i];
     return true;
   }
-  T C, s;
-  half_angle_terms(theta, C, s);
+  T C, c, s;
+  half_angle_terms(theta, C, c, s);
+  if (C > T(1)) {
+    T R[9];
+    matrix_from_unit_axis_angle(theta, r, R);
+    for (int i = 0; i < 3; ++i) out[i] = (R[3 * i] * v[0] + R[3 * i + 1] * v[1]) + R[3 * i + 2] * v[2];
+    return true;
+  }
   const T rv = r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
   const T cx = r[1] * v[2] - r[2] * v[1], cy = r[2] * v[0] - r[0] * v[2], cz = r[0] * v[1] - r[1] * v[0];
   out[0] = v[0] + (cx * s + C * (r[0] * rv - v[0]));
@@ -159,18 +222,26 @@ RK_INLINE Mask<V> axis_angle_from_quat(const V q_in[4], V& theta, V r[3]) noexce
 /// exp of so(3): R(|v|, v/|v|).  The norm is formed without overflow or
 /// underflow, so v of norm 1e-300 keeps full relative accuracy (the
 /// off-diagonal entries are ≈ ±v_k) and a norm of 1e160 is a valid rotation.
+/// The matrix is matrix_from_axis_terms on v itself (within 2^±400 by
+/// safe_norm2), with i2 = 1/|v|² and in = |v|·i2, |v| = θ the plain square
+/// root of the rounded sum of squares.  That θ is off by up to about 1.75
+/// ulp, which near θ = π moves an entry by |dR/dθ| δθ ≈ |r_k| δθ; a
+/// double-word θ (accurate_norm3) would take 0.3 eps off the worst entry
+/// (2.9 → 2.6 eps over 20000 random axes near π, against long double) for
+/// a third more time.  With normalize's u = v·(1/|v|) and the former
+/// formulas of R(θ, u) the worst entry was 6.5 eps.
 template <class V>
 RK_INLINE Mask<V> matrix_from_rotvec(const V v[3], V R[9]) noexcept {
   Mask<V> ok = all_finite(v, 3);
-  V u[3], scale;
-  const V n2 = safe_norm2(v, 3, u, scale);
+  V b[3], scale;
+  const V n2 = safe_norm2(v, 3, b, scale);
   const Mask<V> nonzero = n2 > 0.0;
   const V n = vsqrt(select(nonzero, n2, splat<V>(1.0)));
   const V theta = select(nonzero, n * scale, splat<V>(0.0));
   ok = mand(ok, vfinite(theta));  // |v| beyond the largest float is invalid
-  const V inv = 1.0 / n;
-  for (int i = 0; i < 3; ++i) u[i] *= inv;  // zero for the zero vector: R = I
-  matrix_from_unit_axis_angle(select(ok, theta, splat<V>(0.0)), u, R);
+  b[0] = select(nonzero, b[0], splat<V>(1.0));  // v = 0 (θ = 0): e_x, R = I
+  const V i2 = 1.0 / select(nonzero, n2, splat<V>(1.0));
+  matrix_from_axis_terms<false>(select(ok, theta, splat<V>(0.0)), b, i2, n * i2, R);
   return ok;
 }
 

@@ -62,6 +62,45 @@ RK_INLINE V safe_norm2(const V* a, int n, V* scaled, V& scale) noexcept {
   return scaled_norm2(a, n, scaled, scale, 0x1p-400, 0x1p400);
 }
 
+/// a² = hi + lo exactly: Dekker's product with Veltkamp's split (2²⁷ + 1),
+/// exact without an FMA for |a| within 2^±400 (the build never contracts
+/// a*b + c into one, -ffp-contract=off, which this relies on).
+template <class V>
+RK_INLINE void two_square(V a, V& hi, V& lo) noexcept {
+  const V c = 134217729.0 * a;
+  const V ah = c - (c - a), al = a - ah;
+  hi = a * a;
+  lo = ((ah * ah - hi) + 2.0 * ah * al) + al * al;
+}
+
+/// a + b = s + e exactly (Knuth's TwoSum).
+template <class V>
+RK_INLINE void two_sum(V a, V b, V& s, V& e) noexcept {
+  s = a + b;
+  const V bb = s - a;
+  e = (a - (s - bb)) + (b - bb);
+}
+
+/// |a| of a 3-vector with components within 2^±400 (safe_norm2's scaled
+/// vector), correctly rounded but for a few units in the 100th bit: the sum
+/// of squares in double-double, then one Newton step on its square root.
+/// (The plain sqrt of the rounded sum is off by up to 1.75 ulp, and near
+/// θ = π that error, through u = ω/θ, weighs twice on the entries of R(θ, u).)
+template <class V>
+RK_INLINE V accurate_norm3(const V a[3]) noexcept {
+  V h[3], l[3];
+  for (int i = 0; i < 3; ++i) two_square(a[i], h[i], l[i]);
+  V s1, e1, s2, e2;
+  two_sum(h[0], h[1], s1, e1);
+  two_sum(s1, h[2], s2, e2);
+  const V lo = ((l[0] + l[1]) + (l[2] + e1)) + e2;
+  const V r = vsqrt(s2);
+  V rh, rl;
+  two_square(r, rh, rl);
+  const Mask<V> nonzero = r > 0.0;
+  return r + select(nonzero, (((s2 - rh) - rl) + lo) / select(nonzero, 2.0 * r, splat<V>(1.0)), splat<V>(0.0));
+}
+
 /// Unit vector along a[0..n) (into u); false for a zero vector.
 template <class V>
 RK_INLINE Mask<V> normalize(const V* a, int n, V* u) noexcept {
@@ -70,6 +109,56 @@ RK_INLINE Mask<V> normalize(const V* a, int n, V* u) noexcept {
   const Mask<V> nonzero = n2 > 0.0;
   const V inv = 1.0 / vsqrt(select(nonzero, n2, splat<V>(1.0)));
   for (int i = 0; i < n; ++i) u[i] *= inv;
+  return nonzero;
+}
+
+/// a·b = p + e exactly (Dekker's product, Veltkamp's split; exact without
+/// an FMA for |a|, |b| within 2^±400, as two_square).
+template <class V>
+RK_INLINE void two_prod(V a, V b, V& p, V& e) noexcept {
+  const V ca = 134217729.0 * a, cb = 134217729.0 * b;
+  const V ah = ca - (ca - a), al = a - ah, bh = cb - (cb - b), bl = b - bh;
+  p = a * b;
+  e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+}
+
+/// Unit vector along a 3-vector (into u) and its norm |a| = n·scale, both
+/// to about 1 ulp with a single division.  The sum of squares of
+/// safe_norm2's scaled vector is formed exactly in double-word (s + lo, as
+/// accurate_norm3), r = sqrt(s) and i = 1/r rounded; then, with the residual
+/// d = (s + lo) − r² (exact) and the error e = 1 − r·i (exact by two_prod),
+///   n   = r + d·i/2                   (= accurate_norm3, to a few 2^-100),
+///   1/n = i + i·(e − d·i²/2)          (to first order in e and d, both
+///                                      ≲ 2^-52: the neglected terms ~2^-104),
+/// and u = a·(1/n): u_i within 1/2 ulp (1/n rounded) + 1/2 ulp (the product)
+/// of the exact a_i/|a|, where normalize's rounded sum of squares, square root
+/// and reciprocal give about 2.5 ulp: for axis_angle_apply near θ = π, where
+/// v' ≈ 2 u (uᵀv) − v carries u's relative error twice.  (R(θ, u) itself is
+/// better and cheaper on the unnormalised axis: matrix_from_axis_terms.)
+/// Division per component would round once instead of twice but cost three
+/// divisions.  For the zero vector: false, u = 0, n = 1.
+template <class V>
+RK_INLINE Mask<V> normalize3_accurate(const V a[3], V u[3], V& n, V& scale) noexcept {
+  V b[3];
+  const V n2 = safe_norm2(a, 3, b, scale);
+  const Mask<V> nonzero = n2 > 0.0;
+  V h[3], l[3];
+  for (int k = 0; k < 3; ++k) two_square(b[k], h[k], l[k]);
+  V s1, e1, s2, e2;
+  two_sum(h[0], h[1], s1, e1);
+  two_sum(s1, h[2], s2, e2);
+  const V lo = ((l[0] + l[1]) + (l[2] + e1)) + e2;
+  const V r = vsqrt(select(nonzero, s2, splat<V>(1.0)));
+  const V inv0 = 1.0 / r;
+  V rh, rl, p, pe;
+  two_square(r, rh, rl);
+  two_prod(r, inv0, p, pe);
+  const V d = select(nonzero, ((s2 - rh) - rl) + lo, splat<V>(0.0));
+  const V e = (1.0 - p) - pe;  // 1 − p is exact (p within an ulp of 1)
+  const V hi = 0.5 * inv0;
+  n = r + d * hi;
+  const V inv = inv0 + inv0 * (e - d * (hi * inv0));
+  for (int k = 0; k < 3; ++k) u[k] = b[k] * inv;
   return nonzero;
 }
 

@@ -6,49 +6,93 @@ from __future__ import annotations
 
 import math
 
-from ._common import all_finite, common, nan_where, normalize, scaled_norm2
+from ._common import all_finite, common, nan_where, normalize, normalize3_accurate, scaled_norm2
 from .quaternions import canonicalize, quat_canonical, quat_from_matrix
 
 _REGULAR, _AXIS_UNDEFINED, _HALF_TURN = 0, 1, 2
 
 
 def _unit_axis(xp, angle, axis):
-    """(r, ok) for r = axis/|axis|; a zero axis is valid only with θ = 0 (r = 0)."""
+    """(r, ok) for r = axis/|axis| (normalize3_accurate); a zero axis is valid
+    only with θ = 0 (r = 0)."""
     finite = all_finite(xp, axis, 1)
-    r, nonzero = normalize(xp, xp.where(finite[..., None], axis, xp.ones_like(axis)))
+    r, _, _, nonzero = normalize3_accurate(xp, xp.where(finite[..., None], axis, xp.ones_like(axis)))
     ok = finite & (nonzero | (angle == 0))
     return xp.where(nonzero[..., None], r, xp.zeros_like(r)), ok
+
+
+def _half_angle_terms(xp, angle):
+    """(C, c, s) as half_angle_terms in axis_angle.hpp: C = 1 − cos θ =
+    2 sin²(θ/2), c = 1 − C, s = 2 sin(θ/2) cos(θ/2)."""
+    sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
+    C = 2.0 * sh * sh
+    return C, 1.0 - C, 2.0 * sh * ch
+
+
+def _rotation_terms(xp, angle, a, i2, inv, exact_at_zero=False):
+    """R(θ, a/|a|) on a itself with i2 = 1/|a|², inv = 1/|a|, as
+    matrix_from_axis_terms in axis_angle.hpp (see there for the error
+    analysis): R_ij = a_i a_j (C i2) ∓ a_k (s inv), R_ii = (a_i² +
+    (a_j² + a_k²) cos θ) i2, with ``exact_at_zero`` exactly 1 where C = 0."""
+    C, c, s = _half_angle_terms(xp, angle)
+    x, y, z = a[..., 0], a[..., 1], a[..., 2]
+    xx, yy, zz = x * x, y * y, z * z
+    Ci, si = C * i2, s * inv
+    xyC, xzC, yzC = (x * y) * Ci, (x * z) * Ci, (y * z) * Ci
+    xs, ys, zs = x * si, y * si, z * si
+    d = [(xx + (yy + zz) * c) * i2, (yy + (xx + zz) * c) * i2, (zz + (xx + yy) * c) * i2]
+    if exact_at_zero:
+        d = [xp.where(C == 0, xp.ones_like(C), e) for e in d]
+    rows = [
+        d[0], xyC - zs, xzC + ys,
+        xyC + zs, d[1], yzC - xs,
+        xzC - ys, yzC + xs, d[2],
+    ]  # fmt: skip
+    return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
+
+
+def rotation_of_unit_axis(xp, angle, r):
+    """R(θ, r) for a unit r (or r = 0 at θ = 0), as matrix_from_unit_axis_angle."""
+    one = xp.ones_like(angle)
+    return _rotation_terms(xp, angle, r, one, one, exact_at_zero=True)
 
 
 def matrix_from_axis_angle(angle, axis):
     xp, (angle, axis) = common(angle, axis)
     okt = xp.isfinite(angle)
     angle = xp.where(okt, angle, xp.zeros_like(angle))
-    r, ok = _unit_axis(xp, angle, axis)
-    sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
-    C, s = 2.0 * sh * sh, 2.0 * sh * ch  # as half_angle_terms in axis_angle.hpp
-    x, y, z = r[..., 0], r[..., 1], r[..., 2]
-    xyC, xzC, yzC = x * y * C, x * z * C, y * z * C
-    rows = [
-        1.0 - (y * y + z * z) * C, xyC - z * s, xzC + y * s,
-        xyC + z * s, 1.0 - (x * x + z * z) * C, yzC - x * s,
-        xzC - y * s, yzC + x * s, 1.0 - (x * x + y * y) * C,
-    ]  # fmt: skip
-    R = xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
-    return nan_where(xp, okt & ok, R, 2)
+    finite = all_finite(xp, axis, 1)
+    a, n2, _ = scaled_norm2(xp, xp.where(finite[..., None], axis, xp.zeros_like(axis)))
+    nonzero = n2 > 0
+    ok = okt & finite & (nonzero | (angle == 0))
+    angle = xp.where(ok, angle, xp.zeros_like(angle))
+    i2 = 1.0 / xp.where(nonzero, n2, xp.ones_like(n2))
+    a = _zero_to_ex(xp, a, nonzero)
+    return nan_where(xp, ok, _rotation_terms(xp, angle, a, i2, xp.sqrt(i2)), 2)
+
+
+def _zero_to_ex(xp, a, nonzero):
+    """a, with a zero vector replaced by e_x (at θ = 0: R = I exactly), as the kernels."""
+    ex = xp.zeros_like(a) + xp.asarray([1.0, 0.0, 0.0], dtype=a.dtype)
+    return xp.where(nonzero[..., None], a, ex)
 
 
 def axis_angle_apply(angle, axis, v):
+    """Rodrigues' formula up to C = 1, R(θ, r) v beyond, as the kernel."""
     xp, (angle, axis, v) = common(angle, axis, v)
     okt, okv = xp.isfinite(angle), all_finite(xp, v, 1)
     angle = xp.where(okt, angle, xp.zeros_like(angle))
     v = xp.where(okv[..., None], v, xp.zeros_like(v))
     r, ok = _unit_axis(xp, angle, axis)
-    sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
-    C, s = (2.0 * sh * sh)[..., None], (2.0 * sh * ch)[..., None]
+    C, _, s = _half_angle_terms(xp, angle)
+    big = C > 1.0
+    C, s = C[..., None], s[..., None]
     rv = xp.sum(r * v, axis=-1)[..., None]
     cross = xp.linalg.cross(r, v) if hasattr(xp, "linalg") else _cross(xp, r, v)
-    out = v + (cross * s + C * (r * rv - v))
+    rodrigues = v + (cross * s + C * (r * rv - v))
+    R = rotation_of_unit_axis(xp, angle, r)
+    Rv = (R[..., 0] * v[..., 0:1] + R[..., 1] * v[..., 1:2]) + R[..., 2] * v[..., 2:3]
+    out = xp.where(big[..., None], Rv, rodrigues)
     return nan_where(xp, okt & okv & ok, out, 1)
 
 
@@ -110,11 +154,18 @@ def _rotvec_norm(xp, v):
 
 
 def matrix_from_rotvec(v):
+    """R(θ, v/θ) on v itself, θ = |v|, as the kernel."""
     xp, (v,) = common(v)
-    v, theta, ok = _rotvec_norm(xp, v)
+    finite = all_finite(xp, v, 1)
+    b, n2, scale = scaled_norm2(xp, xp.where(finite[..., None], v, xp.zeros_like(v)))
+    nonzero = n2 > 0
+    theta = xp.sqrt(n2) * scale
+    ok = finite & xp.isfinite(theta)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
-    R = matrix_from_axis_angle(theta, v)
-    return nan_where(xp, ok, R, 2)
+    n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
+    i2 = 1.0 / xp.where(nonzero, n2, xp.ones_like(n2))
+    b = _zero_to_ex(xp, b, nonzero)
+    return nan_where(xp, ok, _rotation_terms(xp, theta, b, i2, n * i2), 2)
 
 
 def rotvec_from_matrix(R, tol):

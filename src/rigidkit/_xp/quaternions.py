@@ -30,9 +30,14 @@ def matrix_from_quat(q):
     w, x, y, z = _components(qs)
     xs, ys, zs = x * s, y * s, z * s
     wx, wy, wz = w * xs, w * ys, w * zs
-    xx, xy, xz = x * xs, x * ys, x * zs
-    yy, yz, zz = y * ys, y * zs, z * zs
-    rows = [1.0 - (yy + zz), xy - wz, xz + wy, xy + wz, 1.0 - (xx + zz), yz - wx, xz - wy, yz + wx, 1.0 - (xx + yy)]
+    xy, xz, yz = x * ys, x * zs, y * zs
+    # The diagonal as ((w² + x²) − (y² + z²))·(s/2), as the kernel (quat.hpp).
+    h = 0.5 * s
+    ww, xx, yy, zz = w * w, x * x, y * y, z * z
+    d0 = ((ww + xx) - (yy + zz)) * h
+    d1 = ((ww + yy) - (xx + zz)) * h
+    d2 = ((ww + zz) - (xx + yy)) * h
+    rows = [d0, xy - wz, xz + wy, xy + wz, d1, yz - wx, xz - wy, yz + wx, d2]
     R = xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
     return nan_where(xp, ok, R, 2)
 
