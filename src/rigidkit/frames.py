@@ -51,12 +51,30 @@ def check_label(label, where):
 
 
 def copy_array(a):
-    """A copy of ``a``, for NumPy and for any Array API array."""
+    """A copy of ``a``, for NumPy, Dask and any Array API array."""
     if isinstance(a, np.ndarray):
+        return a.copy()
+    if hasattr(a, "__array_namespace__"):
+        return a.__array_namespace__().asarray(a, copy=True)
+    if hasattr(a, "copy"):  # Dask (which needs no array-api-compat for this)
         return a.copy()
     from ._xp import namespace
 
     return namespace(a).asarray(a, copy=True)
+
+
+def concat_arrays(arrays, axis):
+    """``arrays`` joined along ``axis``, in their own library."""
+    a = arrays[0]
+    if isinstance(a, np.ndarray):
+        return np.concatenate(arrays, axis=axis)
+    if type(a).__module__.partition(".")[0] == "dask":
+        import dask.array as da
+
+        return da.concatenate(arrays, axis=axis)
+    from ._xp import namespace
+
+    return namespace(a).concat(arrays, axis=axis)
 
 
 def _fmt(frames):
@@ -376,9 +394,7 @@ class FramedBatch:
         if not -ndim <= axis < ndim:
             raise ValueError(f"{cls.__name__}.concatenate: axis {axis} is out of range for batches of {ndim} dimensions")
         axis = axis % ndim
-        from ._xp import namespace
-
-        return cls._new(namespace(arrays[0]).concat(arrays, axis=axis), frames)
+        return cls._new(concat_arrays(arrays, axis), frames)
 
     def __reduce__(self):
         return (type(self)._new, (self._data, self._frames))

@@ -16,7 +16,7 @@ from . import axis_angle as _aa
 from . import euler as _eu
 from . import matrices as _mx
 from . import quaternions as _qt
-from .frames import FramedBatch, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, same_frames
+from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, same_frames
 
 __all__ = ["Rotation"]
 
@@ -36,10 +36,9 @@ def _reorder(q, order):
         # Fancy indexing of a single quaternion is the fastest reorder; take
         # beats q[..., order] on batches.
         return q[order] if q.ndim == 1 else q.take(order, axis=-1)
-    from . import _xp
-
-    xp = _xp.namespace(q)
-    return xp.stack([q[..., int(i)] for i in order], axis=-1)
+    # Other libraries: both orders are a cyclic shift of the last axis.
+    k = int(order[0])
+    return concat_arrays([q[..., k:], q[..., :k]], -1)
 
 
 class Rotation(FramedBatch):
