@@ -248,7 +248,7 @@ def test_progress_only_on_a_terminal(monkeypatch):
 
 def test_readme_main_command_prints_what_the_readme_shows():
     text = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text()
-    m = re.search(r"```bash\npip install \. && rigidkit (convert [^\n]*)\n```\n(.*?)```text\n(.*?)```", text, re.S)
+    m = re.search(r"```bash\npip install \. && rigidkit (convert [^\n]*)\n```\n(.*?)```console\n(.*?)```", text, re.S)
     assert m, "README's main command is a rigidkit convert call followed by its output"
     rc, out, err = run(*shlex.split(m.group(1)))
     assert rc == 0 and err == ""
