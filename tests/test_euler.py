@@ -346,3 +346,27 @@ def test_matrix_of_quat_rounded_is_the_rounded_exact_matrix():
         worst = max(oracle.abs_err_eps(R[n], oracle.matrix_from_quat(qd[n]), dtype) for n in range(len(q)))
         assert worst <= 0.5 + 1e-6, worst
 
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", ["ZYX", "xyx", "zyz", "XZY"])
+def test_batch_lanes_equal_single_elements(seq, dtype):
+    """euler_from_matrix runs contiguous float batches four at a time (lanes,
+    with the scalar path for a block with a lock or mixed sequences): every
+    bit must be that of the scalar path, whatever an element's position."""
+    rng = np.random.default_rng(sum(map(ord, seq)) + 7)
+    mids = middle_sweep(seq, dtype)
+    a = np.concatenate([random_angles(rng, seq, 4000), rng.uniform(-math.pi, math.pi, (len(mids) * 7, 3))])
+    a[4000:, 1] = np.repeat(mids, 7)
+    a = a[rng.permutation(len(a))]  # locks scattered among regular blocks
+    R = rk.matrix_from_euler(a, seq).astype(dtype)
+    batch = rk.euler_from_matrix(R, seq)
+    padded = np.zeros(R.shape[:-1] + (6,), dtype)
+    padded[..., ::2] = R
+    strided = rk.euler_from_matrix(padded[..., ::2], seq)  # non-contiguous: the scalar loop
+    assert batch.tobytes() == strided.tobytes()
+    for shift in (1, 2, 3):  # other lane positions
+        assert rk.euler_from_matrix(R[shift:], seq).tobytes() == batch[shift:].tobytes()
+    single = np.array([rk.euler_from_matrix(R[n], seq) for n in range(0, len(R), 97)])
+    assert single.tobytes() == batch[::97].tobytes()
+    np.testing.assert_array_equal(rk.euler_solutions(R, seq).angles[:, 0], batch)

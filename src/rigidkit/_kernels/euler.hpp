@@ -38,6 +38,7 @@
 #include "numerics.hpp"
 #include "quat.hpp"
 #include "status.hpp"
+#include "trig.hpp"
 
 namespace rigidkit {
 
@@ -51,7 +52,7 @@ struct EulerSeq {
 
 /// Decode a sequence code (see the top of this file); false for anything else.
 template <class T>
-inline bool decode_euler_seq(T code, EulerSeq& s) noexcept {
+RK_INLINE bool decode_euler_seq(T code, EulerSeq& s) noexcept {
   if (!(code >= T(0) && code < T(54)) || code != std::floor(code)) return false;
   int c = static_cast<int>(code);
   s.extrinsic = c >= 27;
@@ -139,13 +140,28 @@ inline bool quat_from_euler(const T t[3], T code, T q[4]) noexcept {
 /// leaves the locks as accurate as the regular cases.
 inline constexpr double kLockEps = 1.0;
 
+/// x rounded to the storage type S and back (lane by lane for a Vec).
+template <class S>
+RK_INLINE double to_storage(double x) noexcept {
+  return static_cast<S>(x);
+}
+template <class S>
+RK_INLINE Vec to_storage(Vec x) noexcept {
+  if constexpr (sizeof(S) == sizeof(double)) {
+    return x;
+  } else {
+    typedef float F4 __attribute__((vector_size(16)));
+    return __builtin_convertvector(__builtin_convertvector(x, F4), Vec);
+  }
+}
+
 /// An angle in (−π, π] (or (−180, 180]) as it will be stored in S: atan2
 /// gives −π for y = −0, x < 0, and a double within half an S ulp of −π rounds
 /// to −π in float32; both are returned as +π.  −0 becomes +0.
 template <class S, bool Degrees, class T>
-inline T canonical_angle(T x) noexcept {
-  constexpr T half = half_turn<T, Degrees>();
-  return static_cast<S>(x) <= -static_cast<S>(half) ? half : x + T(0);
+RK_INLINE T canonical_angle(T x) noexcept {
+  constexpr double half = half_turn<double, Degrees>();
+  return select(to_storage<S>(x) <= -double(static_cast<S>(half)), splat<T>(half), x + 0.0);
 }
 
 /// x + π wrapped into (−π, π], accurate to the rounding of the result: π is
@@ -163,18 +179,88 @@ inline T add_half_turn(T x) noexcept {
 /// (Knuth's TwoSum), s ∓ 2π is exact (Sterbenz: π < |s| ≤ 2π + tiny), and 2π
 /// is taken in two parts.  Pass the result through canonical_angle (−π → π).
 template <bool Degrees, class T>
-inline T wrapped_difference(T t, T a, T tl = T(0)) noexcept {
+RK_INLINE T wrapped_difference(T t, T a, T tl = T{}) noexcept {
   const T s = t - a;
   const T bb = s - t;
-  const T err = ((t - (s - bb)) + ((T(0) - a) - bb)) + tl;
-  constexpr T half = half_turn<T, Degrees>();
-  constexpr T hi = Degrees ? T(360) : T(6.283185307179586232);  // fl(2π)
-  constexpr T lo = Degrees ? T(0) : T(2.4492935982947064e-16);  // 2π − fl(2π)
-  T r;
-  if (s > half) r = (s - hi) + (err - lo);
-  else if (s <= -half) r = (s + hi) + (err + lo);
-  else r = s + err;
-  return r > half ? half : r;  // (π, π + ulp]: −π to rounding, returned as π
+  const T err = ((t - (s - bb)) + ((0.0 - a) - bb)) + tl;
+  constexpr double half = half_turn<double, Degrees>();
+  constexpr double hi = Degrees ? 360.0 : 6.283185307179586232;  // fl(2π)
+  constexpr double lo = Degrees ? 0.0 : 2.4492935982947064e-16;  // 2π − fl(2π)
+  const T r = select(s > half, (s - hi) + (err - lo), select(s <= -half, (s + hi) + (err + lo), s + err));
+  return select(r > half, splat<T>(half), r);  // (π, π + ulp]: −π to rounding, returned as π
+}
+
+/// The entries' pairs of euler_of_matrix (see there), for a double or a Vec.
+template <class V>
+struct EulerPairs {
+  V h, sb, cb, ya, xa, yg, xg, ty, tx, sigma, gsign, frac;
+};
+
+template <class V>
+RK_INLINE void euler_pairs(const V R[9], const EulerSeq& s, EulerPairs<V>& p) noexcept {
+  const int i = s.i, j = s.j, m = 3 - s.i - s.j;
+  const double e = double(s.parity);
+  const V Rii = R[4 * i], Rij = R[3 * i + j], Rim = R[3 * i + m];
+  const V Rji = R[3 * j + i], Rjj = R[4 * j], Rjm = R[3 * j + m];
+  const V Rmi = R[3 * m + i], Rmj = R[3 * m + j], Rmm = R[4 * m];
+  // (y, x) of α and of g = γ (proper) or εγ (Tait–Bryan), both of size h;
+  // (sin β, cos β) unnormalised; the block sum (ty, tx) of α + σγ.
+  if (s.proper) {
+    p.h = vsqrt(Rij * Rij + Rim * Rim);
+    p.sb = p.h;
+    p.cb = Rii;
+    p.ya = Rji; p.xa = 0.0 - e * Rmi;
+    p.yg = Rij; p.xg = e * Rim;
+    p.gsign = splat<V>(1.0);
+    const Mask<V> pos = Rii >= 0.0;  // β ≤ π/2: α + γ; else α − γ
+    p.ty = select(pos, e * (Rmj - Rjm), e * (Rmj + Rjm));
+    p.tx = select(pos, Rjj + Rmm, Rjj - Rmm);
+    p.sigma = select(pos, splat<V>(1.0), splat<V>(-1.0));
+    p.frac = vabs(Rii);
+  } else {
+    p.h = vsqrt(Rii * Rii + Rij * Rij);
+    p.sb = e * Rim;
+    p.cb = p.h;
+    p.ya = 0.0 - e * Rjm; p.xa = Rmm;
+    p.yg = 0.0 - Rij; p.xg = Rii;
+    p.gsign = splat<V>(e);
+    const Mask<V> pos = p.sb >= 0.0;  // β ≥ 0: α + εγ; else α − εγ
+    p.ty = select(pos, Rji + e * Rmj, e * Rmj - Rji);
+    p.tx = select(pos, Rjj - e * Rmi, Rjj + e * Rmi);
+    p.sigma = select(pos, splat<V>(e), splat<V>(0.0 - e));
+    p.frac = vabs(p.sb);
+  }
+}
+
+/// The lock test: h ≤ kLockEps eps of S.
+template <class S, class V>
+RK_INLINE Mask<V> euler_locked(const EulerPairs<V>& p) noexcept {
+  return p.h <= kLockEps * double(std::numeric_limits<S>::epsilon());
+}
+
+/// atan2 of the inverse problem: vatan2 (within about 0.57 ulp, the same bits
+/// for a double and a Vec) in radians, atan2_deg in degrees (double only).
+template <bool Degrees, class V>
+RK_INLINE V euler_atan2(V y, V x) noexcept {
+  if constexpr (Degrees) return atan2_deg(y, x);
+  else return vatan2(y, x);
+}
+
+/// The canonical solution away from the lock (the first branch of
+/// euler_of_matrix): α as stored (alpha, and alpha_t before the rounding to
+/// S), β and γ (as stored).  One atan2 for γ: of its own pair, or of the
+/// block sum near the lock.
+template <class S, bool Degrees, class V>
+RK_INLINE void euler_regular(const EulerPairs<V>& p, V& alpha_t, V& alpha, V& beta, V& gamma,
+                             Mask<V>& near) noexcept {
+  beta = euler_atan2<Degrees>(p.sb, p.cb) + 0.0;
+  near = p.frac > 0.5;
+  // α as it will be stored (S), so that near the lock γ absorbs its rounding.
+  alpha_t = canonical_angle<S, Degrees>(euler_atan2<Degrees>(p.ya, p.xa));
+  alpha = to_storage<S>(alpha_t);
+  const V a = euler_atan2<Degrees>(select(near, p.ty, p.yg), select(near, p.tx, p.xg));
+  const V g = select(near, p.sigma * wrapped_difference<Degrees>(a, alpha), p.gsign * a);
+  gamma = to_storage<S>(canonical_angle<S, Degrees>(g));
 }
 
 /// Every Euler-angle answer of a rotation matrix, read off its entries (the
@@ -216,76 +302,51 @@ inline T wrapped_difference(T t, T a, T tl = T(0)) noexcept {
 /// better: absorbing there moves R by the first angle's error times
 /// |e_i − σ e_k''| > 1.  The switch at 1/2 measured best among 0.5 to 0.97,
 /// both for rounded exact rotations and for matrices with eps-sized noise.)
+///
+/// Away from the lock the first branch is euler_pairs + euler_regular, the
+/// same source as the lanes of EulerFromMatrix (gu_euler.cpp), so a batch
+/// gives the bits of single calls.  The lock and the second branch use libm.
 template <class S, bool Degrees, bool Both, class T>
-inline void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& locked) noexcept {
-  const int i = s.i, j = s.j, m = 3 - s.i - s.j;
-  const T e = T(s.parity);
-  const T Rii = R[4 * i], Rij = R[3 * i + j], Rim = R[3 * i + m];
-  const T Rji = R[3 * j + i], Rjj = R[4 * j], Rjm = R[3 * j + m];
-  const T Rmi = R[3 * m + i], Rmj = R[3 * m + j], Rmm = R[4 * m];
-  // (y, x) of α and of g = γ (proper) or εγ (Tait–Bryan), both of size h;
-  // (sin β, cos β) unnormalised; the block sum (ty, tx) of α + σγ.
-  T h, sb, cb, ya, xa, yg, xg, ty, tx, sigma, gsign, frac, row_y, row_x, col_y, col_x;
-  if (s.proper) {
-    h = std::sqrt(Rij * Rij + Rim * Rim);
-    sb = h;
-    cb = Rii;
-    ya = Rji; xa = T(0) - e * Rmi;
-    yg = Rij; xg = e * Rim;
-    gsign = T(1);
-    const bool pos = Rii >= T(0);  // β ≤ π/2: α + γ; else α − γ
-    ty = pos ? e * (Rmj - Rjm) : e * (Rmj + Rjm);
-    tx = pos ? Rjj + Rmm : Rjj - Rmm;
-    sigma = pos ? T(1) : T(-1);
-    frac = std::fabs(Rii);
-    // At the lock, (sin β, cos β) of the β that best fits R for the member
-    // with γ = 0 (from row i: R_i(α) R_j(β) has row i of R_j(β)) and for the
-    // one with α = 0 (from column i), kept in range.
-    row_y = std::fmax(e * Rim, T(0)); row_x = Rii;
-    col_y = std::fmax(T(0) - e * Rmi, T(0)); col_x = Rii;
-  } else {
-    h = std::sqrt(Rii * Rii + Rij * Rij);
-    sb = e * Rim;
-    cb = h;
-    ya = T(0) - e * Rjm; xa = Rmm;
-    yg = T(0) - Rij; xg = Rii;
-    gsign = e;
-    const bool pos = sb >= T(0);  // β ≥ 0: α + εγ; else α − εγ
-    ty = pos ? Rji + e * Rmj : e * Rmj - Rji;
-    tx = pos ? Rjj - e * Rmi : Rjj + e * Rmi;
-    sigma = pos ? e : T(0) - e;
-    frac = std::fabs(sb);
-    row_y = sb; row_x = std::fmax(Rii, T(0));  // (row i, column m)
-    col_y = sb; col_x = std::fmax(Rmm, T(0));
-  }
-  const T beta = atan2_in<Degrees>(sb, cb) + T(0);
-  locked = h <= T(kLockEps) * T(std::numeric_limits<S>::epsilon());
+RK_INLINE void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& locked) noexcept {
+  EulerPairs<T> p;
+  euler_pairs(R, s, p);
+  locked = euler_locked<S>(p);
   if (locked) {
     // Only θ = α + σγ is determined.  Row 0: the member with the caller's
     // third angle 0, row 1: with the first angle 0 (intrinsic γ = 0 is the
     // caller's third for an intrinsic sequence, the first for an extrinsic one).
-    const T th = atan2_in<Degrees>(ty, tx);
-    const T cu = s.extrinsic ? sigma * th : th;
+    // (sin β, cos β) of the β that best fits R for the member with γ = 0 (from
+    // row i: R_i(α) R_j(β) has row i of R_j(β)) and for the one with α = 0
+    // (from column i), kept in range.
+    const int i = s.i, m = 3 - s.i - s.j;
+    const T e = T(s.parity);
+    T row_y, row_x, col_y, col_x;
+    if (s.proper) {
+      row_y = std::fmax(e * R[3 * i + m], T(0)); row_x = R[4 * i];
+      col_y = std::fmax(T(0) - e * R[3 * m + i], T(0)); col_x = R[4 * i];
+    } else {
+      row_y = p.sb; row_x = std::fmax(R[4 * i], T(0));  // (row i, column m)
+      col_y = p.sb; col_x = std::fmax(R[4 * m], T(0));
+    }
+    const T th = atan2_in<Degrees>(p.ty, p.tx);
+    const T cu = s.extrinsic ? p.sigma * th : th;
     const T beta_row = atan2_in<Degrees>(row_y, row_x), beta_col = atan2_in<Degrees>(col_y, col_x);
     ang[0] = canonical_angle<S, Degrees>(cu);
     ang[1] = canonical_angle<S, Degrees>(s.extrinsic ? beta_col : beta_row);
     ang[2] = T(0);
     ang[3] = T(0);
     ang[4] = canonical_angle<S, Degrees>(s.extrinsic ? beta_row : beta_col);
-    ang[5] = canonical_angle<S, Degrees>(sigma * cu);
+    ang[5] = canonical_angle<S, Degrees>(p.sigma * cu);
     return;
   }
-  const bool near = frac > T(0.5);
-  // α as it will be stored (S), so that near the lock γ absorbs its rounding.
-  const T alpha_t = canonical_angle<S, Degrees>(atan2_in<Degrees>(ya, xa));
-  const T alpha = static_cast<S>(alpha_t);
-  T gamma = near ? sigma * wrapped_difference<Degrees>(atan2_in<Degrees>(ty, tx), alpha)
-                 : gsign * atan2_in<Degrees>(yg, xg);
-  gamma = static_cast<S>(canonical_angle<S, Degrees>(gamma));
+  T alpha_t, alpha, beta, gamma;
+  bool near;
+  euler_regular<S, Degrees>(p, alpha_t, alpha, beta, gamma, near);
   ang[0] = s.extrinsic ? gamma : alpha;
   ang[1] = beta;
   ang[2] = s.extrinsic ? alpha : gamma;
   if constexpr (Both) {
+    const T sigma = p.sigma;
     // The second branch (α + π, −β, γ + π) (proper) or (α + π, π − β, γ + π),
     // wrapped into (−π, π].  Near the lock γ + π absorbs the rounding of
     // α + π: α2 + σγ2 = α + σγ exactly (mod 2π) before γ2 is rounded.
@@ -298,12 +359,12 @@ inline void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& loc
     } else {
       // Away from the lock each angle of the second branch is read off its
       // pair negated, a single rounding as in the first branch.
-      alpha2 = canonical_angle<S, false>(std::atan2(T(0) - ya, T(0) - xa));
-      gamma2 = gsign * std::atan2(T(0) - yg, T(0) - xg);
+      alpha2 = canonical_angle<S, false>(std::atan2(T(0) - p.ya, T(0) - p.xa));
+      gamma2 = p.gsign * std::atan2(T(0) - p.yg, T(0) - p.xg);
     }
     ang[3 + (s.extrinsic ? 2 : 0)] = alpha2;
     ang[3 + (s.extrinsic ? 0 : 2)] = canonical_angle<S, false>(gamma2);
-    ang[4] = s.proper ? T(0) - beta : canonical_angle<S, false>(std::atan2(sb, T(0) - cb));
+    ang[4] = s.proper ? T(0) - beta : canonical_angle<S, false>(std::atan2(p.sb, T(0) - p.cb));
   } else {
     ang[3] = ang[4] = ang[5] = T(0);
   }
@@ -399,7 +460,7 @@ inline bool euler_from_quat(const T q[4], T code, T out[3]) noexcept {
 
 /// Canonical Euler angles of a rotation matrix (is_rotation with tol).
 template <class S, bool Degrees, class T>
-inline bool euler_from_matrix(const T R[9], T code, T tol, T out[3]) noexcept {
+RK_INLINE bool euler_from_matrix(const T R[9], T code, T tol, T out[3]) noexcept {
   EulerSeq s;
   if (!decode_euler_seq(code, s) || !is_rotation(R, tol)) return false;
   T ang[6];

@@ -3,6 +3,8 @@
 // The inverse maps are templates on the storage type (def<template> in
 // gufunc.hpp): their lock threshold is in eps of the stored dtype, and their
 // angles are made canonical as stored.
+#include <type_traits>
+
 #include "euler.hpp"
 #include "gufunc.hpp"
 
@@ -35,6 +37,48 @@ struct EulerFromMatrix {
   }
 };
 
+/// Radians, in lanes: a block of kLanes elements with one sequence and no
+/// element at a lock takes euler_pairs + euler_regular on Vec operands, the
+/// source euler_from_matrix runs on one double (so the bits are the same);
+/// any other block takes euler_from_matrix element by element.
+template <class S>
+struct EulerFromMatrixLanes {
+  static constexpr int nin = 3, nout = 1;
+  static constexpr Core core[4] = {{3, 3}, {}, {}, {3}};
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    if constexpr (std::is_same_v<V, double>) {
+      return euler_from_matrix<S, false>(in[0], in[1][0], in[2][0], out[0]);
+    } else {
+      const V code = in[1][0];
+      EulerSeq s;
+      if (code[0] == code[1] && code[0] == code[2] && code[0] == code[3] && decode_euler_seq(code[0], s)) {
+        EulerPairs<V> p;
+        euler_pairs(in[0], s, p);
+        if (all_of(mnot(euler_locked<S>(p)))) {
+          V alpha_t, alpha, beta, gamma;
+          Mask<V> near;
+          euler_regular<S, false>(p, alpha_t, alpha, beta, gamma, near);
+          out[0][0] = s.extrinsic ? gamma : alpha;
+          out[0][1] = beta;
+          out[0][2] = s.extrinsic ? alpha : gamma;
+          return is_rotation(in[0], in[2][0]);
+        }
+      }
+      Mask<V> valid;
+      for (int l = 0; l < kLanes; ++l) {
+        double R[9], o[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < 9; ++k) R[k] = in[0][k][l];
+        const bool ok = euler_from_matrix<S, false>(R, code[l], in[2][0][l], o);
+        valid[l] = ok ? -1 : 0;
+        for (int k = 0; k < 3; ++k) out[0][k][l] = o[k];
+      }
+      return valid;
+    }
+  }
+};
+
 template <class S, bool Degrees>
 struct EulerFromQuat {
   static constexpr int nin = 2, nout = 1;
@@ -53,7 +97,7 @@ struct EulerSolutions {
   }
 };
 
-template <class S> using EulerFromMatrixRad = EulerFromMatrix<S, false>;
+template <class S> using EulerFromMatrixRad = EulerFromMatrixLanes<S>;
 template <class S> using EulerFromMatrixDeg = EulerFromMatrix<S, true>;
 template <class S> using EulerFromQuatRad = EulerFromQuat<S, false>;
 template <class S> using EulerFromQuatDeg = EulerFromQuat<S, true>;
