@@ -25,6 +25,7 @@ import numpy as np
 
 from . import __version__
 from ._status import Status
+from ._xp._common import scaled_norm2
 from .axis_angle import (
     axis_angle_from_matrix,
     axis_angle_from_quat,
@@ -144,10 +145,10 @@ class _Rotations:
 
 
 def _scaled_norm(a):
-    """|a| along the last axis, without overflow for huge components."""
-    m = np.abs(a).max(axis=-1)
-    safe = np.where(m > 0, m, 1.0)
-    return m * np.linalg.norm(a / safe[..., None], axis=-1)
+    """|a| along the last axis, without overflow for huge components (the
+    library's power-of-two scaling, _xp._common.scaled_norm2)."""
+    scaled, n2, scale = scaled_norm2(np, a)
+    return scale * np.sqrt(n2)
 
 
 def _interpret(form, seq, data, *, degrees, strict):

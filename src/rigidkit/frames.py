@@ -20,7 +20,11 @@ that differ where they must agree raise :class:`FrameMismatchError`.
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
+
+from .matrices import rotation_tolerance
 
 __all__ = ["FrameMismatchError", "FrameGraphError", "FrameGraph", "Vector", "Point"]
 
@@ -405,9 +409,6 @@ class FramedBatch:
     def __deepcopy__(self, memo):
         return self._new(copy_array(self._data), self._frames)
 
-    def __rmatmul__(self, other):
-        return NotImplemented
-
     def __eq__(self, other):
         # Rounding makes exact equality of rotations meaningless, and
         # object identity would be a silent wrong answer: refuse.
@@ -470,8 +471,6 @@ class FrameGraph:
     _CACHE_SIZE = 4096
 
     def __init__(self, poses=(), *, tol=None):
-        from collections import OrderedDict
-
         self._tol = tol
         self._order = []  # frames in the order first seen
         self._edges = []  # (parent, child, pose) as added
@@ -534,12 +533,9 @@ class FrameGraph:
         have = self.get(a, b)
         tol = tol if tol is not None else self._tol
         if tol is None:
-            from .matrices import rotation_tolerance
-
             tol = rotation_tolerance(np.float64)
-        angle = np.asarray(have.rotation.angle_between(T_AB.rotation))
+        angle, dist = (np.asarray(x) for x in have.difference(T_AB))
         p0, p1 = have.translation, T_AB.translation
-        dist = np.asarray(np.linalg.vector_norm(p0 - p1, axis=-1))
         scale = 1 + np.maximum(np.linalg.vector_norm(p0, axis=-1), np.linalg.vector_norm(p1, axis=-1))
         if not ((angle <= tol).all() and (dist <= tol * scale).all()):
             raise FrameGraphError(
@@ -577,6 +573,12 @@ class FrameGraph:
             known = ", ".join(repr(x) for x in self._order[:10]) + (", ..." if len(self._order) > 10 else "")
             raise FrameGraphError(f"unknown frame {f!r}; the graph has frames {known or '(none)'}")
 
+    def _check_path(self, a, b):
+        self._check_frame(a)
+        self._check_frame(b)
+        if self._find(a) != self._find(b):
+            raise FrameGraphError(f"no path from frame {a!r} to frame {b!r}: they are in separate trees")
+
     def get(self, a, b):
         """ᴬT_B composed along the path from ``a`` to ``b``, with frames (a, b).
 
@@ -590,15 +592,12 @@ class FrameGraph:
         if hit is not None:
             self._cache.move_to_end(key)
             return hit
-        self._check_frame(a)
-        self._check_frame(b)
+        self._check_path(a, b)
         if a == b:
             from .pose import Pose
 
             out = Pose.identity(frames=(a, a))
         else:
-            if self._find(a) != self._find(b):
-                raise FrameGraphError(f"no path from frame {a!r} to frame {b!r}: they are in separate trees")
             out = self._compose_path(a, b)
         self._cache[key] = out
         if len(self._cache) > self._CACHE_SIZE:
@@ -607,10 +606,7 @@ class FrameGraph:
 
     def path(self, a, b):
         """The frames along the path from ``a`` to ``b``, both included."""
-        self._check_frame(a)
-        self._check_frame(b)
-        if self._find(a) != self._find(b):
-            raise FrameGraphError(f"no path from frame {a!r} to frame {b!r}: they are in separate trees")
+        self._check_path(a, b)
         up, down = self._walk(a, b)
         return [a, *(f for f, _ in up), *(f for f, _ in reversed(down))]
 

@@ -167,18 +167,25 @@ class Pose(FramedBatch):
         t = np.asarray(t, dtype=np.result_type(self.dtype, np.float32))
         return self._new(_ps.transform_interp(self._data, other._data, t), frames)
 
+    def difference(self, other):
+        """``(angle, distance)``: the rotation angle between the two
+        orientations (in [0, π]) and the distance between the two origins,
+        element by element (frames must agree)."""
+        if type(other) is not Pose:
+            raise TypeError("Pose.difference takes a Pose")
+        same_frames(self._frames, other._frames, "Pose.difference")
+        angle = self.rotation.angle_between(other.rotation)
+        dist = np.linalg.vector_norm(self._data[..., :3, 3] - other._data[..., :3, 3], axis=-1)
+        return angle, dist
+
     def isclose(self, other, *, atol=None):
         """Whether each element is within ``atol`` of ``other``'s: rotation
         angle of the difference and distance between origins both ≤ ``atol``
         (default :func:`rigidkit.rotation_tolerance` of the dtype; scale
         ``atol`` with your translations' magnitude)."""
-        if type(other) is not Pose:
-            raise TypeError("Pose.isclose takes a Pose")
-        same_frames(self._frames, other._frames, "Pose.isclose")
+        angle, dist = self.difference(other)
         if atol is None:
             atol = _mx.rotation_tolerance(np.result_type(self.dtype, other.dtype))
-        angle = self.rotation.angle_between(other.rotation)
-        dist = np.linalg.vector_norm(self._data[..., :3, 3] - other._data[..., :3, 3], axis=-1)
         return (angle <= atol) & (dist <= atol)
 
     def allclose(self, other, *, atol=None):

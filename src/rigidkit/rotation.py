@@ -128,7 +128,7 @@ class Rotation(FramedBatch):
         if degrees:
             angle = np.deg2rad(angle)
         try:
-            return cls._new(_qt.quat_canonical(_qt.quat_from_axis_angle(angle, axis)), frames)
+            return cls._new(_qt.quat_from_axis_angle(angle, axis), frames)  # already canonical
         except ValueError as err:
             raise _renamed("Rotation.from_axis_angle", err) from None
 
@@ -139,7 +139,7 @@ class Rotation(FramedBatch):
         if degrees:
             rotvec = np.deg2rad(rotvec)
         try:
-            return cls._new(_qt.quat_canonical(_aa.quat_from_rotvec(rotvec)), frames)
+            return cls._new(_aa.quat_from_rotvec(rotvec), frames)  # already canonical
         except ValueError as err:
             raise _renamed("Rotation.from_rotvec", err) from None
 
