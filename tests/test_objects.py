@@ -429,3 +429,128 @@ def test_vector_and_point_input_is_checked():
     np.testing.assert_array_equal((2 * v - v).coords, v.coords)  # exact: 2x − x = x in floating point
     with pytest.raises(TypeError, match="tolerance"):
         v == v  # noqa: B015
+
+
+# --------------------------------------------------------------------------
+# Issue 10: tolerances honoured, the canonical invariant, truthiness.
+# --------------------------------------------------------------------------
+
+
+def test_pose_from_matrix_honours_tol():
+    """A pose written with 4 decimals is orthonormal only to about 1e-4: it
+    passes with tol=1e-3 (one validation, at that tol) and is refused at the
+    default, with the default named."""
+    T = np.round(Pose.from_matrix(rk.transform_from(rk.rotz(0.3) @ rk.rotx(0.2), [1.0, 2.0, 3.0])).as_matrix(), 4)
+    P = Pose.from_matrix(T, tol=1e-3)
+    np.testing.assert_array_equal(P.as_matrix(), T)  # the stored matrix is the input's (its last row is exact)
+    with pytest.raises(ValueError, match=r"Pose\.from_matrix: .*1\.49e-08"):
+        Pose.from_matrix(T)
+    T_row = T.copy()
+    T_row[3, 0] = 5e-4  # the last row is checked with the same tol, and stored exact
+    np.testing.assert_array_equal(Pose.from_matrix(T_row, tol=1e-3).as_matrix()[3], [0.0, 0.0, 0.0, 1.0])
+    with pytest.raises(ValueError, match="Pose.from_matrix"):
+        Pose.from_matrix(T_row, tol=1e-4)
+
+
+def _assert_canonical(r):
+    """The invariant of docs/conventions.md: unit, w ≥ 0 (+0, not −0) and,
+    at w = 0, the first non-zero of x, y, z positive."""
+    q = np.asarray(r.as_quat_wxyz(), dtype=np.float64).reshape(-1, 4)
+    w = q[:, 0]
+    assert (w >= 0).all() and not np.signbit(w).any(), q
+    for row in q[w == 0]:
+        nz = row[1:][row[1:] != 0]
+        assert nz.size and nz[0] > 0, row
+
+
+# Unit quaternions (w, x, y, z) with the hard cases of the invariant: half
+# turns (w = 0) whose first non-zero vector component is negative, at every
+# position, next to a generic rotation and the identity.
+_CANON_Q = np.array(
+    [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, -1.0, 0.0, 0.0],
+        [0.0, 0.0, -1.0, 0.0],
+        [0.0, 0.0, 0.0, -1.0],
+        [0.0, 0.0, -0.6, 0.8],
+        [0.0, -0.48, 0.6, 0.64],
+        [0.5, -0.5, 0.5, -0.5],
+        [0.8, -0.6, 0.0, 0.0],
+    ]
+)
+
+
+def _rotation_methods():
+    """Every way to get a Rotation: (name, function of a canonical batch r)."""
+    q = _CANON_Q
+    return {
+        "from_quat_wxyz": lambda r: Rotation.from_quat_wxyz(-q),
+        "from_quat_xyzw": lambda r: Rotation.from_quat_xyzw(-q[:, [1, 2, 3, 0]]),
+        "from_matrix": lambda r: Rotation.from_matrix(r.as_matrix()),
+        "from_axis_angle": lambda r: Rotation.from_axis_angle(np.pi, -np.eye(3)),
+        "from_rotvec": lambda r: Rotation.from_rotvec(r.as_rotvec()),
+        "from_euler": lambda r: Rotation.from_euler(r.as_euler("ZYX"), "ZYX"),
+        "identity": lambda r: Rotation.identity((3,)),
+        "random": lambda r: Rotation.random((50,), 7),
+        "inv": lambda r: r.inv(),
+        "inv.inv": lambda r: r.inv().inv(),
+        "matmul": lambda r: r @ Rotation.identity(),
+        "matmul_inv": lambda r: r.inv() @ Rotation.identity(),
+        "slerp": lambda r: r.slerp(r.inv(), np.array([[0.0], [1.0]])),
+        "interpolate": lambda r: Rotation.concatenate([r[1], r[1].inv(), r[2]]).interpolate([0, 1, 2], [0, 1, 2]),
+        "mean": lambda r: r[2:3].inv().mean(),
+        "getitem": lambda r: r.inv()[1:5],
+        "reshape": lambda r: r.inv().reshape(3, 3),
+        "concatenate": lambda r: Rotation.concatenate([r.inv(), r]),
+        "pose.rotation": lambda r: Pose(r, np.zeros(3, r.dtype)).rotation,
+        "pose.inv.rotation": lambda r: Pose(r, np.zeros(3, r.dtype)).inv().rotation,
+    }
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("name", sorted(_rotation_methods()))
+def test_every_rotation_method_keeps_the_canonical_invariant(name, dtype):
+    r = Rotation.from_quat_wxyz(_CANON_Q.astype(dtype))
+    _assert_canonical(r)
+    out = _rotation_methods()[name](r)
+    assert type(out) is Rotation
+    _assert_canonical(out)
+
+
+def test_inverse_of_a_half_turn_is_itself():
+    """At w = 0 the inverse (conjugate, −q) is the same quaternion once
+    canonical: the half turn is its own inverse."""
+    r = Rotation.from_quat_wxyz([0.0, 1.0, 0.0, 0.0])
+    np.testing.assert_array_equal(r.inv().as_quat_wxyz(), [0.0, 1.0, 0.0, 0.0])
+    assert not np.signbit(r.inv().as_quat_wxyz()).any()
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: Rotation.identity(),
+        lambda: Pose.identity(),
+        lambda: Vector([0.0, 0.0, 0.0]),
+        lambda: Point([0.0, 0.0, 0.0]),
+        lambda: Rotation.identity((0,)),
+        lambda: Pose.identity((2,)),
+        lambda: Vector(np.zeros((0, 3))),
+        lambda: Point(np.zeros((2, 3))),
+    ],
+    ids=["Rotation", "Pose", "Vector", "Point", "Rotation[0]", "Pose[2]", "Vector[0]", "Point[2]"],
+)
+def test_objects_are_truthy(make):
+    """Every Rotation, Pose, Vector and Point is truthy (as in scipy), a
+    single one and a batch alike, an empty batch included: truth never tests
+    the size (len() and .shape do); a zero vector is still a Vector."""
+    x = make()
+    assert bool(x) is True
+    assert (x or None) is x
+
+
+@pytest.mark.xfail(reason="exact once quat_mul pairs the cancelling terms (helper kernels, issue 10 item 7)", strict=False)
+def test_distance_to_itself_is_exactly_zero():
+    r = Rotation.random((1003,), 41)
+    np.testing.assert_array_equal(r.angle_between(r), 0.0)
+    assert r.isclose(r, atol=0).all()

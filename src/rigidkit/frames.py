@@ -181,6 +181,12 @@ class _Located:
             raise TypeError(f"a single {type(self).__name__} has no len()")
         return self.shape[0]
 
+    def __bool__(self):
+        # Always true, as scipy's Rotation: without this Python would fall
+        # back to __len__ (a TypeError for a single one, False for an empty
+        # batch); truth does not test the size (len() and .shape do).
+        return True
+
     def __getitem__(self, key):
         if not self.shape:
             raise TypeError(f"a single {type(self).__name__} cannot be indexed")
@@ -364,6 +370,10 @@ class FramedBatch:
         if not self.shape:
             raise TypeError(f"a single {self._KIND} has no len()")
         return self.shape[0]
+
+    def __bool__(self):
+        # Always true, as scipy's Rotation (see _Located.__bool__).
+        return True
 
     def __getitem__(self, key):
         if not self.shape:

@@ -11,10 +11,27 @@ import numpy as np
 
 from . import matrices as _mx
 from . import poses as _ps
-from .frames import FramedBatch, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, same_frames
+from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, same_frames
 from .rotation import Rotation, _renamed
 
 __all__ = ["Pose"]
+
+
+def _join(R, p):
+    """``[[R, p], [0, 0, 0, 1]]`` from parts already validated (those of
+    :func:`rigidkit.transform_parts`), in their own array library."""
+    if isinstance(R, np.ndarray):
+        T = np.zeros((*R.shape[:-2], 4, 4), dtype=R.dtype)
+        T[..., :3, :3] = R
+        T[..., :3, 3] = p
+        T[..., 3, 3] = 1
+        return T
+    # Dask and Array API arrays: the last row made from p itself (0·p + 0 is
+    # +0 for finite p; an element the backend returned as NaN stays NaN), so
+    # it has p's library, dtype, device and chunks.
+    zero = p[..., None, :1] * 0.0 + 0.0
+    last = concat_arrays([zero, zero, zero, zero + 1.0], -1)
+    return concat_arrays([concat_arrays([R, p[..., None]], -1), last], -2)
 
 
 class Pose(FramedBatch):
@@ -74,10 +91,13 @@ class Pose(FramedBatch):
         within ``tol`` (default :func:`rigidkit.rotation_tolerance`)."""
         frames = check_frames(frames, "Pose.from_matrix")
         try:
+            # One validation, at ``tol``: the parts of a valid transform are
+            # joined again without a second check (which would also be at the
+            # default tolerance, not ``tol``).
             R, p = _ps.transform_parts(T_AB, tol=tol)
-            return cls._new(_ps.transform_from(R, p), frames)
         except ValueError as err:
             raise _renamed("Pose.from_matrix", err) from None
+        return cls._new(_join(R, p), frames)
 
     @classmethod
     def identity(cls, shape=(), *, dtype=np.float64, frames=None):

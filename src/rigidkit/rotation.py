@@ -225,8 +225,11 @@ class Rotation(FramedBatch):
     # -- group operations -----------------------------------------------------
 
     def inv(self):
-        """The inverse ᴮR_A (frames swapped)."""
-        return self._new(_qt.quat_conj(self._data), (self._frames[1], self._frames[0]))
+        """The inverse ᴮR_A (frames swapped): the conjugate, made canonical
+        as every stored quaternion is (at a half turn, w = 0, the conjugate
+        is −q, and the canonical form is q itself: a half turn is its own
+        inverse)."""
+        return self._new(_qt.quat_canonical(_qt.quat_conj(self._data)), (self._frames[1], self._frames[0]))
 
     def __matmul__(self, other):
         t = type(other)
