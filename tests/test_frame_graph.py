@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import rigidkit as rk
-from rigidkit import FrameGraph, FrameGraphError, Pose
+from rigidkit import FrameGraph, FrameGraphError, FrameMismatchError, Pose
 
 EPS = float(np.finfo(np.float64).eps)
 
@@ -90,10 +90,11 @@ def test_consistent_loop_is_accepted_and_inconsistent_loop_is_reported():
     T_26 = g.get("f2", "f6")
     g.add(Pose.from_matrix(T_26.as_matrix(), frames=("f2", "f6")))  # closes a loop, consistent
     assert ("f2", "f6") in g.edges() and len(g.edges()) == 10
-    off = T_26 @ Pose.exp([0.0, 0.0, 1e-3, 0.0, 0.0, 0.0], frames=("f6", "f6"))
+    T_38 = g.get("f3", "f8")
+    off = T_38 @ Pose.exp([0.0, 0.0, 1e-3, 0.0, 0.0, 0.0], frames=("f8", "f8"))
     with pytest.raises(FrameGraphError, match="inconsistent") as err:
-        g.add(Pose.from_matrix(off.as_matrix(), frames=("f2", "f6")))
-    assert "'f2'" in str(err.value) and "'f6'" in str(err.value)
+        g.add(Pose.from_matrix(off.as_matrix(), frames=("f3", "f8")))
+    assert "'f3'" in str(err.value) and "'f8'" in str(err.value)
     assert len(g.edges()) == 10  # the refused edge was not added
     assert "loop edges" in str(g) and "style=dashed" in g.to_dot()
 
@@ -131,3 +132,196 @@ def test_text_and_dot():
     ]
     dot = g.to_dot()
     assert dot.startswith("digraph frames {") and '"arm" -> "base";' in dot and dot.endswith("}")
+
+
+# --------------------------------------------------------------------------
+# Issue 10: moving joints (replace and remove an edge) and threads.
+# --------------------------------------------------------------------------
+
+
+def _assert_all_lookups_direct(g, parent, edges):
+    """Every lookup equals the direct product along the tree (as in the first test)."""
+    for a in g.frames():
+        for b in g.frames():
+            M, steps = _direct(parent, edges, a, b)
+            scale = 1 + np.abs(M[:3, 3]).max()
+            assert np.abs(g.get(a, b).as_matrix() - M).max() <= 32 * EPS * max(steps, 1) * scale, (a, b)
+
+
+def test_an_existing_edge_is_not_added_again_and_the_error_says_what_to_call():
+    g = FrameGraph([Pose.identity(frames=("a", "b"))])
+    for frames in [("a", "b"), ("b", "a")]:
+        with pytest.raises(FrameGraphError, match=r"already has an edge 'a' -> 'b'.*set_transform.*remove\('a', 'b'\)"):
+            g.add(Pose(rk.Rotation.identity(), [1.0, 0.0, 0.0], frames=frames))
+    assert g.edges() == [("a", "b")]
+    np.testing.assert_array_equal(g.get("a", "b").translation, [0.0, 0.0, 0.0])
+
+
+def test_set_transform_replaces_an_edge_and_only_the_lookups_through_it():
+    parent, edges = _random_tree(20, 5)
+    g = FrameGraph(edges)
+    frames = g.frames()
+    cached = {(a, b): g.get(a, b) for a in frames for b in frames}
+    k = 7
+    child = f"f{k + 1}"
+    T_old = edges[k]
+    x, y = T_old.frames
+    T_new = Pose.random((), 99, frames=(x, y))
+    g.set_transform(x, y, T_new)
+    edges[k] = T_new
+    assert g.edge(x, y) is T_new and g.edges()[k] == (x, y) and len(g.edges()) == 19
+    below = {f for f in frames if child in _root_path(parent, f)}  # the subtree under the edge
+    for (a, b), T in cached.items():
+        through = (a in below) != (b in below)
+        assert (g.get(a, b) is T) == (not through), (a, b)  # untouched lookups stay cached
+    _assert_all_lookups_direct(g, parent, edges)  # and every lookup through the edge sees the new pose
+    # Given the other way round, unlabelled, or as a matrix: the same edge, stored as given.
+    g.set_transform(y, x, T_old.inv().as_matrix())
+    assert g.edges()[k] == (y, x) and g.edge(y, x).frames == (y, x)
+    edges[k] = T_old
+    g.set_transform(y, x, Pose.from_matrix(T_old.inv().as_matrix()))
+    _assert_all_lookups_direct(g, parent, edges)
+    with pytest.raises(FrameMismatchError, match="set_transform"):
+        g.set_transform(x, y, Pose.identity(frames=("p", "q")))
+    with pytest.raises(TypeError, match="set_transform"):
+        g.set_transform(x, y, rk.Rotation.identity())
+
+
+def test_set_transform_adds_a_new_edge():
+    g = FrameGraph()
+    g.set_transform("world", "base", Pose(rk.Rotation.identity(), [1.0, 0.0, 0.0]))
+    g.set_transform("base", "tool", np.eye(4))
+    assert g.edges() == [("world", "base"), ("base", "tool")]
+    np.testing.assert_array_equal(g.get("world", "tool").translation, [1.0, 0.0, 0.0])
+
+
+def test_remove_splits_a_tree_and_keeps_the_other_lookups_cached():
+    g = FrameGraph(
+        [
+            Pose(rk.Rotation.identity(), [1.0, 0.0, 0.0], frames=("w", "a")),
+            Pose(rk.Rotation.identity(), [0.0, 1.0, 0.0], frames=("a", "b")),
+            Pose(rk.Rotation.identity(), [0.0, 0.0, 1.0], frames=("w", "c")),
+        ]
+    )
+    T_wc, T_ab, T_wb = g.get("w", "c"), g.get("a", "b"), g.get("w", "b")
+    g.remove("a", "w")  # either direction names the edge
+    assert g.edges() == [("a", "b"), ("w", "c")] and "a" in g
+    assert g.get("w", "c") is T_wc and g.get("a", "b") is T_ab
+    with pytest.raises(FrameGraphError, match="no path from frame 'w' to frame 'b'"):
+        g.get("w", "b")
+    with pytest.raises(FrameGraphError, match=r"FrameGraph.remove: no edge joins 'w' and 'a'"):
+        g.remove("w", "a")
+    # Re-adding joins the trees again, with the new pose.
+    g.add(Pose(rk.Rotation.identity(), [2.0, 0.0, 0.0], frames=("w", "a")))
+    assert g.get("w", "b") is not T_wb
+    np.testing.assert_array_equal(g.get("w", "b").translation, [2.0, 1.0, 0.0])
+
+
+def test_remove_of_loop_edges_and_of_a_forest_edge_a_loop_replaces():
+    T = {
+        ("w", "a"): Pose(rk.Rotation.from_rotvec([0.0, 0.0, 0.5]), [1.0, 0.0, 0.0], frames=("w", "a")),
+        ("a", "b"): Pose(rk.Rotation.from_rotvec([0.3, 0.0, 0.0]), [0.0, 1.0, 0.0], frames=("a", "b")),
+    }
+    g = FrameGraph(T.values())
+    T_wb = g.get("w", "b")
+    g.add(Pose.from_matrix(T_wb.as_matrix(), frames=("w", "b")))  # a consistent loop edge
+    T_ab = g.get("a", "b")
+    # Removing the loop edge changes no lookup.
+    g.remove("w", "b")
+    assert g.get("w", "b") is T_wb and g.get("a", "b") is T_ab and "loop edges" not in str(g)
+    # Put back, then remove the forest edge a -> b: the loop edge w -> b now joins the trees.
+    g.add(Pose.from_matrix(T_wb.as_matrix(), frames=("w", "b")))
+    g.remove("a", "b")
+    assert g.edges() == [("w", "a"), ("w", "b")] and "loop edges" not in str(g)
+    assert g.get("w", "b") is not T_wb  # recomputed along the new path
+    assert g.get("w", "b").allclose(T_wb, atol=0) and g.path("a", "b") == ["a", "w", "b"]
+    assert g.get("a", "b").allclose(T_ab, atol=64 * EPS)  # the loop was consistent: the same pose
+
+
+def test_set_transform_refuses_to_make_a_loop_inconsistent():
+    g = FrameGraph(
+        [
+            Pose(rk.Rotation.identity(), [1.0, 0.0, 0.0], frames=("w", "a")),
+            Pose(rk.Rotation.identity(), [0.0, 1.0, 0.0], frames=("a", "b")),
+        ]
+    )
+    g.add(Pose(rk.Rotation.identity(), [1.0, 1.0, 0.0], frames=("w", "b")))  # consistent loop edge
+    T_wb = g.get("w", "b")
+    moved = Pose(rk.Rotation.identity(), [0.0, 2.0, 0.0], frames=("a", "b"))
+    with pytest.raises(FrameGraphError, match=r"set_transform: the new pose 'a' -> 'b' makes the loop edge 'w' -> 'b' inconsistent"):
+        g.set_transform("a", "b", moved)
+    assert g.get("w", "b") is T_wb  # unchanged, cache included
+    np.testing.assert_array_equal(g.edge("a", "b").translation, [0.0, 1.0, 0.0])
+    with pytest.raises(FrameGraphError, match="closes a loop inconsistently"):
+        g.set_transform("w", "b", Pose.identity())  # the loop edge itself is checked too
+    # Moving the loop out of the way first makes the change possible.
+    g.remove("w", "b")
+    g.set_transform("a", "b", moved)
+    np.testing.assert_array_equal(g.get("w", "b").translation, [1.0, 2.0, 0.0])
+
+
+def test_loop_check_with_origins_near_the_largest_float():
+    """Finite origins at ±1e308: the check neither overflows nor warns, and
+    still tells a consistent loop edge from an inconsistent one."""
+    big = [1e308, -1e308, 1e308]
+    g = FrameGraph([Pose(rk.Rotation.identity(), big, frames=("w", "a")), Pose.identity(frames=("a", "b"))])
+    g.add(Pose(rk.Rotation.identity(), big, frames=("w", "b")))  # consistent
+    g2 = FrameGraph([Pose(rk.Rotation.identity(), big, frames=("w", "a")), Pose.identity(frames=("a", "b"))])
+    with pytest.raises(FrameGraphError, match="inconsistent"):
+        g2.add(Pose(rk.Rotation.identity(), [-1e308, 1e308, -1e308], frames=("w", "b")))
+
+
+def test_shared_between_threads():
+    """16 threads look up random pairs in a graph whose cache holds fewer
+    pairs than they ask for (so entries are evicted while others are read),
+    while one thread moves a joint back and forth.  Before the lock this
+    raised KeyError from the cache within a second or two (with a short
+    switch interval to make thread switches frequent).  Bounded: 2 seconds."""
+    import sys
+    import threading
+    import time
+
+    parent, edges = _random_tree(5, 6)
+    g = FrameGraph(edges)
+    g._CACHE_SIZE = 12  # of 25 pairs: about half the lookups hit, the rest evict
+    frames = g.frames()
+    x, y = edges[2].frames
+    poses = [edges[2], Pose.random((), 7, frames=(x, y))]
+    expected = []
+    for T in poses:
+        g.set_transform(x, y, T)
+        expected.append({(a, b): g.get(a, b).as_matrix() for a in frames for b in frames})
+    errors = []
+    stop = time.monotonic() + 2.0
+
+    def lookups(seed):
+        rng = np.random.default_rng(seed)
+        try:
+            while time.monotonic() < stop:
+                a, b = frames[rng.integers(5)], frames[rng.integers(5)]
+                M = g.get(a, b).as_matrix()
+                # A lookup sees the graph before or after a change, never part of one.
+                assert any(np.array_equal(M, e[(a, b)]) for e in expected), (a, b)
+        except Exception as err:  # noqa: BLE001 - reported below
+            errors.append(err)
+
+    def mover():
+        k = 0
+        try:
+            while time.monotonic() < stop:
+                k += 1
+                g.set_transform(x, y, poses[k % 2])
+        except Exception as err:  # noqa: BLE001
+            errors.append(err)
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)
+    try:
+        threads = [threading.Thread(target=lookups, args=(s,)) for s in range(16)] + [threading.Thread(target=mover)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    finally:
+        sys.setswitchinterval(old)
+    assert not errors, errors[:3]

@@ -20,6 +20,7 @@ that differ where they must agree raise :class:`FrameMismatchError`.
 
 from __future__ import annotations
 
+import threading
 from collections import OrderedDict
 
 import numpy as np
@@ -439,20 +440,31 @@ class FrameGraphError(ValueError):
 class FrameGraph:
     """A graph of frames joined by poses: add ᴬT_B, ask for any ᴬT_C.
 
-    Every pose added must carry both frame labels.  An edge that joins two
-    frames already connected closes a loop: it is checked against the pose
-    the graph already implies and refused with :class:`FrameGraphError` if
-    the two differ by more than the tolerance (rotation angle ≤ ``tol``,
-    distance between origins ≤ ``tol · (1 + |p|)``); a consistent loop edge
-    is kept (and listed) but lookups use the first path found.
+    Every pose added must carry both frame labels, and two frames are joined
+    by at most one edge: :meth:`add` refuses an edge that is already there,
+    :meth:`set_transform` adds or replaces one (a moving joint) and
+    :meth:`remove` takes one out.  An edge that joins two frames already
+    connected closes a loop: it is checked against the pose the graph already
+    implies and refused with :class:`FrameGraphError` if the two differ by
+    more than the tolerance (rotation angle ≤ ``tol``, distance between
+    origins ≤ ``tol · (1 + |p|)``); a consistent loop edge is kept (and
+    listed) but lookups use the first path found.  Replacing an edge that
+    lies on such a loop checks the loop again.
 
-    Lookups: the edges that do not close loops form a spanning forest, kept
-    as parent pointers and depths (rebuilt lazily, O(frames), after an edge
-    joins two trees).  ``get(a, b)`` walks from both ends to their lowest
+    Lookups: the edges that do not close loops form a spanning forest (the
+    edges taken in the order added, each kept if it joins two trees), kept
+    as parent pointers and depths (rebuilt lazily, O(frames), after the
+    forest changes).  ``get(a, b)`` walks from both ends to their lowest
     common ancestor and composes the edges along the path, in path order
     (inverting those walked backwards); results are cached per (a, b) pair
-    (least recently used, 4096 pairs), which stays valid as edges are added
-    because a path in a tree never changes.
+    (least recently used, 4096 pairs).  Adding an edge never changes a path
+    in the forest, so the cache stays valid; replacing or removing an edge
+    drops exactly the cached lookups whose path runs through it (removing a
+    forest edge may promote a loop edge, which only creates paths).
+
+    A FrameGraph may be shared between threads: lookups and changes take
+    one lock, so a lookup sees the graph as it was before or after a
+    concurrent change, never part of one.
 
     Parameters
     ----------
@@ -476,18 +488,29 @@ class FrameGraph:
     world
     └── base
         └── camera
+
+    A joint moves: replace its edge, and the lookups through it follow.
+
+    >>> g.set_transform("world", "base", rk.Pose(rk.Rotation.identity(), [2.0, 0.0, 0.0]))
+    >>> g.get("world", "camera").translation
+    array([2., 0., 2.])
     """
 
     _CACHE_SIZE = 4096
 
     def __init__(self, poses=(), *, tol=None):
         self._tol = tol
+        self._lock = threading.RLock()
         self._order = []  # frames in the order first seen
-        self._edges = []  # (parent, child, pose) as added
-        self._adj = {}  # frame -> list of (neighbour, edge index) over tree edges
+        self._edges = {}  # edge id -> (parent, child, pose), in the order added
+        self._pair = {}  # (a, b) and (b, a) -> edge id
+        self._next_id = 0
+        self._adj = {}  # frame -> list of (neighbour, edge id) over forest edges
         self._uf = {}  # union-find parent
-        self._tree = None  # frame -> (parent or None, edge index, depth); None when stale
-        self._cache = OrderedDict()
+        self._loops = set()  # ids of the edges that close loops (not in the forest)
+        self._tree = None  # frame -> (parent or None, edge id, depth); None when stale
+        self._cache = OrderedDict()  # (a, b) -> (pose, edge ids of the path)
+        self._through = {}  # edge id -> set of cached (a, b) whose path uses it
         for T in poses:
             self.add(T)
 
@@ -506,15 +529,20 @@ class FrameGraph:
             self._adj[f] = []
             self._order.append(f)
 
+    def _connected(self, a, b):
+        return a in self._uf and b in self._uf and self._find(a) == self._find(b)
+
     def add(self, T_AB, *, tol=None):
-        """Add the pose ᴬT_B (a :class:`~rigidkit.Pose` with both frames
-        labelled) as an edge A → B.
+        """Add the pose ᴬT_B (a :class:`~rigidkit.Pose` with both frame
+        labels) as an edge A → B.
 
         Raises
         ------
         FrameGraphError
-            If the edge closes a loop whose poses disagree by more than the
-            tolerance; the graph is left unchanged.
+            If A and B are already joined by an edge (:meth:`set_transform`
+            replaces it, :meth:`remove` removes it), or if the edge closes a
+            loop whose poses disagree by more than the tolerance; the graph is
+            left unchanged.
         """
         from .pose import Pose
 
@@ -525,34 +553,194 @@ class FrameGraph:
             raise ValueError(f"FrameGraph.add: the pose must name both frames; got frames {_fmt(T_AB.frames)}")
         if a == b:
             raise ValueError(f"FrameGraph.add: a pose from {a!r} to itself is not an edge")
-        if a in self._uf and b in self._uf and self._find(a) == self._find(b):
-            self._check_loop(T_AB, tol)
-            self._edges.append((a, b, T_AB))
+        with self._lock:
+            e = self._pair.get((a, b))
+            if e is not None:
+                x, y, _ = self._edges[e]
+                raise FrameGraphError(
+                    f"FrameGraph.add: the graph already has an edge {x!r} -> {y!r}; "
+                    f"use set_transform({a!r}, {b!r}, pose) to replace it, or remove({x!r}, {y!r}) first"
+                )
+            self._insert(a, b, T_AB, tol, "FrameGraph.add")
+
+    def set_transform(self, parent, child, poses, *, tol=None):
+        """Add the edge ``parent`` → ``child`` with the pose ``poses``
+        (ᵖᵃʳᵉⁿᵗT_child), or replace the edge that joins the two frames (in
+        either direction; it is then stored as given).
+
+        Only the cached lookups whose path runs through this edge are
+        recomputed.  An edge that closes a loop, or a forest edge that some
+        loop runs through, is checked for consistency as in :meth:`add`.
+
+        Parameters
+        ----------
+        parent, child : str
+            The frames: the edge is ᵖᵃʳᵉⁿᵗT_child.
+        poses : Pose or array_like, shape (..., 4, 4)
+            A :class:`~rigidkit.Pose` whose known frame labels are
+            ``(parent, child)`` (unknown ones are filled in), or homogeneous
+            matrices, validated as by :meth:`Pose.from_matrix`.
+        tol : float, optional
+            The loop-consistency tolerance for this edge (default: the
+            graph's).
+
+        Raises
+        ------
+        FrameGraphError
+            If the new pose makes a loop inconsistent; the graph is left
+            unchanged.
+        """
+        from .pose import Pose
+
+        where = "FrameGraph.set_transform"
+        parent, child = check_label(parent, where), check_label(child, where)
+        if parent is None or child is None:
+            raise TypeError(f"{where}: parent and child must be frame names (non-empty strings)")
+        if parent == child:
+            raise ValueError(f"{where}: a pose from {parent!r} to itself is not an edge")
+        if type(poses) is Pose:
+            frames = same_frames(poses.frames, (parent, child), f"{where}({parent!r}, {child!r}, poses)")
+            T = poses if frames == poses.frames else Pose._new(poses._data, frames)
+        elif isinstance(poses, FramedBatch | _Located):
+            raise TypeError(f"{where}: poses must be a Pose or homogeneous matrices; got {type(poses).__name__}")
+        else:
+            T = Pose.from_matrix(poses, frames=(parent, child))
+        with self._lock:
+            e = self._pair.get((parent, child))
+            if e is None:
+                self._insert(parent, child, T, tol, where)
+            else:
+                self._replace(e, parent, child, T, tol, where)
+
+    def remove(self, parent, child):
+        """Remove the edge that joins ``parent`` and ``child`` (given in
+        either direction).  The frames stay in the graph; lookups between
+        the two sides work again if a loop edge still joins them, and
+        otherwise raise "no path".
+
+        Raises
+        ------
+        FrameGraphError
+            If no edge joins the two frames.
+        """
+        with self._lock:
+            e = self._pair.get((parent, child))
+            if e is None:
+                raise FrameGraphError(
+                    f"FrameGraph.remove: no edge joins {parent!r} and {child!r} "
+                    f"(edges() lists them; get({parent!r}, {child!r}) composes a path)"
+                )
+            a, b, _ = self._edges.pop(e)
+            del self._pair[(a, b)], self._pair[(b, a)]
+            self._invalidate(e)
+            if e in self._loops:
+                self._loops.discard(e)
+            else:
+                self._rebuild_forest()
+
+    def _insert(self, a, b, T, tol, where):
+        """A new edge a → b (none joins a and b yet): a loop edge, checked,
+        or a forest edge joining two trees."""
+        e = self._next_id
+        if self._connected(a, b):
+            self._check_loop(a, b, T, tol, where)
+            self._loops.add(e)
+        else:
+            self._ensure(a)
+            self._ensure(b)
+            self._adj[a].append((b, e))
+            self._adj[b].append((a, e))
+            self._uf[self._find(b)] = self._find(a)
+            self._tree = None
+        self._next_id += 1
+        self._edges[e] = (a, b, T)
+        self._pair[(a, b)] = self._pair[(b, a)] = e
+
+    def _replace(self, e, a, b, T, tol, where):
+        """Edge ``e`` gets the pose ``T`` (a → b); the loops through it are
+        checked first, and the graph is unchanged if one fails."""
+        old = self._edges[e]
+        if e in self._loops:  # no lookup uses it: check it against its path only
+            self._check_loop(a, b, T, tol, where)
+            self._edges[e] = (a, b, T)
             return
-        self._ensure(a)
-        self._ensure(b)
-        index = len(self._edges)
-        self._edges.append((a, b, T_AB))
-        self._adj[a].append((b, index))
-        self._adj[b].append((a, index))
-        self._uf[self._find(b)] = self._find(a)
+        self._edges[e] = (a, b, T)
+        try:
+            for l in sorted(self._loops):
+                x, y, T_loop = self._edges[l]
+                if e in self._path_edges(x, y):
+                    self._check_loop(x, y, T_loop, tol, where, changed=(a, b))
+        except FrameGraphError:
+            self._edges[e] = old
+            raise
+        self._invalidate(e)
+
+    def _rebuild_forest(self):
+        """The forest again from the edges in the order added (after a forest
+        edge was removed): every edge that was in it stays in it, and a loop
+        edge that now joins two trees joins it."""
+        self._uf = {f: f for f in self._order}
+        self._adj = {f: [] for f in self._order}
+        self._loops = set()
+        for e, (a, b, _) in self._edges.items():
+            if self._find(a) == self._find(b):
+                self._loops.add(e)
+            else:
+                self._adj[a].append((b, e))
+                self._adj[b].append((a, e))
+                self._uf[self._find(b)] = self._find(a)
         self._tree = None
 
-    def _check_loop(self, T_AB, tol):
-        a, b = T_AB.frames
-        have = self.get(a, b)
+    def _check_loop(self, a, b, T_AB, tol, where, changed=None):
+        have = self._compose_path(a, b)
         tol = tol if tol is not None else self._tol
         if tol is None:
             tol = rotation_tolerance(np.float64)
-        angle, dist = (np.asarray(x) for x in have.difference(T_AB))
-        p0, p1 = have.translation, T_AB.translation
-        scale = 1 + np.maximum(np.linalg.vector_norm(p0, axis=-1), np.linalg.vector_norm(p1, axis=-1))
-        if not ((angle <= tol).all() and (dist <= tol * scale).all()):
+        angle = np.asarray(have.rotation.angle_between(T_AB.rotation))
+        # The distance between the origins relative to 1 + |p|, formed from
+        # p/4 so that neither the difference nor the norms can overflow (an
+        # origin at 1e308 is finite data); p/4 is exact but for subnormal
+        # components, whose rounding is far below tol·(1 + |p|).
+        q0, q1 = have.translation / 4, T_AB.translation / 4
+        dist4 = _norm(q0 - q1)
+        scale4 = 0.25 + np.maximum(_norm(q0), _norm(q1))
+        if not ((angle <= tol).all() and (dist4 <= tol * scale4).all()):
+            edge = f"the pose {a!r} -> {b!r}"
+            if changed is not None:
+                edge = f"the new pose {changed[0]!r} -> {changed[1]!r} makes the loop edge {a!r} -> {b!r} inconsistent"
+                how = "the edge was not changed"
+            else:
+                edge += " closes a loop inconsistently"
+                how = "the edge was not added" if where == "FrameGraph.add" else "the graph was not changed"
             raise FrameGraphError(
-                f"FrameGraph.add: the pose {a!r} -> {b!r} closes a loop inconsistently: it differs from the "
-                f"pose the graph already gives by {float(angle.max()):.3g} rad in rotation and "
-                f"{float(dist.max()):.3g} in translation (tolerance {tol:.3g}); the edge was not added"
+                f"{where}: {edge}: it differs from the pose the graph gives by {float(angle.max()):.3g} rad in "
+                f"rotation and {4 * float(dist4.max()):.3g} in translation (tolerance {tol:.3g}); {how}"
             )
+
+    # -- the cache --------------------------------------------------------------
+
+    def _remember(self, key, pose, path):
+        self._cache[key] = (pose, path)
+        for e in path:
+            self._through.setdefault(e, set()).add(key)
+        if len(self._cache) > self._CACHE_SIZE:
+            old, (_, old_path) = self._cache.popitem(last=False)
+            self._forget(old, old_path)
+
+    def _forget(self, key, path):
+        for e in path:
+            keys = self._through.get(e)
+            if keys is not None:
+                keys.discard(key)
+                if not keys:
+                    del self._through[e]
+
+    def _invalidate(self, e):
+        """Drop the cached lookups whose path runs through edge ``e``."""
+        for key in self._through.pop(e, ()):
+            entry = self._cache.pop(key, None)
+            if entry is not None:
+                self._forget(key, entry[1])
 
     # -- lookups ----------------------------------------------------------------
 
@@ -598,31 +786,31 @@ class FrameGraph:
             If a frame is unknown or no path joins them.
         """
         key = (a, b)
-        hit = self._cache.get(key)
-        if hit is not None:
-            self._cache.move_to_end(key)
-            return hit
-        self._check_path(a, b)
-        if a == b:
-            from .pose import Pose
+        with self._lock:
+            hit = self._cache.get(key)
+            if hit is not None:
+                self._cache.move_to_end(key)
+                return hit[0]
+            self._check_path(a, b)
+            if a == b:
+                from .pose import Pose
 
-            out = Pose.identity(frames=(a, a))
-        else:
-            out = self._compose_path(a, b)
-        self._cache[key] = out
-        if len(self._cache) > self._CACHE_SIZE:
-            self._cache.popitem(last=False)
-        return out
+                out, path = Pose.identity(frames=(a, a)), ()
+            else:
+                out, path = self._compose_path(a, b), self._path_edges(a, b)
+            self._remember(key, out, path)
+            return out
 
     def path(self, a, b):
         """The frames along the path from ``a`` to ``b``, both included."""
-        self._check_path(a, b)
-        up, down = self._walk(a, b)
-        return [a, *(f for f, _ in up), *(f for f, _ in reversed(down))]
+        with self._lock:
+            self._check_path(a, b)
+            up, down = self._walk(a, b)
+            return [a, *(f for f, _ in up), *(f for f, _ in reversed(down))]
 
     def _walk(self, a, b):
         """Edges from a up to the common ancestor, and from b up to it:
-        lists of (frame reached, edge index)."""
+        lists of (frame reached, edge id)."""
         tree = self._tree or self._build_tree()
         up, down = [], []
         x, y = a, b
@@ -643,6 +831,10 @@ class FrameGraph:
             y = q
         return up, down
 
+    def _path_edges(self, a, b):
+        up, down = self._walk(a, b)
+        return tuple(e for _, e in up) + tuple(e for _, e in down)
+
     def _compose_path(self, a, b):
         up, down = self._walk(a, b)
         steps = []
@@ -662,18 +854,23 @@ class FrameGraph:
 
     def frames(self):
         """The frames, in the order they were first added."""
-        return list(self._order)
+        with self._lock:
+            return list(self._order)
 
     def edges(self):
-        """The edges as (parent, child) pairs, in the order added (loop edges included)."""
-        return [(a, b) for a, b, _ in self._edges]
+        """The edges as (parent, child) pairs, in the order added (loop edges
+        included; a replaced edge keeps its place)."""
+        with self._lock:
+            return [(a, b) for a, b, _ in self._edges.values()]
 
     def edge(self, a, b):
-        """The pose stored for the edge a → b (as added), or FrameGraphError."""
-        for x, y, T in self._edges:
-            if (x, y) == (a, b):
-                return T
-        raise FrameGraphError(f"no edge {a!r} -> {b!r} was added (get({a!r}, {b!r}) composes a path)")
+        """The pose stored for the edge a → b, or FrameGraphError."""
+        with self._lock:
+            e = self._pair.get((a, b))
+            if e is not None and self._edges[e][:2] == (a, b):
+                return self._edges[e][2]
+        hint = f"; it is stored as {b!r} -> {a!r}" if e is not None else ""
+        raise FrameGraphError(f"no edge {a!r} -> {b!r} is in the graph{hint} (get({a!r}, {b!r}) composes a path)")
 
     def __contains__(self, frame):
         return frame in self._uf
@@ -685,6 +882,10 @@ class FrameGraph:
         return f"<FrameGraph: {len(self._order)} frames, {len(self._edges)} edges>"
 
     def __str__(self):
+        with self._lock:
+            return self._text()
+
+    def _text(self):
         tree = self._tree or self._build_tree()
         children = {f: [] for f in self._order}
         for f in self._order:  # insertion order, so the print is deterministic
@@ -708,8 +909,7 @@ class FrameGraph:
         for f in self._order:
             if tree[f][0] is None:
                 show(f, "", True, True)
-        tree_edges = {tree[f][1] for f in self._order if tree[f][0] is not None}
-        loops = [f"{a} -> {b}" for i, (a, b, _) in enumerate(self._edges) if i not in tree_edges]
+        loops = [f"{a} -> {b}" for e, (a, b, _) in self._edges.items() if e in self._loops]
         if loops:
             lines.append("loop edges (checked for consistency; not used for lookups): " + ", ".join(loops))
         return "\n".join(lines)
@@ -717,15 +917,24 @@ class FrameGraph:
     def to_dot(self):
         """The graph in Graphviz dot: one node per frame, one arrow A -> B
         per pose ᴬT_B (loop edges dashed)."""
-        tree_edges = {e for f in self._order for _, e in self._adj[f]}
 
         def q(s):  # a dot ID in double quotes
             return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
-        lines = ["digraph frames {"]
-        lines += [f"  {q(f)};" for f in self._order]
-        for i, (a, b, _) in enumerate(self._edges):
-            style = "" if i in tree_edges else " [style=dashed]"
-            lines.append(f"  {q(a)} -> {q(b)}{style};")
+        with self._lock:
+            lines = ["digraph frames {"]
+            lines += [f"  {q(f)};" for f in self._order]
+            for e, (a, b, _) in self._edges.items():
+                style = " [style=dashed]" if e in self._loops else ""
+                lines.append(f"  {q(a)} -> {q(b)}{style};")
         lines.append("}")
         return "\n".join(lines)
+
+
+def _norm(a):
+    """|a| along the last axis of a NumPy array, without overflow or
+    underflow in the squares (the library's power-of-two scaling); inf only
+    where |a| itself overflows the dtype."""
+    from ._xp._common import norm
+
+    return norm(np, np.asarray(a))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 def namespace(*arrays):
@@ -86,9 +88,28 @@ def scaled_norm2(xp, a):
     m = xp.max(xp.abs(a), axis=-1)
     inside = ((m >= 0.5) & (m <= 2.0)) | (m == 0)
     safe_m = xp.where(inside, xp.ones_like(m), m)
-    scale = xp.where(inside, xp.ones_like(m), xp.pow(xp.asarray(2.0, dtype=m.dtype), xp.floor(xp.log2(safe_m))))
+    # ⌊log2 m⌋ may round up to the exponent past the largest finite power of
+    # two (log2(1.797e308) rounds to 1024): capped there, the scaled maximum
+    # is still below 2 (and a power of two off either way changes nothing,
+    # since the scaling is exact).
+    emax = float(int(math.log2(float(xp.finfo(m.dtype).max))))
+    e = xp.minimum(xp.floor(xp.log2(safe_m)), xp.asarray(emax, dtype=m.dtype))
+    scale = xp.where(inside, xp.ones_like(m), xp.pow(xp.asarray(2.0, dtype=m.dtype), e))
     a = a / scale[..., None]
     return a, xp.sum(a * a, axis=-1), scale
+
+
+def norm(xp, a):
+    """|a| along the last axis for any finite ``a``: the norm at unit scale
+    (scaled_norm2; accurate_norm3 for 3-vectors) times the power of two, so
+    the squares neither overflow nor underflow.  inf only where |a| itself
+    exceeds the dtype's largest number (no NumPy warning for that)."""
+    s, n2, scale = scaled_norm2(xp, a)
+    n = accurate_norm3(xp, s) if a.shape[-1] == 3 else xp.sqrt(n2)
+    if xp is np:
+        with np.errstate(over="ignore"):
+            return n * scale
+    return n * scale
 
 
 def normalize(xp, a):
