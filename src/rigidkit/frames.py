@@ -129,14 +129,55 @@ def _as_coords(coords, where):
             raise ValueError(f"{where}: coordinates must have shape (..., 3); got {tuple(coords.shape)}")
         return coords
     a = coords if isinstance(coords, np.ndarray) else np.asarray(coords)
-    if a.dtype.char not in "fd":
-        if a.dtype.kind not in "biuf":
-            raise TypeError(f"{where}: coordinates must be real numbers; got dtype {a.dtype}")
-        a = a.astype(np.float32 if a.dtype.kind == "f" and a.dtype.itemsize < 4 else np.float64)
+    if a.dtype.kind not in "biuf":
+        raise TypeError(f"{where}: coordinates must be real numbers; got dtype {a.dtype}")
     if a.ndim < 1 or a.shape[-1] != 3:
         raise ValueError(f"{where}: coordinates must have shape (..., 3); got {a.shape}")
-    if not np.isfinite(a).all():
+    if a.dtype.kind == "f" and not np.isfinite(a).all():
         raise ValueError(f"{where}: coordinates contain NaN or inf")
+    if a.dtype.char not in "fd":
+        from ._xp._common import cast_float
+
+        a = cast_float(a, where, "coords")
+    return a
+
+
+def _checked(coords, where):
+    """The NumPy result of an operation on finite coordinates, or a
+    ValueError where it overflowed (the exact result is beyond the dtype's
+    range); other arrays are returned as they are (their libraries'
+    invalid-element policy)."""
+    if isinstance(coords, np.ndarray | np.generic) and not np.isfinite(coords).all():
+        raise ValueError(f"{where}: the result overflows {coords.dtype} (its exact value is beyond the dtype's range)")
+    return coords
+
+
+def param_array(t, dtype, where, name="t"):
+    """An interpolation parameter (or times) as a NumPy array of ``dtype``
+    (the objects' dtype, so float32 stays float32): real, and a ValueError
+    for a finite value beyond the dtype's range (t = 1e300 for float32)
+    instead of an inf and a RuntimeWarning from the cast."""
+    a = np.asarray(t)
+    if a.dtype.kind not in "biuf":
+        raise TypeError(f"{where}: {name} must be real numbers; got dtype {a.dtype}")
+    if a.dtype == dtype:
+        return a
+    with np.errstate(over="ignore"):
+        out = a.astype(dtype)
+    if a.dtype.kind == "f" and not (np.isfinite(out) | ~np.isfinite(a)).all():
+        raise ValueError(f"{where}: {name} has values beyond the range of {np.dtype(dtype)} (the dtype of the objects)")
+    return out
+
+
+def _scalar(s, where, nonzero=False):
+    """A scale factor: real, finite (and non-zero for a division), as an array."""
+    a = np.asarray(s)
+    if a.dtype.kind not in "biuf":
+        raise TypeError(f"{where}: the scale factor must be a real number or array; got dtype {a.dtype}")
+    if a.dtype.kind == "f" and not np.isfinite(a).all():
+        raise ValueError(f"{where}: the scale factor must be finite; got {s!r}")
+    if nonzero and (a == 0).any():
+        raise ValueError(f"{where}: division by zero")
     return a
 
 
@@ -249,14 +290,20 @@ class Vector(_Located):
 
     def __add__(self, other):
         if type(other) is Vector:
-            return Vector._new(self._coords + other._coords, self._frame_with(other, "+"))
+            frame = self._frame_with(other, "+")
+            with np.errstate(over="ignore"):
+                c = self._coords + other._coords
+            return Vector._new(_checked(c, "Vector + Vector"), frame)
         if type(other) is Point:
             return other.__add__(self)
         return NotImplemented
 
     def __sub__(self, other):
         if type(other) is Vector:
-            return Vector._new(self._coords - other._coords, self._frame_with(other, "-"))
+            frame = self._frame_with(other, "-")
+            with np.errstate(over="ignore"):
+                c = self._coords - other._coords
+            return Vector._new(_checked(c, "Vector - Vector"), frame)
         return NotImplemented
 
     def __neg__(self):
@@ -265,19 +312,31 @@ class Vector(_Located):
     def __mul__(self, s):
         if isinstance(s, _Located) or hasattr(s, "frames"):
             return NotImplemented
-        s = np.asarray(s)
-        return Vector._new(self._coords * s[..., None], self._frame)
+        s = _scalar(s, "Vector * s")
+        with np.errstate(over="ignore"):
+            c = self._coords * s[..., None]
+        return Vector._new(_checked(c, "Vector * s"), self._frame)
 
     __rmul__ = __mul__
 
     def __truediv__(self, s):
         if isinstance(s, _Located) or hasattr(s, "frames"):
             return NotImplemented
-        return Vector._new(self._coords / np.asarray(s)[..., None], self._frame)
+        s = _scalar(s, "Vector / s", nonzero=True)
+        with np.errstate(over="ignore", under="ignore"):
+            c = self._coords / s[..., None]
+        return Vector._new(_checked(c, "Vector / s"), self._frame)
 
     def norm(self):
-        """The Euclidean length of each vector (frame-independent)."""
-        return np.linalg.vector_norm(self._coords, axis=-1)
+        """The Euclidean length of each vector (frame-independent), for any
+        finite coordinates (scaled by powers of two, so 1e308 and 1e-308
+        components are fine); ValueError if the length itself is beyond
+        the dtype's range."""
+        if isinstance(self._coords, np.ndarray):
+            return _checked(_norm(self._coords), "Vector.norm")
+        from ._xp._common import namespace, norm
+
+        return norm(namespace(self._coords), self._coords)
 
 
 class Point(_Located):
@@ -301,7 +360,10 @@ class Point(_Located):
 
     def __add__(self, other):
         if type(other) is Vector:
-            return Point._new(self._coords + other._coords, self._frame_with(other, "+"))
+            frame = self._frame_with(other, "+")
+            with np.errstate(over="ignore"):
+                c = self._coords + other._coords
+            return Point._new(_checked(c, "Point + Vector"), frame)
         if type(other) is Point:
             raise TypeError("two Points do not add (a point plus a Vector is a Point)")
         return NotImplemented
@@ -309,10 +371,12 @@ class Point(_Located):
     __radd__ = __add__
 
     def __sub__(self, other):
-        if type(other) is Point:
-            return Vector._new(self._coords - other._coords, self._frame_with(other, "-"))
-        if type(other) is Vector:
-            return Point._new(self._coords - other._coords, self._frame_with(other, "-"))
+        if type(other) in (Point, Vector):
+            frame = self._frame_with(other, "-")
+            with np.errstate(over="ignore"):
+                c = self._coords - other._coords
+            kind = Vector if type(other) is Point else Point
+            return kind._new(_checked(c, f"Point - {type(other).__name__}"), frame)
         return NotImplemented
 
 
@@ -929,6 +993,20 @@ class FrameGraph:
                 lines.append(f"  {q(a)} -> {q(b)}{style};")
         lines.append("}")
         return "\n".join(lines)
+
+
+def origin_distance(p0, p1):
+    """|p0 − p1| along the last axis for any finite NumPy p0, p1: where the
+    difference itself overflows it is formed at half scale (exact), and the
+    norm is scaled; inf (no warning) only where the distance is beyond the
+    dtype's range."""
+    with np.errstate(over="ignore"):
+        d = p0 - p1
+        over = ~np.isfinite(d).all(axis=-1)
+        if over.any():
+            d = np.where(over[..., None], p0 * 0.5 - p1 * 0.5, d)
+        n = _norm(d)
+        return np.where(over, 2 * n, n) if over.any() else n
 
 
 def _norm(a):

@@ -300,11 +300,19 @@ def sym_skew(A, /):
     -------
     SymSkew
         ``(sym, skew)``, each of shape (..., n, n).  In a quadratic form only
-        the symmetric part counts: xᵀ A x = xᵀ A_sym x.
+        the symmetric part counts: xᵀ A x = xᵀ A_sym x.  Finite for every
+        finite A (entries up to the dtype's largest number included).
+
+    Raises
+    ------
+    ValueError
+        If A contains NaN or inf (other Array API libraries: NaN matrices).
     """
-    A = _xp.asarray_float(A)
+    A = _xp.asarray_float(A, where="sym_skew", name="A")
     if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
         raise ValueError(f"sym_skew: A must be square, with shape (..., n, n); got {tuple(A.shape)}")
+    if _xp.namespace(A) is np and not np.isfinite(A).all():
+        _errors.raise_invalid("sym_skew", _errors.check_finite("sym_skew", "A", A, 2))
     sym, sk = _xp.matrices.sym_skew(A)
     return SymSkew(sym, sk)
 
@@ -370,14 +378,22 @@ def project_to_rotation(M, /, *, return_distance=False):
            [0., 1., 0.],
            [0., 0., 1.]]), 1.0)
     """
-    M = _xp.asarray_float(M)
+    M = _xp.asarray_float(M, where="project_to_rotation", name="M")
     _xp.check_core_shape("project_to_rotation", "M", M, (3, 3))
     xp = _xp.namespace(M)
     if xp is np and not np.isfinite(M).all():
         _errors.raise_invalid("project_to_rotation", _errors.check_finite("project_to_rotation", "M", M, 2))
     R = _xp.matrices.project_to_rotation(M)
     if return_distance:
-        return R, xp.linalg.vector_norm(xp.reshape(M - R, (*M.shape[:-2], 9)), axis=-1)
+        # Scaled by powers of two: a finite M has a finite distance unless
+        # the distance itself is beyond the dtype's range (|M_ij| ≈ 1e308).
+        d = _xp.norm(xp, xp.reshape(M - R, (*M.shape[:-2], 9)))
+        if xp is np and np.isinf(d).any():
+            raise ValueError(
+                f"project_to_rotation: the distance ‖M − R‖_F overflows {d.dtype} "
+                "(M is finite, the distance is beyond the dtype's range)"
+            )
+        return R, d
     return R
 
 
@@ -411,7 +427,12 @@ def matrix_from_axes(x_B, y_B, z_B, /, *, tol=None):
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    R = _xp.matrices.from_columns(_xp.asarray_float(x_B), _xp.asarray_float(y_B), _xp.asarray_float(z_B))
+    f = "matrix_from_axes"
+    R = _xp.matrices.from_columns(
+        _xp.asarray_float(x_B, where=f, name="x_B"),
+        _xp.asarray_float(y_B, where=f, name="y_B"),
+        _xp.asarray_float(z_B, where=f, name="z_B"),
+    )
     return _require_rotation("matrix_from_axes", "[x_B y_B z_B]", R, tol)
 
 
@@ -436,8 +457,9 @@ def direction_cosines(axes_A, axes_B, /, *, tol=None):
     ValueError
         If either set of axes is not a right-handed orthonormal triad.
     """
-    A = _require_rotation("direction_cosines", "axes_A", _xp.asarray_float(axes_A), tol)
-    B = _require_rotation("direction_cosines", "axes_B", _xp.asarray_float(axes_B), tol)
+    f = "direction_cosines"
+    A = _require_rotation(f, "axes_A", _xp.asarray_float(axes_A, where=f, name="axes_A"), tol)
+    B = _require_rotation(f, "axes_B", _xp.asarray_float(axes_B, where=f, name="axes_B"), tol)
     return matrix_mul(matrix_inv(A), B)
 
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from . import matrices as _mx
 from . import poses as _ps
-from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, same_frames
+from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, origin_distance, param_array, same_frames
 from .rotation import Rotation, _renamed
 
 __all__ = ["Pose"]
@@ -184,26 +184,41 @@ class Pose(FramedBatch):
         if type(other) is not Pose:
             raise TypeError("Pose.interp takes a Pose")
         frames = same_frames(self._frames, other._frames, "Pose.interp")
-        t = np.asarray(t, dtype=np.result_type(self.dtype, np.float32))
+        t = param_array(t, np.result_type(self.dtype, other.dtype, np.float32), "Pose.interp")
         return self._new(_ps.transform_interp(self._data, other._data, t), frames)
 
     def difference(self, other):
         """``(angle, distance)``: the rotation angle between the two
         orientations (in [0, π]) and the distance between the two origins,
         element by element (frames must agree)."""
-        if type(other) is not Pose:
-            raise TypeError("Pose.difference takes a Pose")
-        same_frames(self._frames, other._frames, "Pose.difference")
-        angle = self.rotation.angle_between(other.rotation)
-        dist = np.linalg.vector_norm(self._data[..., :3, 3] - other._data[..., :3, 3], axis=-1)
+        angle, dist = self._difference(other, "Pose.difference")
+        if isinstance(dist, np.ndarray) and np.isinf(dist).any():
+            raise ValueError(
+                f"Pose.difference: the distance between the origins overflows {dist.dtype} "
+                "(the translations are finite, their difference is beyond the dtype's range)"
+            )
         return angle, dist
+
+    def _difference(self, other, where):
+        """(angle, distance), the distance inf where it is beyond the dtype's range."""
+        if type(other) is not Pose:
+            raise TypeError(f"{where} takes a Pose")
+        same_frames(self._frames, other._frames, where)
+        angle = self.rotation.angle_between(other.rotation)
+        p0, p1 = self._data[..., :3, 3], other._data[..., :3, 3]
+        if isinstance(p0, np.ndarray) and isinstance(p1, np.ndarray):
+            return angle, origin_distance(p0, p1)
+        from ._xp._common import namespace, norm
+
+        return angle, norm(namespace(p0, p1), p0 - p1)
 
     def isclose(self, other, *, atol=None):
         """Whether each element is within ``atol`` of ``other``'s: rotation
         angle of the difference and distance between origins both ≤ ``atol``
         (default :func:`rigidkit.rotation_tolerance` of the dtype; scale
-        ``atol`` with your translations' magnitude)."""
-        angle, dist = self.difference(other)
+        ``atol`` with your translations' magnitude).  Origins too far apart
+        for their distance to be a finite number are not close."""
+        angle, dist = self._difference(other, "Pose.isclose")
         if atol is None:
             atol = _mx.rotation_tolerance(np.result_type(self.dtype, other.dtype))
         return (angle <= atol) & (dist <= atol)

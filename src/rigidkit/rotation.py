@@ -16,7 +16,7 @@ from . import axis_angle as _aa
 from . import euler as _eu
 from . import matrices as _mx
 from . import quaternions as _qt
-from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, same_frames
+from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, param_array, same_frames
 
 __all__ = ["Rotation"]
 
@@ -291,18 +291,34 @@ class Rotation(FramedBatch):
             raise ValueError("Rotation.mean: the batch is empty")
         if weights is None:
             M = R.sum(axis=0)
+            total = R.shape[0]
         else:
-            w = np.asarray(weights, dtype=R.dtype)
+            w = np.asarray(weights)
+            if w.dtype.kind not in "biuf":
+                raise TypeError(f"Rotation.mean: weights must be real numbers; got dtype {w.dtype}")
             if w.shape != self.shape:
                 raise ValueError(f"Rotation.mean: weights must have the batch shape {self.shape}; got {w.shape}")
-            if not np.isfinite(w).all() or (w < 0).any() or not w.sum() > 0:
+            w = w.reshape(-1)
+            if w.dtype.kind == "f" and not np.isfinite(w).all() or (w < 0).any() or not (w > 0).any():
                 raise ValueError("Rotation.mean: weights must be finite, non-negative and not all zero")
-            M = np.einsum("n,nij->ij", w.reshape(-1), R)
+            # The mean does not change when every weight is scaled: by a
+            # power of two (exact) that brings the largest to [1/2, 1), so
+            # that neither the weights' sum nor Σ wᵢRᵢ can overflow (weights
+            # of 1e308) or lose precision to underflow (weights of 1e-320).
+            _, e = np.frexp(w.max())
+            with np.errstate(under="ignore"):  # weights below 2^-1074 of the largest: negligible
+                w = np.ldexp(w.astype(np.float64), -int(e)).astype(R.dtype)
+            M = np.einsum("n,nij->ij", w, R)
+            total = w.sum()
         # Procrustes is unique iff σ₂ + sign(det M)·σ₃ > 0 (the flipped
-        # direction, if any, must be strictly the weakest).
+        # direction, if any, must be strictly the weakest).  M is known to
+        # within a few eps of Σ|wᵢ| (each ‖Rᵢ‖₂ = 1), not of σ₁: a sum that
+        # cancels to rounding noise (I + Rx(π) + Ry(π) + Rz(π) = 0) has no
+        # mean, however its noise looks.
         s = np.linalg.svd(M, compute_uv=False)
-        gap = s[1] + np.sign(np.linalg.det(M)) * s[2]
-        if not gap > 64 * np.finfo(M.dtype).eps * max(s[0], np.finfo(M.dtype).tiny):
+        # (det of a singular M is not needed, and LAPACK may warn on it.)
+        gap = s[1] + np.sign(np.linalg.det(M)) * s[2] if s[2] > 0 else s[1]
+        if not gap > 64 * np.finfo(M.dtype).eps * total:
             raise ValueError("Rotation.mean: the mean is not unique (the rotations are spread too widely)")
         return self.from_matrix(_mx.project_to_rotation(M), frames=self._frames)
 
@@ -314,7 +330,7 @@ class Rotation(FramedBatch):
         if type(other) is not Rotation:
             raise TypeError("Rotation.slerp takes a Rotation")
         frames = same_frames(self._frames, other._frames, "Rotation.slerp")
-        t = np.asarray(t, dtype=np.result_type(self.dtype, np.float32))
+        t = param_array(t, np.result_type(self.dtype, other.dtype, np.float32), "Rotation.slerp")
         return self._new(_qt.quat_canonical(_qt.slerp(self._data, other._data, t)), frames)
 
     def interpolate(self, times, t):
@@ -323,18 +339,22 @@ class Rotation(FramedBatch):
         [times[0], times[-1]]).  Returns a Rotation of shape ``t.shape``."""
         if self.ndim != 1 or len(self) < 2:
             raise ValueError("Rotation.interpolate: the key rotations must be a 1-D batch of at least 2")
-        times = np.asarray(times, dtype=np.float64)
-        t = np.asarray(t, dtype=np.float64)
+        times = param_array(times, np.float64, "Rotation.interpolate", "times")
+        t = param_array(t, np.float64, "Rotation.interpolate")
         if times.shape != self.shape:
             raise ValueError(f"Rotation.interpolate: times must have shape {self.shape}; got {times.shape}")
-        if not (np.isfinite(times).all() and (np.diff(times) > 0).all()):
+        if not (np.isfinite(times).all() and (times[1:] > times[:-1]).all()):
             raise ValueError("Rotation.interpolate: times must be finite and strictly increasing")
         if not np.isfinite(t).all() or (t < times[0]).any() or (t > times[-1]).any():
             raise ValueError(
                 f"Rotation.interpolate: t must lie within [{times[0]!r}, {times[-1]!r}] (no extrapolation)"
             )
         i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
-        u = (t - times[i]) / (times[i + 1] - times[i])
+        t0, t1 = times[i], times[i + 1]
+        # Differences of times beyond half the largest number could
+        # overflow: those are formed from halves (exact there; u is a ratio).
+        h = np.where(np.maximum(np.abs(t0), np.abs(t1)) > np.finfo(np.float64).max / 4, 0.5, 1.0)
+        u = (t * h - t0 * h) / (t1 * h - t0 * h)
         q = self._data
         return self._new(
             _qt.quat_canonical(_qt.slerp(q[i], q[i + 1], u.astype(q.dtype, copy=False))), self._frames

@@ -132,9 +132,21 @@ def is_rotation(R, tol):
 
 
 def sym_skew(A):
+    """((A + Aᵀ)/2, (A − Aᵀ)/2) for square A (..., n, n); NaN for a matrix
+    with a NaN or inf entry.  Entries beyond half the largest number are
+    halved before the sum (exact), which then cannot overflow; the others
+    are halved after it (halving a subnormal first would round)."""
     xp = namespace(A)
+    ok = all_finite(xp, A, 2)
+    A = _finite_or_zero(xp, A, ok, 2)
     At = xp.matrix_transpose(A)
-    return (A + At) * 0.5, (A - At) * 0.5
+    half_max = float(xp.finfo(A.dtype).max) / 2
+    big = (xp.abs(A) > half_max) | (xp.abs(At) > half_max)
+    A2, At2 = xp.where(big, A * 0.5, A), xp.where(big, At * 0.5, At)
+    s, d = A2 + At2, A2 - At2
+    sym = xp.where(big, s, s * 0.5)
+    sk = xp.where(big, d, d * 0.5)
+    return nan_where(xp, ok, sym, 2), nan_where(xp, ok, sk, 2)
 
 
 def from_columns(x, y, z):
