@@ -554,3 +554,135 @@ def test_distance_to_itself_is_exactly_zero():
     r = Rotation.random((1003,), 41)
     np.testing.assert_array_equal(r.angle_between(r), 0.0)
     assert r.isclose(r, atol=0).all()
+
+
+# --------------------------------------------------------------------------
+# Issue 10: finite data near the largest float gives a finite answer or a
+# named ValueError, never inf with a RuntimeWarning (pytest turns warnings
+# into errors, so each call below also checks that none is emitted).
+# --------------------------------------------------------------------------
+
+BIG = 1e308
+HUGE = 1.7e308  # 2·HUGE is beyond float64's range
+
+
+def test_vector_norm_of_huge_and_tiny_coordinates():
+    # |(1e308, 1e308, 0)| = √2·1e308 exactly; the scaled norm is within an
+    # ulp of it (the reference is exact: √2 rounded, times a power-of-ten
+    # float, two roundings of half an ulp each: 2 eps relative).
+    got = Vector([BIG, BIG, 0.0]).norm()
+    assert abs(got - np.sqrt(2.0) * BIG) <= 2 * _eps(np.float64) * got
+    tiny = Vector([3e-320, 4e-320, 0.0]).norm()  # subnormals: 5e-320 to their resolution
+    assert abs(tiny - 5e-320) <= 2 * 5e-324
+    np.testing.assert_array_equal(Vector([[3.0, 4.0, 0.0], [0.0, 0.0, -2.0]]).norm(), [5.0, 2.0])
+    with pytest.raises(ValueError, match=r"Vector\.norm: the result overflows float64"):
+        Vector([HUGE, HUGE, 0.0]).norm()
+
+
+def test_point_and_vector_arithmetic_overflow_is_named():
+    d = Point([BIG, 0.0, 0.0], frame="A") - Point([-0.5 * BIG, 0.0, 0.0], frame="A")
+    assert type(d) is Vector and d.frame == "A"
+    np.testing.assert_array_equal(d.coords, [1.5 * BIG, 0.0, 0.0])  # exact
+    cases = [
+        (lambda: Point([HUGE, 0.0, 0.0]) - Point([-HUGE, 0.0, 0.0]), r"Point - Point"),
+        (lambda: Point([HUGE, 0.0, 0.0]) + Vector([HUGE, 0.0, 0.0]), r"Point \+ Vector"),
+        (lambda: Point([HUGE, 0.0, 0.0]) - Vector([-HUGE, 0.0, 0.0]), r"Point - Vector"),
+        (lambda: Vector([HUGE, 0.0, 0.0]) + Vector([HUGE, 0.0, 0.0]), r"Vector \+ Vector"),
+        (lambda: Vector([HUGE, 0.0, 0.0]) - Vector([-HUGE, 0.0, 0.0]), r"Vector - Vector"),
+        (lambda: Vector([BIG, 0.0, 0.0]) * 10, r"Vector \* s"),
+        (lambda: 10.0 * Vector([BIG, 0.0, 0.0]), r"Vector \* s"),
+        (lambda: Vector([BIG, 0.0, 0.0]) / 1e-10, r"Vector / s"),
+    ]
+    for make, where in cases:
+        with pytest.raises(ValueError, match=where + r": the result overflows float64"):
+            make()
+
+
+def test_vector_scale_factor_is_checked():
+    v = Vector([1.0, 0.0, 0.0])
+    for s in [np.inf, -np.inf, np.nan, [1.0, np.inf]]:
+        with pytest.raises(ValueError, match=r"Vector \* s: the scale factor must be finite"):
+            v * s
+    with pytest.raises(ValueError, match=r"Vector / s: division by zero"):
+        v / 0
+    with pytest.raises(TypeError, match=r"Vector \* s: the scale factor must be a real number"):
+        v * 1j
+    np.testing.assert_array_equal((v * [2, 3]).coords, [[2.0, 0.0, 0.0], [3.0, 0.0, 0.0]])
+
+
+def test_longdouble_beyond_float64_is_named():
+    big = np.array([np.longdouble("1e400"), 0, 0])
+    if not np.isfinite(big).all():
+        pytest.skip("longdouble is float64 on this platform")
+    with pytest.raises(ValueError, match=r"Vector: coords has float128 values beyond the range of float64|Vector: coords has .* beyond"):
+        Vector(big)
+    assert Vector(np.array([1, 2, 3], dtype=np.longdouble)).dtype == np.float64
+
+
+def test_pose_difference_and_isclose_with_huge_translations():
+    R = Rotation.identity()
+    a, b = Pose(R, [BIG, BIG, 0.0]), Pose(R, [0.0, BIG, 0.0])
+    angle, dist = a.difference(b)
+    assert angle == 0 and dist == BIG  # exact: the difference is (1e308, 0, 0)
+    assert not a.isclose(b) and a.isclose(a)
+    far = Pose(R, [-HUGE, 0.0, 0.0]), Pose(R, [HUGE, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"Pose\.difference: the distance between the origins overflows float64"):
+        far[0].difference(far[1])
+    assert not far[0].isclose(far[1])  # too far apart to measure is not close
+
+
+def test_mean_with_huge_tiny_integer_and_complex_weights():
+    r = Rotation.random((3,), 51)
+    ref = r.mean([1.0, 2.0, 3.0])
+    # The mean is invariant under scaling the weights; the weights are
+    # scaled by a power of two (exact), so these agree to the projection's
+    # rounding: a few eps.
+    for w in ([0.5e308, 1e308, 1.5e308], [2.0**-1070, 2.0**-1069, 3 * 2.0**-1070], [1, 2, 3]):
+        assert r.mean(w).allclose(ref, atol=K * _eps(np.float64)), w
+    assert r.mean([5e-324, 0.0, 0.0]).allclose(r[0], atol=K * _eps(np.float64))
+    with pytest.raises(TypeError, match=r"Rotation\.mean: weights must be real numbers"):
+        r.mean(np.array([1 + 1j, 1.0, 1.0]))
+    with pytest.raises(ValueError, match="finite, non-negative"):
+        r.mean([np.inf, 1.0, 1.0])
+
+
+def test_mean_of_a_sum_that_cancels_is_not_unique():
+    """I + Rx(π) + Ry(π) + Rz(π) = 0: the sum is rounding noise, whose
+    singular values look well separated; the mean is not unique."""
+    r = Rotation.from_rotvec([[0.0, 0.0, 0.0], [np.pi, 0.0, 0.0], [0.0, np.pi, 0.0], [0.0, 0.0, np.pi]])
+    for w in (None, [2.0, 2.0, 2.0, 2.0]):
+        with pytest.raises(ValueError, match="not unique"):
+            r.mean(w)
+    with pytest.raises(ValueError, match="not unique"):  # an exactly singular sum, diag(2, 0, 0)
+        Rotation.from_quat_wxyz([[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]]).mean()
+
+
+def test_interpolate_with_times_near_the_largest_float():
+    r = Rotation.random((2,), 52)
+    # u = (t − t0)/(t1 − t0) formed from halves: the same u as for times ±1
+    # (exact: the halving and the ratio are exact or one rounding, 1 eps).
+    out = r.interpolate([-HUGE, HUGE], [-HUGE, 0.0, 0.5 * HUGE, HUGE])
+    ref = r.interpolate([-1.0, 1.0], [-1.0, 0.0, 0.5, 1.0])
+    assert out.allclose(ref, atol=K * _eps(np.float64))
+    with pytest.raises(TypeError, match=r"Rotation\.interpolate: t must be real"):
+        r.interpolate([0.0, 1.0], [0.5j])
+
+
+def test_float32_interpolation_parameter_beyond_float32():
+    r = Rotation.random((), 53, dtype=np.float32)
+    p = Pose.random((), 53, dtype=np.float32)
+    with pytest.raises(ValueError, match=r"Rotation\.slerp: t has values beyond the range of float32"):
+        r.slerp(r, 1e300)
+    with pytest.raises(ValueError, match=r"Pose\.interp: t has values beyond the range of float32"):
+        p.interp(p, 1e300)
+    assert r.slerp(r, [0.25, 2.0]).dtype == np.float32 and p.interp(p, 0.5).dtype == np.float32
+
+
+@pytest.mark.parametrize("t", [1e10, -1e10, 1e300])
+def test_pose_interp_far_outside_raises_no_warning(t):
+    """transform_interp(I, T, 1e10) warned (issue 10): a unit rotation
+    comes back for any finite t (the log is bounded, exp(t ξ) of a huge
+    twist is still a rigid transform)."""
+    a, b = Pose.identity(), Pose.random((), 54)
+    out = a.interp(b, t)
+    assert rk.is_transform(out.as_matrix())
