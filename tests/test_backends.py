@@ -976,3 +976,137 @@ def test_dask_invalid_elements_are_nan():
     with np.errstate(invalid="ignore"):
         got = out.compute()
     np.testing.assert_array_equal(_elements_nan(got, 2), np.isin(np.arange(9), [2, 7]))
+
+
+# --------------------------------------------------------------------------
+# Issue 10: the invalid-element policy of the functions without a kernel,
+# broadcasting, and scaling near the largest float, on array_api_strict.
+# --------------------------------------------------------------------------
+
+_NOT_ROTATIONS = [
+    2 * np.eye(3),  # not orthonormal
+    np.diag([1.0, 1.0, -1.0]),  # a reflection
+    np.full((3, 3), np.nan),
+    np.where(np.eye(3) > 0, np.inf, 0.0),
+]
+
+
+def _with_non_rotations(rng, n=10):
+    R = rk.matrix_from_quat(rng.normal(size=(n, 4)))
+    bad = np.zeros(n, bool)
+    for j, M in enumerate(_NOT_ROTATIONS):
+        R[1 + 2 * j] = M
+        bad[1 + 2 * j] = True
+    return R, bad
+
+
+STRICT_NO_KERNEL = {
+    "matrix_from_axes": lambda R, I: rk.matrix_from_axes(R[..., 0], R[..., 1], R[..., 2]),
+    "direction_cosines(axes_A)": lambda R, I: rk.direction_cosines(R, I),
+    "direction_cosines(axes_B)": lambda R, I: rk.direction_cosines(I, R),
+}
+
+
+@pytest.mark.parametrize("name", sorted(STRICT_NO_KERNEL))
+def test_strict_non_rotations_are_nan(name):
+    """matrix_from_axes and direction_cosines returned non-rotations
+    unchanged on other libraries (issue 10): each is NaN, with no warning,
+    and the rotations are NumPy's results."""
+    xs = _xs()
+    R, bad = _with_non_rotations(np.random.default_rng(_seed(name)))
+    I = np.broadcast_to(np.eye(3), R.shape)
+    f = STRICT_NO_KERNEL[name]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = _from_strict(f(xs.asarray(R), xs.asarray(np.array(I))))
+    np.testing.assert_array_equal(_elements_nan(out, 2), bad)
+    assert_parity(out[~bad], f(R[~bad], I[~bad]), np.float64, 2)
+    with pytest.raises(ValueError, match=name.partition("(")[0]):
+        f(R, I)  # NumPy: a named error
+
+
+def test_strict_project_to_rotation_of_nan_is_nan():
+    """LAPACK's SVD does not converge on NaN (LinAlgError before issue 10):
+    a non-finite matrix is a NaN rotation and a NaN distance."""
+    xs = _xs()
+    M = np.stack([np.full((3, 3), np.nan), 2 * np.eye(3), np.where(np.eye(3) > 0, np.inf, 0.0)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        R, d = rk.project_to_rotation(xs.asarray(M), return_distance=True)
+    R, d = _from_strict(R), _from_strict(d)
+    np.testing.assert_array_equal(_elements_nan(R, 2), [True, False, True])
+    np.testing.assert_array_equal(np.isnan(d), [True, False, True])
+    np.testing.assert_array_equal(R[1], np.eye(3))
+    assert d[1] == np.sqrt(3.0)  # ‖2I − I‖_F = √3, correctly rounded here
+
+
+def test_strict_sym_skew_of_non_finite_is_nan():
+    xs = _xs()
+    A = np.stack([np.full((3, 3), np.inf), np.arange(9.0).reshape(3, 3)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sym, skew = rk.sym_skew(xs.asarray(A))
+    for part in (sym, skew):
+        np.testing.assert_array_equal(_elements_nan(_from_strict(part), 2), [True, False])
+    np.testing.assert_array_equal(_from_strict(sym)[1], rk.sym_skew(A[1]).sym)
+    with pytest.raises(ValueError, match=r"sym_skew: A contains NaN or inf"):
+        rk.sym_skew(A)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "array_api_strict"])
+def test_sym_skew_of_entries_near_the_largest_float(backend):
+    """(A + Aᵀ)/2 with entries of 1.7e308: formed from halves (exact)."""
+    A = np.array([[1.7e308, 1.7e308, 0.0], [1e-320, -1.7e308, 3.0], [2e-323, 1.0, 1.7e308]])
+    wrap = (lambda a: a) if backend == "numpy" else _xs().asarray
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sym, skew = (_from_strict(x) for x in rk.sym_skew(wrap(A)))
+    # Each entry is (a + b)/2 of two floats: exact here (the halves are
+    # exact, or the sum is exact and then halved).
+    np.testing.assert_array_equal(sym, [[1.7e308, 8.5e307, 1e-323], [8.5e307, -1.7e308, 2.0], [1e-323, 2.0, 1.7e308]])
+    np.testing.assert_array_equal(skew, [[0.0, 8.5e307, -1e-323], [-8.5e307, 0.0, 1.0], [1e-323, -1.0, 0.0]])
+
+
+@pytest.mark.parametrize("backend", ["numpy", "array_api_strict"])
+def test_project_to_rotation_distance_of_huge_matrices(backend):
+    wrap = (lambda a: a) if backend == "numpy" else _xs().asarray
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        R, d = rk.project_to_rotation(wrap(1e300 * np.eye(3)), return_distance=True)
+    np.testing.assert_array_equal(_from_strict(R), np.eye(3))
+    # ‖(1e300 − 1)I‖_F = √3·1e300: the scaled norm of nine entries is within
+    # 2 eps (the sum of squares at unit scale, one sqrt).
+    assert abs(float(_from_strict(d)) - np.sqrt(3.0) * 1e300) <= 2 * np.finfo(np.float64).eps * np.sqrt(3.0) * 1e300
+    if backend == "numpy":
+        with pytest.raises(ValueError, match=r"project_to_rotation: the distance ‖M − R‖_F overflows float64"):
+            rk.project_to_rotation(1.7e308 * np.eye(3), return_distance=True)
+
+
+@pytest.mark.parametrize("dtype", FLOATS)
+def test_strict_quat_from_axis_angle_broadcasts_a_0d_angle(dtype):
+    xs = _xs()
+    axis = np.random.default_rng(61).normal(size=(2, 3)).astype(dtype)
+    angle = np.asarray(0.7, dtype)
+    out = rk.quat_from_axis_angle(xs.asarray(angle), xs.asarray(axis))
+    assert out.shape == (2, 4)
+    assert_parity(_from_strict(out), rk.quat_from_axis_angle(angle, axis), dtype, 1)
+
+
+@pytest.mark.parametrize("dtype", FLOATS)
+@pytest.mark.parametrize("name", ["quat_normalize", "quat_canonical", "matrix_from_quat"])
+def test_xp_scaling_at_the_largest_float(name, dtype):
+    """⌊log2 m⌋ rounded up to the exponent past the largest power of two at
+    m = 1.797e308 (float32: 3.4e38), and the scaled quaternion became NaN
+    on every non-NumPy backend (issue 10); NumPy's kernels gave the answer."""
+    xs = _xs()
+    big = float(np.finfo(dtype).max)
+    q = np.array([[big, 0.0, 0.0, 0.0], [0.0, big, -big, 0.0], [big * 0.75, 0.0, 0.0, big]], dtype)
+    func = getattr(rk, name)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = _from_strict(func(xs.asarray(q)))
+    expected = func(q)
+    assert np.isfinite(out).all()
+    assert_parity(out, expected, dtype, out.ndim - 1)
+    # Both the kernel and _xp split off the same power of two: also via _xp directly on NumPy.
+    assert_parity(getattr(_xp.quaternions, name)(q), expected, dtype, out.ndim - 1)

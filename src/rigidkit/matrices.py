@@ -387,8 +387,13 @@ def project_to_rotation(M, /, *, return_distance=False):
     if return_distance:
         # Scaled by powers of two: a finite M has a finite distance unless
         # the distance itself is beyond the dtype's range (|M_ij| ≈ 1e308).
-        d = _xp.norm(xp, xp.reshape(M - R, (*M.shape[:-2], 9)))
-        if xp is np and np.isinf(d).any():
+        D = M - R
+        if xp is not np:  # NaN where M was not finite (R is NaN there), without a warning
+            ok = _xp.all_finite(xp, D, 2)
+            D = xp.where(ok[..., None, None], D, xp.zeros_like(D))
+            return R, _xp.nan_where(xp, ok, _xp.norm(xp, xp.reshape(D, (*M.shape[:-2], 9))), 0)
+        d = _xp.norm(xp, xp.reshape(D, (*M.shape[:-2], 9)))
+        if np.isinf(d).any():
             raise ValueError(
                 f"project_to_rotation: the distance ‖M − R‖_F overflows {d.dtype} "
                 "(M is finite, the distance is beyond the dtype's range)"
@@ -464,11 +469,17 @@ def direction_cosines(axes_A, axes_B, /, *, tol=None):
 
 
 def _require_rotation(func, name, R, tol):
+    """R if every element is a rotation: otherwise a ValueError for NumPy,
+    and NaN in place of each non-rotation for other Array API libraries
+    (their invalid-element policy)."""
     _xp.check_core_shape(func, name, R, (3, 3))
     ok = is_rotation(R, tol=tol)
-    if _xp.namespace(R) is np and not np.all(ok):
-        _errors.raise_invalid(func, _errors.check_rotation(func, name, R, _tol(R, tol)))
-    return R
+    xp = _xp.namespace(R)
+    if xp is np:
+        if not np.all(ok):
+            _errors.raise_invalid(func, _errors.check_rotation(func, name, R, _tol(R, tol)))
+        return R
+    return _xp.nan_where(xp, ok, R, 2)
 
 
 class ChainCost(NamedTuple):

@@ -109,7 +109,7 @@ def scaled_norm2(xp, a):
     # two (log2(1.797e308) rounds to 1024): capped there, the scaled maximum
     # is still below 2 (and a power of two off either way changes nothing,
     # since the scaling is exact).
-    emax = float(int(math.log2(float(xp.finfo(m.dtype).max))))
+    emax = float(math.frexp(float(xp.finfo(m.dtype).max))[1] - 1)  # 1023 (float64), 127 (float32)
     e = xp.minimum(xp.floor(xp.log2(safe_m)), xp.asarray(emax, dtype=m.dtype))
     scale = xp.where(inside, xp.ones_like(m), xp.pow(xp.asarray(2.0, dtype=m.dtype), e))
     a = a / scale[..., None]

@@ -156,11 +156,15 @@ def from_columns(x, y, z):
 
 
 def project_to_rotation(M):
-    """U diag(1, 1, det(U Vᵀ)) Vᵀ from the SVD M = U Σ Vᵀ (Higham 1989)."""
+    """U diag(1, 1, det(U Vᵀ)) Vᵀ from the SVD M = U Σ Vᵀ (Higham 1989);
+    NaN for a matrix with a NaN or inf entry (the SVD is given the identity
+    there: LAPACK's does not converge on NaN)."""
     xp = namespace(M)
+    ok = all_finite(xp, M, 2)
+    M = xp.where(ok[..., None, None], M, xp.eye(3, dtype=M.dtype))
     U, _, Vt = xp.linalg.svd(M)
     d = xp.linalg.det(xp.matmul(U, Vt))
     ones = xp.ones_like(d)
     sign = xp.where(d < 0, -ones, ones)
     D = xp.stack([ones, ones, sign], axis=-1)
-    return xp.matmul(U * D[..., None, :], Vt)
+    return nan_where(xp, ok, xp.matmul(U * D[..., None, :], Vt), 2)

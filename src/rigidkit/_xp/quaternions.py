@@ -154,6 +154,10 @@ def quat_apply(q, v):
 
 def quat_from_axis_angle(angle, axis):
     xp, (angle, axis) = common(angle, axis)
+    # The batch shapes broadcast first (a 0-d angle with axes (2, 3)), as the
+    # gufunc's do: the concat below needs equal ranks.
+    angle, a0 = xp.broadcast_arrays(angle, axis[..., 0])
+    axis = xp.broadcast_to(axis, (*a0.shape, 3))
     ok = xp.isfinite(angle) & all_finite(xp, axis, 1)
     r, nz = normalize(xp, xp.where(all_finite(xp, axis, 1)[..., None], axis, xp.ones_like(axis)))
     angle = xp.where(xp.isfinite(angle), angle, xp.zeros_like(angle))
