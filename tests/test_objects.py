@@ -614,9 +614,19 @@ def test_longdouble_beyond_float64_is_named():
     big = np.array([np.longdouble("1e400"), 0, 0])
     if not np.isfinite(big).all():
         pytest.skip("longdouble is float64 on this platform")
-    with pytest.raises(ValueError, match=r"Vector: coords has float128 values beyond the range of float64|Vector: coords has .* beyond"):
+    with pytest.raises(ValueError, match=r"Vector: coords has \w+ values beyond the range of float64"):
         Vector(big)
     assert Vector(np.array([1, 2, 3], dtype=np.longdouble)).dtype == np.float64
+    # The functions that convert their input themselves say the same.
+    M = np.eye(3, dtype=np.longdouble) * np.longdouble("1e400")
+    for call, where in [
+        (lambda: rk.sym_skew(M), r"sym_skew: A has"),
+        (lambda: rk.project_to_rotation(M), r"project_to_rotation: M has"),
+        (lambda: rk.matrix_from_axes(M[0], M[1], M[2]), r"matrix_from_axes: x_B has"),
+        (lambda: rk.direction_cosines(np.eye(3), M), r"direction_cosines: axes_B has"),
+    ]:
+        with pytest.raises(ValueError, match=where + r" \w+ values beyond the range of float64"):
+            call()
 
 
 def test_pose_difference_and_isclose_with_huge_translations():

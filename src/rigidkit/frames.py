@@ -564,7 +564,7 @@ class FrameGraph:
 
     def __init__(self, poses=(), *, tol=None):
         self._tol = tol
-        self._lock = threading.RLock()
+        self._lock = threading.Lock()  # not re-entrant: no locked method calls another
         self._order = []  # frames in the order first seen
         self._edges = {}  # edge id -> (parent, child, pose), in the order added
         self._pair = {}  # (a, b) and (b, a) -> edge id
@@ -861,7 +861,7 @@ class FrameGraph:
 
                 out, path = Pose.identity(frames=(a, a)), ()
             else:
-                out, path = self._compose_path(a, b), self._path_edges(a, b)
+                out, path = self._compose_path(a, b, with_edges=True)
             self._remember(key, out, path)
             return out
 
@@ -899,7 +899,8 @@ class FrameGraph:
         up, down = self._walk(a, b)
         return tuple(e for _, e in up) + tuple(e for _, e in down)
 
-    def _compose_path(self, a, b):
+    def _compose_path(self, a, b, with_edges=False):
+        """ᵃT_b along the forest path (and the path's edge ids if asked)."""
         up, down = self._walk(a, b)
         steps = []
         frm = a
@@ -912,6 +913,8 @@ class FrameGraph:
         out = steps[0]
         for T in steps[1:]:
             out = out @ T
+        if with_edges:
+            return out, tuple(e for _, e in up) + tuple(e for _, e in down)
         return out
 
     # -- listing and printing ---------------------------------------------------
