@@ -10,11 +10,15 @@ from __future__ import annotations
 import numpy as np
 
 from . import matrices as _mx
+from .matrices import _tol
 from . import poses as _ps
 from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, origin_distance, param_array, same_frames
 from .rotation import Rotation, _renamed
 
 __all__ = ["Pose"]
+
+
+_LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
 
 
 def _join(R, p):
@@ -90,11 +94,23 @@ class Pose(FramedBatch):
         (0, 0, 0, 1) and the rotation block by the library's one policy,
         within ``tol`` (default :func:`rigidkit.rotation_tolerance`)."""
         frames = check_frames(frames, "Pose.from_matrix")
+        T = T_AB
+        if not (isinstance(T, np.ndarray) or hasattr(T, "__array_namespace__") or hasattr(T, "compute")):
+            T = np.asarray(T)
+        if isinstance(T, np.ndarray) and T.ndim >= 2 and T.shape[-2:] == (4, 4):
+            # One validating pass, at ``tol``: transform_from checks the
+            # rotation block and writes the exact last row in one loop; the
+            # input's last row is held to (0, 0, 0, 1) within ``tol`` here,
+            # is_transform's rule (max |Δ| ≤ tol).  Any failure takes the
+            # path below, for transform_parts' message.
+            try:
+                out = _ps.transform_from(T[..., :3, :3], T[..., :3, 3], tol=tol)
+            except ValueError:
+                out = None
+            if out is not None and (np.abs(T[..., 3, :] - _LAST_ROW) <= _tol(out, tol)).all():
+                return cls._new(out, frames)
         try:
-            # One validation, at ``tol``: the parts of a valid transform are
-            # joined again without a second check (which would also be at the
-            # default tolerance, not ``tol``).
-            R, p = _ps.transform_parts(T_AB, tol=tol)
+            R, p = _ps.transform_parts(T, tol=tol)
         except ValueError as err:
             raise _renamed("Pose.from_matrix", err) from None
         return cls._new(_join(R, p), frames)
