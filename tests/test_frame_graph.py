@@ -271,19 +271,71 @@ def test_loop_check_with_origins_near_the_largest_float():
         g2.add(Pose(rk.Rotation.identity(), [-1e308, 1e308, -1e308], frames=("w", "b")))
 
 
-def test_shared_between_threads():
-    """16 threads look up random pairs in a graph whose cache holds fewer
-    pairs than they ask for (so entries are evicted while others are read),
-    while one thread moves a joint back and forth.  Before the lock this
-    raised KeyError from the cache within a second or two (with a short
-    switch interval to make thread switches frequent).  Bounded: 2 seconds."""
+def _hammer(g, frames, seconds, check=None, mover=None):
+    """16 threads look up random pairs of ``frames`` in ``g`` for
+    ``seconds`` (with ``mover``, if given, changing ``g`` in a 17th), with a
+    short switch interval so that threads switch often; returns the
+    exceptions raised."""
     import sys
     import threading
     import time
 
-    parent, edges = _random_tree(5, 6)
+    errors = []
+    stop = time.monotonic() + seconds
+
+    def lookups(seed):
+        rng = np.random.default_rng(seed)
+        try:
+            while time.monotonic() < stop:
+                a, b = frames[rng.integers(len(frames))], frames[rng.integers(len(frames))]
+                T = g.get(a, b)
+                if check is not None:
+                    check(a, b, T)
+        except Exception as err:  # noqa: BLE001 - reported by the caller
+            errors.append(err)
+
+    def moving():
+        try:
+            k = 0
+            while time.monotonic() < stop:
+                k += 1
+                mover(k)
+        except Exception as err:  # noqa: BLE001
+            errors.append(err)
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)
+    try:
+        threads = [threading.Thread(target=lookups, args=(s,)) for s in range(16)]
+        threads += [threading.Thread(target=moving)] if mover is not None else []
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    finally:
+        sys.setswitchinterval(old)
+    return errors
+
+
+def test_lookups_shared_between_threads():
+    """16 threads look up random pairs in a graph whose cache holds fewer
+    pairs than they ask for, so entries are evicted while others are read.
+    Before the lock this raised KeyError from the cache's move_to_end (in
+    each of 3 runs on the code of issue 10).  Bounded: 1.5 seconds."""
+    _, edges = _random_tree(5, 6)
     g = FrameGraph(edges)
     g._CACHE_SIZE = 12  # of 25 pairs: about half the lookups hit, the rest evict
+    errors = _hammer(g, g.frames(), 1.5)
+    assert not errors, errors[:3]
+
+
+def test_a_joint_moved_while_threads_look_up():
+    """One thread moves a joint back and forth while 16 look up: every
+    lookup is the graph's answer before or after a move, never a mixture
+    (exact: the same products in the same order).  Bounded: 1.5 seconds."""
+    _, edges = _random_tree(5, 6)
+    g = FrameGraph(edges)
+    g._CACHE_SIZE = 12
     frames = g.frames()
     x, y = edges[2].frames
     poses = [edges[2], Pose.random((), 7, frames=(x, y))]
@@ -291,37 +343,10 @@ def test_shared_between_threads():
     for T in poses:
         g.set_transform(x, y, T)
         expected.append({(a, b): g.get(a, b).as_matrix() for a in frames for b in frames})
-    errors = []
-    stop = time.monotonic() + 2.0
 
-    def lookups(seed):
-        rng = np.random.default_rng(seed)
-        try:
-            while time.monotonic() < stop:
-                a, b = frames[rng.integers(5)], frames[rng.integers(5)]
-                M = g.get(a, b).as_matrix()
-                # A lookup sees the graph before or after a change, never part of one.
-                assert any(np.array_equal(M, e[(a, b)]) for e in expected), (a, b)
-        except Exception as err:  # noqa: BLE001 - reported below
-            errors.append(err)
+    def check(a, b, T):
+        M = T.as_matrix()
+        assert any(np.array_equal(M, e[(a, b)]) for e in expected), (a, b)
 
-    def mover():
-        k = 0
-        try:
-            while time.monotonic() < stop:
-                k += 1
-                g.set_transform(x, y, poses[k % 2])
-        except Exception as err:  # noqa: BLE001
-            errors.append(err)
-
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1e-6)
-    try:
-        threads = [threading.Thread(target=lookups, args=(s,)) for s in range(16)] + [threading.Thread(target=mover)]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-    finally:
-        sys.setswitchinterval(old)
+    errors = _hammer(g, frames, 1.5, check, lambda k: g.set_transform(x, y, poses[k % 2]))
     assert not errors, errors[:3]
