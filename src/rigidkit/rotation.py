@@ -307,7 +307,7 @@ class Rotation(FramedBatch):
             # of 1e308) or lose precision to underflow (weights of 1e-320).
             _, e = np.frexp(w.max())
             with np.errstate(under="ignore"):  # weights below 2^-1074 of the largest: negligible
-                w = np.ldexp(w.astype(np.float64), -int(e)).astype(R.dtype)
+                w = np.ldexp(w if w.dtype.kind == "f" else w.astype(np.float64), -int(e)).astype(R.dtype)
             M = np.einsum("n,nij->ij", w, R)
             total = w.sum()
         # Procrustes is unique iff σ₂ + sign(det M)·σ₃ > 0 (the flipped
@@ -351,8 +351,9 @@ class Rotation(FramedBatch):
             )
         i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
         t0, t1 = times[i], times[i + 1]
-        # Differences of times beyond half the largest number could
-        # overflow: those are formed from halves (exact there; u is a ratio).
+        # With both ends within a quarter of the largest number no
+        # difference can overflow; beyond, the differences are formed from
+        # halves (exact at such magnitudes), which leaves the ratio u as it is.
         h = np.where(np.maximum(np.abs(t0), np.abs(t1)) > np.finfo(np.float64).max / 4, 0.5, 1.0)
         u = (t * h - t0 * h) / (t1 * h - t0 * h)
         q = self._data
