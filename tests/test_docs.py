@@ -105,6 +105,19 @@ def test_doc_blocks_reads_requirements():
     ]
 
 
+def test_docs_skip_only_for_optional_peers():
+    """A page may skip for a peer library that is not installed, never for a
+    rigidkit name (everything the docs show is in rigidkit), and error
+    messages are shown as the library prints them, so no example hides them
+    behind IGNORE_EXCEPTION_DETAIL."""
+    for path in [*DOCS, ROOT / "README.md"]:
+        text = path.read_text()
+        for m in _REQUIRES.finditer(text):
+            stale = [r for r in m.group(1).split() if r.partition(".")[0] == "rigidkit"]
+            assert not stale, f"{path.name} requires {stale}, which rigidkit has"
+        assert "IGNORE_EXCEPTION_DETAIL" not in text, path.name
+
+
 def test_docs_exist():
     names = {p.name for p in DOCS}
     assert {"index.md", "conventions.md", "tour.md", "accuracy.md", "speed.md", "coming-from.md"} <= names

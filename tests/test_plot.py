@@ -163,10 +163,13 @@ def test_bad_frames_are_errors():
         plot.plot_frame(None, 2 * np.eye(4))
 
 
-def test_without_matplotlib_the_error_names_the_extra(monkeypatch):
+def test_without_matplotlib_the_error_says_how_to_install_it(monkeypatch):
+    # rigidkit is installed from a clone (README), so "rigidkit[plot]" from an
+    # index is not a command that works: name matplotlib and the clone's extra.
     monkeypatch.setitem(sys.modules, "matplotlib", None)
-    with pytest.raises(ImportError, match=r'pip install "rigidkit\[plot\]"'):
+    with pytest.raises(ImportError, match=r'pip install "matplotlib>=3\.7".*pip install "\.\[plot\]"') as err:
         plot.new_axes()
+    assert "rigidkit[plot]" not in str(err.value)
 
 
 def test_docstring_examples():

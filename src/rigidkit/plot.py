@@ -2,7 +2,8 @@
 matrices, homogeneous transforms, batches, rotation and pose objects and
 frame graphs, and the picture of an axis-angle rotation.
 
-Needs matplotlib (``pip install "rigidkit[plot]"``), imported only when a
+Needs matplotlib (``pip install "matplotlib>=3.7"``, or ``pip install ".[plot]"``
+from a clone of rigidkit, as the README installs it), imported only when a
 function here is called.  Functions given ``ax=None`` draw on a new figure of
 fixed size and resolution that is not managed by pyplot (no window opens, no
 figure is left open); draw on your own 3-D axes
@@ -47,8 +48,8 @@ def _mpl():
         from matplotlib.figure import Figure
     except ImportError as err:
         raise ImportError(
-            'rigidkit.plot needs matplotlib: install it with pip install "rigidkit[plot]" '
-            '(or pip install "matplotlib>=3.7")'
+            'rigidkit.plot needs matplotlib: install it with pip install "matplotlib>=3.7" '
+            '(or, in a clone of rigidkit, pip install ".[plot]")'
         ) from err
     return matplotlib, Figure, FigureCanvasAgg
 
