@@ -14,6 +14,7 @@ exit status 2; a traceback means a bug in rigidkit.
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import math
 import os
@@ -25,7 +26,7 @@ import numpy as np
 
 from . import __version__
 from ._status import Status
-from ._xp._common import scaled_norm2
+from ._kernels import _gufuncs as _gu
 from .axis_angle import (
     axis_angle_from_matrix,
     axis_angle_from_quat,
@@ -36,8 +37,8 @@ from .axis_angle import (
     rotvec_from_quat,
 )
 from .euler import euler_from_matrix, euler_from_quat, euler_solutions, matrix_from_euler
-from .matrices import is_rotation, matrix_inv, matrix_mul, project_to_rotation, rotation_tolerance
-from .quaternions import matrix_from_quat, quat_canonical, quat_from_matrix
+from .matrices import project_to_rotation, rotation_tolerance
+from .quaternions import matrix_from_quat, quat_canonical, quat_from_matrix, quat_normalize
 
 __all__ = ["main", "CLIError"]
 
@@ -81,13 +82,32 @@ class _Parser(argparse.ArgumentParser):
 # Reading numbers
 
 
-def _number(token, where):
+# U+2212 MINUS SIGN, as word processors, PDFs and some locales write a minus: read as '-'.
+_MINUS = str.maketrans({"\u2212": "-"})
+# Other dashes that look like a minus but are not one: refused with a hint.
+_DASHES = "\u2010\u2011\u2012\u2013\u2014\u2015\ufe63\uff0d"
+
+
+def _parse_number(token):
+    """(float, None) for a finite number, else (None, the reason in words).
+    ``token`` is one field: ASCII or typographic (U+2212) minus."""
     try:
-        x = float(token)
+        x = float(token.translate(_MINUS))
     except ValueError:
-        raise CLIError(f"{where}: {token!r} is not a number") from None
+        if not token:
+            return None, "an empty field"
+        if any(c in _DASHES for c in token):
+            return None, f"{token!r} is not a number (use an ASCII minus '-')"
+        return None, f"{token!r} is not a number"
     if not math.isfinite(x):
-        raise CLIError(f"{where}: {token} is not a finite number")
+        return None, f"{token} is not a finite number"
+    return x, None
+
+
+def _number(token, where):
+    x, reason = _parse_number(token)
+    if reason:
+        raise CLIError(f"{where}: {reason}")
     return x
 
 
@@ -144,49 +164,118 @@ class _Rotations:
         return self.value if self.kind == "matrix" else matrix_from_quat(self.value)
 
 
+def _pow2_split(a, axes):
+    """``(m, e)`` with ``a = m · 2**e`` exactly, ``m`` of the largest magnitude
+    over ``axes`` in [1/2, 1) (e = 0 for zeros).  The CLI needs the exponent
+    itself: it reports measures of the input (|q|, det, distances) that
+    float64 cannot hold for entries near 1e308 or 1e-308, and power-of-two
+    scaling commutes with rounding, so the scaled numbers are the unscaled
+    ones wherever those are representable."""
+    _, e = np.frexp(np.abs(a).max(axis=axes, keepdims=True))
+    return np.ldexp(a, -e), e.reshape(e.shape[: a.ndim - len(axes)])
+
+
 def _scaled_norm(a):
-    """|a| along the last axis, without overflow for huge components (the
-    library's power-of-two scaling, _xp._common.scaled_norm2)."""
-    scaled, n2, scale = scaled_norm2(np, a)
-    return scale * np.sqrt(n2)
+    """|a| along the last axis as ``(m, e)``, |a| = m · 2**e (see :func:`_pow2_split`)."""
+    s, e = _pow2_split(a, (-1,))
+    return np.sqrt(np.sum(s * s, axis=-1)), e
 
 
-def _interpret(form, seq, data, *, degrees, strict):
-    """Rotations from the rows of ``data`` (n, k) in ``form``; see :class:`_Rotations`."""
+def _pow2_value(m, e):
+    """``m · 2**e`` as a float if float64 holds it to full precision (zero or
+    a normal number), else None."""
+    m = float(m)
+    with np.errstate(over="ignore", under="ignore"):
+        x = float(np.ldexp(m, int(e)))
+    if (x == 0.0 and m == 0.0) or (math.isfinite(x) and abs(x) >= sys.float_info.min):
+        return x
+    return None
+
+
+def _fmt_pow2(m, e, fmt=repr, *, up=False):
+    """``m · 2**e`` as text: ``fmt`` of the float where float64 holds it, else
+    three significant digits in decimal ("4e+600", "8.56e-324"), rounded up
+    (for a positive bound) with ``up``."""
+    x = _pow2_value(m, e)
+    if x is not None:
+        return fmt(x)
+    m = float(m)
+    exp10 = math.log10(abs(m)) + int(e) * math.log10(2.0)
+    d = math.floor(exp10)
+    mant = 10.0 ** (exp10 - d)
+    # log10 carries a relative error near 1e-13 here: far below the 3 digits shown.
+    mant = f"{math.ceil(mant * 100) / 100 if up else mant:.3g}"
+    if mant == "10":
+        mant, d = "1", d + 1
+    return f"{'-' if m < 0 else ''}{mant}e{d:+d}"
+
+
+def _fmt_cmp(a, op, b):
+    """``a op b`` as text, each number with the fewest significant digits
+    (at least 3) at which the printed numbers themselves satisfy ``op``."""
+    for digits in range(3, 18):
+        ta, tb = f"{a:.{digits}g}", f"{b:.{digits}g}"
+        if (float(ta) > float(tb)) if op == ">" else (float(ta) <= float(tb)):
+            break
+    return f"{ta} {op} {tb}"
+
+
+def _interpret(form, seq, data, *, degrees, strict, tol):
+    """Rotations from the rows of ``data`` (n, k) in ``form``; see :class:`_Rotations`.
+
+    ``tol`` is the validity tolerance: rows within it are valid rotations,
+    rows beyond it are refused under ``strict``.  Rows that are not exact
+    rotations at the library's default tolerance (or at ``tol``, if smaller)
+    are replaced by their nearest rotation (matrices) or normalised
+    (quaternions) and marked ``fixed``; ``info["valid"]`` says which rows
+    were within ``tol``.
+    """
     n = data.shape[0]
     bad = {}
     fixed = np.zeros(n, dtype=bool)
-    info = {}
-    tol = rotation_tolerance(np.float64)
+    info = {"tol": tol}
+    exact_tol = min(tol, rotation_tolerance(np.float64))
     if form == "matrix":
-        # Entries near the top of the float range overflow RᵀR, det and the
-        # distance: those are then inf (reported so), with no NumPy warning.
-        with np.errstate(over="ignore", invalid="ignore"):
-            return _interpret_matrices(data.reshape(n, 3, 3), bad, fixed, info, strict=strict)
+        return _interpret_matrices(data.reshape(n, 3, 3), bad, fixed, info, strict=strict, exact_tol=exact_tol)
 
     if form in ("quat-wxyz", "quat-xyzw"):
         q = data if form == "quat-wxyz" else data[:, [3, 0, 1, 2]]
         q = np.ascontiguousarray(q)
-        norm = _scaled_norm(q)
-        info["norm"] = norm
-        for i in np.flatnonzero(norm == 0):
+        m, e = _scaled_norm(q)
+        info["norm_m"], info["norm_e"] = m, e
+        # | |q| − 1 |: exact to rounding wherever |q| is a normal float64; inf
+        # where |q| is beyond float64's range (it is then > 1.8e308), and 1 where
+        # |q| underflows (it is then < 2.3e-308).
+        with np.errstate(over="ignore", under="ignore"):
+            dev = np.abs(np.ldexp(m, e) - 1.0)
+        info["norm_dev"] = dev
+        for i in np.flatnonzero(m == 0):
             bad[int(i)] = "the zero quaternion is not a rotation"
-        off = np.flatnonzero((norm != 0) & ~(np.abs(norm - 1) <= tol))
+        valid = (m != 0) & (dev <= tol)
+        info["valid"] = valid
         if strict:
-            for i in off:
-                bad[int(i)] = f"not a unit quaternion: |q| = {float(norm[i])!r} (tolerance {tol:.3g})"
-        else:
-            fixed[off] = True
+            for i in np.flatnonzero((m != 0) & ~valid):
+                bad[int(i)] = (
+                    f"not a unit quaternion: |q| = {_fmt_pow2(m[i], e[i])}, "
+                    f"| |q| − 1 | = {_fmt_cmp(float(dev[i]), '>', tol)} (the tolerance, --tol)"
+                    if math.isfinite(dev[i])
+                    else f"not a unit quaternion: |q| = {_fmt_pow2(m[i], e[i])}"
+                )
+        fixed[(m != 0) & ~(dev <= exact_tol)] = True
+        fixed[list(bad)] = False
         for i in bad:
             q[i] = (1.0, 0.0, 0.0, 0.0)
+        # Normalised here, from the scaled quaternion: |q| can be beyond float64's range.
+        idx = np.flatnonzero(fixed)
+        q[idx] = quat_normalize(np.ldexp(q[idx], -e[idx, None]))
         return _Rotations("quat", q, bad, fixed, info)
 
     if form == "axis-angle":
         angle, axis = data[:, 0], np.ascontiguousarray(data[:, 1:4])
         if degrees:
             angle = np.radians(angle)
-        info["axis_norm"] = _scaled_norm(axis)
-        for i in np.flatnonzero((info["axis_norm"] == 0) & (angle != 0)):
+        info["axis_norm_m"], info["axis_norm_e"] = _scaled_norm(axis)
+        for i in np.flatnonzero((info["axis_norm_m"] == 0) & (angle != 0)):
             bad[int(i)] = "the axis is the zero vector but the angle is not zero"
         return _convert_rows(matrix_from_axis_angle, (angle, axis), bad, fixed, info)
 
@@ -200,33 +289,73 @@ def _interpret(form, seq, data, *, degrees, strict):
     raise AssertionError(form)  # pragma: no cover - _parse_form admits only FORMS
 
 
-def _interpret_matrices(M, bad, fixed, info, *, strict):
-    """The matrix case of :func:`_interpret`."""
+def _orthonormality(M):
+    """(max |MᵀM − I|, det M) of each matrix, by the library's own check (the
+    gufunc behind is_rotation).  Under errstate: for entries beyond about
+    1e154 the error overflows to inf (it is then > 1.8e308: a diagonal entry
+    of MᵀM is a sum of squares, and an off-diagonal product can overflow only
+    where a square does) and det may be NaN."""
+    with np.errstate(all="ignore"):
+        dev = _gu.orthonormality(np.ascontiguousarray(M, dtype=np.float64))
+    return dev[..., 0], dev[..., 1]
+
+
+def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
+    """The matrix case of :func:`_interpret`.
+
+    The measures reported are those of the input itself: max |RᵀR − I| from
+    the library's check, det and the distance to the nearest rotation from
+    the matrix scaled by a power of two (exactly), so that they are true for
+    entries near 1e308 and 1e-308 as well (``det_m · 2**det_e``).
+    """
     n = M.shape[0]
-    tol = rotation_tolerance(np.float64)
+    tol = info["tol"]
     R = M.copy()
-    ok = is_rotation(M)
-    info["orthonormality_error"] = np.abs(matrix_mul(matrix_inv(M), M) - np.eye(3)).max(axis=(-2, -1))
-    info["det"] = np.linalg.det(M)
-    info["frobenius_distance"] = np.zeros(n)
-    idx = np.flatnonzero(~ok)
+    orth, _ = _orthonormality(M)
+    Ms, e = _pow2_split(M, (-2, -1))  # M = Ms · 2**e, max |Ms_ij| in [1/2, 1)
+    _, det_m = _orthonormality(Ms)
+    info["orthonormality_error"] = orth
+    info["det_m"], info["det_e"] = det_m, 3 * e
+    info["distance_m"], info["distance_e"] = np.zeros(n), np.zeros(n, dtype=e.dtype)
+    # The library's test of a rotation (is_rotation), on the numbers reported.
+    valid = (orth <= tol) & (det_m > 0)
+    info["valid"] = valid
+    idx = np.flatnonzero(~((orth <= exact_tol) & (det_m > 0)))
     if idx.size:
-        singular = np.linalg.matrix_rank(M[idx]) < 3
-        for i in idx[singular]:
-            bad[int(i)] = "a singular matrix is not a rotation and has no unique nearest rotation"
-        idx = idx[~singular]
-    if idx.size:
-        if strict:
-            for i in idx:
-                orth, det = info["orthonormality_error"][i], info["det"][i]
-                bad[int(i)] = (
-                    f"not a rotation matrix: max |RᵀR − I| = {orth:.3g} exceeds the tolerance {tol:.3g}"
-                    if orth > tol
-                    else f"not a rotation matrix: det = {det:.6g} (a reflection: rotations have det = +1)"
+        # The nearest rotation is U diag(1, 1, ±1) Vᵀ from the SVD of the
+        # (scaled: the same rotation) matrix; it is a rotation of the input only
+        # where det > 0, and unique only where the rank is 3.
+        U, S, Vt = np.linalg.svd(Ms[idx])
+        rank = np.sum(S > S[:, :1] * 3 * np.finfo(np.float64).eps, axis=-1)
+        svd_sign = np.sign(np.linalg.det(U) * np.linalg.det(Vt))
+        for k, i in enumerate(idx):
+            i = int(i)
+            if rank[k] < 2:
+                bad[i] = f"a matrix of rank {rank[k]} is not a rotation and has no unique nearest rotation"
+            elif rank[k] < 3 or svd_sign[k] != np.sign(det_m[i]):
+                bad[i] = (
+                    "a singular matrix (rank 2 to within rounding) is not a rotation: whether it is nearer "
+                    "a rotation or a reflection cannot be told"
                 )
-        else:
-            R[idx], info["frobenius_distance"][idx] = project_to_rotation(M[idx], return_distance=True)
-            fixed[idx] = True
+            elif det_m[i] < 0:
+                bad[i] = (
+                    f"not a rotation matrix: det = {_fmt_pow2(det_m[i], 3 * e[i], lambda x: f'{x:.6g}')} "
+                    "(a reflection: rotations have det = +1)"
+                )
+            elif strict and not valid[i]:
+                bad[i] = (
+                    f"not a rotation matrix: max |RᵀR − I| = {_fmt_cmp(float(orth[i]), '>', tol)} "
+                    "(the tolerance, --tol)"
+                    if math.isfinite(orth[i])
+                    else "not a rotation matrix: max |RᵀR − I| > 1.8e+308 (beyond float64's range)"
+                )
+        proj = np.array([i for i in idx if int(i) not in bad], dtype=np.int64)
+        if proj.size:
+            P = project_to_rotation(Ms[proj])
+            # ‖M − R‖_F: M − R does not overflow (|R_ij| ≤ 1); its norm may be beyond float64's range.
+            info["distance_m"][proj], info["distance_e"][proj] = _scaled_norm((M[proj] - P).reshape(-1, 9))
+            R[proj] = P
+            fixed[proj] = True
     for i in bad:
         R[i] = np.eye(3)
     return _Rotations("matrix", R, bad, fixed, info)
@@ -382,30 +511,44 @@ def _describe_input(form, seq, degrees):
 
 
 def _validity(form, rot):
-    """(valid, note, measures) for the single input row."""
-    info = {k: float(v[0]) for k, v in rot.info.items()}
-    tol = rotation_tolerance(np.float64)
+    """(valid, note, measures) for the single input row.  Each number in the
+    note is the input's own (see :func:`_pow2_split`); a measure that float64
+    cannot hold is null in ``measures`` and written in decimal in the note."""
+    info = {k: (v[0] if isinstance(v, np.ndarray) else v) for k, v in rot.info.items()}
+    tol, valid, fixed = info["tol"], bool(info.get("valid", True)), bool(rot.fixed[0])
     if form == "matrix":
+        orth = float(info["orthonormality_error"])
+        det_m, det_e = info["det_m"], info["det_e"]
+        dist_m, dist_e = info["distance_m"], info["distance_e"]
         measures = {
-            "max_abs_RtR_minus_I": info["orthonormality_error"],
-            "det": info["det"],
-            "frobenius_distance": info["frobenius_distance"],
+            "max_abs_RtR_minus_I": orth if math.isfinite(orth) else None,
+            "det": _pow2_value(det_m, det_e),
+            "frobenius_distance": _pow2_value(dist_m, dist_e),
         }
-        if rot.fixed[0]:
-            note = (
-                f"max |RᵀR − I| = {info['orthonormality_error']:.3g} > {tol:.3g}, det = {info['det']:.6g}: "
-                f"using the nearest rotation, at Frobenius distance {info['frobenius_distance']!r}"
-            )
-            return False, note, measures
-        return True, f"max |RᵀR − I| = {info['orthonormality_error']:.3g}, det = {info['det']:.17g}", measures
+        if not fixed:
+            return True, f"max |RᵀR − I| = {orth:.3g}, det = {_fmt_pow2(det_m, det_e, lambda x: f'{x:.17g}')}", measures
+        if not math.isfinite(orth):
+            orth_text = "max |RᵀR − I| > 1.8e+308 (beyond float64's range)"
+        else:
+            orth_text = f"max |RᵀR − I| = {_fmt_cmp(orth, '<=' if valid else '>', tol)}".replace("<=", "≤")
+            orth_text += " (--tol)" if valid else ""
+        note = (
+            f"{orth_text}, det = {_fmt_pow2(det_m, det_e, lambda x: f'{x:.6g}')}: "
+            f"using the nearest rotation, at Frobenius distance {_fmt_pow2(dist_m, dist_e)}"
+        )
+        return valid, note, measures
     if form.startswith("quat"):
-        measures = {"norm": info["norm"]}
-        if rot.fixed[0]:
-            return False, f"not a unit quaternion, |q| = {info['norm']!r}: normalised", measures
-        return True, f"a unit quaternion, |q| = {info['norm']!r}", measures
-    if form == "axis-angle" and info["axis_norm"] not in (0.0, 1.0):
-        note = f"all angles with a non-zero axis are; the axis was normalised, its length was {info['axis_norm']!r}"
-        return True, note, {"axis_norm": info["axis_norm"]}
+        norm = _fmt_pow2(info["norm_m"], info["norm_e"])
+        measures = {"norm": _pow2_value(info["norm_m"], info["norm_e"])}
+        if not fixed:
+            return True, f"a unit quaternion, |q| = {norm}", measures
+        if valid:
+            return True, f"a unit quaternion to within the tolerance {tol:.3g} (--tol), |q| = {norm}: normalised", measures
+        return False, f"not a unit quaternion, |q| = {norm}: normalised", measures
+    if form == "axis-angle" and _pow2_value(info["axis_norm_m"], info["axis_norm_e"]) not in (0.0, 1.0):
+        length = _fmt_pow2(info["axis_norm_m"], info["axis_norm_e"])
+        note = f"all angles with a non-zero axis are; the axis was normalised, its length was {length}"
+        return True, note, {"axis_norm": _pow2_value(info["axis_norm_m"], info["axis_norm_e"])}
     what = {"axis-angle": "angles with a non-zero axis", "rotvec": "rotation vectors", "euler": "Euler angles"}
     return True, f"all finite {what[form]} are", {}
 
@@ -414,12 +557,10 @@ def _convert_one(args):
     form, seq, values = _single_input(args)
     to_seq = _check_seq(args.to_euler, "--to-euler")
     degrees, digits = args.degrees, args.digits
-    rot = _interpret(form, seq, values[None, :], degrees=degrees, strict=args.strict)
+    rot = _interpret(form, seq, values[None, :], degrees=degrees, strict=args.strict, tol=args.tol)
     if rot.bad:
         raise CLIError(f"{_SINGLE_OPTS[form]}: {rot.bad[0]}")
     valid, validity_note, measures = _validity(form, rot)
-    # JSON has no inf: a measure that overflowed (entries near 1e308) is null, and the note says inf.
-    measures = {k: v if math.isfinite(v) else None for k, v in measures.items()}
     R = rot.matrix()[0]
     q = quat_from_matrix(R) if rot.kind == "matrix" else quat_canonical(rot.value[0])
     aa = axis_angle_solutions(R)
@@ -554,41 +695,75 @@ class _Progress:
             self.drawn = False
 
 
-def _read_rows(stream, need, progress, total_bytes):
+#: The most characters a line of batch input may have (a row of 9 numbers at
+#: full precision is under 250): longer lines are bad rows, read and dropped
+#: in pieces, so that memory stays bounded whatever the input.
+MAX_LINE = 4096
+
+
+def _lines(stream):
+    """(line number, text) for each line of ``stream``; text is None for a
+    line longer than :data:`MAX_LINE` (then the second item is its start)."""
+    lineno = 0
+    while True:
+        line = stream.readline(MAX_LINE + 1)
+        if not line:
+            return
+        lineno += 1
+        if len(line) > MAX_LINE and not line.endswith("\n"):
+            rest = line
+            while rest and not rest.endswith("\n"):
+                rest = stream.readline(1 << 16)
+            yield lineno, None, line
+        else:
+            yield lineno, line, line
+
+
+def _read_rows(stream, need, progress, total_bytes, *, header, source):
     """Parse one rotation per line: numbers separated by commas or whitespace;
-    blank lines and lines starting with '#' are skipped.  Returns the line
-    numbers, the data (n, need), a dict of row index -> reason for rows that
-    cannot be read, and whether the input was comma-separated."""
+    blank lines and lines starting with '#' are skipped, and with ``header``
+    the first other line.  Returns the line numbers, the data (n, need), a
+    dict of row index -> reason for rows that cannot be read, and whether the
+    input was comma-separated."""
     lines, rows, bad = [], [], {}
     csv = None
     nbytes = 0
-    for lineno, line in enumerate(stream, start=1):
-        nbytes += len(line)
+    for lineno, line, start in _lines(stream):
+        nbytes += len(start)
         if lineno % 8192 == 0:
             progress.update("reading", nbytes if total_bytes else lineno, total_bytes)
-        text = line.strip()
-        if not text or text.startswith("#"):
+        if lineno == 1:
+            start = start.removeprefix("\ufeff")  # a byte-order mark (stdin replaced by a text stream)
+            line = line and line.removeprefix("\ufeff")
+        if start.lstrip().startswith("#"):
             continue
-        if csv is None:
-            csv = "," in text
-        fields = [f.strip() for f in text.split(",")] if "," in text else text.split()
+        if line is not None and not line.strip():
+            continue
+        if header:
+            header = False
+            continue
         row = len(rows)
         lines.append(lineno)
         values = [0.0] * need
+        rows.append(values)
+        if line is None:
+            bad[row] = f"the line is longer than {MAX_LINE} characters (the most a line may have)"
+            continue
+        text = line.strip()
+        if csv is None:
+            csv = "," in text
+        fields = [f.strip() for f in text.split(",")] if "," in text else text.split()
+        parsed = [_parse_number(f) for f in fields]
+        if row == 0 and all(x is None for x, _ in parsed):
+            raise CLIError(f"{source}:{lineno}: {text[:60]!r} is not numbers: a header line? use --header to skip it")
         if len(fields) != need:
             bad[row] = f"expected {need} numbers, got {len(fields)}"
-        else:
-            for k, f in enumerate(fields):
-                try:
-                    x = float(f)
-                except ValueError:
-                    bad[row] = f"{f!r} is not a number" if f else "an empty field"
-                    break
-                if not math.isfinite(x):
-                    bad[row] = f"{f} is not a finite number"
-                    break
-                values[k] = x
-        rows.append(values)
+            continue
+        for k, (x, reason) in enumerate(parsed):
+            if reason:
+                bad[row] = reason
+                break
+            values[k] = x
     data = np.array(rows, dtype=np.float64).reshape(len(rows), need)
     return np.array(lines, dtype=np.int64), data, bad, bool(csv)
 
@@ -629,40 +804,74 @@ _IDENTITY = {
 }
 
 
-def _report_bad(bad, lines, source, skip):
-    level = "warning" if skip else "error"
+# What happens to a bad row under each --on-error mode, as said on stderr.
+_ON_ERROR_WORDS = {"fail": "", "skip": " (skipped)", "nan": " (written as a row of nan)"}
+
+
+def _report_bad(bad, lines, source, on_error):
+    level = "error" if on_error == "fail" else "warning"
     for k, i in enumerate(sorted(bad)):
         if k == _MAX_REPORTED:
             sys.stderr.write(f"{PROG}: {level}: ... and {len(bad) - _MAX_REPORTED} more bad rows\n")
             break
-        suffix = " (skipped)" if skip else ""
-        sys.stderr.write(f"{PROG}: {level}: {source}:{lines[i]}: {bad[i]}{suffix}\n")
+        sys.stderr.write(f"{PROG}: {level}: {source}:{lines[i]}: {bad[i]}{_ON_ERROR_WORDS[on_error]}\n")
 
 
 def _first_line(mask, lines):
     return int(lines[np.flatnonzero(mask)[0]])
 
 
-def _batch_notes(rot, good, lines, form_from, to_form, to_seq, status, source):
+def _fmt_up(x):
+    """``x`` with the fewest significant digits (at least 3) that are not
+    below it: the text of an "up to" bound."""
+    for digits in range(3, 18):
+        t = f"{x:.{digits}g}"
+        if float(t) >= x:
+            return t
+    return repr(x)
+
+
+def _largest_pow2(m, e):
+    """Index of the largest of the positive numbers m · 2**e."""
+    return int(np.argmax(e + np.log2(m)))
+
+
+def _batch_notes(rot, good, lines, form_from, to_form, to_seq, status, source, strict):
     """Summary lines (stderr) for rows that were not exact rotations and for
     singular cases of the target: reported, not hidden, but one line each."""
     notes = []
-    tol = rotation_tolerance(np.float64)
+    info = rot.info
+    tol = info["tol"]
+    exact_tol = min(tol, rotation_tolerance(np.float64))
     fixed = rot.fixed & good
     if fixed.any():
         first, count = _first_line(fixed, lines), int(fixed.sum())
         rows = f"{count} row{'s' if count > 1 else ''}"
+        strict_words = (
+            f"all within the tolerance {tol:.3g} (--tol), which --strict accepts"
+            if strict
+            else f"--strict rejects those beyond the tolerance {tol:.3g} (--tol)"
+        )
         if form_from == "matrix":
-            worst = rot.info["frobenius_distance"][fixed].max()
+            orth = info["orthonormality_error"][fixed]
+            worst_orth = _fmt_up(float(orth.max())) if np.isfinite(orth).all() else "beyond float64's range"
+            k = _largest_pow2(info["distance_m"][fixed], info["distance_e"][fixed])
+            worst = _fmt_pow2(info["distance_m"][fixed][k], info["distance_e"][fixed][k], _fmt_up, up=True)
             notes.append(
-                f"{rows} not a rotation matrix (max |RᵀR − I| > {tol:.3g}) (first at {source}:{first}): replaced "
-                f"by the nearest rotation, at Frobenius distance up to {worst:.3g}; --strict rejects such rows"
+                f"{rows} not a rotation matrix (max |RᵀR − I| > {exact_tol:.3g}, up to {worst_orth}) "
+                f"(first at {source}:{first}): replaced by the nearest rotation, at Frobenius distance up to "
+                f"{worst}; {strict_words}"
             )
         else:
-            worst = np.abs(rot.info["norm"][fixed] - 1).max()
+            dev = info["norm_dev"][fixed]
+            if np.isfinite(dev).all():
+                worst = _fmt_up(float(dev.max()))
+            else:  # | |q| − 1 | = |q| to 3 digits where |q| is beyond float64's range
+                k = _largest_pow2(info["norm_m"][fixed], info["norm_e"][fixed])
+                worst = _fmt_pow2(info["norm_m"][fixed][k], info["norm_e"][fixed][k], _fmt_up, up=True)
             notes.append(
-                f"{rows} not a unit quaternion (| |q| − 1 | > {tol:.3g}) (first at {source}:{first}): normalised, "
-                f"| |q| − 1 | up to {worst:.3g}; --strict rejects such rows"
+                f"{rows} not a unit quaternion (| |q| − 1 | > {exact_tol:.3g}) (first at {source}:{first}): "
+                f"normalised, | |q| − 1 | up to {worst}; {strict_words}"
             )
     if status is not None:
         for code, (subject, why) in _STATUS_WORDS.get(to_form, {}).items():
@@ -702,6 +911,15 @@ _STATUS_WORDS = {
 }
 
 
+def _stdin():
+    """stdin as text: UTF-8 with an optional byte-order mark, and universal
+    newlines (a line ends at \\n, \\r\\n or a lone \\r, as in files)."""
+    buf = getattr(sys.stdin, "buffer", None)
+    if buf is None:  # stdin replaced by a text stream (embedding, tests)
+        return sys.stdin
+    return io.TextIOWrapper(buf, encoding="utf-8-sig", newline=None)
+
+
 def _convert_batch(args):
     form_from, seq_from = _parse_form(args.from_, "--from")
     if args.to is None:
@@ -711,12 +929,18 @@ def _convert_batch(args):
     progress = _Progress()
     path = args.file
     source = "<stdin>" if path in (None, "-") else path
+    read = lambda f, size: _read_rows(f, need, progress, size, header=args.header, source=source)  # noqa: E731
     try:
         if path in (None, "-"):
-            lines, data, bad, csv = _read_rows(sys.stdin, need, progress, None)
+            stream = _stdin()
+            try:
+                lines, data, bad, csv = read(stream, None)
+            finally:
+                if stream is not sys.stdin:
+                    stream.detach()  # leave sys.stdin's buffer open
         else:
-            with open(path, encoding="utf-8") as f:
-                lines, data, bad, csv = _read_rows(f, need, progress, os.path.getsize(path))
+            with open(path, encoding="utf-8-sig") as f:
+                lines, data, bad, csv = read(f, os.path.getsize(path))
     except OSError as err:
         raise CLIError(f"cannot read {source}: {err.strerror or err}") from None
     except UnicodeDecodeError:
@@ -724,21 +948,26 @@ def _convert_batch(args):
     progress.update("converting")
     for i in bad:  # rows that could not be read: a placeholder that converts (the identity)
         data[i] = _IDENTITY[form_from]
-    rot = _interpret(form_from, seq_from, data, degrees=args.degrees, strict=args.strict)
+    rot = _interpret(form_from, seq_from, data, degrees=args.degrees, strict=args.strict, tol=args.tol)
     bad = {**rot.bad, **bad}  # a row that could not be read is reported for that
     rot.bad = bad
-    skip = args.on_error == "skip"
     if bad:
         progress.done()
-        _report_bad(bad, lines, source, skip)
-        if not skip:
+        _report_bad(bad, lines, source, args.on_error)
+        if args.on_error == "fail":
             raise SystemExit(2)
+        if len(bad) == len(lines):
+            raise CLIError(f"all {len(lines)} rows of {source} are bad: nothing written")
     good = np.ones(len(lines), dtype=bool)
     good[list(bad)] = False
     out, status = _targets(rot, form_to, seq_to, args.degrees)
+    if args.on_error == "nan":
+        out = np.where(good[:, None], out, np.nan)
+    else:
+        out = out[good]
     sep = "," if csv else " "
     fmt = repr if args.digits is None else f"{{:.{args.digits}g}}".format
-    rows = out[good].tolist()
+    rows = out.tolist()
     text_rows = []
     for k, r in enumerate(rows):
         if k % 8192 == 0:
@@ -754,13 +983,51 @@ def _convert_batch(args):
                 f.write(text)
         except OSError as err:
             raise CLIError(f"cannot write {args.output}: {err.strerror or err}") from None
-    _batch_notes(rot, good, lines, form_from, form_to, seq_to, status, source)
+    _batch_notes(rot, good, lines, form_from, form_to, seq_to, status, source, args.strict)
     if bad:
-        sys.stderr.write(f"{PROG}: skipped {len(bad)} of {len(lines)} rows\n")
+        done = "skipped" if args.on_error == "skip" else "wrote as nan"
+        sys.stderr.write(f"{PROG}: {done} {len(bad)} of {len(lines)} rows\n")
 
 
 # ---------------------------------------------------------------------------
 # The command line
+
+
+_MAIN_EPILOG = """\
+Angles are in radians unless --degrees is given.
+
+examples:
+  rigidkit convert --euler ZYX 30 90 10 --degrees      one rotation, in every representation
+  rigidkit convert --quat-wxyz 0.5 0.5 0.5 0.5 --json  the same report as one JSON object
+  rigidkit convert --matrix 0 -1 0 1 0 0 0 0 1         9 numbers, row-major
+  rigidkit convert --from quat-wxyz --to euler:ZYX --degrees quats.csv -o angles.csv
+                                                       a file of rotations, one per line
+
+Run 'rigidkit convert --help' for every option.
+"""
+
+_CONVERT_EPILOG = f"""\
+Angles are in radians unless --degrees is given.  Euler sequences are three
+letters from x, y, z (no axis twice in a row): UPPERCASE = intrinsic (rotating
+axes, e.g. ZYX = yaw, pitch, roll), lowercase = extrinsic (fixed axes, e.g.
+xyz); all 24 are accepted.
+
+Input files (--from): one rotation per line, the numbers separated by commas
+or by whitespace; blank lines and lines starting with '#' are skipped, and the
+first line with --header.  A UTF-8 byte-order mark, \\r\\n or lone \\r line
+ends and the minus sign U+2212 are accepted.  A line may have at most
+{MAX_LINE} characters.
+
+Output files (--to): one line per input row, in the order of the input, with
+the numbers of the --to form (matrix: 9, row-major; quat-wxyz, quat-xyzw,
+axis-angle: 4; rotvec, euler:SEQ: 3), comma-separated if the input's first row
+was, else space-separated; no header and no comments.  Numbers are at full
+precision (the shortest text that reads back exactly) unless --digits N.  Bad
+rows are reported on stderr (line numbers of the input), and left out
+(--on-error skip) or written as nan (--on-error nan).
+
+Exit status: 0 on success, 2 for unusable input or options (one line on stderr).
+"""
 
 
 def _build_parser():
@@ -768,6 +1035,8 @@ def _build_parser():
         prog=PROG,
         description="Rotations of rigid bodies, converted between representations with every solution "
         "and singular case reported.",
+        epilog=_MAIN_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
@@ -777,7 +1046,8 @@ def _build_parser():
         description="Convert one rotation to every representation (matrix, both quaternion orders, both "
         "axis-angle solutions, rotation vector, both Euler branches, with notes at θ = π and gimbal lock), "
         "or, with --from/--to, a file of rotations one per line.",
-        epilog="Exit status: 0 on success, 2 for unusable input or options (one line on stderr).",
+        epilog=_CONVERT_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     one = c.add_argument_group("one rotation (give exactly one)")
     one.add_argument("--matrix", nargs="+", metavar="R", help="9 numbers R11 R12 R13 R21 ... R33, row-major")
@@ -796,21 +1066,33 @@ def _build_parser():
     many.add_argument("-o", "--output", metavar="FILE", help="output file (default stdout)")
     many.add_argument(
         "--on-error",
-        choices=("fail", "skip"),
+        choices=("fail", "skip", "nan"),
         default="fail",
-        help="a bad row stops the run with nothing written (fail, the default) or is skipped (skip); "
-        "either way each is reported on stderr with its line number",
+        help="a bad row stops the run with nothing written (fail, the default), is left out (skip), or is "
+        "written as a row of nan, so that output line N is input row N (nan); each is reported on stderr "
+        "with its line number, and if every row is bad nothing is written (exit status 2)",
+    )
+    many.add_argument(
+        "--header", action="store_true", help="the first line (after '#' comments and blank lines) is a header: skip it"
     )
     both = c.add_argument_group("both")
     both.add_argument("--degrees", action="store_true", help="angles in and out in degrees")
     both.add_argument(
         "--strict",
         action="store_true",
-        help="reject matrices that are not rotations and quaternions that are not unit (to within √eps) "
-        "instead of using the nearest rotation",
+        help="reject matrices that are not rotations and quaternions that are not unit (to within --tol) "
+        "instead of using the nearest rotation; a reflection (det < 0) is rejected either way",
     )
     both.add_argument(
-        "--digits", type=int, metavar="N", help="show N significant digits (default: full precision; not --json)"
+        "--tol",
+        type=float,
+        default=rotation_tolerance(np.float64),
+        metavar="T",
+        help="validity tolerance: a matrix with max |RᵀR − I| ≤ T, a quaternion with | |q| − 1 | ≤ T is a valid "
+        "rotation (default √eps = 1.49e-08); --strict rejects the others",
+    )
+    both.add_argument(
+        "--digits", type=int, metavar="N", help="show N significant digits (default: full precision; not with --json)"
     )
     return parser
 
@@ -834,6 +1116,10 @@ def main(argv=None):
     try:
         if args.digits is not None and not 1 <= args.digits <= 17:
             raise CLIError("--digits must be between 1 and 17")
+        if args.digits is not None and args.json:
+            raise CLIError("--digits is for the text report: --json always carries every digit")
+        if not 0 < args.tol < 1:  # also refuses nan
+            raise CLIError(f"--tol must be a number between 0 and 1 (exclusive); got {args.tol!r}")
         singles = [o for f, o in _SINGLE_OPTS.items() if getattr(args, f.replace("-", "_")) is not None]
         if args.from_ is not None:
             if singles:
@@ -842,8 +1128,10 @@ def main(argv=None):
                 raise CLIError(f"{'--json' if args.json else '--plot'} is for one rotation, not with --from")
             _convert_batch(args)
         else:
-            if args.to is not None or args.file is not None or args.output is not None:
-                raise CLIError("--to, FILE and -o convert a file and need --from")
+            if args.to is not None or args.file is not None or args.output is not None or args.header:
+                raise CLIError("--to, FILE, -o and --header convert a file and need --from")
+            if args.on_error != "fail":
+                raise CLIError("--on-error is for a file of rotations (--from), not one rotation")
             if not singles:
                 raise CLIError("give one rotation (--matrix, --quat-wxyz, --quat-xyzw, --axis-angle, --rotvec, "
                                "--euler) or a file with --from FORM --to FORM")
