@@ -79,11 +79,11 @@ def test_each_input_form_gives_every_representation_at_full_precision(args, R, q
 
 def test_json_numbers_are_repr_digits():
     # "-2e-3": a negative number in exponent notation is a value, not an option
-    rc, out, err = run("convert", "--rotvec", "0.1", "-2e-3", "0.3", "--json", "--digits", "3")
+    rc, out, err = run("convert", "--rotvec", "0.1", "-2e-3", "0.3", "--json")
     assert rc == 0, err
     r = json.loads(out)
     v = rk.rotvec_from_matrix(rk.matrix_from_rotvec([0.1, -2e-3, 0.3]))
-    assert r["rotvec"] == v.tolist()  # --digits is for display; JSON keeps every digit
+    assert r["rotvec"] == v.tolist()
     for x in v:
         assert repr(float(x)) in out and float(repr(float(x))) == x
 
@@ -131,6 +131,17 @@ BAD = [
     (["--euler"], "expected at least one argument"),
     ([], "give one rotation"),
     (["--from", "quat", "--to", "matrix"], "unknown representation 'quat'"),
+    # JSON carries every digit: --digits with it is refused, not ignored (issue 10, item 11)
+    (["--rotvec", "0.1", "0", "0", "--json", "--digits", "3"], "--digits is for the text report"),
+    (["--rotvec", "0.1", "0", "0", "--tol", "0"], "--tol must be a number between 0 and 1"),
+    (["--rotvec", "0.1", "0", "0", "--tol", "nan"], "--tol must be a number between 0 and 1"),
+    (["--rotvec", "0.1", "0", "0", "--header"], "need --from"),
+    (["--rotvec", "0.1", "0", "0", "--on-error", "nan"], "--on-error is for a file"),
+    # a reflection is not a rotation, --strict or not (issue 10, item 2)
+    (["--matrix", "1", "0", "0", "0", "1", "0", "0", "0", "-1"], "det = -1 (a reflection: rotations have det = +1)"),
+    (["--matrix", "-1", "0", "0", "0", "-1", "0", "0", "0", "-1"], "det = -1 (a reflection"),
+    (["--rotvec", "\u22121", "0", "0x"], "'0x' is not a number"),
+    (["--rotvec", "\u20131", "0", "0"], "use an ASCII minus"),
 ]
 
 
@@ -253,3 +264,205 @@ def test_readme_main_command_prints_what_the_readme_shows():
     rc, out, err = run(*shlex.split(m.group(1)))
     assert rc == 0 and err == ""
     assert out == m.group(3)
+
+
+# ---------------------------------------------------------------------------
+# In-process runs, for the large tables (a subprocess per case would take minutes).
+
+
+def main_in_process(monkeypatch, capsys, *args, stdin=""):
+    """``cli.main(args)`` with ``stdin``: (exit status, stdout, stderr).  An
+    exception other than SystemExit escapes and fails the test, as would a
+    warning (pytest turns warnings into errors)."""
+    monkeypatch.setattr(sys, "stdin", io.StringIO(stdin))
+    try:
+        rc = cli.main(list(args))
+    except SystemExit as exc:
+        rc = exc.code
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+# issue 10, item 14: extreme values through every input form, in every mode.
+EXTREME = [
+    "1.7976931348623157e308", "-1e308", "1e300", "1e200", "1e154", "1e-154", "1e-300",
+    "2.2250738585072014e-308", "1e-308", "5e-324", "-5e-324", "0", "-0", "nan", "inf", "-inf",
+]
+INPUT_FORMS = {"matrix": 9, "quat-wxyz": 4, "quat-xyzw": 4, "axis-angle": 4, "rotvec": 3, "euler:ZYX": 3,
+               "euler:xzx": 3}
+
+
+def extreme_rows(n):
+    for x in EXTREME:
+        neg = x[1:] if x.startswith("-") else "-" + x
+        yield [x] * n
+        yield [x if k % 2 == 0 else neg for k in range(n)]
+        yield [x, "1"] + ["0"] * (n - 2)
+        yield ["1", x] + ["0"] * (n - 2)
+        yield [x if sign > 0 else neg for sign in (1, 1, 1, -1, 1, 1, 1, 1, -1)[:n]]  # the issue's matrix
+
+
+@pytest.mark.parametrize("form", list(INPUT_FORMS))
+def test_extreme_inputs_never_crash(monkeypatch, capsys, form):
+    n = INPUT_FORMS[form]
+    name, _, seq = form.partition(":")
+    rows = list(extreme_rows(n))
+    for row in rows:
+        single = ["convert", f"--{name}", *([seq] if seq else []), *row]
+        for mode in ([], ["--json"], ["--strict"], ["--degrees", "--digits", "3"], ["--to-euler", "zyz"]):
+            rc, out, err = main_in_process(monkeypatch, capsys, *single, *mode)
+            assert rc in (0, 2), (single, mode, err)
+            assert (rc == 0) == (out != ""), (single, mode, err)
+            if rc == 0:
+                assert "nan" not in out.lower(), (single, mode, out)
+    rows.append(list(cli._IDENTITY[name] if name != "euler" else (0.0, 0.0, 0.0)))  # one good row at least
+    text = "".join(" ".join(map(str, r)) + "\n" for r in rows)
+    for to in ("matrix", "quat-xyzw", "axis-angle", "rotvec", "euler:YXY"):
+        for mode in (["--on-error", "skip"], ["--on-error", "nan"], ["--strict", "--on-error", "nan"], []):
+            rc, out, err = main_in_process(monkeypatch, capsys, "convert", "--from", form, "--to", to, *mode,
+                                           stdin=text)
+            assert rc in (0, 2), (form, to, mode, err)
+            if "nan" in mode:  # aligned: one output row per input row
+                assert rc == 0 and len(out.splitlines()) == len(rows), (form, to, mode, err)
+
+
+def test_the_issue_matrix_of_1e200_is_a_reflection_not_a_traceback(tmp_path):
+    M = ["1e200", "1e200", "1e200", "-1e200", "1e200", "1e200", "1e200", "1e200", "-1e200"]
+    # det = 1e600 · det([[1, 1, 1], [-1, 1, 1], [1, 1, -1]]) = -4e600, beyond float64's range
+    for extra in ([], ["--json"], ["--strict"]):
+        rc, out, err = run("convert", "--matrix", *M, *extra)
+        assert (rc, out) == (2, "") and "Traceback" not in err
+        assert err == "rigidkit: error: --matrix: not a rotation matrix: det = -4e+600 (a reflection: rotations have " \
+                      "det = +1)\n"
+    path = tmp_path / "m.txt"
+    path.write_text(" ".join(M) + "\n" + " ".join(map(repr, rk.rotx(0.5).ravel().tolist())) + "\n")
+    rc, out, err = run("convert", "--from", "matrix", "--to", "quat-wxyz", str(path))
+    assert (rc, out) == (2, "") and "Traceback" not in err
+    assert err == f"rigidkit: error: {path}:1: not a rotation matrix: det = -4e+600 (a reflection: rotations have " \
+                  "det = +1)\n"
+    rc, out, err = run("convert", "--from", "matrix", "--to", "quat-wxyz", str(path), "--on-error", "nan")
+    assert rc == 0 and "Traceback" not in err
+    assert out.splitlines() == ["nan nan nan nan", " ".join(map(repr, rk.quat_from_matrix(rk.rotx(0.5)).tolist()))]
+    # 1e200·I is not a rotation, but it is no reflection: its nearest rotation is I, at distance √3·(1e200 − 1)
+    r = convert_json("--matrix", "1e200", "0", "0", "0", "1e200", "0", "0", "0", "1e200")
+    assert r["valid_rotation"] is False and r["matrix"] == np.eye(3).tolist()
+    assert r["input_check"]["det"] is None and r["input_check"]["max_abs_RtR_minus_I"] is None  # beyond float64
+    assert r["input_check"]["note"].startswith("max |RᵀR − I| > 1.8e+308 (beyond float64's range), det = 1e+600:")
+    assert r["input_check"]["frobenius_distance"] == math.sqrt(3) * 1e200
+
+
+def test_reflections_are_refused_in_batch_mode(tmp_path):
+    text = "1 0 0 0 1 0 0 0 1\n1 0 0 0 1 0 0 0 -1\n"
+    rc, out, err = run("convert", "--from", "matrix", "--to", "quat-wxyz", stdin=text)
+    assert (rc, out) == (2, "")
+    assert err == "rigidkit: error: <stdin>:2: not a rotation matrix: det = -1 (a reflection: rotations have det = +1)\n"
+    rc, out, err = run("convert", "--from", "matrix", "--to", "quat-wxyz", "--on-error", "skip", stdin=text)
+    assert rc == 0 and out == "1.0 0.0 0.0 0.0\n"
+    assert "<stdin>:2: not a rotation matrix: det = -1 (a reflection: rotations have det = +1) (skipped)" in err
+    assert "nearest rotation" not in err
+
+
+# issue 10, item 11: batch rows stay aligned, headers, --tol, all-bad input.
+
+
+def test_on_error_nan_keeps_output_row_n_on_input_row_n(tmp_path):
+    path = tmp_path / "q.csv"
+    path.write_text("# w,x,y,z\n1,0,0,0\n0,0,0,0\n\n0.5,0.5,0.5,0.5\n1,2\n0,1,0,0\n")
+    rc, out, err = run("convert", "--from", "quat-wxyz", "--to", "rotvec", str(path), "--on-error", "nan")
+    assert rc == 0
+    good = rk.rotvec_from_quat(np.array([[1, 0, 0, 0], [0.5, 0.5, 0.5, 0.5], [0, 1, 0, 0.0]]))
+    lines = out.splitlines()
+    assert len(lines) == 5  # one per data row of the input
+    assert lines[1] == lines[3] == "nan,nan,nan"
+    assert [[float(x) for x in lines[k].split(",")] for k in (0, 2, 4)] == good.tolist()
+    assert f"rigidkit: warning: {path}:3: the zero quaternion is not a rotation (written as a row of nan)" in err
+    assert f"rigidkit: warning: {path}:6: expected 4 numbers, got 2 (written as a row of nan)" in err
+    assert err.splitlines()[-1] == "rigidkit: wrote as nan 2 of 5 rows"
+
+
+def test_all_bad_rows_under_skip_or_nan_exit_non_zero():
+    for mode in ("skip", "nan"):
+        rc, out, err = run("convert", "--from", "quat-wxyz", "--to", "matrix", "--on-error", mode,
+                           stdin="0 0 0 0\n1 2 3\n")
+        assert (rc, out) == (2, "")
+        assert err.splitlines()[-1] == "rigidkit: error: all 2 rows of <stdin> are bad: nothing written"
+
+
+def test_header_line_is_refused_with_a_hint_or_skipped_with_header():
+    text = "w,x,y,z\n1,0,0,0\n0,1,0,0\n"
+    for mode in ("fail", "skip", "nan"):
+        rc, out, err = run("convert", "--from", "quat-wxyz", "--to", "quat-xyzw", "--on-error", mode, stdin=text)
+        assert (rc, out) == (2, "")
+        assert err == "rigidkit: error: <stdin>:1: 'w,x,y,z' is not numbers: a header line? use --header to skip it\n"
+    rc, out, err = run("convert", "--from", "quat-wxyz", "--to", "quat-xyzw", "--header", stdin="# log\n" + text)
+    assert (rc, err) == (0, "")
+    assert out == "0.0,0.0,0.0,1.0\n1.0,0.0,0.0,0.0\n"
+
+
+def test_tol_sets_the_validity_tolerance_of_strict(tmp_path):
+    q = ["0.7071068", "0.7071068", "0", "0"]  # 7 digits, as in a log: | |q| − 1 | = 2.7e-8 > √eps
+    rc, out, err = run("convert", "--quat-wxyz", *q, "--strict")
+    assert rc == 2 and "| |q| − 1 | = 2.66e-08 > 1.49e-08 (the tolerance, --tol)" in err
+    r = convert_json("--quat-wxyz", *q, "--strict", "--tol", "1e-6")
+    assert r["valid_rotation"] is True
+    assert r["input_check"]["note"].startswith("a unit quaternion to within the tolerance 1e-06 (--tol)")
+    assert r["quat_wxyz"] == rk.quat_normalize([0.7071068, 0.7071068, 0, 0]).tolist()
+    M = np.round(rk.rotz(0.3), 6)  # a matrix written with 6 decimals
+    text = " ".join(map(repr, M.ravel().tolist())) + "\n"
+    rc, out, err = run("convert", "--from", "matrix", "--to", "matrix", "--strict", stdin=text)
+    assert rc == 2 and "exceeds" not in err and "> 1.49e-08 (the tolerance, --tol)" in err
+    rc, out, err = run("convert", "--from", "matrix", "--to", "matrix", "--strict", "--tol", "1e-5", stdin=text)
+    assert rc == 0
+    assert [float(x) for x in out.split()] == rk.project_to_rotation(M).ravel().tolist()
+    assert "1 row not a rotation matrix (max |RᵀR − I| > 1.49e-08" in err
+    assert "all within the tolerance 1e-05 (--tol), which --strict accepts" in err
+
+
+def test_help_shows_examples_units_conventions_and_the_output_format():
+    rc, out, err = run("--help")
+    assert rc == 0
+    assert "examples:" in out and "rigidkit convert --euler ZYX 30 90 10 --degrees" in out
+    assert "Angles are in radians unless --degrees is given." in out
+    rc, out, err = run("convert", "--help")
+    assert rc == 0
+    assert "UPPERCASE = intrinsic" in out and "lowercase = extrinsic" in out
+    assert "Output files (--to): one line per input row" in out and "--on-error nan" in out
+    assert f"at most\n{cli.MAX_LINE} characters" in out or f"at most {cli.MAX_LINE} characters" in out
+
+
+# issue 10, item 22: the input as files and stdin come.
+
+
+def run_bytes(*args, stdin):
+    proc = subprocess.run([sys.executable, "-m", "rigidkit", *args], input=stdin, capture_output=True, timeout=120)
+    return proc.returncode, proc.stdout.decode(), proc.stderr.decode()
+
+
+def test_bom_unicode_minus_and_cr_line_ends(tmp_path):
+    rows = ["1 0 0 0", "0.5 0.5 0.5 \u22120.5"]  # U+2212 MINUS SIGN, as word processors write it
+    expected = "1.0 0.0 0.0 0.0\n0.5 0.5 0.5 -0.5\n"  # both canonical already (w > 0)
+    path = tmp_path / "bom.txt"
+    path.write_bytes(("\ufeff" + "\n".join(rows) + "\n").encode())  # a byte-order mark, as some editors write
+    rc, out, err = run("convert", "--from", "quat-wxyz", "--to", "quat-wxyz", str(path))
+    assert (rc, out, err) == (0, expected, "")
+    for sep in ("\r", "\r\n", "\n"):  # CR-only, as old Mac tools write: still one row per line from stdin
+        rc, out, err = run_bytes("convert", "--from", "quat-wxyz", "--to", "quat-wxyz",
+                                 stdin=("\ufeff" + sep.join(rows) + sep).encode())
+        assert (rc, out, err) == (0, expected, ""), repr(sep)
+    r = convert_json("--rotvec", "\u22120.25", "0", "0")
+    assert r["input"]["values"] == [-0.25, 0.0, 0.0]
+
+
+def test_lines_are_bounded(monkeypatch, capsys):
+    at_limit = "1 0 0 0".ljust(cli.MAX_LINE) + "\n"  # padded with spaces: a valid row of MAX_LINE characters
+    over = "1 0 0 0".ljust(cli.MAX_LINE + 1) + "\n"
+    comment = "#" * (3 * cli.MAX_LINE) + "\n"  # a long comment is still a comment
+    rc, out, err = main_in_process(monkeypatch, capsys, "convert", "--from", "quat-wxyz", "--to", "quat-wxyz",
+                                   "--on-error", "nan", stdin=at_limit + over + comment + at_limit)
+    assert rc == 0
+    assert out.splitlines() == ["1.0 0.0 0.0 0.0", "nan nan nan nan", "1.0 0.0 0.0 0.0"]
+    assert f"<stdin>:2: the line is longer than {cli.MAX_LINE} characters (the most a line may have)" in err
+    # the rest of a long line is read in pieces and dropped: memory stays bounded (_lines never holds more)
+    pieces = list(cli._lines(io.StringIO("x" * (50 * cli.MAX_LINE) + "\n1 0 0 0\n")))
+    assert [(n, t) for n, t, _ in pieces] == [(1, None), (2, "1 0 0 0\n")]
+    assert max(len(start) for _, _, start in pieces) <= cli.MAX_LINE + 1
