@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import io
+from decimal import Decimal
+from fractions import Fraction
 import itertools
 import json
 import math
@@ -347,7 +349,7 @@ def test_the_issue_matrix_of_1e200_is_a_reflection_not_a_traceback(tmp_path):
     r = convert_json("--matrix", "1e200", "0", "0", "0", "1e200", "0", "0", "0", "1e200")
     assert r["valid_rotation"] is False and r["matrix"] == np.eye(3).tolist()
     assert r["input_check"]["det"] is None and r["input_check"]["max_abs_RtR_minus_I"] is None  # beyond float64
-    assert r["input_check"]["note"].startswith("max |RᵀR − I| > 1.8e+308 (beyond float64's range), det = 1e+600:")
+    assert r["input_check"]["note"].startswith("max |RᵀR − I| > 1.79e+308 (beyond float64's range), det = 1e+600:")
     assert r["input_check"]["frobenius_distance"] == math.sqrt(3) * 1e200
 
 
@@ -466,3 +468,259 @@ def test_lines_are_bounded(monkeypatch, capsys):
     pieces = list(cli._lines(io.StringIO("x" * (50 * cli.MAX_LINE) + "\n1 0 0 0\n")))
     assert [(n, t) for n, t, _ in pieces] == [(1, None), (2, "1 0 0 0\n")]
     assert max(len(start) for _, _, start in pieces) <= cli.MAX_LINE + 1
+
+
+# ---------------------------------------------------------------------------
+# Acceptance (issue 10): every statement `rigidkit convert` prints about its
+# input is checked against numbers recomputed here, exactly (fractions) where
+# float64 cannot hold them.
+
+EPS = Fraction(float(np.finfo(np.float64).eps))  # exact, so that the checks below stay in fractions
+TOL = rk.rotation_tolerance(np.float64)
+I9 = ["1", "0", "0", "0", "1", "0", "0", "0", "1"]
+
+
+def mat(*rows):
+    return ["--matrix", *[repr(float(x)) for x in np.ravel(rows)]]
+
+
+HALF_TURN_SIGN = pytest.mark.xfail(
+    strict=True, reason="issue 10 item 1 (the half-turn sign rule), owned by another change: remove on merge"
+)
+STATEMENT_INPUTS = [
+    # regular
+    ["--rotvec", "0.1", "-0.2", "0.3"],
+    ["--euler", "ZYX", "30", "20", "10", "--degrees"],
+    ["--quat-xyzw", "0", "0", repr(-S), repr(-S)],
+    # the identity
+    ["--quat-wxyz", "1", "0", "0", "0"],
+    ["--matrix", *I9],
+    ["--axis-angle", "0", "0", "0", "0"],
+    # half turns, axes of either sign
+    ["--axis-angle", "180", "0", "0", "1", "--degrees"],
+    pytest.param(["--axis-angle", "180", "0", "0", "-1", "--degrees"], marks=HALF_TURN_SIGN),
+    pytest.param(["--axis-angle", "180", "-1", "-2", "-3", "--degrees"], marks=HALF_TURN_SIGN),
+    pytest.param(["--axis-angle", repr(math.pi), "-1", "0", "0"], marks=HALF_TURN_SIGN),
+    ["--quat-wxyz", "0", "0", "0", "-1"],
+    ["--quat-wxyz", "0", "-1", "2", "0"],
+    mat([-1, 0, 0], [0, -1, 0], [0, 0, 1]),
+    mat([1, 0, 0], [0, -1, 0], [0, 0, -1]),
+    # gimbal lock, in several sequences, with the sum and with the difference determined
+    ["--euler", "ZYX", "30", "90", "10", "--degrees"],
+    ["--euler", "ZYX", "30", "-90", "10", "--degrees"],
+    ["--euler", "xyz", "10", "90", "20", "--degrees", "--to-euler", "xyz"],
+    ["--euler", "xyz", "10", "-90", "20", "--degrees", "--to-euler", "xyz"],
+    ["--euler", "zyx", "1", "-90", "2", "--degrees", "--to-euler", "zyx"],
+    ["--euler", "YXZ", "0.3", repr(math.pi / 2), "0.2", "--to-euler", "YXZ"],
+    ["--rotvec", "0", "0", "0.5", "--to-euler", "zxz"],
+    ["--rotvec", "0", "0", "0.5", "--to-euler", "ZXZ"],
+    ["--axis-angle", "180", "1", "0", "0", "--degrees", "--to-euler", "zxz"],
+    ["--axis-angle", "90", "0", "1", "0", "--degrees", "--to-euler", "XZY"],
+    # quaternions that are not unit, at every scale
+    ["--quat-wxyz", "2", "0", "0", "0"],
+    ["--quat-wxyz", "1.0000000001", "0", "0", "0"],
+    ["--quat-wxyz", "0.7071068", "0.7071068", "0", "0"],
+    ["--quat-wxyz", "0.7071068", "0.7071068", "0", "0", "--tol", "1e-6"],
+    ["--quat-xyzw", "1e308", "1e308", "1e308", "1e308"],
+    ["--quat-wxyz", "1.7976931348623157e308", "0", "0", "0"],
+    ["--quat-wxyz", "1e-320", "1e-320", "1e-320", "0"],
+    ["--quat-wxyz", "5e-324", "0", "0", "0"],
+    # matrices near a rotation and far from one, at every scale
+    mat([1, 0.01, 0], [0, 1, 0], [0, 0, 1]),
+    mat(np.round(rk.rotz(0.3), 6)),
+    mat(np.round(rk.rotz(0.3), 6)) + ["--tol", "1e-5"],
+    mat(np.diag([1, 1, 1.00000001])),
+    mat(2 * np.eye(3)),
+    mat(1e200 * np.eye(3)),
+    mat(1e-320 * np.eye(3)),
+    mat(1.7e308 * rk.rotz(0.3)),
+    # axes of every length
+    ["--axis-angle", "1", "0", "0", "2"],
+    ["--axis-angle", "0.7", "1e308", "1e308", "0"],
+    ["--axis-angle", "0.7", "1.7e308", "1.7e308", "1.7e308"],
+    ["--axis-angle", "1", "1e-320", "0", "0"],
+    # refused: reflections, singular matrices, --strict
+    mat(np.diag([1, 1, -1])),
+    mat(-np.eye(3)),
+    ["--matrix", "1e200", "1e200", "1e200", "-1e200", "1e200", "1e200", "1e200", "1e200", "-1e200"],
+    mat(1e-300 * np.diag([1, 1, -1])),
+    mat(np.diag([1, 1, 0])),
+    mat(np.diag([1, 0, 0])),
+    mat(np.zeros((3, 3))),
+    ["--quat-wxyz", "2", "0", "0", "0", "--strict"],
+    ["--quat-wxyz", "0.7071068", "0.7071068", "0", "0", "--strict"],
+    mat([1, 0.01, 0], [0, 1, 0], [0, 0, 1]) + ["--strict"],
+    mat(1e200 * np.eye(3)) + ["--strict"],
+]
+
+NUM = r"(-?[0-9.]+(?:e[+-]?[0-9]+)?)"
+
+
+def exact(x):
+    """A printed number (any size: '4e+600' too) as an exact fraction."""
+    return Fraction(Decimal(x))
+
+
+def close(printed, value, rel):
+    """The printed number is ``value`` to within ``rel`` (relative)."""
+    return abs(exact(printed) - value) <= rel * abs(value)
+
+
+# Printed at 3 significant digits (or at 6, or in full): within half a unit
+# of the third digit, the coarsest the CLI prints.
+DIGITS3 = Fraction(5, 1000)
+
+
+def exact_measures(M):
+    M = [[Fraction(float(x)) for x in row] for row in M]
+    cols = [[M[k][j] for k in range(3)] for j in range(3)]
+    G = [[sum(a * b for a, b in zip(cols[i], cols[j])) for j in range(3)] for i in range(3)]
+    orth = max(abs(G[i][j] - (i == j)) for i in range(3) for j in range(3))
+    det = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+           + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]))
+    return orth, det, max(G[i][i] for i in range(3))
+
+
+def check_validity_note(form, values, r, tol):
+    note = r["input_check"]["note"]
+    if form == "matrix":
+        M = np.array(values).reshape(3, 3)
+        orth, det, g = exact_measures(M)
+        # the library computes |RᵀR − I| in float64: a few roundings of the largest |column|²
+        slack = 4 * EPS * max(1, g)
+        if m := re.search(rf"max \|RᵀR − I\| = {NUM}(?: (>|≤) {NUM})?", note):
+            assert abs(exact(m[1]) - orth) <= DIGITS3 * orth + slack, note
+            if m[2]:
+                assert (float(m[1]) > float(m[3])) if m[2] == ">" else (float(m[1]) <= float(m[3])), note
+                assert close(m[3], Fraction(tol), DIGITS3) and ((orth > tol) if m[2] == ">" else (orth <= tol)), note
+        else:
+            assert "max |RᵀR − I| > 1.79e+308 (beyond float64's range)" in note and orth > exact("1.79e308")
+        d = re.search(rf"det = {NUM}", note)
+        # |det| ≤ g^(3/2) (Hadamard), and its rounding a few eps of that
+        assert abs(exact(d[1]) - det) <= DIGITS3 * abs(det) + 16 * EPS * max(g, g * g), note
+        valid = orth <= tol and det > 0
+        assert r["valid_rotation"] is valid
+        R = np.array(r["matrix"])
+        scaled = np.ldexp(M, -np.frexp(np.abs(M).max())[1])  # exact: the same nearest rotation
+        # R is the nearest rotation (that of the scaled matrix: the same)
+        assert np.allclose(R, rk.project_to_rotation(scaled), atol=8 * float(EPS), rtol=0)
+        if "using the nearest rotation" in note:
+            f = re.search(rf"at Frobenius distance {NUM}", note)[1]
+            d2 = sum((Fraction(float(a)) - Fraction(b)) ** 2 for a, b in zip(M.ravel(), R.ravel()))
+            # the distance is printed in full (16 eps: the roundings of a sum of 9 squares and a square root)
+            # or, beyond float64's range, at 3 digits
+            assert abs(exact(f) ** 2 - d2) <= (16 * EPS if "e+" not in f or float(f) < 1e308 else DIGITS3) * d2, note
+        else:
+            assert np.array_equal(R, M) and valid
+    elif form.startswith("quat"):
+        q = [Fraction(float(x)) for x in values]
+        n2 = sum(x * x for x in q)
+        printed = re.search(rf"\|q\| = {NUM}", note)[1]
+        assert abs(exact(printed) ** 2 - n2) <= (16 * EPS if 1e-307 < float(printed) < 1e308 else DIGITS3) * n2, note
+        off = lambda t: n2 > (1 + Fraction(t)) ** 2 or n2 < (1 - Fraction(t)) ** 2  # noqa: E731  | |q| − 1 | > t
+        if note.startswith("not a unit quaternion"):
+            assert r["valid_rotation"] is False and off(tol) and note.endswith(": normalised")
+        elif "to within the tolerance" in note:
+            assert r["valid_rotation"] is True and not off(tol) and off(TOL) and note.endswith(": normalised")
+        else:
+            assert note.startswith("a unit quaternion, |q| = ") and not off(TOL) and r["valid_rotation"] is True
+    elif form == "axis-angle":
+        axis = [Fraction(float(x)) for x in values[1:]]
+        if m := re.search(rf"its length was {NUM}", note):
+            n2 = sum(x * x for x in axis)
+            assert abs(exact(m[1]) ** 2 - n2) <= (16 * EPS if 1e-307 < float(m[1]) < 1e308 else DIGITS3) * n2
+        else:
+            assert sum(x * x for x in axis) in (0, 1)
+
+
+def check_axis_angle_note(r, degrees):
+    aa, R = r["axis_angle"], np.array(r["matrix"])
+    note, (s0, s1) = aa["note"], aa["solutions"]
+    half = 180.0 if degrees else math.pi
+    if aa["status"] == "HALF_TURN":
+        assert note.startswith("half turn (θ = π): (π, r) and (π, −r) are the same rotation")
+        assert s0["angle"] == s1["angle"] == half and s0["axis"] == [-a for a in s1["axis"]]
+        assert np.allclose(rk.matrix_from_axis_angle(math.pi, s0["axis"]), R, atol=8 * float(EPS), rtol=0)
+        if "first non-zero component positive" in note:
+            first = next(a for a in s0["axis"] if a != 0)
+            assert first > 0, (note, s0)
+    elif aa["status"] == "AXIS_UNDEFINED":
+        assert note == "the identity (θ = 0): the axis is undefined (given as the zero vector)"
+        assert s0 == s1 == {"angle": 0.0, "axis": [0.0, 0.0, 0.0]} and np.array_equal(R, np.eye(3))
+    else:
+        assert aa["status"] == "REGULAR" and note is None
+
+
+GIMBAL = re.compile(
+    rf"gimbal lock in (\S+) \((\S+) = {NUM}(°| rad)\): only (\S+) ([+−]) (\S+) is determined \(= {NUM}(°| rad)\); "
+    r"every (\S+) and (\S+) with that (sum|difference) is the same rotation; shown: (\S+) = 0, and (\S+) = 0$"
+)
+
+
+def check_gimbal_note(r, degrees):
+    eu, R = r["euler"], np.array(r["matrix"])
+    if eu["status"] != "GIMBAL_LOCK":
+        assert eu["note"] is None
+        return
+    m = GIMBAL.match(eu["note"])
+    assert m, eu["note"]
+    seq, middle, beta, unit, first, sign, third, value = m.group(1, 2, 3, 4, 5, 6, 7, 8)
+    assert seq == eu["seq"] and unit == m[9] == ("°" if degrees else " rad")
+    assert (first, middle, third) == cli._angle_names(seq) and (m[10], m[11]) == (first, third)
+    assert m[12] == ("sum" if sign == "+" else "difference") and (m[13], m[14]) == (third, first)
+    row0, row1 = eu["solutions"]
+    assert float(beta) == row0[1] == row1[1] and float(value) == row0[0]
+    assert row0[2] == 0 and row1[0] == 0  # "shown: third = 0, and first = 0"
+    sigma = 1 if sign == "+" else -1
+    for t in (0.3, -1.1):  # every (u1, u3) with u1 + σ u3 = value is R; the other combination is not
+        t = math.degrees(t) if degrees else t
+        same = rk.matrix_from_euler([float(value) - sigma * t, float(beta), t], seq, degrees=degrees)
+        other = rk.matrix_from_euler([float(value) + sigma * t, float(beta), t], seq, degrees=degrees)
+        assert np.allclose(same, R, atol=8 * float(EPS), rtol=0) and not np.allclose(other, R, atol=0.1)
+
+
+def check_error(form, values, err, tol):
+    assert err.count("\n") == 1 and err.startswith("rigidkit: error: --")
+    if form != "matrix":
+        q = [Fraction(float(x)) for x in values]
+        m = re.search(rf"\| \|q\| − 1 \| = {NUM} > {NUM} \(the tolerance, --tol\)", err)
+        n2 = sum(x * x for x in q)
+        assert m and float(m[1]) > float(m[2]) and (n2 > (1 + Fraction(tol)) ** 2 or n2 < (1 - Fraction(tol)) ** 2)
+        return
+    M = np.array(values).reshape(3, 3)
+    orth, det, g = exact_measures(M)
+    scaled = np.ldexp(M, -np.frexp(np.abs(M).max())[1])  # exact: the same rank, the same nearest rotation
+    if m := re.search(rf"det = {NUM} \(a reflection: rotations have det = \+1\)", err):
+        assert det < 0 and close(m[1], det, DIGITS3), err
+    elif m := re.search(r"a matrix of rank (\d) is not a rotation and has no unique nearest rotation", err):
+        assert np.linalg.matrix_rank(scaled) == int(m[1]) < 2
+    elif "a singular matrix (rank 2 to within rounding)" in err:
+        assert np.linalg.matrix_rank(scaled) == 2
+    elif m := re.search(rf"max \|RᵀR − I\| = {NUM} > {NUM} \(the tolerance, --tol\)", err):
+        assert float(m[1]) > float(m[2]) and orth > tol and close(m[1], orth, DIGITS3)
+    else:
+        assert "max |RᵀR − I| > 1.79e+308 (beyond float64's range)" in err and orth > exact("1.79e308")
+
+
+@pytest.mark.parametrize("args", STATEMENT_INPUTS, ids=lambda a: " ".join(a)[:60])
+def test_every_statement_about_the_input_is_true(monkeypatch, capsys, args):
+    form = next(f for f in cli._SINGLE_OPTS if f"--{f}" == args[0])
+    values = [float(x.replace("\u2212", "-")) for x in args[1:] if re.fullmatch(NUM, x)][: cli.FORMS[form][0]]
+    degrees = "--degrees" in args
+    tol = float(args[args.index("--tol") + 1]) if "--tol" in args else TOL
+    rc, out, err = main_in_process(monkeypatch, capsys, "convert", *args, "--json")
+    if rc == 2:
+        check_error(form, values, err, tol)
+        return
+    assert rc == 0 and err == ""
+    r = json.loads(out)
+    check_validity_note(form, values, r, tol)
+    check_axis_angle_note(r, degrees)
+    check_gimbal_note(r, degrees)
+    # the text report at 3 digits: an inequality printed is true as printed
+    rc, out, err = main_in_process(monkeypatch, capsys, "convert", *args, "--digits", "3")
+    assert rc == 0
+    line = out.splitlines()[1]
+    assert line.startswith(f"valid rotation: {'yes' if r['valid_rotation'] else 'no'} (")
+    for a, op, b in re.findall(rf"{NUM} (>|≤|<=) {NUM}", line):
+        assert (float(a) > float(b)) if op == ">" else (float(a) <= float(b)), line

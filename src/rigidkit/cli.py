@@ -244,7 +244,7 @@ def _interpret(form, seq, data, *, degrees, strict, tol):
         m, e = _scaled_norm(q)
         info["norm_m"], info["norm_e"] = m, e
         # | |q| − 1 |: exact to rounding wherever |q| is a normal float64; inf
-        # where |q| is beyond float64's range (it is then > 1.8e308), and 1 where
+        # where |q| is beyond float64's range (it is then > 1.79e308), and 1 where
         # |q| underflows (it is then < 2.3e-308).
         with np.errstate(over="ignore", under="ignore"):
             dev = np.abs(np.ldexp(m, e) - 1.0)
@@ -292,7 +292,7 @@ def _interpret(form, seq, data, *, degrees, strict, tol):
 def _orthonormality(M):
     """(max |MᵀM − I|, det M) of each matrix, by the library's own check (the
     gufunc behind is_rotation).  Under errstate: for entries beyond about
-    1e154 the error overflows to inf (it is then > 1.8e308: a diagonal entry
+    1e154 the error overflows to inf (it is then > 1.79e308: a diagonal entry
     of MᵀM is a sum of squares, and an off-diagonal product can overflow only
     where a square does) and det may be NaN."""
     with np.errstate(all="ignore"):
@@ -347,7 +347,7 @@ def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
                     f"not a rotation matrix: max |RᵀR − I| = {_fmt_cmp(float(orth[i]), '>', tol)} "
                     "(the tolerance, --tol)"
                     if math.isfinite(orth[i])
-                    else "not a rotation matrix: max |RᵀR − I| > 1.8e+308 (beyond float64's range)"
+                    else "not a rotation matrix: max |RᵀR − I| > 1.79e+308 (beyond float64's range)"
                 )
         proj = np.array([i for i in idx if int(i) not in bad], dtype=np.int64)
         if proj.size:
@@ -528,7 +528,7 @@ def _validity(form, rot):
         if not fixed:
             return True, f"max |RᵀR − I| = {orth:.3g}, det = {_fmt_pow2(det_m, det_e, lambda x: f'{x:.17g}')}", measures
         if not math.isfinite(orth):
-            orth_text = "max |RᵀR − I| > 1.8e+308 (beyond float64's range)"
+            orth_text = "max |RᵀR − I| > 1.79e+308 (beyond float64's range)"
         else:
             orth_text = f"max |RᵀR − I| = {_fmt_cmp(orth, '<=' if valid else '>', tol)}".replace("<=", "≤")
             orth_text += " (--tol)" if valid else ""
