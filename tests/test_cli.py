@@ -429,7 +429,9 @@ def test_help_shows_examples_units_conventions_and_the_output_format():
     assert rc == 0
     assert "UPPERCASE = intrinsic" in out and "lowercase = extrinsic" in out
     assert "Output files (--to): one line per input row" in out and "--on-error nan" in out
-    assert f"at most\n{cli.MAX_LINE} characters" in out or f"at most {cli.MAX_LINE} characters" in out
+    readme = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text()
+    for text in (out, readme):  # the limit of a line, as documented
+        assert re.search(rf"at most\s+{cli.MAX_LINE}\s+characters", text)
 
 
 # issue 10, item 22: the input as files and stdin come.
@@ -724,3 +726,31 @@ def test_every_statement_about_the_input_is_true(monkeypatch, capsys, args):
     assert line.startswith(f"valid rotation: {'yes' if r['valid_rotation'] else 'no'} (")
     for a, op, b in re.findall(rf"{NUM} (>|≤|<=) {NUM}", line):
         assert (float(a) > float(b)) if op == ">" else (float(a) <= float(b)), line
+
+
+def test_batch_notes_are_true():
+    M = np.stack([np.diag([1, 1, 1.00000003]), rk.rotx(0.2), 1e200 * np.eye(3), [[1, 0.01, 0], [0, 1, 0], [0, 0, 1]]])
+    text = "".join(" ".join(map(repr, m.ravel().tolist())) + "\n" for m in M)
+    rc, out, err = run("convert", "--from", "matrix", "--to", "matrix", stdin=text)
+    assert rc == 0
+    R = np.array([[float(x) for x in line.split()] for line in out.splitlines()]).reshape(-1, 3, 3)
+    m = re.fullmatch(
+        rf"rigidkit: note: (\d) rows not a rotation matrix \(max \|RᵀR − I\| > {NUM}, some > 1\.79e\+308 \(beyond "
+        rf"float64's range\)\) \(first at <stdin>:1\): replaced by the nearest rotation, at Frobenius distance up to "
+        rf"{NUM}; --strict rejects those beyond the tolerance {NUM} \(--tol\)\n", err)
+    assert m, err
+    fixed = [k for k in range(4) if not rk.is_rotation(M[k])]
+    assert int(m[1]) == len(fixed) == 3 and float(m[2]) == float(m[4]) == float(f"{TOL:.3g}")
+    assert all(exact_measures(M[k])[0] > TOL for k in fixed) and exact_measures(M[2])[0] > exact("1.79e308")
+    dist2 = [sum((Fraction(float(a)) - Fraction(float(b))) ** 2 for a, b in zip(M[k].ravel(), R[k].ravel())) for k in fixed]
+    assert exact(m[3]) ** 2 >= max(dist2)  # "up to": a bound, rounded up
+    assert np.array_equal(R[1], M[1])  # a rotation is written as given
+
+    q = "2 0 0 0\n1e308 1e308 1e308 1e308\n1 0 0 0\n1e-320 0 0 0\n"
+    rc, out, err = run("convert", "--from", "quat-wxyz", "--to", "quat-wxyz", stdin=q)
+    m = re.fullmatch(rf"rigidkit: note: 3 rows not a unit quaternion \(\| \|q\| − 1 \| > {NUM}\) \(first at <stdin>:1\): "
+                     rf"normalised, \| \|q\| − 1 \| up to {NUM}; --strict rejects those beyond the tolerance {NUM} "
+                     r"\(--tol\)\n", err)
+    assert rc == 0 and m, err
+    assert exact(m[2]) >= 2 * Fraction(1e308) - 1  # | |q| − 1 | of the second row, the largest
+    assert out.splitlines()[1] == "0.5 0.5 0.5 0.5" and out.splitlines()[3] == "1.0 0.0 0.0 0.0"

@@ -854,11 +854,13 @@ def _batch_notes(rot, good, lines, form_from, to_form, to_seq, status, source, s
         )
         if form_from == "matrix":
             orth = info["orthonormality_error"][fixed]
-            worst_orth = _fmt_up(float(orth.max())) if np.isfinite(orth).all() else "beyond float64's range"
+            worst_orth = (
+                f"up to {_fmt_up(float(orth.max()))}" if np.isfinite(orth).all() else "some > 1.79e+308 (beyond float64's range)"
+            )
             k = _largest_pow2(info["distance_m"][fixed], info["distance_e"][fixed])
             worst = _fmt_pow2(info["distance_m"][fixed][k], info["distance_e"][fixed][k], _fmt_up, up=True)
             notes.append(
-                f"{rows} not a rotation matrix (max |RᵀR − I| > {exact_tol:.3g}, up to {worst_orth}) "
+                f"{rows} not a rotation matrix (max |RᵀR − I| > {exact_tol:.3g}, {worst_orth}) "
                 f"(first at {source}:{first}): replaced by the nearest rotation, at Frobenius distance up to "
                 f"{worst}; {strict_words}"
             )
