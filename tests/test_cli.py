@@ -357,7 +357,8 @@ def test_reflections_are_refused_in_batch_mode(tmp_path):
     text = "1 0 0 0 1 0 0 0 1\n1 0 0 0 1 0 0 0 -1\n"
     rc, out, err = run("convert", "--from", "matrix", "--to", "quat-wxyz", stdin=text)
     assert (rc, out) == (2, "")
-    assert err == "rigidkit: error: <stdin>:2: not a rotation matrix: det = -1 (a reflection: rotations have det = +1)\n"
+    assert err == "rigidkit: error: <stdin>:2: not a rotation matrix: det = -1 (a reflection: rotations have " \
+                  "det = +1)\n"
     rc, out, err = run("convert", "--from", "matrix", "--to", "quat-wxyz", "--on-error", "skip", stdin=text)
     assert rc == 0 and out == "1.0 0.0 0.0 0.0\n"
     assert "<stdin>:2: not a rotation matrix: det = -1 (a reflection: rotations have det = +1) (skipped)" in err
@@ -742,13 +743,15 @@ def test_batch_notes_are_true():
     fixed = [k for k in range(4) if not rk.is_rotation(M[k])]
     assert int(m[1]) == len(fixed) == 3 and float(m[2]) == float(m[4]) == float(f"{TOL:.3g}")
     assert all(exact_measures(M[k])[0] > TOL for k in fixed) and exact_measures(M[2])[0] > exact("1.79e308")
-    dist2 = [sum((Fraction(float(a)) - Fraction(float(b))) ** 2 for a, b in zip(M[k].ravel(), R[k].ravel())) for k in fixed]
+    dist2 = [sum((Fraction(float(a)) - Fraction(float(b))) ** 2 for a, b in zip(M[k].ravel(), R[k].ravel()))
+             for k in fixed]
     assert exact(m[3]) ** 2 >= max(dist2)  # "up to": a bound, rounded up
     assert np.array_equal(R[1], M[1])  # a rotation is written as given
 
     q = "2 0 0 0\n1e308 1e308 1e308 1e308\n1 0 0 0\n1e-320 0 0 0\n"
     rc, out, err = run("convert", "--from", "quat-wxyz", "--to", "quat-wxyz", stdin=q)
-    m = re.fullmatch(rf"rigidkit: note: 3 rows not a unit quaternion \(\| \|q\| − 1 \| > {NUM}\) \(first at <stdin>:1\): "
+    m = re.fullmatch(rf"rigidkit: note: 3 rows not a unit quaternion \(\| \|q\| − 1 \| > {NUM}\) "
+                     r"\(first at <stdin>:1\): "
                      rf"normalised, \| \|q\| − 1 \| up to {NUM}; --strict rejects those beyond the tolerance {NUM} "
                      r"\(--tol\)\n", err)
     assert rc == 0 and m, err

@@ -5,10 +5,14 @@ every other one, with the whole solution set of each inverse problem and its
 status; with ``--from``/``--to`` it converts a file (or stdin) of rotations,
 one per line.  Run ``rigidkit convert --help`` for the options.
 
-There are no maths here: every conversion and every check is a call to the
-functional API (or a plain NumPy comparison to find which rows are bad).
-Errors in the input are one line on stderr, ``rigidkit: error: ...``, and
-exit status 2; a traceback means a bug in rigidkit.
+Every conversion and every check is a call to the functional API (or a
+plain NumPy comparison to find which rows are bad).  What the CLI adds is
+the report: each measure it prints about the input (|q|, max |RᵀR − I|,
+det, the distance to the nearest rotation) is the input's own, computed
+from the input scaled by a power of two, so that it is true for entries
+near 1e308 and 1e-308 too (:func:`_pow2_split`).  Errors in the input are
+one line on stderr, ``rigidkit: error: ...``, and exit status 2; a
+traceback means a bug in rigidkit.
 """
 
 from __future__ import annotations
@@ -102,6 +106,15 @@ def _parse_number(token):
     if not math.isfinite(x):
         return None, f"{token} is not a finite number"
     return x, None
+
+
+def _looks_numeric(token):
+    """Whether ``token`` is number text, finite or not (a header has none)."""
+    try:
+        float(token.translate(_MINUS))
+    except ValueError:
+        return False
+    return True
 
 
 def _number(token, where):
@@ -211,8 +224,9 @@ def _fmt_pow2(m, e, fmt=repr, *, up=False):
 
 
 def _fmt_cmp(a, op, b):
-    """``a op b`` as text, each number with the fewest significant digits
-    (at least 3) at which the printed numbers themselves satisfy ``op``."""
+    """``a op b`` (op ">" or "≤") as text, each number with the fewest
+    significant digits (at least 3) at which the printed numbers themselves
+    satisfy ``op``."""
     for digits in range(3, 18):
         ta, tb = f"{a:.{digits}g}", f"{b:.{digits}g}"
         if (float(ta) > float(tb)) if op == ">" else (float(ta) <= float(tb)):
@@ -322,9 +336,13 @@ def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
     info["valid"] = valid
     idx = np.flatnonzero(~((orth <= exact_tol) & (det_m > 0)))
     if idx.size:
-        # The nearest rotation is U diag(1, 1, ±1) Vᵀ from the SVD of the
-        # (scaled: the same rotation) matrix; it is a rotation of the input only
-        # where det > 0, and unique only where the rank is 3.
+        # From the SVD of the scaled matrix (the same rank, the same nearest
+        # rotation): rank 0 or 1 leaves a whole family of nearest rotations;
+        # at rank 2, or where the sign of det from the SVD and from the entries
+        # disagree, the matrix is as near a reflection as a rotation to within
+        # rounding; det < 0 is a reflection, refused as the library refuses it
+        # (its nearest rotation need not be unique: I, Rx(π) and Ry(π) are all
+        # at distance 2 from diag(1, 1, −1)).
         U, S, Vt = np.linalg.svd(Ms[idx])
         rank = np.sum(S > S[:, :1] * 3 * np.finfo(np.float64).eps, axis=-1)
         svd_sign = np.sign(np.linalg.det(U) * np.linalg.det(Vt))
@@ -334,8 +352,8 @@ def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
                 bad[i] = f"a matrix of rank {rank[k]} is not a rotation and has no unique nearest rotation"
             elif rank[k] < 3 or svd_sign[k] != np.sign(det_m[i]):
                 bad[i] = (
-                    "a singular matrix (rank 2 to within rounding) is not a rotation: whether it is nearer "
-                    "a rotation or a reflection cannot be told"
+                    "a singular matrix (rank 2 to within rounding) is not a rotation: it is as near a reflection "
+                    "as a rotation"
                 )
             elif det_m[i] < 0:
                 bad[i] = (
@@ -530,8 +548,7 @@ def _validity(form, rot):
         if not math.isfinite(orth):
             orth_text = "max |RᵀR − I| > 1.79e+308 (beyond float64's range)"
         else:
-            orth_text = f"max |RᵀR − I| = {_fmt_cmp(orth, '<=' if valid else '>', tol)}".replace("<=", "≤")
-            orth_text += " (--tol)" if valid else ""
+            orth_text = f"max |RᵀR − I| = {_fmt_cmp(orth, '≤' if valid else '>', tol)}" + (" (--tol)" if valid else "")
         note = (
             f"{orth_text}, det = {_fmt_pow2(det_m, det_e, lambda x: f'{x:.6g}')}: "
             f"using the nearest rotation, at Frobenius distance {_fmt_pow2(dist_m, dist_e)}"
@@ -543,7 +560,8 @@ def _validity(form, rot):
         if not fixed:
             return True, f"a unit quaternion, |q| = {norm}", measures
         if valid:
-            return True, f"a unit quaternion to within the tolerance {tol:.3g} (--tol), |q| = {norm}: normalised", measures
+            note = f"a unit quaternion to within the tolerance {tol:.3g} (--tol), |q| = {norm}: normalised"
+            return True, note, measures
         return False, f"not a unit quaternion, |q| = {norm}: normalised", measures
     if form == "axis-angle" and _pow2_value(info["axis_norm_m"], info["axis_norm_e"]) not in (0.0, 1.0):
         length = _fmt_pow2(info["axis_norm_m"], info["axis_norm_e"])
@@ -754,7 +772,7 @@ def _read_rows(stream, need, progress, total_bytes, *, header, source):
             csv = "," in text
         fields = [f.strip() for f in text.split(",")] if "," in text else text.split()
         parsed = [_parse_number(f) for f in fields]
-        if row == 0 and all(x is None for x, _ in parsed):
+        if row == 0 and all(f and not _looks_numeric(f) for f in fields):
             raise CLIError(f"{source}:{lineno}: {text[:60]!r} is not numbers: a header line? use --header to skip it")
         if len(fields) != need:
             bad[row] = f"expected {need} numbers, got {len(fields)}"
@@ -855,7 +873,9 @@ def _batch_notes(rot, good, lines, form_from, to_form, to_seq, status, source, s
         if form_from == "matrix":
             orth = info["orthonormality_error"][fixed]
             worst_orth = (
-                f"up to {_fmt_up(float(orth.max()))}" if np.isfinite(orth).all() else "some > 1.79e+308 (beyond float64's range)"
+                f"up to {_fmt_up(float(orth.max()))}"
+                if np.isfinite(orth).all()
+                else "some > 1.79e+308 (beyond float64's range)"
             )
             k = _largest_pow2(info["distance_m"][fixed], info["distance_e"][fixed])
             worst = _fmt_pow2(info["distance_m"][fixed][k], info["distance_e"][fixed][k], _fmt_up, up=True)
