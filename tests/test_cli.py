@@ -320,7 +320,8 @@ def test_extreme_inputs_never_crash(monkeypatch, capsys, form):
     rows.append(list(cli._IDENTITY[name] if name != "euler" else (0.0, 0.0, 0.0)))  # one good row at least
     text = "".join(" ".join(map(str, r)) + "\n" for r in rows)
     for to in ("matrix", "quat-xyzw", "axis-angle", "rotvec", "euler:YXY"):
-        for mode in (["--on-error", "skip"], ["--on-error", "nan"], ["--strict", "--on-error", "nan"], []):
+        for mode in (["--on-error", "skip"], ["--on-error", "nan"], ["--strict", "--on-error", "nan"], [],
+                     ["--degrees", "--digits", "3", "--on-error", "nan"]):
             rc, out, err = main_in_process(monkeypatch, capsys, "convert", "--from", form, "--to", to, *mode,
                                            stdin=text)
             assert rc in (0, 2), (form, to, mode, err)
