@@ -381,7 +381,7 @@ def test_on_error_nan_keeps_output_row_n_on_input_row_n(tmp_path):
     assert [[float(x) for x in lines[k].split(",")] for k in (0, 2, 4)] == good.tolist()
     assert f"rigidkit: warning: {path}:3: the zero quaternion is not a rotation (written as a row of nan)" in err
     assert f"rigidkit: warning: {path}:6: expected 4 numbers, got 2 (written as a row of nan)" in err
-    assert err.splitlines()[-1] == "rigidkit: wrote as nan 2 of 5 rows"
+    assert err.splitlines()[-1] == "rigidkit: wrote 2 of 5 rows as nan"
 
 
 def test_all_bad_rows_under_skip_or_nan_exit_non_zero():

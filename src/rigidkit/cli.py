@@ -1007,8 +1007,8 @@ def _convert_batch(args):
             raise CLIError(f"cannot write {args.output}: {err.strerror or err}") from None
     _batch_notes(rot, good, lines, form_from, form_to, seq_to, status, source, args.strict)
     if bad:
-        done = "skipped" if args.on_error == "skip" else "wrote as nan"
-        sys.stderr.write(f"{PROG}: {done} {len(bad)} of {len(lines)} rows\n")
+        counts = f"{len(bad)} of {len(lines)} rows"
+        sys.stderr.write(f"{PROG}: " + (f"skipped {counts}" if args.on_error == "skip" else f"wrote {counts} as nan") + "\n")
 
 
 # ---------------------------------------------------------------------------
