@@ -1008,7 +1008,8 @@ def _convert_batch(args):
     _batch_notes(rot, good, lines, form_from, form_to, seq_to, status, source, args.strict)
     if bad:
         counts = f"{len(bad)} of {len(lines)} rows"
-        sys.stderr.write(f"{PROG}: " + (f"skipped {counts}" if args.on_error == "skip" else f"wrote {counts} as nan") + "\n")
+        done = f"skipped {counts}" if args.on_error == "skip" else f"wrote {counts} as nan"
+        sys.stderr.write(f"{PROG}: {done}\n")
 
 
 # ---------------------------------------------------------------------------
