@@ -87,16 +87,26 @@ class _Parser(argparse.ArgumentParser):
 
 
 # U+2212 MINUS SIGN, as word processors, PDFs and some locales write a minus: read as '-'.
-_MINUS = str.maketrans({"\u2212": "-"})
+_MINUS = "\u2212"
 # Other dashes that look like a minus but are not one: refused with a hint.
 _DASHES = "\u2010\u2011\u2012\u2013\u2014\u2015\ufe63\uff0d"
+
+
+def _float(token):
+    """float(token), with U+2212 read as '-' (ValueError as float's)."""
+    try:
+        return float(token)
+    except ValueError:
+        if _MINUS not in token:
+            raise
+        return float(token.replace(_MINUS, "-"))
 
 
 def _parse_number(token):
     """(float, None) for a finite number, else (None, the reason in words).
     ``token`` is one field: ASCII or typographic (U+2212) minus."""
     try:
-        x = float(token.translate(_MINUS))
+        x = _float(token)
     except ValueError:
         if not token:
             return None, "an empty field"
@@ -111,7 +121,7 @@ def _parse_number(token):
 def _looks_numeric(token):
     """Whether ``token`` is number text, finite or not (a header has none)."""
     try:
-        float(token.translate(_MINUS))
+        _float(token)
     except ValueError:
         return False
     return True
@@ -346,28 +356,33 @@ def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
         U, S, Vt = np.linalg.svd(Ms[idx])
         rank = np.sum(S > S[:, :1] * 3 * np.finfo(np.float64).eps, axis=-1)
         svd_sign = np.sign(np.linalg.det(U) * np.linalg.det(Vt))
-        for k, i in enumerate(idx):
-            i = int(i)
-            if rank[k] < 2:
+        det_i = det_m[idx]
+        few = rank < 2
+        singular = ~few & ((rank < 3) | (svd_sign != np.sign(det_i)))
+        reflection = ~few & ~singular & (det_i < 0)
+        refused = few | singular | reflection | (strict & ~valid[idx])
+        for k in np.flatnonzero(refused):  # only the rows refused: a loop in Python, with a message each
+            i = int(idx[k])
+            if few[k]:
                 bad[i] = f"a matrix of rank {rank[k]} is not a rotation and has no unique nearest rotation"
-            elif rank[k] < 3 or svd_sign[k] != np.sign(det_m[i]):
+            elif singular[k]:
                 bad[i] = (
                     "a singular matrix (rank 2 to within rounding) is not a rotation: it is as near a reflection "
                     "as a rotation"
                 )
-            elif det_m[i] < 0:
+            elif reflection[k]:
                 bad[i] = (
                     f"not a rotation matrix: det = {_fmt_pow2(det_m[i], 3 * e[i], lambda x: f'{x:.6g}')} "
                     "(a reflection: rotations have det = +1)"
                 )
-            elif strict and not valid[i]:
+            else:
                 bad[i] = (
                     f"not a rotation matrix: max |RᵀR − I| = {_fmt_cmp(float(orth[i]), '>', tol)} "
                     "(the tolerance, --tol)"
                     if math.isfinite(orth[i])
                     else "not a rotation matrix: max |RᵀR − I| > 1.79e+308 (beyond float64's range)"
                 )
-        proj = np.array([i for i in idx if int(i) not in bad], dtype=np.int64)
+        proj = idx[~refused]
         if proj.size:
             P = project_to_rotation(Ms[proj])
             # ‖M − R‖_F: M − R does not overflow (|R_ij| ≤ 1); its norm may be beyond float64's range.
@@ -771,13 +786,20 @@ def _read_rows(stream, need, progress, total_bytes, *, header, source):
         if csv is None:
             csv = "," in text
         fields = [f.strip() for f in text.split(",")] if "," in text else text.split()
-        parsed = [_parse_number(f) for f in fields]
         if row == 0 and all(f and not _looks_numeric(f) for f in fields):
             raise CLIError(f"{source}:{lineno}: {text[:60]!r} is not numbers: a header line? use --header to skip it")
         if len(fields) != need:
             bad[row] = f"expected {need} numbers, got {len(fields)}"
             continue
-        for k, (x, reason) in enumerate(parsed):
+        try:  # the common case first: plain finite numbers
+            xs = [float(f) for f in fields]
+            if all(map(math.isfinite, xs)):
+                values[:] = xs
+                continue
+        except ValueError:
+            pass
+        for k, f in enumerate(fields):
+            x, reason = _parse_number(f)
             if reason:
                 bad[row] = reason
                 break
