@@ -718,6 +718,7 @@ def test_every_statement_about_the_input_is_true(monkeypatch, capsys, args):
         return
     assert rc == 0 and err == ""
     r = json.loads(out)
+    assert r["input"]["values"] == values  # the input as given, whatever was done to it
     check_validity_note(form, values, r, tol)
     check_axis_angle_note(r, degrees)
     check_gimbal_note(r, degrees)

@@ -263,8 +263,7 @@ def _interpret(form, seq, data, *, degrees, strict, tol):
         return _interpret_matrices(data.reshape(n, 3, 3), bad, fixed, info, strict=strict, exact_tol=exact_tol)
 
     if form in ("quat-wxyz", "quat-xyzw"):
-        q = data if form == "quat-wxyz" else data[:, [3, 0, 1, 2]]
-        q = np.ascontiguousarray(q)
+        q = np.array(data if form == "quat-wxyz" else data[:, [3, 0, 1, 2]])  # a copy: rows are replaced below
         m, e = _scaled_norm(q)
         info["norm_m"], info["norm_e"] = m, e
         # | |q| − 1 |: exact to rounding wherever |q| is a normal float64; inf
