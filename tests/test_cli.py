@@ -760,7 +760,8 @@ def test_batch_notes_are_true():
     assert exact(m[2]) >= 2 * Fraction(1e308) - 1  # | |q| − 1 | of the second row, the largest
     assert out.splitlines()[1] == "0.5 0.5 0.5 0.5" and out.splitlines()[3] == "1.0 0.0 0.0 0.0"
     # at gimbal lock, "the row written has the third angle 0", for the rows at lock only
-    rc, out, err = run("convert", "--from", "euler:ZYX", "--to", "euler:ZYX", "--degrees", stdin="30 90 10\n1 2 3\n5 -90 3\n")
+    rc, out, err = run("convert", "--from", "euler:ZYX", "--to", "euler:ZYX", "--degrees",
+                       stdin="30 90 10\n1 2 3\n5 -90 3\n")
     rows = [[float(x) for x in line.split()] for line in out.splitlines()]
     assert rc == 0 and "2 rows at gimbal lock in ZYX (first at <stdin>:1)" in err
     assert "the row written has the third angle 0" in err and rows[0][2] == rows[2][2] == 0 and rows[1][2] != 0
