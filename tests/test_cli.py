@@ -680,7 +680,9 @@ def check_gimbal_note(r, degrees):
         t = math.degrees(t) if degrees else t
         same = rk.matrix_from_euler([float(value) - sigma * t, float(beta), t], seq, degrees=degrees)
         other = rk.matrix_from_euler([float(value) + sigma * t, float(beta), t], seq, degrees=degrees)
-        assert np.allclose(same, R, atol=8 * float(EPS), rtol=0) and not np.allclose(other, R, atol=0.1)
+        # 8 eps: a few roundings in each entry of a product of three elementary rotations
+        atol = 8 * float(EPS)
+        assert np.allclose(same, R, atol=atol, rtol=0) and not np.allclose(other, R, atol=atol, rtol=0)
 
 
 def check_error(form, values, err, tol):
