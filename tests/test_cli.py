@@ -606,7 +606,8 @@ def check_validity_note(form, values, r, tol):
         assert r["valid_rotation"] is valid
         R = np.array(r["matrix"])
         scaled = np.ldexp(M, -np.frexp(np.abs(M).max())[1])  # exact: the same nearest rotation
-        # R is the nearest rotation (that of the scaled matrix: the same)
+        # R is the nearest rotation (that of the scaled matrix: the same), to within the rounding of two SVDs
+        # of well-conditioned matrices (8 eps)
         assert np.allclose(R, rk.project_to_rotation(scaled), atol=8 * float(EPS), rtol=0)
         if "using the nearest rotation" in note:
             f = re.search(rf"at Frobenius distance {NUM}", note)[1]
@@ -644,6 +645,7 @@ def check_axis_angle_note(r, degrees):
     if aa["status"] == "HALF_TURN":
         assert note.startswith("half turn (θ = π): (π, r) and (π, −r) are the same rotation")
         assert s0["angle"] == s1["angle"] == half and s0["axis"] == [-a for a in s1["axis"]]
+        # a turn by π about the first axis is R, to within a few roundings per entry (8 eps)
         assert np.allclose(rk.matrix_from_axis_angle(math.pi, s0["axis"]), R, atol=8 * float(EPS), rtol=0)
         if "first non-zero component positive" in note:
             first = next(a for a in s0["axis"] if a != 0)
