@@ -177,7 +177,9 @@ class _Rotations:
     (its ``value`` row is then a placeholder, the identity); ``fixed`` marks
     rows that were not exact rotations and were replaced by their nearest
     rotation (matrices) or normalised (quaternions), with the measures of
-    how far they were in ``info``.
+    how far they were in ``info`` (``tol``; ``valid``, the rows within it;
+    and per form the measures, as ``(m, e)`` pairs where float64 may not
+    hold them, see :func:`_pow2_split`).
     """
 
     def __init__(self, kind, value, bad, fixed, info):
@@ -1101,7 +1103,12 @@ def _build_parser():
     one.add_argument("--rotvec", nargs="+", metavar="N", help="X Y Z")
     one.add_argument("--euler", nargs="+", metavar="ARG", help="SEQ A B C, e.g. ZYX 30 20 10 (any of the 24 sequences)")
     one.add_argument("--to-euler", default="ZYX", metavar="SEQ", help="Euler sequence of the output (default ZYX)")
-    one.add_argument("--json", action="store_true", help="print one JSON object (numbers at full precision)")
+    one.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object (numbers at full precision; a measure of the input beyond float64's range, "
+        "such as the det of a matrix of 1e200s, is null, and its note gives it in decimal)",
+    )
     one.add_argument("--plot", metavar="PNG", help="save a picture of the frame against the reference frame")
     many = c.add_argument_group("many rotations, one per line (CSV or whitespace; '#' starts a comment line)")
     many.add_argument("--from", dest="from_", metavar="FORM", help=f"input form: {', '.join(_form_names())}")
