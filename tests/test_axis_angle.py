@@ -189,8 +189,9 @@ def test_statuses_in_a_batch():
 
 
 def test_half_turn_threshold_scales_with_dtype():
-    # 4 float32 eps from π is a half turn in float32, not in float64.
-    theta = math.pi - 4 * EPS[np.float32]
+    # A half turn is declared where cos(θ/2) ≤ eps of the dtype (θ ≥ π − 2 eps):
+    # one float32 eps from π is a half turn in float32, not in float64.
+    theta = math.pi - EPS[np.float32]
     R = rk.matrix_from_axis_angle(theta, [0.0, 0.6, 0.8])
     assert rk.axis_angle_solutions(R).status == Status.REGULAR
     assert rk.axis_angle_solutions(R.astype(np.float32)).status == Status.HALF_TURN

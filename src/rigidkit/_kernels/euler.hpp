@@ -166,10 +166,10 @@ RK_INLINE T canonical_angle(T x) noexcept {
 
 /// x + π wrapped into (−π, π], accurate to the rounding of the result: π is
 /// taken in two parts (fl(π) + 1.22e-16), and x ∓ fl(π) is exact for
-/// |x| ≥ π/2 (Sterbenz).
-template <class T>
+/// |x| ≥ π/2 (Sterbenz).  In degrees x ∓ 180, exact for |x| ≥ 90.
+template <bool Degrees = false, class T>
 inline T add_half_turn(T x) noexcept {
-  constexpr T hi = T(3.141592653589793116), lo = T(1.2246467991473532e-16);
+  constexpr T hi = Degrees ? T(180) : T(3.141592653589793116), lo = Degrees ? T(0) : T(1.2246467991473532e-16);
   return x > T(0) ? (x - hi) - lo : (x + hi) + lo;
 }
 
@@ -352,19 +352,19 @@ RK_INLINE void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& 
     // α + π: α2 + σγ2 = α + σγ exactly (mod 2π) before γ2 is rounded.
     T alpha2, gamma2;
     if (near) {
-      alpha2 = static_cast<S>(canonical_angle<S, false>(add_half_turn(alpha_t)));  // one rounding to S
+      alpha2 = static_cast<S>(canonical_angle<S, Degrees>(add_half_turn<Degrees>(alpha_t)));  // one rounding to S
       const T sg = sigma * gamma, ch = alpha + sg, bb = ch - alpha;
       const T cl = (alpha - (ch - bb)) + (sg - bb);  // α + σγ = ch + cl exactly
-      gamma2 = sigma * wrapped_difference<false>(ch, alpha2, cl);
+      gamma2 = sigma * wrapped_difference<Degrees>(ch, alpha2, cl);
     } else {
       // Away from the lock each angle of the second branch is read off its
       // pair negated, a single rounding as in the first branch.
-      alpha2 = canonical_angle<S, false>(std::atan2(T(0) - p.ya, T(0) - p.xa));
-      gamma2 = p.gsign * std::atan2(T(0) - p.yg, T(0) - p.xg);
+      alpha2 = canonical_angle<S, Degrees>(atan2_in<Degrees>(T(0) - p.ya, T(0) - p.xa));
+      gamma2 = p.gsign * atan2_in<Degrees>(T(0) - p.yg, T(0) - p.xg);
     }
     ang[3 + (s.extrinsic ? 2 : 0)] = alpha2;
-    ang[3 + (s.extrinsic ? 0 : 2)] = canonical_angle<S, false>(gamma2);
-    ang[4] = s.proper ? T(0) - beta : canonical_angle<S, false>(std::atan2(p.sb, T(0) - p.cb));
+    ang[3 + (s.extrinsic ? 0 : 2)] = canonical_angle<S, Degrees>(gamma2);
+    ang[4] = s.proper ? T(0) - beta : canonical_angle<S, Degrees>(atan2_in<Degrees>(p.sb, T(0) - p.cb));
   } else {
     ang[3] = ang[4] = ang[5] = T(0);
   }
@@ -470,13 +470,14 @@ RK_INLINE bool euler_from_matrix(const T R[9], T code, T tol, T out[3]) noexcept
   return true;
 }
 
-/// Both branches (radians) and the status (REGULAR or GIMBAL_LOCK).
-template <class S, class T>
+/// Both branches (radians, or degrees with Degrees) and the status
+/// (REGULAR or GIMBAL_LOCK).
+template <class S, bool Degrees = false, class T>
 inline bool euler_solutions(const T R[9], T code, T tol, T ang[6], T& status) noexcept {
   EulerSeq s;
   if (!decode_euler_seq(code, s) || !is_rotation(R, tol)) return false;
   bool locked;
-  euler_of_matrix<S, false, true>(R, s, ang, locked);
+  euler_of_matrix<S, Degrees, true>(R, s, ang, locked);
   status = status_code<T>(locked ? Status::gimbal_lock : Status::regular);
   return true;
 }

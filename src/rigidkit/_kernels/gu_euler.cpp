@@ -87,15 +87,17 @@ struct EulerFromQuat {
   static bool run(const T* const* in, T* const* out) noexcept { return euler_from_quat<S, Degrees>(in[0], in[1][0], out[0]); }
 };
 
-template <class S>
-struct EulerSolutions {
+template <class S, bool Degrees>
+struct EulerSolutionsT {
   static constexpr int nin = 3, nout = 2;
   static constexpr Core core[5] = {{3, 3}, {}, {}, {2, 3}, {0, 0, true}};
   template <class T>
   static bool run(const T* const* in, T* const* out) noexcept {
-    return euler_solutions<S>(in[0], in[1][0], in[2][0], out[0], out[1][0]);
+    return euler_solutions<S, Degrees>(in[0], in[1][0], in[2][0], out[0], out[1][0]);
   }
 };
+template <class S> using EulerSolutions = EulerSolutionsT<S, false>;
+template <class S> using EulerSolutionsDeg = EulerSolutionsT<S, true>;
 
 template <class S> using EulerFromMatrixRad = EulerFromMatrixLanes<S>;
 template <class S> using EulerFromMatrixDeg = EulerFromMatrix<S, true>;
@@ -114,6 +116,7 @@ const GufuncDef rows[] = {
     def<EulerFromQuatRad>("euler_from_quat", "(4),()->(3)", "Canonical Euler angles (radians) of a quaternion."),
     def<EulerFromQuatDeg>("euler_from_quat_deg", "(4),()->(3)", "Canonical Euler angles in degrees of a quaternion."),
     def<EulerSolutions>("euler_solutions", "(3,3),(),()->(2,3),()", "Both Euler branches (radians) and the status."),
+    def<EulerSolutionsDeg>("euler_solutions_deg", "(3,3),(),()->(2,3),()", "Both Euler branches in degrees and the status."),
 };
 
 }  // namespace

@@ -96,13 +96,14 @@ struct TransformExp {
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return transform_exp(in[0], out[0]); }
 };
 
+template <class S>  // the storage type: the half-turn threshold of rotvec_from_matrix
 struct TransformLog {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4, 4}, {}, {6}};
   static constexpr bool lanes = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    return transform_log(in[0], in[1][0], out[0]);
+    return transform_log<S>(in[0], in[1][0], out[0]);
   }
 };
 

@@ -48,11 +48,12 @@ struct Unary4 {
   }
 };
 
+template <bool Degrees>
 struct QuatFromAxisAngle {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{}, {3}, {4}};
   template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return quat_from_axis_angle(in[0][0], in[1], out[0]); }
+  static bool run(const T* const* in, T* const* out) noexcept { return quat_from_axis_angle<Degrees>(in[0][0], in[1], out[0]); }
 };
 
 struct QuatSlerp {
@@ -71,7 +72,8 @@ const GufuncDef rows[] = {
     def<Unary4<quat_inv<float>, quat_inv<double>>>("quat_inv", "(4)->(4)", "Inverse q*/|q|^2."),
     def<Unary4<quat_normalize<float>, quat_normalize<double>>>("quat_normalize", "(4)->(4)", "q/|q|, sign kept."),
     def<Unary4<quat_canonical<float>, quat_canonical<double>>>("quat_canonical", "(4)->(4)", "q/|q| with the canonical sign."),
-    def<QuatFromAxisAngle>("quat_from_axis_angle", "(),(3)->(4)", "Canonical quaternion of the rotation by theta about axis."),
+    def<QuatFromAxisAngle<false>>("quat_from_axis_angle", "(),(3)->(4)", "Canonical quaternion of the rotation by theta about axis."),
+    def<QuatFromAxisAngle<true>>("quat_from_axis_angle_deg", "(),(3)->(4)", "The same with theta in degrees (w = 0 exactly at 180)."),
     def<QuatSlerp>("slerp", "(4),(4),()->(4)", "Spherical linear interpolation from p to q at t (shorter arc)."),
 };
 

@@ -165,14 +165,21 @@ RK_INLINE Mask<V> normalize3_accurate(const V a[3], V u[3], V& n, V& scale) noex
 /// sin and cos of x degrees, exact at multiples of 90 (as scipy.special's
 /// sindg/cosdg): reduce modulo 360 (fmod is exact), split off the nearest
 /// quadrant q·90 (the remainder y = r − 90q is exact by Sterbenz' lemma, since
-/// r and 90q are within a factor of two), and evaluate on |y| ≤ 45.
+/// r and 90q are within a factor of two), and evaluate on |y| ≤ 45.  At
+/// y = ±45 the radian argument fl(π/4) is below π/4 and its sine rounds to
+/// the double below fl(√½) while its cosine rounds to fl(√½): there the sine
+/// is taken as ±cos, so that sin 45° = cos 45° = fl(√½), both correctly
+/// rounded.  The half angles of multiples of 90° then give quaternions whose
+/// non-zero components are equal in magnitude, and matrix_from_quat turns
+/// those into exact matrices.
 template <class T>
 inline void sincos_deg(T x, T& s, T& c) noexcept {
   const T r = std::fmod(x, T(360));
   const T q = std::nearbyint(r / T(90));
   const T y = r - q * T(90);
   const T a = y * T(0.017453292519943295769236907684886127L);  // π/180
-  const T sa = std::sin(a), ca = std::cos(a);
+  const T ca = std::cos(a);
+  const T sa = std::fabs(y) == T(45) ? std::copysign(ca, y) : std::sin(a);
   switch (((static_cast<int>(q) % 4) + 4) % 4) {
     // 0 − x rather than −x: an exact zero comes out as +0, not −0.
     case 0: s = sa; c = ca; break;

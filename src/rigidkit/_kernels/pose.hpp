@@ -187,13 +187,13 @@ RK_INLINE Mask<V> transform_exp(const V xi_in[6], V T[16]) noexcept {
 /// (h / sin h) with the series of the middle factor; from h = 1 up the direct
 /// 1 − h cos h / sin h loses at most (1 + h|cot h|)/d ≤ 4.6 half-ulps (at
 /// h = 1, falling to 1 at π/2), and there |d| < 1 multiplies |r × (r × p)| ≤ |p|.
-template <class V>
+template <class S, class V>
 RK_INLINE Mask<V> transform_log(const V T[16], V tol, V xi[6]) noexcept {
   V R[9], p_in[3];
   transform_split(T, R, p_in);
   Mask<V> ok = mand(all_finite(T, 16), last_row_deviation(T) <= tol);
   V theta, r[3];
-  ok = mand(ok, axis_angle_from_matrix(R, tol, theta, r));  // is_rotation(R, tol) inside
+  ok = mand(ok, axis_angle_from_matrix<S>(R, tol, theta, r));  // is_rotation(R, tol) inside; the half-turn rule
   V p[3];
   for (int i = 0; i < 3; ++i) p[i] = select(ok, p_in[i], splat<V>(0.0));
   theta = select(ok, theta, splat<V>(0.0));

@@ -9,37 +9,43 @@
 
 #include <cmath>
 
+#include "coords.hpp"
 #include "matrix.hpp"
 #include "numerics.hpp"
 
 namespace rigidkit {
 
-/// R(η, ε) of the lecture for q/|q|, with the factor s = 2/|q|² folded in,
-/// which normalises without a square root: the off-diagonal entries
-/// 2(xy − wz)/|q|², ... as xy·s − wz·s, and the diagonal entries not as
-/// 1 − 2(y² + z²)/|q|² but as (w² + x² − y² − z²)/|q|², i.e.
-/// ((w² + x²) − (y² + z²))·(s/2) (s/2 exact): near θ = π (w ≈ 0) the
-/// first form rounds 2(y² + z²)/|q|², up to 2 in size, and the roundings of
-/// s and of the products with it count twice; here each sum is at most |q|²
-/// and the single product by s/2 rounds once.  Against long double on 20000
-/// quaternions per regime (unit, and scaled by 10^±3) the worst entry is
-/// 2.0 eps this way, 4.1 with 1 − (yy + zz) (benchmarks/measure_axis_angle.py).
+/// R(η, ε) of the lecture for q/|q|, in the homogeneous form that needs no
+/// square root: R_00 = ((w² + x²) − (y² + z²))/|q|², R_01 = (xy − wz)/h,
+/// ... with h = |q|²/2 (exact).  Each entry is its numerator (the products
+/// and one sum, rounded as written) divided once: near θ = π (w ≈ 0) the
+/// form 1 − 2(y² + z²)/|q|² would round a product of size up to 2 and then
+/// its difference from 1, and a product by a rounded reciprocal 2/|q|²
+/// would add its rounding to every entry.  Dividing also makes the
+/// quaternions of multiples of 90° exact however they were rounded: their
+/// non-zero components come in equal magnitudes (sincos_deg gives
+/// sin 45° = cos 45°), so each numerator is 0, ±h or ±|q|² exactly (sums of
+/// equal products are exact) and its quotient is 0 or ±1; with a reciprocal,
+/// fl(2/|q|²)·h need not be 1.  Against long double on 20000 quaternions per
+/// regime (unit, and scaled by 10^±3) the worst entry is 2.0 eps
+/// (benchmarks/measure_axis_angle.py), 4.1 with 1 − (yy + zz).  Nine
+/// divisions per element instead of one: for N = 1e6 this costs nothing
+/// visible against the loop's memory traffic (timings in the commit log).
 template <class V>
 RK_INLINE Mask<V> matrix_from_quat(const V q_in[4], V R[9]) noexcept {
   Mask<V> ok = all_finite(q_in, 4);
   V q[4], scale;
   const V n2 = scaled_norm2(q_in, 4, q, scale);
   ok = mand(ok, n2 > 0.0);
-  const V s = 2.0 / select(ok, n2, splat<V>(1.0));
-  const V h = 0.5 * s;
+  const V n = select(ok, n2, splat<V>(1.0));
+  const V h = 0.5 * n;
   const V w = q[0], x = q[1], y = q[2], z = q[3];
-  const V xs = x * s, ys = y * s, zs = z * s;
-  const V wx = w * xs, wy = w * ys, wz = w * zs;
-  const V xy = x * ys, xz = x * zs, yz = y * zs;
+  const V wx = w * x, wy = w * y, wz = w * z;
+  const V xy = x * y, xz = x * z, yz = y * z;
   const V ww = w * w, xx = x * x, yy = y * y, zz = z * z;
-  R[0] = ((ww + xx) - (yy + zz)) * h; R[1] = xy - wz; R[2] = xz + wy;
-  R[3] = xy + wz; R[4] = ((ww + yy) - (xx + zz)) * h; R[5] = yz - wx;
-  R[6] = xz - wy; R[7] = yz + wx; R[8] = ((ww + zz) - (xx + yy)) * h;
+  R[0] = ((ww + xx) - (yy + zz)) / n; R[1] = (xy - wz) / h; R[2] = (xz + wy) / h;
+  R[3] = (xy + wz) / h; R[4] = ((ww + yy) - (xx + zz)) / n; R[5] = (yz - wx) / h;
+  R[6] = (xz - wy) / h; R[7] = (yz + wx) / h; R[8] = ((ww + zz) - (xx + yy)) / n;
   return ok;
 }
 
@@ -160,8 +166,9 @@ RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v[3], V out[3]) noexcept {
 
 /// Q = {cos θ/2, sin θ/2 r} for the unit axis r = axis/|axis|, canonical
 /// (w ≥ 0: θ and θ − 2π give the same rotation).  A zero axis is allowed only
-/// with θ = 0 (the identity); with any other angle it is invalid.
-template <class T>
+/// with θ = 0 (the identity); with any other angle it is invalid.  In
+/// degrees (Degrees) sincos_deg of θ/2: w = 0 exactly at 180°, w = |ε| at 90°.
+template <bool Degrees = false, class T>
 inline bool quat_from_axis_angle(T theta, const T axis[3], T q[4]) noexcept {
   if (!std::isfinite(theta) || !all_finite(axis, 3)) return false;
   T r[3];
@@ -170,9 +177,8 @@ inline bool quat_from_axis_angle(T theta, const T axis[3], T q[4]) noexcept {
     q[0] = T(1); q[1] = q[2] = q[3] = T(0);
     return true;
   }
-  const T h = T(0.5) * theta;  // exact
-  const T s = std::sin(h);
-  q[0] = std::cos(h);
+  T s;
+  sincos_in<Degrees>(T(0.5) * theta, s, q[0]);  // θ/2 exact
   q[1] = s * r[0]; q[2] = s * r[1]; q[3] = s * r[2];
   canonicalize_quat(q);
   return true;
