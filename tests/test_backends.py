@@ -277,6 +277,27 @@ def _axis_angle_vec(rng, dtype):
     return a, ax, vectors(rng, dtype, len(a))
 
 
+def _axis_angle_deg(rng, dtype):
+    """Angles in degrees (random, and the multiples of 45 of _HARD_DEGREES)
+    with _axis_angle's axes (zero, tiny)."""
+    _, ax = _axis_angle(rng, dtype)
+    a = degrees(rng, dtype, n=len(ax))[: len(ax)]
+    a[1] = 0.0  # a zero axis with a zero angle: the identity in both
+    return a, ax
+
+
+def _axis_angle_deg_vec(rng, dtype):
+    a, ax = _axis_angle_deg(rng, dtype)
+    return a, ax, vectors(rng, dtype, len(a))
+
+
+def rotvecs_deg(rng, dtype, n=300):
+    """rotvecs scaled to degrees, and multiples of 90° along the coordinate axes."""
+    v = rotvecs(rng, dtype, n).astype(np.float64) * (180.0 / np.pi)
+    v[16:40] = np.repeat(np.eye(3), 8, axis=0) * (90.0 * (np.arange(24) % 8 - 4))[:, None]
+    return v.astype(dtype)
+
+
 def euler_angles(rng, dtype, n=300):
     """Random angles, the locks (±π/2 and 0, π) and, in float64, multiples of
     π/2 for every angle.  Not near (but off) a lock: there the first/third
@@ -374,6 +395,7 @@ PARITY = {
     "quat_normalize": (xpq.quat_normalize, lambda r, d: (quats(r, d),), 1),
     "quat_canonical": (xpq.quat_canonical, lambda r, d: (quats(r, d),), 1),
     "quat_from_axis_angle": (xpq.quat_from_axis_angle, _axis_angle, 1),
+    "quat_from_axis_angle_deg": (xpq.quat_from_axis_angle_deg, _axis_angle_deg, 1),
     "cylindrical_from_cartesian": (xpc.cylindrical_from_cartesian, lambda r, d: (points(r, d),), 1),
     "cylindrical_from_cartesian_deg": (xpc.cylindrical_from_cartesian_deg, lambda r, d: (points(r, d),), 1),
     "spherical_from_cartesian": (xpc.spherical_from_cartesian, lambda r, d: (points(r, d),), 1),
@@ -384,18 +406,33 @@ PARITY = {
     "cartesian_from_spherical_deg": (xpc.cartesian_from_spherical_deg, lambda r, d: (sphericals(r, d, True),), 1),
     "slerp": (xpq.slerp, lambda r, d: (*_quat_pair(r, d), r.uniform(-0.5, 1.5, len(quats(r, d))).astype(d)), 1),
     "matrix_from_axis_angle": (xpa.matrix_from_axis_angle, _axis_angle, 2),
+    "matrix_from_axis_angle_deg": (xpa.matrix_from_axis_angle_deg, _axis_angle_deg, 2),
     "axis_angle_apply": (xpa.axis_angle_apply, _axis_angle_vec, 1),
+    "axis_angle_apply_deg": (xpa.axis_angle_apply_deg, _axis_angle_deg_vec, 1),
     "axis_angle_from_matrix": (xpa.axis_angle_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), (0, 1)),
+    "axis_angle_from_matrix_deg": (
+        xpa.axis_angle_from_matrix_deg, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), (0, 1)
+    ),
     "axis_angle_solutions": (
         xpa.axis_angle_solutions,
         lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
         (1, 2, 0),
     ),
+    "axis_angle_solutions_deg": (
+        xpa.axis_angle_solutions_deg,
+        lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
+        (1, 2, 0),
+    ),
     "axis_angle_from_quat": (xpa.axis_angle_from_quat, lambda r, d: (quats(r, d),), (0, 1)),
+    "axis_angle_from_quat_deg": (xpa.axis_angle_from_quat_deg, lambda r, d: (quats(r, d),), (0, 1)),
     "matrix_from_rotvec": (xpa.matrix_from_rotvec, lambda r, d: (rotvecs(r, d),), 2),
+    "matrix_from_rotvec_deg": (xpa.matrix_from_rotvec_deg, lambda r, d: (rotvecs_deg(r, d),), 2),
     "rotvec_from_matrix": (xpa.rotvec_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 1),
+    "rotvec_from_matrix_deg": (xpa.rotvec_from_matrix_deg, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 1),
     "quat_from_rotvec": (xpa.quat_from_rotvec, lambda r, d: (rotvecs(r, d),), 1),
+    "quat_from_rotvec_deg": (xpa.quat_from_rotvec_deg, lambda r, d: (rotvecs_deg(r, d),), 1),
     "rotvec_from_quat": (xpa.rotvec_from_quat, lambda r, d: (quats(r, d),), 1),
+    "rotvec_from_quat_deg": (xpa.rotvec_from_quat_deg, lambda r, d: (quats(r, d),), 1),
     "matrix_from_euler": (xpe.matrix_from_euler, lambda r, d: (euler_angles(r, d), _xyz), 2),
     "matrix_from_euler_deg": (xpe.matrix_from_euler_deg, lambda r, d: (euler_degrees(r, d), _ZXZ), 2),
     "quat_from_euler": (xpe.quat_from_euler, lambda r, d: (euler_angles(r, d), _ZYX), 1),
@@ -410,6 +447,9 @@ PARITY = {
     "euler_from_quat_deg": (xpe.euler_from_quat_deg, lambda r, d: (quats(r, d), _ZXZ), 1),
     "euler_solutions": (
         xpe.euler_solutions, lambda r, d: (euler_rotations(r, d, _ZXZ), _ZXZ, rk.rotation_tolerance(d)), (2, 0)
+    ),
+    "euler_solutions_deg": (
+        xpe.euler_solutions_deg, lambda r, d: (euler_rotations(r, d, _yzy), _yzy, rk.rotation_tolerance(d)), (2, 0)
     ),
     "transform_from": (
         xpp.transform_from, lambda r, d: (near_rotations(r, d), vectors(r, d, len(near_rotations(r, d))), rk.rotation_tolerance(d)), 2
@@ -486,6 +526,7 @@ _PARITY_KINDS = {
     "matrix_from_quat": ("quat",), "quat_from_matrix": ("rot", None), "quat_mul": ("quat", "quat"),
     "quat_apply": ("quat", "vec"), "quat_conj": ("quat",), "quat_inv": ("quat",),
     "quat_normalize": ("quat",), "quat_canonical": ("quat",), "quat_from_axis_angle": ("angle", "vec"),
+    "quat_from_axis_angle_deg": ("deg", "vec"),
     "cylindrical_from_cartesian": ("vec",), "cylindrical_from_cartesian_deg": ("vec",),
     "spherical_from_cartesian": ("vec",), "spherical_from_cartesian_deg": ("vec",),
     "cartesian_from_cylindrical": ("cyl",), "cartesian_from_cylindrical_deg": ("cyl",),
@@ -495,6 +536,10 @@ _PARITY_KINDS = {
     "axis_angle_from_matrix": ("rot", None), "axis_angle_solutions": ("rot", None, None),
     "axis_angle_from_quat": ("quat",), "matrix_from_rotvec": ("vec",), "rotvec_from_matrix": ("rot", None),
     "quat_from_rotvec": ("vec",), "rotvec_from_quat": ("quat",),
+    "matrix_from_axis_angle_deg": ("deg", "vec"), "axis_angle_apply_deg": ("deg", "vec", "vec"),
+    "axis_angle_from_matrix_deg": ("rot", None), "axis_angle_solutions_deg": ("rot", None, None),
+    "axis_angle_from_quat_deg": ("quat",), "matrix_from_rotvec_deg": ("vec",), "rotvec_from_matrix_deg": ("rot", None),
+    "quat_from_rotvec_deg": ("vec",), "rotvec_from_quat_deg": ("quat",), "euler_solutions_deg": ("rot", None, None),
     "matrix_from_euler": ("vec", None), "matrix_from_euler_deg": ("vec", None),
     "quat_from_euler": ("vec", None), "quat_from_euler_deg": ("vec", None),
     "euler_from_matrix": ("rot", None, None), "euler_from_matrix_deg": ("rot", None, None),
@@ -640,6 +685,7 @@ PUBLIC_GUFUNC = [
     Public("quat_canonical", rk.quat_canonical, ("quat",), 1),
     Public("quat_apply", rk.quat_apply, ("quat", "vec"), 1),
     Public("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec"), 1),
+    Public("quat_from_axis_angle_deg", _deg(rk.quat_from_axis_angle), ("deg", "vec"), 1),
     Public("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",), 1),
     Public("cylindrical_from_cartesian_deg", _deg(rk.cylindrical_from_cartesian), ("vec",), 1),
     Public("spherical_from_cartesian", rk.spherical_from_cartesian, ("vec",), 1),
@@ -659,6 +705,15 @@ PUBLIC_GUFUNC = [
     Public("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",), 1),
     Public("quat_from_rotvec", rk.quat_from_rotvec, ("vec",), 1),
     Public("rotvec_from_quat", rk.rotvec_from_quat, ("quat",), 1),
+    Public("matrix_from_axis_angle_deg", _deg(rk.matrix_from_axis_angle), ("deg", "vec"), 2),
+    Public("axis_angle_apply_deg", _deg(rk.axis_angle_apply), ("deg", "vec", "vec"), 1),
+    Public("axis_angle_from_matrix_deg.angle", lambda R: rk.axis_angle_from_matrix(R, degrees=True).angle, ("rot",), 0),
+    Public("axis_angle_solutions_deg.angle", lambda R: rk.axis_angle_solutions(R, degrees=True).angle, ("rot",), 1),
+    Public("axis_angle_from_quat_deg.angle", lambda q: rk.axis_angle_from_quat(q, degrees=True).angle, ("quat",), 0),
+    Public("matrix_from_rotvec_deg", _deg(rk.matrix_from_rotvec), ("vec",), 2),
+    Public("rotvec_from_matrix_deg", _deg(rk.rotvec_from_matrix), ("rot",), 1),
+    Public("quat_from_rotvec_deg", _deg(rk.quat_from_rotvec), ("vec",), 1),
+    Public("rotvec_from_quat_deg", _deg(rk.rotvec_from_quat), ("quat",), 1),
     Public("matrix_from_euler", lambda a: rk.matrix_from_euler(a, "ZYX"), ("vec",), 2),
     Public("matrix_from_euler_deg", lambda a: rk.matrix_from_euler(a, "xzx", degrees=True), ("vec",), 2),
     Public("quat_from_euler", lambda a: rk.quat_from_euler(a, "yzx"), ("vec",), 1),
@@ -668,6 +723,7 @@ PUBLIC_GUFUNC = [
     Public("euler_from_quat", lambda q: rk.euler_from_quat(q, "zxy"), ("quat",), 1),
     Public("euler_from_quat_deg", lambda q: rk.euler_from_quat(q, "YXY", degrees=True), ("quat",), 1),
     Public("euler_solutions.angles", lambda R: rk.euler_solutions(R, "ZYX").angles, ("rot",), 2),
+    Public("euler_solutions_deg.angles", lambda R: rk.euler_solutions(R, "zxz", degrees=True).angles, ("rot",), 2),
 ]
 PUBLIC_GUFUNC += [
     Public("transform_from", rk.transform_from, ("rot", "vec"), 2),

@@ -89,6 +89,7 @@ CASES = [
     Case("quat_canonical", rk.quat_canonical, ("quat",)),
     Case("quat_apply", rk.quat_apply, ("quat", "vec")),
     Case("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec")),
+    Case("quat_from_axis_angle_deg", functools.partial(rk.quat_from_axis_angle, degrees=True), ("angle", "vec")),
     Case("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",)),
     Case("cylindrical_from_cartesian_deg", functools.partial(rk.cylindrical_from_cartesian, degrees=True), ("vec",)),
     Case("spherical_from_cartesian", rk.spherical_from_cartesian, ("vec",)),

@@ -161,6 +161,7 @@ CASES = [
     Case("quat_canonical", rk.quat_canonical, ("quat",), (4,), ("quat_canonical",)),
     Case("quat_apply", rk.quat_apply, ("quat", "vec"), (3,), ("quat_apply",)),
     Case("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "axis"), (4,), ("quat_from_axis_angle",)),
+    Case("quat_from_axis_angle_deg", functools.partial(rk.quat_from_axis_angle, degrees=True), ("deg", "axis"), (4,), ("quat_from_axis_angle_deg",)),
     Case("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",), (3,), ("cylindrical_from_cartesian",)),
     Case(
         "cylindrical_from_cartesian_deg",
@@ -200,15 +201,15 @@ CASES = [
 _core_ndims = {"axis_angle_from_matrix": (0, 1), "axis_angle_from_quat": (0, 1), "axis_angle_solutions": (1, 2, 0), "euler_solutions": (2, 0), "transform_parts": (2, 1)}
 
 
-def _joined(func):
+def _joined(func, **kw):
     """A function of several outputs as one array, for the tests of this
     file: the outputs flattened along one core axis and concatenated (status
     codes cast to the real dtype).  Keeps ``func``'s docstring (its
-    Signature line)."""
+    Signature line).  ``kw`` (e.g. degrees=True) is passed on."""
     ranks = _core_ndims[func.__name__]
 
     def joined(*args, **kwargs):
-        outs = [np.asarray(o) for o in func(*args, **kwargs)]
+        outs = [np.asarray(o) for o in func(*args, **kw, **kwargs)]
         batch = outs[0].shape[: outs[0].ndim - ranks[0]]
         flat = [
             np.reshape(o, (*batch, math.prod(o.shape[o.ndim - k :]) if k else 1)).astype(outs[0].dtype)
@@ -232,6 +233,15 @@ CASES += [
     Case("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",), (3,), ("rotvec_from_matrix",)),
     Case("quat_from_rotvec", rk.quat_from_rotvec, ("vec",), (4,), ("quat_from_rotvec",)),
     Case("rotvec_from_quat", rk.rotvec_from_quat, ("quat",), (3,), ("rotvec_from_quat",)),
+    Case("matrix_from_axis_angle_deg", functools.partial(rk.matrix_from_axis_angle, degrees=True), ("deg", "axis"), (3, 3), ("matrix_from_axis_angle_deg",)),
+    Case("axis_angle_apply_deg", functools.partial(rk.axis_angle_apply, degrees=True), ("deg", "axis", "vec"), (3,), ("axis_angle_apply_deg",)),
+    Case("axis_angle_from_matrix_deg", _joined(rk.axis_angle_from_matrix, degrees=True), ("rot",), (4,), ("axis_angle_from_matrix_deg",)),
+    Case("axis_angle_solutions_deg", _joined(rk.axis_angle_solutions, degrees=True), ("rot",), (9,), ("axis_angle_solutions_deg",)),
+    Case("axis_angle_from_quat_deg", _joined(rk.axis_angle_from_quat, degrees=True), ("quat",), (4,), ("axis_angle_from_quat_deg",)),
+    Case("matrix_from_rotvec_deg", functools.partial(rk.matrix_from_rotvec, degrees=True), ("vec",), (3, 3), ("matrix_from_rotvec_deg",)),
+    Case("rotvec_from_matrix_deg", functools.partial(rk.rotvec_from_matrix, degrees=True), ("rot",), (3,), ("rotvec_from_matrix_deg",)),
+    Case("quat_from_rotvec_deg", functools.partial(rk.quat_from_rotvec, degrees=True), ("vec",), (4,), ("quat_from_rotvec_deg",)),
+    Case("rotvec_from_quat_deg", functools.partial(rk.rotvec_from_quat, degrees=True), ("quat",), (3,), ("rotvec_from_quat_deg",)),
 ]
 
 def _seq(func, seq, **kw):
@@ -256,6 +266,7 @@ CASES += [
     Case("euler_from_quat", _seq(rk.euler_from_quat, "XYZ"), ("quat",), (3,), ("euler_from_quat",)),
     Case("euler_from_quat_deg", _seq(rk.euler_from_quat, "yzy", degrees=True), ("quat",), (3,), ("euler_from_quat_deg",)),
     Case("euler_solutions", _joined(_seq(rk.euler_solutions, "ZXZ")), ("rot",), (7,), ("euler_solutions",)),
+    Case("euler_solutions_deg", _joined(_seq(rk.euler_solutions, "xyx", degrees=True)), ("rot",), (7,), ("euler_solutions_deg",)),
 ]
 CASES += [
     Case("transform_from", rk.transform_from, ("rot", "vec"), (4, 4), ("transform_from",)),
@@ -269,7 +280,8 @@ CASES += [
 ]
 BINARY = [c for c in CASES if len(c.kinds) == 2]
 # The functions that require a rotation and take its tolerance as ``tol``.
-TAKES_TOL = {"quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix", "euler_from_matrix", "euler_from_matrix_deg", "euler_solutions", "transform_from", "transform_parts", "transform_log"}
+TAKES_TOL = {"quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix", "euler_from_matrix", "euler_from_matrix_deg", "euler_solutions", "transform_from", "transform_parts", "transform_log",
+             "axis_angle_from_matrix_deg", "axis_angle_solutions_deg", "rotvec_from_matrix_deg", "euler_solutions_deg"}
 FLOATS = [np.float32, np.float64]
 
 

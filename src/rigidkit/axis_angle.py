@@ -9,6 +9,16 @@ of any finite non-zero length are normalised; a zero axis is accepted only with
 ≤ π.  At the identity the axis is undefined and returned as the zero vector
 (so that ``matrix_from_axis_angle(0.0, [0, 0, 0])`` rebuilds it);
 :func:`axis_angle_solutions` reports it as ``Status.AXIS_UNDEFINED``.
+
+Half turns, one rule: where cos(θ/2) ≤ eps of the dtype (θ ≥ π − 2 eps, the
+status ``Status.HALF_TURN``) every canonical answer (:func:`axis_angle_from_matrix`,
+:func:`axis_angle_from_quat`, the rotation vectors, the first solution of
+:func:`axis_angle_solutions`, and :func:`transform_log`'s ω) is θ = π exactly
+with the axis whose first non-zero component is positive.
+
+Every function that takes or returns an angle has ``degrees=False``; with
+``degrees=True`` the angle (the norm of a rotation vector) is in degrees and
+the kernels reduce it exactly, so multiples of 90° give exact results.
 """
 
 from __future__ import annotations
@@ -74,7 +84,7 @@ def _bad_axis_angle(func, angle, axis, *more):
     )
 
 
-def matrix_from_axis_angle(angle, axis, /):
+def matrix_from_axis_angle(angle, axis, /, *, degrees=False):
     """The direct problem: R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ.
 
     Signature: (),(3)->(3,3)
@@ -86,9 +96,13 @@ def matrix_from_axis_angle(angle, axis, /):
     Parameters
     ----------
     angle : array_like, shape (...)
-        θ in radians.
+        θ in radians (degrees with ``degrees=True``).
     axis : array_like, shape (..., 3)
         Any finite non-zero length (normalised); zero only with θ = 0.
+    degrees : bool, optional
+        ``angle`` is in degrees (default radians), reduced exactly in the
+        kernel: multiples of 90° about a coordinate axis give exact zeros
+        and ones.
 
     Returns
     -------
@@ -99,14 +113,19 @@ def matrix_from_axis_angle(angle, axis, /):
     >>> import numpy as np, rigidkit as rk
     >>> bool(np.allclose(rk.matrix_from_axis_angle(0.3, [0, 0, 2.0]), rk.rotz(0.3)))
     True
+    >>> rk.matrix_from_axis_angle(90, [0, 0, 1.0], degrees=True)   # exact
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
     """
+    uf, xf = (_gu.matrix_from_axis_angle_deg, _xa.matrix_from_axis_angle_deg) if degrees else (_gu.matrix_from_axis_angle, _xa.matrix_from_axis_angle)
     try:
-        return _call(_gu.matrix_from_axis_angle, _xa.matrix_from_axis_angle, angle, axis)
+        return _call(uf, xf, angle, axis)
     except _Invalid:
         _bad_axis_angle("matrix_from_axis_angle", angle, axis)
 
 
-def axis_angle_apply(angle, axis, v, /):
+def axis_angle_apply(angle, axis, v, /, *, degrees=False):
     """Rotate vectors by θ about r with Rodrigues' formula,
     v' = v cos θ + (r × v) sin θ + (1 − cos θ)(rᵀv) r, without forming R.
 
@@ -118,6 +137,10 @@ def axis_angle_apply(angle, axis, v, /):
     axis : array_like, shape (..., 3)
     v : array_like, shape (..., 3)
         Batch shapes broadcast.
+    degrees : bool, optional
+        ``angle`` is in degrees (default radians), reduced exactly in the
+        kernel: multiples of 90° about a coordinate axis give exact zeros
+        and ones.
 
     Returns
     -------
@@ -130,14 +153,15 @@ def axis_angle_apply(angle, axis, v, /):
     >>> np.round(rk.axis_angle_apply(np.pi / 2, [0, 0, 1.0], [1.0, 0, 0]), 12) + 0.0
     array([0., 1., 0.])
     """
+    uf, xf = (_gu.axis_angle_apply_deg, _xa.axis_angle_apply_deg) if degrees else (_gu.axis_angle_apply, _xa.axis_angle_apply)
     try:
-        return _call(_gu.axis_angle_apply, _xa.axis_angle_apply, angle, axis, v)
+        return _call(uf, xf, angle, axis, v)
     except _Invalid:
         f = "axis_angle_apply"
         _bad_axis_angle(f, angle, axis, _errors.check_finite(f, "v", v, 1))
 
 
-def axis_angle_from_matrix(R_AB, /, *, tol=None):
+def axis_angle_from_matrix(R_AB, /, *, degrees=False, tol=None):
     """The inverse problem, canonical answer: (θ, r) with θ ∈ [0, π].
 
     Signature: (3,3),()->(),(3)
@@ -154,6 +178,9 @@ def axis_angle_from_matrix(R_AB, /, *, tol=None):
     ----------
     R_AB : array_like, shape (..., 3, 3)
         A rotation (:func:`is_rotation` with ``tol``).
+    degrees : bool, optional
+        Return the angle in degrees, in [0, 180] (exact for multiples of 90°
+        about a coordinate axis).
     tol : float, optional
         Default :func:`rotation_tolerance`.
 
@@ -161,8 +188,9 @@ def axis_angle_from_matrix(R_AB, /, *, tol=None):
     -------
     AxisAngle
         ``angle`` (...) in [0, π] and ``axis`` (..., 3), unit (zero at the
-        identity).  At θ = π the axis is the canonical one of ±r: its first
-        non-zero component is positive.
+        identity).  At a half turn (``Status.HALF_TURN``: cos(θ/2) ≤ eps of
+        the dtype) the angle is π exactly and the axis the canonical one of
+        ±r: its first non-zero component is positive.
 
     Examples
     --------
@@ -172,14 +200,15 @@ def axis_angle_from_matrix(R_AB, /, *, tol=None):
     (0.5, array([ 0.,  0., -1.]))
     """
     tol = _tol(R_AB, tol)
+    uf, xf = (_gu.axis_angle_from_matrix_deg, _xa.axis_angle_from_matrix_deg) if degrees else (_gu.axis_angle_from_matrix, _xa.axis_angle_from_matrix)
     try:
-        return AxisAngle(*_call(_gu.axis_angle_from_matrix, _xa.axis_angle_from_matrix, R_AB, tol))
+        return AxisAngle(*_call(uf, xf, R_AB, tol))
     except _Invalid:
         f = "axis_angle_from_matrix"
         _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
 
 
-def axis_angle_solutions(R_AB, /, *, tol=None):
+def axis_angle_solutions(R_AB, /, *, degrees=False, tol=None):
     """The whole solution set of the inverse problem, with a status per element.
 
     Signature: (3,3),(),()->(2),(2,3),()
@@ -189,9 +218,11 @@ def axis_angle_solutions(R_AB, /, *, tol=None):
     - regular case (``Status.REGULAR``): (θ, r) and (−θ, −r), θ ∈ (0, π);
     - θ = π (``Status.HALF_TURN``): (π, r) and (π, −r), the relative signs of
       r's components fixed by the off-diagonal products
-      (r_x r_y = R₁₂/2, ...) and exact zeros of r kept exact.  Declared when
-      cos(θ/2) ≤ 4 eps of the dtype (θ ≥ π − 8 eps), the distance from π at
-      which a rounded matrix cannot tell θ from π;
+      (r_x r_y = R₁₂/2, ...) and exact zeros of r kept exact; the first
+      solution is the canonical answer (first non-zero component of r
+      positive), as :func:`axis_angle_from_matrix` returns it.  Declared
+      when cos(θ/2) ≤ eps of the dtype (θ ≥ π − 2 eps): a matrix rounded
+      from an exact half turn has cos(θ/2) ≲ eps/2;
     - θ = 0 (``Status.AXIS_UNDEFINED``): no solution for r; both angles 0 and
       both axes the zero vector.  Exact: a rotation with a non-zero skew part,
       however small, has its axis to full relative accuracy.
@@ -199,6 +230,8 @@ def axis_angle_solutions(R_AB, /, *, tol=None):
     Parameters
     ----------
     R_AB : array_like, shape (..., 3, 3)
+    degrees : bool, optional
+        Return the angles in degrees.
     tol : float, optional
         Orthonormality tolerance, default :func:`rotation_tolerance`.
 
@@ -221,14 +254,15 @@ def axis_angle_solutions(R_AB, /, *, tol=None):
            [ 0.        , -0.38268343,  0.92387953]])
     """
     tol = _tol(R_AB, tol)
+    uf, xf = (_gu.axis_angle_solutions_deg, _xa.axis_angle_solutions_deg) if degrees else (_gu.axis_angle_solutions, _xa.axis_angle_solutions)
     try:
-        return AxisAngleSolutions(*_call(_gu.axis_angle_solutions, _xa.axis_angle_solutions, R_AB, tol, _eps(R_AB)))
+        return AxisAngleSolutions(*_call(uf, xf, R_AB, tol, _eps(R_AB)))
     except _Invalid:
         f = "axis_angle_solutions"
         _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
 
 
-def axis_angle_from_quat(q_AB, /):
+def axis_angle_from_quat(q_AB, /, *, degrees=False):
     """Canonical (θ, r) of a quaternion: θ = 2 atan2(|ε|, η) ∈ [0, π] for the
     canonical sign of q (η ≥ 0), r = ε/|ε|; the zero axis at the identity.
 
@@ -238,10 +272,14 @@ def axis_angle_from_quat(q_AB, /):
     ----------
     q_AB : array_like, shape (..., 4)
         (w, x, y, z), any finite non-zero norm.
+    degrees : bool, optional
+        Return the angle in degrees, in [0, 180].
 
     Returns
     -------
     AxisAngle
+        At a half turn (w ≤ eps of the dtype after normalisation) the angle
+        is π exactly and the axis has its first non-zero component positive.
 
     Examples
     --------
@@ -250,14 +288,15 @@ def axis_angle_from_quat(q_AB, /):
     >>> float(angle) == np.pi, axis
     (True, array([0., 1., 0.]))
     """
+    uf, xf = (_gu.axis_angle_from_quat_deg, _xa.axis_angle_from_quat_deg) if degrees else (_gu.axis_angle_from_quat, _xa.axis_angle_from_quat)
     try:
-        return AxisAngle(*_call(_gu.axis_angle_from_quat, _xa.axis_angle_from_quat, q_AB))
+        return AxisAngle(*_call(uf, xf, q_AB))
     except _Invalid:
         f = "axis_angle_from_quat"
         _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))
 
 
-def matrix_from_rotvec(rotvec, /):
+def matrix_from_rotvec(rotvec, /, *, degrees=False):
     """The exponential map of SO(3): the rotation by θ = |v| about v/|v|.
 
     Signature: (3)->(3,3)
@@ -268,6 +307,9 @@ def matrix_from_rotvec(rotvec, /):
     Parameters
     ----------
     rotvec : array_like, shape (..., 3)
+    degrees : bool, optional
+        The norm of ``rotvec`` is the angle in degrees (multiples of 90°
+        along a coordinate axis give exact matrices).
 
     Returns
     -------
@@ -279,8 +321,9 @@ def matrix_from_rotvec(rotvec, /):
     >>> bool(np.allclose(rk.matrix_from_rotvec([0, 0.3, 0]), rk.roty(0.3)))
     True
     """
+    uf, xf = (_gu.matrix_from_rotvec_deg, _xa.matrix_from_rotvec_deg) if degrees else (_gu.matrix_from_rotvec, _xa.matrix_from_rotvec)
     try:
-        return _call(_gu.matrix_from_rotvec, _xa.matrix_from_rotvec, rotvec)
+        return _call(uf, xf, rotvec)
     except _Invalid:
         f = "matrix_from_rotvec"
         _errors.raise_invalid(
@@ -288,7 +331,7 @@ def matrix_from_rotvec(rotvec, /):
         )
 
 
-def rotvec_from_matrix(R_AB, /, *, tol=None):
+def rotvec_from_matrix(R_AB, /, *, degrees=False, tol=None):
     """The logarithm of SO(3): the canonical rotation vector θ r, θ ∈ [0, π].
 
     Signature: (3,3),()->(3)
@@ -296,24 +339,28 @@ def rotvec_from_matrix(R_AB, /, *, tol=None):
     Parameters
     ----------
     R_AB : array_like, shape (..., 3, 3)
+    degrees : bool, optional
+        Return θ r with θ in degrees (norm ≤ 180).
     tol : float, optional
         Orthonormality tolerance, default :func:`rotation_tolerance`.
 
     Returns
     -------
     ndarray, shape (..., 3)
-        Norm ≤ π; the zero vector at the identity; at θ = π the canonical one
-        of ±π r (first non-zero component positive).
+        Norm ≤ π; the zero vector at the identity; at a half turn
+        (``Status.HALF_TURN``) exactly π r with the canonical r (first
+        non-zero component positive).
     """
     tol = _tol(R_AB, tol)
+    uf, xf = (_gu.rotvec_from_matrix_deg, _xa.rotvec_from_matrix_deg) if degrees else (_gu.rotvec_from_matrix, _xa.rotvec_from_matrix)
     try:
-        return _call(_gu.rotvec_from_matrix, _xa.rotvec_from_matrix, R_AB, tol)
+        return _call(uf, xf, R_AB, tol)
     except _Invalid:
         f = "rotvec_from_matrix"
         _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
 
 
-def quat_from_rotvec(rotvec, /):
+def quat_from_rotvec(rotvec, /, *, degrees=False):
     """Canonical quaternion {cos(θ/2), sin(θ/2) v/θ} of a rotation vector, θ = |v|.
 
     Signature: (3)->(4)
@@ -321,6 +368,8 @@ def quat_from_rotvec(rotvec, /):
     Parameters
     ----------
     rotvec : array_like, shape (..., 3)
+    degrees : bool, optional
+        The norm of ``rotvec`` is the angle in degrees (w = 0 exactly at 180°).
 
     Returns
     -------
@@ -333,8 +382,9 @@ def quat_from_rotvec(rotvec, /):
     >>> rk.quat_from_rotvec([1e-300, 0.0, 0.0])
     array([1.e+000, 5.e-301, 0.e+000, 0.e+000])
     """
+    uf, xf = (_gu.quat_from_rotvec_deg, _xa.quat_from_rotvec_deg) if degrees else (_gu.quat_from_rotvec, _xa.quat_from_rotvec)
     try:
-        return _call(_gu.quat_from_rotvec, _xa.quat_from_rotvec, rotvec)
+        return _call(uf, xf, rotvec)
     except _Invalid:
         f = "quat_from_rotvec"
         _errors.raise_invalid(
@@ -342,7 +392,7 @@ def quat_from_rotvec(rotvec, /):
         )
 
 
-def rotvec_from_quat(q_AB, /):
+def rotvec_from_quat(q_AB, /, *, degrees=False):
     """Canonical rotation vector (norm ≤ π) of a quaternion.
 
     Signature: (4)->(3)
@@ -351,15 +401,18 @@ def rotvec_from_quat(q_AB, /):
     ----------
     q_AB : array_like, shape (..., 4)
         (w, x, y, z), any finite non-zero norm.
+    degrees : bool, optional
+        Return θ r with θ in degrees (norm ≤ 180).
 
     Returns
     -------
     ndarray, shape (..., 3)
         θ r with θ = 2 atan2(|ε|, |η|); ≈ 2ε with full relative accuracy for
-        tiny rotations.
+        tiny rotations; at a half turn exactly π r with the canonical r.
     """
+    uf, xf = (_gu.rotvec_from_quat_deg, _xa.rotvec_from_quat_deg) if degrees else (_gu.rotvec_from_quat, _xa.rotvec_from_quat)
     try:
-        return _call(_gu.rotvec_from_quat, _xa.rotvec_from_quat, q_AB)
+        return _call(uf, xf, q_AB)
     except _Invalid:
         f = "rotvec_from_quat"
         _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))

@@ -67,7 +67,7 @@ def _seq_code(func, seq):
 
 class EulerSolutions(NamedTuple):
     """Both Euler-angle branches and the status of each element: ``angles``
-    (..., 2, 3) in radians, ``status`` (...) of :class:`rigidkit.Status`
+    (..., 2, 3) in radians (degrees with ``degrees=True``), ``status`` (...) of :class:`rigidkit.Status`
     codes (int8: ``REGULAR`` or ``GIMBAL_LOCK``)."""
 
     angles: object
@@ -246,8 +246,8 @@ def euler_from_quat(q_AB, seq, /, *, degrees=False):
         _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))
 
 
-def euler_solutions(R_AB, seq, /, *, tol=None):
-    """Both branches of the inverse problem, with a status per element (radians).
+def euler_solutions(R_AB, seq, /, *, degrees=False, tol=None):
+    """Both branches of the inverse problem, with a status per element.
 
     Signature: (3,3),(),()->(2,3),()
 
@@ -276,6 +276,9 @@ def euler_solutions(R_AB, seq, /, *, tol=None):
     R_AB : array_like, shape (..., 3, 3)
     seq : str
         One of the 24 conventions (see :func:`matrix_from_euler`).
+    degrees : bool, optional
+        Angles in degrees instead of radians (the second branch's ±180 is
+        then exact).
     tol : float, optional
         Orthonormality tolerance, default :func:`rotation_tolerance`.
 
@@ -298,8 +301,9 @@ def euler_solutions(R_AB, seq, /, *, tol=None):
     """
     code = _seq_code("euler_solutions", seq)
     tol = _tol(R_AB, tol)
+    uf, xf = (_gu.euler_solutions_deg, _xe.euler_solutions_deg) if degrees else (_gu.euler_solutions, _xe.euler_solutions)
     try:
-        return EulerSolutions(*_call(_gu.euler_solutions, _xe.euler_solutions, R_AB, code, tol))
+        return EulerSolutions(*_call(uf, xf, R_AB, code, tol))
     except _Invalid:
         f = "euler_solutions"
         _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))

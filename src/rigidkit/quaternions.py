@@ -298,7 +298,7 @@ def quat_identity(shape=(), dtype=np.float64):
     return q
 
 
-def quat_from_axis_angle(angle, axis, /):
+def quat_from_axis_angle(angle, axis, /, *, degrees=False):
     """Canonical quaternion Q = {cos θ/2, sin θ/2 r} of the rotation by θ
     about the unit axis r = axis/|axis|.
 
@@ -311,6 +311,10 @@ def quat_from_axis_angle(angle, axis, /):
     axis : array_like, shape (..., 3)
         Any finite non-zero length; normalised.  A zero axis is accepted only
         with θ = 0 (the identity).
+    degrees : bool, optional
+        ``angle`` is in degrees, reduced exactly in the kernel: w = 0 exactly
+        at 180°, w = |ε| at 90° (so :func:`matrix_from_quat` gives exact
+        matrices at multiples of 90°).
 
     Returns
     -------
@@ -323,9 +327,12 @@ def quat_from_axis_angle(angle, axis, /):
     >>> q = rk.quat_from_axis_angle(np.pi / 2, [0.0, 0.0, 2.0])
     >>> bool(np.allclose(q, [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]))
     True
+    >>> rk.quat_from_axis_angle(180, [1.0, 0.0, 0.0], degrees=True)   # w = 0 exactly
+    array([0., 1., 0., 0.])
     """
+    uf, xf = (_gu.quat_from_axis_angle_deg, _xp.quaternions.quat_from_axis_angle_deg) if degrees else (_gu.quat_from_axis_angle, _xp.quaternions.quat_from_axis_angle)
     try:
-        return _call(_gu.quat_from_axis_angle, _xp.quaternions.quat_from_axis_angle, angle, axis)
+        return _call(uf, xf, angle, axis)
     except _Invalid:
         func = "quat_from_axis_angle"
         _errors.raise_invalid(

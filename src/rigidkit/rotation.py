@@ -125,21 +125,18 @@ class Rotation(FramedBatch):
         counter-clockwise about the axis.  The axis need not be unit; a zero
         axis is a ValueError unless the angle is zero."""
         frames = check_frames(frames, "Rotation.from_axis_angle")
-        if degrees:
-            angle = np.deg2rad(angle)
         try:
-            return cls._new(_qt.quat_from_axis_angle(angle, axis), frames)  # already canonical
+            return cls._new(_qt.quat_from_axis_angle(angle, axis, degrees=degrees), frames)  # already canonical
         except ValueError as err:
             raise _renamed("Rotation.from_axis_angle", err) from None
 
     @classmethod
     def from_rotvec(cls, rotvec, *, degrees=False, frames=None):
-        """From rotation vectors θr (..., 3) (any norm)."""
+        """From rotation vectors θr (..., 3) (any norm; θ in degrees with
+        ``degrees=True``)."""
         frames = check_frames(frames, "Rotation.from_rotvec")
-        if degrees:
-            rotvec = np.deg2rad(rotvec)
         try:
-            return cls._new(_aa.quat_from_rotvec(rotvec), frames)  # already canonical
+            return cls._new(_aa.quat_from_rotvec(rotvec, degrees=degrees), frames)  # already canonical
         except ValueError as err:
             raise _renamed("Rotation.from_rotvec", err) from None
 
@@ -204,13 +201,11 @@ class Rotation(FramedBatch):
         axis (..., 3).  For every solution, the undefined axis at θ = 0 and the
         two at θ = π, use :func:`rigidkit.axis_angle_solutions` on
         :meth:`as_matrix`."""
-        angle, axis = _aa.axis_angle_from_quat(self._data)
-        return (np.rad2deg(angle) if degrees else angle), axis
+        return _aa.axis_angle_from_quat(self._data, degrees=degrees)
 
     def as_rotvec(self, *, degrees=False):
-        """Rotation vectors θr, norm in [0, π], shape (..., 3)."""
-        rv = _aa.rotvec_from_quat(self._data)
-        return np.rad2deg(rv) if degrees else rv
+        """Rotation vectors θr, norm in [0, π] (degrees: [0, 180]), shape (..., 3)."""
+        return _aa.rotvec_from_quat(self._data, degrees=degrees)
 
     def as_euler(self, seq, *, degrees=False):
         """Euler angles (..., 3) in ``seq``, in the canonical ranges of
@@ -218,9 +213,9 @@ class Rotation(FramedBatch):
         status: :func:`rigidkit.euler_solutions` on :meth:`as_matrix`."""
         return _eu.euler_from_quat(self._data, seq, degrees=degrees)
 
-    def magnitude(self):
-        """The rotation angle of each element, in [0, π]."""
-        return _aa.axis_angle_from_quat(self._data)[0]
+    def magnitude(self, *, degrees=False):
+        """The rotation angle of each element, in [0, π] (degrees: [0, 180])."""
+        return _aa.axis_angle_from_quat(self._data, degrees=degrees)[0]
 
     # -- group operations -----------------------------------------------------
 
@@ -250,13 +245,13 @@ class Rotation(FramedBatch):
         except ValueError as err:
             raise _renamed("Rotation @ v", err) from None
 
-    def angle_between(self, other):
-        """The geodesic distance to ``other``: the angle in [0, π] of
-        ``self.inv() @ other`` (frames must agree)."""
+    def angle_between(self, other, *, degrees=False):
+        """The geodesic distance to ``other``: the angle in [0, π] (degrees:
+        [0, 180]) of ``self.inv() @ other`` (frames must agree)."""
         if type(other) is not Rotation:
             raise TypeError("angle_between takes a Rotation")
         same_frames(self._frames, other._frames, "Rotation.angle_between")
-        return _aa.axis_angle_from_quat(_qt.quat_mul(_qt.quat_conj(self._data), other._data))[0]
+        return _aa.axis_angle_from_quat(_qt.quat_mul(_qt.quat_conj(self._data), other._data), degrees=degrees)[0]
 
     def isclose(self, other, *, atol=None):
         """Whether each element is within the angle ``atol`` of ``other``'s

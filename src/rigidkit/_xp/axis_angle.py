@@ -1,13 +1,16 @@
 """Axis-angle and rotation vectors on the Array API: the same functions and
 maths as ``_kernels/axis_angle.hpp`` (the inverse problem goes through
-Shepperd's quaternion, as there)."""
+Shepperd's quaternion, as there), in radians and, as the ``_deg`` functions,
+in degrees (exact at multiples of 90°, as the kernels)."""
 
 from __future__ import annotations
 
 import math
 
 from ._common import all_finite, common, nan_where, normalize, normalize3_accurate, scaled_norm2
-from .quaternions import canonicalize, quat_canonical, quat_from_matrix
+from .coordinates import _atan2_deg
+from .matrices import sincos_deg
+from .quaternions import canonicalize, half_sincos, quat_canonical, quat_from_matrix
 
 _REGULAR, _AXIS_UNDEFINED, _HALF_TURN = 0, 1, 2
 
@@ -21,26 +24,39 @@ def _unit_axis(xp, angle, axis):
     return xp.where(nonzero[..., None], r, xp.zeros_like(r)), ok
 
 
-def _half_angle_terms(xp, angle):
+def _half_angle_terms(xp, angle, degrees=False):
     """(C, c, s) as half_angle_terms in axis_angle.hpp: C = 1 − cos θ =
-    2 sin²(θ/2), c = 1 − C, s = 2 sin(θ/2) cos(θ/2)."""
+    2 sin²(θ/2), c = 1 − C, s = 2 sin(θ/2) cos(θ/2); in degrees s and c of θ
+    (sincos_deg) and C = s²/(1 + c) for c ≥ 0, 1 − c below."""
+    if degrees:
+        s, c = sincos_deg(xp, angle)
+        pos = c >= 0
+        C = xp.where(pos, (s * s) / xp.where(pos, 1.0 + c, xp.ones_like(c)), 1.0 - c)
+        return C, c, s
     sh, ch = xp.sin(0.5 * angle), xp.cos(0.5 * angle)
     C = 2.0 * sh * sh
     return C, 1.0 - C, 2.0 * sh * ch
 
 
-def _rotation_terms(xp, angle, a, i2, inv, exact_at_zero=False):
+def _rotation_terms(xp, angle, a, i2, inv, exact_at_zero=False, degrees=False, n2=None, n=None):
     """R(θ, a/|a|) on a itself with i2 = 1/|a|², inv = 1/|a|, as
     matrix_from_axis_terms in axis_angle.hpp (see there for the error
     analysis): R_ij = a_i a_j (C i2) ∓ a_k (s inv), R_ii = (a_i² +
-    (a_j² + a_k²) cos θ) i2, with ``exact_at_zero`` exactly 1 where C = 0."""
-    C, c, s = _half_angle_terms(xp, angle)
+    (a_j² + a_k²) cos θ) i2, with ``exact_at_zero`` exactly 1 where C = 0.
+    In degrees divided by n2 = |a|² and n = |a| instead (exact at multiples
+    of 90° about a coordinate axis)."""
+    C, c, s = _half_angle_terms(xp, angle, degrees)
     x, y, z = a[..., 0], a[..., 1], a[..., 2]
     xx, yy, zz = x * x, y * y, z * z
-    Ci, si = C * i2, s * inv
-    xyC, xzC, yzC = (x * y) * Ci, (x * z) * Ci, (y * z) * Ci
-    xs, ys, zs = x * si, y * si, z * si
-    d = [(xx + (yy + zz) * c) * i2, (yy + (xx + zz) * c) * i2, (zz + (xx + yy) * c) * i2]
+    if degrees:
+        xyC, xzC, yzC = ((x * y) * C) / n2, ((x * z) * C) / n2, ((y * z) * C) / n2
+        xs, ys, zs = (x * s) / n, (y * s) / n, (z * s) / n
+        d = [(xx + (yy + zz) * c) / n2, (yy + (xx + zz) * c) / n2, (zz + (xx + yy) * c) / n2]
+    else:
+        Ci, si = C * i2, s * inv
+        xyC, xzC, yzC = (x * y) * Ci, (x * z) * Ci, (y * z) * Ci
+        xs, ys, zs = x * si, y * si, z * si
+        d = [(xx + (yy + zz) * c) * i2, (yy + (xx + zz) * c) * i2, (zz + (xx + yy) * c) * i2]
     if exact_at_zero:
         d = [xp.where(C == 0, xp.ones_like(C), e) for e in d]
     rows = [
@@ -51,13 +67,21 @@ def _rotation_terms(xp, angle, a, i2, inv, exact_at_zero=False):
     return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
 
 
-def rotation_of_unit_axis(xp, angle, r):
+def rotation_of_unit_axis(xp, angle, r, degrees=False):
     """R(θ, r) for a unit r (or r = 0 at θ = 0), as matrix_from_unit_axis_angle."""
     one = xp.ones_like(angle)
-    return _rotation_terms(xp, angle, r, one, one, exact_at_zero=True)
+    return _rotation_terms(xp, angle, r, one, one, exact_at_zero=True, degrees=degrees, n2=one, n=one)
 
 
 def matrix_from_axis_angle(angle, axis):
+    return _matrix_from_axis_angle(angle, axis, False)
+
+
+def matrix_from_axis_angle_deg(angle, axis):
+    return _matrix_from_axis_angle(angle, axis, True)
+
+
+def _matrix_from_axis_angle(angle, axis, degrees):
     xp, (angle, axis) = common(angle, axis)
     okt = xp.isfinite(angle)
     angle = xp.where(okt, angle, xp.zeros_like(angle))
@@ -66,9 +90,10 @@ def matrix_from_axis_angle(angle, axis):
     nonzero = n2 > 0
     ok = okt & finite & (nonzero | (angle == 0))
     angle = xp.where(ok, angle, xp.zeros_like(angle))
-    i2 = 1.0 / xp.where(nonzero, n2, xp.ones_like(n2))
+    d2 = xp.where(nonzero, n2, xp.ones_like(n2))
+    i2 = 1.0 / d2
     a = _zero_to_ex(xp, a, nonzero)
-    return nan_where(xp, ok, _rotation_terms(xp, angle, a, i2, xp.sqrt(i2)), 2)
+    return nan_where(xp, ok, _rotation_terms(xp, angle, a, i2, xp.sqrt(i2), False, degrees, d2, xp.sqrt(d2)), 2)
 
 
 def _zero_to_ex(xp, a, nonzero):
@@ -79,18 +104,26 @@ def _zero_to_ex(xp, a, nonzero):
 
 def axis_angle_apply(angle, axis, v):
     """Rodrigues' formula up to C = 1, R(θ, r) v beyond, as the kernel."""
+    return _axis_angle_apply(angle, axis, v, False)
+
+
+def axis_angle_apply_deg(angle, axis, v):
+    return _axis_angle_apply(angle, axis, v, True)
+
+
+def _axis_angle_apply(angle, axis, v, degrees):
     xp, (angle, axis, v) = common(angle, axis, v)
     okt, okv = xp.isfinite(angle), all_finite(xp, v, 1)
     angle = xp.where(okt, angle, xp.zeros_like(angle))
     v = xp.where(okv[..., None], v, xp.zeros_like(v))
     r, ok = _unit_axis(xp, angle, axis)
-    C, _, s = _half_angle_terms(xp, angle)
+    C, _, s = _half_angle_terms(xp, angle, degrees)
     big = C > 1.0
     C, s = C[..., None], s[..., None]
     rv = xp.sum(r * v, axis=-1)[..., None]
     cross = xp.linalg.cross(r, v) if hasattr(xp, "linalg") else _cross(xp, r, v)
     rodrigues = v + (cross * s + C * (r * rv - v))
-    R = rotation_of_unit_axis(xp, angle, r)
+    R = rotation_of_unit_axis(xp, angle, r, degrees)
     Rv = (R[..., 0] * v[..., 0:1] + R[..., 1] * v[..., 1:2]) + R[..., 2] * v[..., 2:3]
     out = xp.where(big[..., None], Rv, rodrigues)
     return nan_where(xp, okt & okv & ok, out, 1)
@@ -102,33 +135,61 @@ def _cross(xp, a, b):
     return xp.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
-def _angle_axis_of_unit_quat(xp, q):
+def _angle_axis_of_unit_quat(xp, q, degrees=False, half_eta=None):
+    """(θ, r) of a unit q with w ≥ 0, with the half-turn rule of
+    angle_axis_of_unit_quat in axis_angle.hpp: where w ≤ half_eta (default
+    the eps of q's dtype: the HALF_TURN status) θ is π (180) and r the one of
+    ±r whose first non-zero component is positive."""
+    if half_eta is None:
+        half_eta = float(xp.finfo(q.dtype).eps)
     e, n2, scale = scaled_norm2(xp, q[..., 1:])
     nonzero = n2 > 0
     n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
-    theta = xp.where(nonzero, 2.0 * xp.atan2(n * scale, q[..., 0]), xp.zeros_like(n2))
+    atan2 = _atan2_deg if degrees else (lambda xp_, y, x: xp_.atan2(y, x))
+    en = xp.where(nonzero, n * scale, xp.zeros_like(n2))
+    theta = xp.where(nonzero, 2.0 * atan2(xp, en, q[..., 0]), xp.zeros_like(n2))
     r = xp.where(nonzero[..., None], e / n[..., None], xp.zeros_like(e))
+    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    half = nonzero & (q[..., 0] <= half_eta)
+    flip = half & xp.where(x != 0, x < 0, xp.where(y != 0, y < 0, z < 0))
+    r = xp.where(flip[..., None], 0.0 - r, r)  # 0 − x: zeros stay +0
+    theta = xp.where(half, xp.full_like(theta, 180.0 if degrees else math.pi), theta)
     return theta, r
 
 
 def axis_angle_from_matrix(R, tol):
+    return _axis_angle_from_matrix(R, tol, False)
+
+
+def axis_angle_from_matrix_deg(R, tol):
+    return _axis_angle_from_matrix(R, tol, True)
+
+
+def _axis_angle_from_matrix(R, tol, degrees):
     xp, (R,) = common(R)
     q = quat_from_matrix(R, tol)
     ok = xp.isfinite(q[..., 0])
-    theta, r = _angle_axis_of_unit_quat(xp, xp.where(ok[..., None], q, xp.zeros_like(q) + 1.0))
+    theta, r = _angle_axis_of_unit_quat(xp, xp.where(ok[..., None], q, xp.zeros_like(q) + 1.0), degrees)
     return nan_where(xp, ok, theta, 0), nan_where(xp, ok, r, 1)
 
 
 def axis_angle_solutions(R, tol, eps):
+    return _axis_angle_solutions(R, tol, eps, False)
+
+
+def axis_angle_solutions_deg(R, tol, eps):
+    return _axis_angle_solutions(R, tol, eps, True)
+
+
+def _axis_angle_solutions(R, tol, eps, degrees):
     xp, (R,) = common(R)
     q = quat_from_matrix(R, tol)
     ok = xp.isfinite(q[..., 0])
     q = xp.where(ok[..., None], q, xp.zeros_like(q) + 1.0)
-    theta, r = _angle_axis_of_unit_quat(xp, q)
+    theta, r = _angle_axis_of_unit_quat(xp, q, degrees, eps)
     identity = theta == 0
-    half = (q[..., 0] <= 4.0 * eps) & ~identity
-    pi = xp.full_like(theta, math.pi)
-    angle = xp.stack([xp.where(half, pi, theta), xp.where(half, pi, -theta)], axis=-1)
+    half = (q[..., 0] <= eps) & ~identity
+    angle = xp.stack([theta, xp.where(half, theta, 0.0 - theta)], axis=-1)
     axis = xp.stack([r, 0.0 - r], axis=-2)
     zero = xp.zeros(theta.shape, dtype=xp.int8)
     code = xp.where(identity, zero + _AXIS_UNDEFINED, xp.where(half, zero + _HALF_TURN, zero + _REGULAR))
@@ -137,10 +198,18 @@ def axis_angle_solutions(R, tol, eps):
 
 
 def axis_angle_from_quat(q):
+    return _axis_angle_from_quat(q, False)
+
+
+def axis_angle_from_quat_deg(q):
+    return _axis_angle_from_quat(q, True)
+
+
+def _axis_angle_from_quat(q, degrees):
     xp, (q,) = common(q)
     u = quat_canonical(q)
     ok = xp.isfinite(u[..., 0])
-    theta, r = _angle_axis_of_unit_quat(xp, xp.where(ok[..., None], u, xp.zeros_like(u) + 1.0))
+    theta, r = _angle_axis_of_unit_quat(xp, xp.where(ok[..., None], u, xp.zeros_like(u) + 1.0), degrees)
     return nan_where(xp, ok, theta, 0), nan_where(xp, ok, r, 1)
 
 
@@ -155,6 +224,14 @@ def _rotvec_norm(xp, v):
 
 def matrix_from_rotvec(v):
     """R(θ, v/θ) on v itself, θ = |v|, as the kernel."""
+    return _matrix_from_rotvec(v, False)
+
+
+def matrix_from_rotvec_deg(v):
+    return _matrix_from_rotvec(v, True)
+
+
+def _matrix_from_rotvec(v, degrees):
     xp, (v,) = common(v)
     finite = all_finite(xp, v, 1)
     b, n2, scale = scaled_norm2(xp, xp.where(finite[..., None], v, xp.zeros_like(v)))
@@ -163,9 +240,10 @@ def matrix_from_rotvec(v):
     ok = finite & xp.isfinite(theta)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
     n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
-    i2 = 1.0 / xp.where(nonzero, n2, xp.ones_like(n2))
+    d2 = xp.where(nonzero, n2, xp.ones_like(n2))
+    i2 = 1.0 / d2
     b = _zero_to_ex(xp, b, nonzero)
-    return nan_where(xp, ok, _rotation_terms(xp, theta, b, i2, n * i2), 2)
+    return nan_where(xp, ok, _rotation_terms(xp, theta, b, i2, n * i2, False, degrees, d2, n), 2)
 
 
 def rotvec_from_matrix(R, tol):
@@ -173,13 +251,26 @@ def rotvec_from_matrix(R, tol):
     return theta[..., None] * r
 
 
+def rotvec_from_matrix_deg(R, tol):
+    theta, r = axis_angle_from_matrix_deg(R, tol)
+    return theta[..., None] * r
+
+
 def quat_from_rotvec(v):
+    return _quat_from_rotvec(v, False)
+
+
+def quat_from_rotvec_deg(v):
+    return _quat_from_rotvec(v, True)
+
+
+def _quat_from_rotvec(v, degrees):
     xp, (v,) = common(v)
     v, theta, ok = _rotvec_norm(xp, v)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
     r, nonzero = normalize(xp, v)
-    h = 0.5 * theta
-    q = xp.concat([xp.cos(h)[..., None], xp.sin(h)[..., None] * r], axis=-1)
+    s, c = half_sincos(xp, theta, degrees)
+    q = xp.concat([c[..., None], s[..., None] * r], axis=-1)
     q = canonicalize(xp, q)
     identity = xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype)
     q = xp.where(nonzero[..., None], q, identity)
@@ -188,4 +279,9 @@ def quat_from_rotvec(v):
 
 def rotvec_from_quat(q):
     theta, r = axis_angle_from_quat(q)
+    return theta[..., None] * r
+
+
+def rotvec_from_quat_deg(q):
+    theta, r = axis_angle_from_quat_deg(q)
     return theta[..., None] * r

@@ -92,8 +92,9 @@ def _canonical_angle(xp, x, degrees):
     return xp.where(x <= -xp.asarray(half, dtype=x.dtype), xp.full_like(x, half), x + 0.0)
 
 
-def _add_half_turn(xp, x):
-    return xp.where(x > 0, (x - math.pi) - 1.2246467991473532e-16, (x + math.pi) + 1.2246467991473532e-16)
+def _add_half_turn(xp, x, degrees=False):
+    hi, lo = (180.0, 0.0) if degrees else (math.pi, 1.2246467991473532e-16)
+    return xp.where(x > 0, (x - hi) - lo, (x + hi) + lo)
 
 
 def _two_sum(a, b):
@@ -113,8 +114,8 @@ def _wrapped_difference(xp, t, a, degrees, tl=0.0):
 
 
 def _euler_of_matrix(xp, R, seq, degrees):
-    """(first branch (..., 3), second branch (..., 3) or None in degrees,
-    locked (...)), as euler_of_matrix in euler.hpp."""
+    """(first branch (..., 3), second branch (..., 3), locked (...)), as
+    euler_of_matrix in euler.hpp."""
     i, j, _, proper, extrinsic, e = seq
     m = 3 - i - j
     eps = float(xp.finfo(R.dtype).eps)
@@ -160,14 +161,12 @@ def _euler_of_matrix(xp, R, seq, degrees):
     b_second = _canonical_angle(xp, beta_row if extrinsic else beta_col, degrees)
     u1, u3 = (gamma, alpha) if extrinsic else (alpha, gamma)
     first = xp.stack([xp.where(locked, cu, u1), xp.where(locked, b_first, beta), xp.where(locked, zero, u3)], axis=-1)
-    if degrees:
-        return first, None, locked
-    alpha2_near = _canonical_angle(xp, _add_half_turn(xp, alpha), False)
+    alpha2_near = _canonical_angle(xp, _add_half_turn(xp, alpha, degrees), degrees)
     ch, cl = _two_sum(alpha, sigma * gamma)
-    gamma2_near = sigma * _wrapped_difference(xp, ch, alpha2_near, False, cl)
-    alpha2 = xp.where(near, alpha2_near, _canonical_angle(xp, xp.atan2(0.0 - ya, 0.0 - xa), False))
-    gamma2 = _canonical_angle(xp, xp.where(near, gamma2_near, gsign * xp.atan2(0.0 - yg, 0.0 - xg)), False)
-    beta2 = 0.0 - beta if proper else _canonical_angle(xp, xp.atan2(sb, 0.0 - cb), False)
+    gamma2_near = sigma * _wrapped_difference(xp, ch, alpha2_near, degrees, cl)
+    alpha2 = xp.where(near, alpha2_near, _canonical_angle(xp, _atan2(xp, 0.0 - ya, 0.0 - xa, degrees), degrees))
+    gamma2 = _canonical_angle(xp, xp.where(near, gamma2_near, gsign * _atan2(xp, 0.0 - yg, 0.0 - xg, degrees)), degrees)
+    beta2 = 0.0 - beta if proper else _canonical_angle(xp, _atan2(xp, sb, 0.0 - cb, degrees), degrees)
     v1, v3 = (gamma2, alpha2) if extrinsic else (alpha2, gamma2)
     second = xp.stack([xp.where(locked, zero, v1), xp.where(locked, b_second, beta2), xp.where(locked, cu3, v3)], axis=-1)
     return first, second, locked
@@ -285,8 +284,16 @@ def euler_from_quat_deg(q, code):
 
 
 def euler_solutions(R, code, tol):
+    return _solutions(R, code, tol, False)
+
+
+def euler_solutions_deg(R, code, tol):
+    return _solutions(R, code, tol, True)
+
+
+def _solutions(R, code, tol, degrees):
     xp, R, ok, seq = _of_matrix(R, code, tol)
-    first, second, locked = _euler_of_matrix(xp, R, seq, False)
+    first, second, locked = _euler_of_matrix(xp, R, seq, degrees)
     angles = xp.stack([first, second], axis=-2)
     zero = xp.zeros(locked.shape, dtype=xp.int8)
     status = xp.where(ok & locked, zero + _GIMBAL_LOCK, zero + _REGULAR)

@@ -53,7 +53,9 @@ def sincos_deg(xp, x):
     q = xp.round(r / 90.0)
     y = r - q * 90.0
     a = y * (math.pi / 180.0)
-    sa, ca = xp.sin(a), xp.cos(a)
+    # sin 45° = cos 45° = fl(√½), as in numerics.hpp (sin fl(π/4) rounds below).
+    ca = xp.cos(a)
+    sa = xp.where(xp.abs(y) == 45.0, xp.where(y < 0, 0.0 - ca, ca), xp.sin(a))
     k = xp.astype(q, xp.int64) % 4
     msa, mca = 0.0 - sa, 0.0 - ca  # +0, not −0, for exact zeros
     s = xp.where(k == 0, sa, xp.where(k == 1, ca, xp.where(k == 2, msa, mca)))

@@ -26,18 +26,18 @@ def matrix_from_quat(q):
     q = xp.where(ok[..., None], q, xp.ones_like(q))
     qs, n2, _ = scaled_norm2(xp, q)
     ok = ok & (n2 > 0)
-    s = 2.0 / xp.where(n2 > 0, n2, xp.ones_like(n2))
+    n = xp.where(n2 > 0, n2, xp.ones_like(n2))
+    h = 0.5 * n
     w, x, y, z = _components(qs)
-    xs, ys, zs = x * s, y * s, z * s
-    wx, wy, wz = w * xs, w * ys, w * zs
-    xy, xz, yz = x * ys, x * zs, y * zs
-    # The diagonal as ((w² + x²) − (y² + z²))·(s/2), as the kernel (quat.hpp).
-    h = 0.5 * s
+    # Each entry its numerator divided once by |q|² or |q|²/2, as the kernel
+    # (quat.hpp): exact for the quaternions of multiples of 90°.
+    wx, wy, wz = w * x, w * y, w * z
+    xy, xz, yz = x * y, x * z, y * z
     ww, xx, yy, zz = w * w, x * x, y * y, z * z
-    d0 = ((ww + xx) - (yy + zz)) * h
-    d1 = ((ww + yy) - (xx + zz)) * h
-    d2 = ((ww + zz) - (xx + yy)) * h
-    rows = [d0, xy - wz, xz + wy, xy + wz, d1, yz - wx, xz - wy, yz + wx, d2]
+    d0 = ((ww + xx) - (yy + zz)) / n
+    d1 = ((ww + yy) - (xx + zz)) / n
+    d2 = ((ww + zz) - (xx + yy)) / n
+    rows = [d0, (xy - wz) / h, (xz + wy) / h, (xy + wz) / h, d1, (yz - wx) / h, (xz - wy) / h, (yz + wx) / h, d2]
     R = xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
     return nan_where(xp, ok, R, 2)
 
@@ -153,13 +153,28 @@ def quat_apply(q, v):
 
 
 def quat_from_axis_angle(angle, axis):
+    return _quat_from_axis_angle(angle, axis, False)
+
+
+def quat_from_axis_angle_deg(angle, axis):
+    return _quat_from_axis_angle(angle, axis, True)
+
+
+def half_sincos(xp, angle, degrees):
+    """(sin θ/2, cos θ/2), θ in radians or degrees (sincos_deg: exact at 180°)."""
+    from .matrices import sincos_deg
+
+    h = 0.5 * angle
+    return sincos_deg(xp, h) if degrees else (xp.sin(h), xp.cos(h))
+
+
+def _quat_from_axis_angle(angle, axis, degrees):
     xp, (angle, axis) = common(angle, axis)
     ok = xp.isfinite(angle) & all_finite(xp, axis, 1)
     r, nz = normalize(xp, xp.where(all_finite(xp, axis, 1)[..., None], axis, xp.ones_like(axis)))
     angle = xp.where(xp.isfinite(angle), angle, xp.zeros_like(angle))
-    h = 0.5 * angle
-    s = xp.sin(h)
-    q = xp.concat([xp.cos(h)[..., None], s[..., None] * r], axis=-1)
+    s, c = half_sincos(xp, angle, degrees)
+    q = xp.concat([c[..., None], s[..., None] * r], axis=-1)
     q = canonicalize(xp, q)
     identity = xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype)
     q = xp.where(nz[..., None], q, identity)
