@@ -56,23 +56,24 @@ def test_each_input_form_gives_every_representation_at_full_precision(args, R, q
     r = convert_json(*args)
     assert r["valid_rotation"] is True
     degrees = "--degrees" in args
-    unit = np.degrees if degrees else (lambda a: a)
-    # exact equality with the same calls in-process: the numbers round-trip through the JSON text
+    # exact equality with the same calls in-process: the numbers round-trip
+    # through the JSON text; in degrees the CLI prints the library's
+    # degrees=True answers (exact degree reduction), not np.degrees of radians
     if q_in is None:
-        q, rotvec = rk.quat_from_matrix(R), rk.rotvec_from_matrix(R)
+        q, rotvec = rk.quat_from_matrix(R), rk.rotvec_from_matrix(R, degrees=degrees)
     else:  # a quaternion is converted as given, not through its matrix
-        R, q, rotvec = rk.matrix_from_quat(q_in), rk.quat_canonical(q_in), rk.rotvec_from_quat(q_in)
+        R, q, rotvec = rk.matrix_from_quat(q_in), rk.quat_canonical(q_in), rk.rotvec_from_quat(q_in, degrees=degrees)
     assert np.array_equal(r["matrix"], R)
     assert np.array_equal(r["quat_wxyz"], q) and np.array_equal(r["quat_xyzw"], q[[1, 2, 3, 0]])
     assert q[0] >= 0  # canonical, whatever the sign given
-    aa = rk.axis_angle_solutions(R)
+    aa = rk.axis_angle_solutions(R, degrees=degrees)
     assert r["axis_angle"]["status"] == rk.Status(aa.status).name
-    assert [s["angle"] for s in r["axis_angle"]["solutions"]] == unit(aa.angle).tolist()
+    assert [s["angle"] for s in r["axis_angle"]["solutions"]] == aa.angle.tolist()
     assert [s["axis"] for s in r["axis_angle"]["solutions"]] == aa.axis.tolist()
-    assert np.array_equal(r["rotvec"], unit(rotvec))
-    eu = rk.euler_solutions(R, "ZYX")
+    assert np.array_equal(r["rotvec"], rotvec)
+    eu = rk.euler_solutions(R, "ZYX", degrees=degrees)
     assert r["euler"]["seq"] == "ZYX" and r["euler"]["status"] == "REGULAR" and r["euler"]["note"] is None
-    assert np.array_equal(r["euler"]["solutions"], unit(eu.angles))
+    assert np.array_equal(r["euler"]["solutions"], eu.angles)
     for row in r["euler"]["solutions"]:  # each branch rebuilds R
         assert np.allclose(rk.matrix_from_euler(row, "ZYX", degrees=degrees), R, atol=8 * np.finfo(float).eps)
 

@@ -183,16 +183,13 @@ def _interpret(form, seq, data, *, degrees, strict):
 
     if form == "axis-angle":
         angle, axis = data[:, 0], np.ascontiguousarray(data[:, 1:4])
-        if degrees:
-            angle = np.radians(angle)
         info["axis_norm"] = _scaled_norm(axis)
         for i in np.flatnonzero((info["axis_norm"] == 0) & (angle != 0)):
             bad[int(i)] = "the axis is the zero vector but the angle is not zero"
-        return _convert_rows(matrix_from_axis_angle, (angle, axis), bad, fixed, info)
+        return _convert_rows(lambda a, r: matrix_from_axis_angle(a, r, degrees=degrees), (angle, axis), bad, fixed, info)
 
     if form == "rotvec":
-        v = np.radians(data) if degrees else data
-        return _convert_rows(matrix_from_rotvec, (v,), bad, fixed, info)
+        return _convert_rows(lambda v: matrix_from_rotvec(v, degrees=degrees), (data,), bad, fixed, info)
 
     if form == "euler":
         return _convert_rows(lambda a: matrix_from_euler(a, seq, degrees=degrees), (data,), bad, fixed, info)
@@ -308,12 +305,13 @@ def _seq_words(seq):
 
 def _gimbal_note(seq, row0, degrees, digits):
     """The plain-words note of an Euler pair at gimbal lock; ``row0`` is the
-    member with u3 = 0 (radians), so its first angle is the determined combination."""
+    member with u3 = 0 (in degrees if ``degrees``), so its first angle is the
+    determined combination."""
     first, middle, third = _angle_names(seq)
-    sigma = _gimbal_lock_combination(seq, row0[1])
+    beta, value = row0[1], row0[0]
+    sigma = _gimbal_lock_combination(seq, math.radians(beta) if degrees else beta)
     combo = f"{first} {'+' if sigma > 0 else '−'} {third}"
     unit = "°" if degrees else " rad"
-    beta, value = (np.degrees(row0[1]), np.degrees(row0[0])) if degrees else (row0[1], row0[0])
     return (
         f"gimbal lock in {seq} ({middle} = {_fmt(beta, digits)}{unit}): only {combo} is determined "
         f"(= {_fmt(value, digits)}{unit}); every {first} and {third} with that "
@@ -323,9 +321,12 @@ def _gimbal_note(seq, row0, degrees, digits):
 
 def _axis_angle_note(status):
     if status == Status.HALF_TURN:
+        # What is printed follows the library's one half-turn rule
+        # (docs/conventions.md): the first solution and the rotation vector
+        # have the axis with its first non-zero component positive.
         return (
             "half turn (θ = π): (π, r) and (π, −r) are the same rotation; "
-            "the sign of the axis is a convention (first non-zero component positive)"
+            "the first solution and the rotation vector shown use the axis whose first non-zero component is positive"
         )
     if status == Status.AXIS_UNDEFINED:
         return "the identity (θ = 0): the axis is undefined (given as the zero vector)"
@@ -422,12 +423,11 @@ def _convert_one(args):
     measures = {k: v if math.isfinite(v) else None for k, v in measures.items()}
     R = rot.matrix()[0]
     q = quat_from_matrix(R) if rot.kind == "matrix" else quat_canonical(rot.value[0])
-    aa = axis_angle_solutions(R)
-    rotvec = rotvec_from_matrix(R) if rot.kind == "matrix" else rotvec_from_quat(rot.value[0])
-    eu = euler_solutions(R, to_seq)
+    aa = axis_angle_solutions(R, degrees=degrees)
+    rotvec = rotvec_from_matrix(R, degrees=degrees) if rot.kind == "matrix" else rotvec_from_quat(rot.value[0], degrees=degrees)
+    eu = euler_solutions(R, to_seq, degrees=degrees)
     aa_status, eu_status = Status(int(aa.status)), Status(int(eu.status))
 
-    to_unit = np.degrees if degrees else (lambda a: a)
     note_digits = None if args.json else digits  # JSON carries every digit, in its notes too
     eu_note = _gimbal_note(to_seq, eu.angles[0], degrees, note_digits) if eu_status == Status.GIMBAL_LOCK else None
     result = {
@@ -440,15 +440,15 @@ def _convert_one(args):
         "axis_angle": {
             "status": aa_status.name,
             "solutions": [
-                {"angle": float(to_unit(aa.angle[k])), "axis": aa.axis[k].tolist()} for k in range(2)
+                {"angle": float(aa.angle[k]), "axis": aa.axis[k].tolist()} for k in range(2)
             ],
             "note": _axis_angle_note(aa_status),
         },
-        "rotvec": to_unit(rotvec).tolist(),
+        "rotvec": rotvec.tolist(),
         "euler": {
             "seq": to_seq,
             "status": eu_status.name,
-            "solutions": to_unit(eu.angles).tolist(),
+            "solutions": eu.angles.tolist(),
             "note": eu_note,
         },
         "degrees": degrees,
@@ -503,9 +503,9 @@ def _save_plot(path, R, *, degrees):
         from . import plot
     except ImportError as err:  # pragma: no cover - plot itself imports nothing optional
         raise CLIError(str(err)) from None
-    sol = axis_angle_from_matrix(R)
+    sol = axis_angle_from_matrix(R, degrees=degrees)
     try:
-        angle = float(np.degrees(sol.angle)) if degrees else float(sol.angle)
+        angle = float(sol.angle)
         ax = plot.plot_axis_angle(angle, sol.axis, degrees=degrees, labels=("reference", "input"))
         plot.save(ax, path)
     except ImportError as err:
@@ -596,7 +596,6 @@ def _read_rows(stream, need, progress, total_bytes):
 def _targets(rot, form, seq, degrees):
     """The converted rows (n, k) in ``form`` and the status of each row
     (or None where the target has no singular case)."""
-    to_unit = np.degrees if degrees else (lambda a: a)
     R = rot.value if rot.kind == "matrix" else None
     q = rot.value if rot.kind == "quat" else None
     if form == "matrix":
@@ -607,9 +606,9 @@ def _targets(rot, form, seq, degrees):
     if form in ("axis-angle", "rotvec"):
         status = axis_angle_solutions(R if R is not None else matrix_from_quat(q)).status
         if form == "rotvec":
-            return to_unit(rotvec_from_matrix(R) if R is not None else rotvec_from_quat(q)), status
-        angle, axis = axis_angle_from_matrix(R) if R is not None else axis_angle_from_quat(q)
-        return np.concatenate([to_unit(angle)[:, None], axis], axis=1), status
+            return (rotvec_from_matrix(R, degrees=degrees) if R is not None else rotvec_from_quat(q, degrees=degrees)), status
+        angle, axis = axis_angle_from_matrix(R, degrees=degrees) if R is not None else axis_angle_from_quat(q, degrees=degrees)
+        return np.concatenate([angle[:, None], axis], axis=1), status
     if form == "euler":
         status = euler_solutions(R if R is not None else matrix_from_quat(q), seq).status
         out = euler_from_matrix(R, seq, degrees=degrees) if R is not None else euler_from_quat(q, seq, degrees=degrees)
