@@ -194,8 +194,8 @@ def test_euler_solutions_in_degrees_are_the_radian_solutions_converted():
 @pytest.mark.parametrize("value", [np.uint8(45), np.int16(45), 45, np.array([45], np.uint8)])
 def test_integer_degrees_compute_in_float64(value):
     rot = Rotation.from_axis_angle(value, [0, 0, 1], degrees=True)
-    expected = rk.axis_angle_from_quat(rk.quat_from_axis_angle(45.0, [0.0, 0.0, 1.0], degrees=True))[0]
     assert rot.as_quat_wxyz().dtype == np.float64
+    expected = rk.axis_angle_from_quat(rk.quat_from_axis_angle(45.0, [0.0, 0.0, 1.0], degrees=True))[0]
     np.testing.assert_array_equal(rot.magnitude(), expected)  # not 0.78515625, a float16 deg2rad
     assert rk.matrix_from_axis_angle(value, [0, 0, 1], degrees=True).dtype == np.float64
     assert Rotation.from_rotvec(np.array([0, 0, 45], np.uint8), degrees=True).as_quat_wxyz().dtype == np.float64
