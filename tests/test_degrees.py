@@ -156,6 +156,8 @@ def test_multiples_of_90_give_exact_canonical_angles_on_every_inverse_path(dtype
         np.testing.assert_array_equal(v, theta[:, None] * r, err_msg=name)
     np.testing.assert_array_equal(rot.magnitude(degrees=True), theta)
     np.testing.assert_array_equal(rot.angle_between(Rotation.identity(len(theta), dtype=dtype), degrees=True), theta)
+    pose = rk.Pose(rot, np.zeros((len(theta), 3), dtype))
+    np.testing.assert_array_equal(pose.difference(rk.Pose.identity(len(theta), dtype=dtype), degrees=True)[0], theta)
     sol = rk.axis_angle_solutions(R, degrees=True)
     np.testing.assert_array_equal(sol.angle[:, 0], theta)
     np.testing.assert_array_equal(sol.axis[:, 0], r)

@@ -167,14 +167,14 @@ class Pose(FramedBatch):
         t = np.asarray(t, dtype=np.result_type(self.dtype, np.float32))
         return self._new(_ps.transform_interp(self._data, other._data, t), frames)
 
-    def difference(self, other):
+    def difference(self, other, *, degrees=False):
         """``(angle, distance)``: the rotation angle between the two
-        orientations (in [0, π]) and the distance between the two origins,
-        element by element (frames must agree)."""
+        orientations (in [0, π]; degrees: [0, 180]) and the distance between
+        the two origins, element by element (frames must agree)."""
         if type(other) is not Pose:
             raise TypeError("Pose.difference takes a Pose")
         same_frames(self._frames, other._frames, "Pose.difference")
-        angle = self.rotation.angle_between(other.rotation)
+        angle = self.rotation.angle_between(other.rotation, degrees=degrees)
         dist = np.linalg.vector_norm(self._data[..., :3, 3] - other._data[..., :3, 3], axis=-1)
         return angle, dist
 
