@@ -123,7 +123,9 @@ class Rotation(FramedBatch):
     def from_axis_angle(cls, angle, axis, *, degrees=False, frames=None):
         """From an angle (...) and an axis (..., 3), the lecture's R(θ, r),
         counter-clockwise about the axis.  The axis need not be unit; a zero
-        axis is a ValueError unless the angle is zero."""
+        axis is a ValueError unless the angle is zero.  With ``degrees=True``
+        the angle is in degrees, reduced exactly (:func:`rigidkit.quat_from_axis_angle`):
+        180° gives w = 0 and multiples of 90° exact matrices."""
         frames = check_frames(frames, "Rotation.from_axis_angle")
         try:
             return cls._new(_qt.quat_from_axis_angle(angle, axis, degrees=degrees), frames)  # already canonical
@@ -197,10 +199,12 @@ class Rotation(FramedBatch):
         return _qt.matrix_from_quat(self._data)
 
     def as_axis_angle(self, *, degrees=False):
-        """``(angle, axis)`` with angle in [0, π] (shape (...)) and a unit
-        axis (..., 3).  For every solution, the undefined axis at θ = 0 and the
-        two at θ = π, use :func:`rigidkit.axis_angle_solutions` on
-        :meth:`as_matrix`."""
+        """``(angle, axis)`` with angle in [0, π] (degrees: [0, 180]; shape
+        (...)) and a unit axis (..., 3); at a half turn θ = π exactly and the
+        axis's first non-zero component positive
+        (:func:`rigidkit.axis_angle_from_quat`).  For every solution, the
+        undefined axis at θ = 0 and the two at θ = π, use
+        :func:`rigidkit.axis_angle_solutions` on :meth:`as_matrix`."""
         return _aa.axis_angle_from_quat(self._data, degrees=degrees)
 
     def as_rotvec(self, *, degrees=False):

@@ -27,10 +27,11 @@ namespace rigidkit {
 /// sin 45° = cos 45°), so each numerator is 0, ±h or ±|q|² exactly (sums of
 /// equal products are exact) and its quotient is 0 or ±1; with a reciprocal,
 /// fl(2/|q|²)·h need not be 1.  Against long double on 20000 quaternions per
-/// regime (unit, and scaled by 10^±3) the worst entry is 2.0 eps
-/// (benchmarks/measure_axis_angle.py), 4.1 with 1 − (yy + zz).  Nine
-/// divisions per element instead of one: for N = 1e6 this costs nothing
-/// visible against the loop's memory traffic (timings in the commit log).
+/// regime (unit, and scaled by 10^±3) the worst entry is 1.9 eps
+/// (benchmarks/measure_axis_angle.py; 2.0 with the product by 2/|q|², 4.1
+/// with 1 − (yy + zz)).  Nine divisions per element instead of one: for
+/// N = 1e6 no drop is visible against the loop's memory traffic (timings in
+/// the commit log).
 template <class V>
 RK_INLINE Mask<V> matrix_from_quat(const V q_in[4], V R[9]) noexcept {
   Mask<V> ok = all_finite(q_in, 4);
