@@ -322,3 +322,21 @@ def test_cli_half_turn_prints_what_its_note_says():
         out, err = _rigidkit("convert", "--from", "axis-angle", "--to", to, "--degrees", stdin="180 -1 -2 -3\n")
         values = [float(x) for x in out.split()]
         assert values[0] > 0 and "first non-zero component positive" in err
+
+
+def test_array_api_backends_get_the_same_degrees_and_half_turn_rule():
+    xs = pytest.importorskip("array_api_strict")
+    angle = xs.asarray([90.0, 180.0, -270.0])
+    axis = xs.asarray([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
+    R = rk.matrix_from_axis_angle(angle, axis, degrees=True)
+    assert isinstance(R, type(angle))
+    expected = np.array([_exact(90.0, [0, 0, 1]), _exact(180.0, [0, -1, 0]), _exact(-270.0, [1, 0, 0])])
+    np.testing.assert_array_equal(np.asarray(R), expected)
+    np.testing.assert_array_equal(np.asarray(Rotation.from_axis_angle(angle, axis, degrees=True).as_matrix()), expected)
+    q = rk.quat_from_axis_angle(angle, axis, degrees=True)
+    assert float(q[1, 0]) == 0.0
+    t, r = rk.axis_angle_from_matrix(xs.asarray(expected), degrees=True)
+    np.testing.assert_array_equal(np.asarray(t), [90.0, 180.0, 90.0])
+    np.testing.assert_array_equal(np.asarray(r), [[0, 0, 1.0], [0, 1.0, 0], [1.0, 0, 0]])
+    t, r = rk.axis_angle_from_matrix(xs.asarray(rk.rotx(-np.pi)))
+    assert float(t) == np.pi and np.asarray(r).tolist() == [1.0, 0.0, 0.0]
