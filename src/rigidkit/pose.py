@@ -203,11 +203,11 @@ class Pose(FramedBatch):
         t = param_array(t, np.result_type(self.dtype, other.dtype, np.float32), "Pose.interp")
         return self._new(_ps.transform_interp(self._data, other._data, t), frames)
 
-    def difference(self, other):
+    def difference(self, other, *, degrees=False):
         """``(angle, distance)``: the rotation angle between the two
-        orientations (in [0, π]) and the distance between the two origins,
-        element by element (frames must agree)."""
-        angle, dist = self._difference(other, "Pose.difference")
+        orientations (in [0, π]; degrees: [0, 180]) and the distance between
+        the two origins, element by element (frames must agree)."""
+        angle, dist = self._difference(other, "Pose.difference", degrees=degrees)
         if isinstance(dist, np.ndarray) and np.isinf(dist).any():
             raise ValueError(
                 f"Pose.difference: the distance between the origins overflows {dist.dtype} "
@@ -215,12 +215,12 @@ class Pose(FramedBatch):
             )
         return angle, dist
 
-    def _difference(self, other, where):
+    def _difference(self, other, where, *, degrees=False):
         """(angle, distance), the distance inf where it is beyond the dtype's range."""
         if type(other) is not Pose:
             raise TypeError(f"{where} takes a Pose")
         same_frames(self._frames, other._frames, where)
-        angle = self.rotation.angle_between(other.rotation)
+        angle = self.rotation.angle_between(other.rotation, degrees=degrees)
         p0, p1 = self._data[..., :3, 3], other._data[..., :3, 3]
         if isinstance(p0, np.ndarray) and isinstance(p1, np.ndarray):
             return angle, origin_distance(p0, p1)
