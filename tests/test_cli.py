@@ -489,9 +489,6 @@ def mat(*rows):
     return ["--matrix", *[repr(float(x)) for x in np.ravel(rows)]]
 
 
-HALF_TURN_SIGN = pytest.mark.xfail(
-    strict=True, reason="issue 10 item 1 (the half-turn sign rule), owned by another change: remove on merge"
-)
 STATEMENT_INPUTS = [
     # regular
     ["--rotvec", "0.1", "-0.2", "0.3"],
@@ -503,9 +500,9 @@ STATEMENT_INPUTS = [
     ["--axis-angle", "0", "0", "0", "0"],
     # half turns, axes of either sign
     ["--axis-angle", "180", "0", "0", "1", "--degrees"],
-    pytest.param(["--axis-angle", "180", "0", "0", "-1", "--degrees"], marks=HALF_TURN_SIGN),
-    pytest.param(["--axis-angle", "180", "-1", "-2", "-3", "--degrees"], marks=HALF_TURN_SIGN),
-    pytest.param(["--axis-angle", repr(math.pi), "-1", "0", "0"], marks=HALF_TURN_SIGN),
+    ["--axis-angle", "180", "0", "0", "-1", "--degrees"],
+    ["--axis-angle", "180", "-1", "-2", "-3", "--degrees"],
+    ["--axis-angle", repr(math.pi), "-1", "0", "0"],
     ["--quat-wxyz", "0", "0", "0", "-1"],
     ["--quat-wxyz", "0", "-1", "2", "0"],
     mat([-1, 0, 0], [0, -1, 0], [0, 0, 1]),
