@@ -361,7 +361,7 @@ PARITY = {
     "rotz_deg": (lambda a: xpm.elementary(a, "z", True), lambda r, d: (degrees(r, d),), 2),
     "matrix_mul": (xpm.matrix_mul, lambda r, d: (rotations(r, d), rotations(r, d)[::-1]), 2),
     "matrix_apply": (xpm.matrix_apply, lambda r, d: (rotations(r, d), vectors(r, d, len(rotations(r, d)))), 1),
-    "matrix_transpose": (xpm.matrix_transpose, lambda r, d: (rotations(r, d),), 2),
+    "matrix_inv": (xpm.matrix_inv, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 2),
     "skew": (xpm.skew, lambda r, d: (vectors(r, d, 100),), 2),
     "vee": (xpm.vee, lambda r, d: (np.concatenate([rotations(r, d), r.normal(size=(50, 3, 3)).astype(d)]),), 1),
     "orthonormality": (xpm.orthonormality, lambda r, d: (near_rotations(r, d),), 1),
@@ -417,7 +417,7 @@ PARITY = {
     "transform_parts": (xpp.transform_parts, lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)), (2, 1)),
     "transform_deviation": (xpp.transform_deviation, lambda r, d: (near_transforms(r, d),), 1),
     "transform_mul": (xpp.transform_mul, lambda r, d: (transforms(r, d), transforms(r, d)[::-1]), 2),
-    "transform_inv": (xpp.transform_inv, lambda r, d: (transforms(r, d),), 2),
+    "transform_inv": (xpp.transform_inv, lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)), 2),
     "transform_apply": (xpp.transform_apply, lambda r, d: (transforms(r, d), vectors(r, d, len(transforms(r, d)))), 1),
     "transform_exp": (xpp.transform_exp, lambda r, d: (twists(r, d),), 2),
     "transform_log": (xpp.transform_log, lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)), 1),
@@ -481,7 +481,7 @@ INVALID["cyl"] = INVALID["sph"] = [[np.nan, 0, 0], [1, np.inf, 0], [-1, 0, 0], [
 _PARITY_KINDS = {
     "rotx": ("angle",), "roty": ("angle",), "rotz": ("angle",),
     "rotx_deg": ("deg",), "roty_deg": ("deg",), "rotz_deg": ("deg",),
-    "matrix_mul": ("rot", "rot"), "matrix_apply": ("rot", "vec"), "matrix_transpose": ("rot",),
+    "matrix_mul": ("rot", "rot"), "matrix_apply": ("rot", "vec"), "matrix_inv": ("rot", None),
     "skew": ("vec",), "vee": ("mat",), "orthonormality": ("mat",),
     "matrix_from_quat": ("quat",), "quat_from_matrix": ("rot", None), "quat_mul": ("quat", "quat"),
     "quat_apply": ("quat", "vec"), "quat_conj": ("quat",), "quat_inv": ("quat",),
@@ -501,7 +501,7 @@ _PARITY_KINDS = {
     "euler_from_quat": ("quat", None), "euler_from_quat_deg": ("quat", None),
     "euler_solutions": ("rot", None, None),
     "transform_from": ("rot", "vec", None), "transform_parts": ("tf", None), "transform_deviation": ("tf",),
-    "transform_mul": ("tf", "tf"), "transform_inv": ("tf",), "transform_apply": ("tf", "vec"),
+    "transform_mul": ("tf", "tf"), "transform_inv": ("tf", None), "transform_apply": ("tf", "vec"),
     "transform_exp": ("twist",), "transform_log": ("tf", None),
 }  # fmt: skip
 

@@ -147,7 +147,7 @@ CASES = [
     Case("roty_deg", functools.partial(rk.roty, degrees=True), ("deg",), (3, 3), ("roty_deg",)),
     Case("rotz_deg", functools.partial(rk.rotz, degrees=True), ("deg",), (3, 3), ("rotz_deg",)),
     Case("matrix_mul", rk.matrix_mul, ("rot", "rot"), (3, 3), ("matrix_mul",)),
-    Case("matrix_inv", rk.matrix_inv, ("rot",), (3, 3), ("matrix_transpose",)),
+    Case("matrix_inv", rk.matrix_inv, ("rot",), (3, 3), ("matrix_inv",)),
     Case("matrix_apply", rk.matrix_apply, ("rot", "vec"), (3,), ("matrix_apply",)),
     Case("skew", rk.skew, ("vec",), (3, 3), ("skew",)),
     Case("vee", rk.vee, ("mat",), (3,), ("vee",)),
@@ -269,7 +269,7 @@ CASES += [
 ]
 BINARY = [c for c in CASES if len(c.kinds) == 2]
 # The functions that require a rotation and take its tolerance as ``tol``.
-TAKES_TOL = {"quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix", "euler_from_matrix", "euler_from_matrix_deg", "euler_solutions", "transform_from", "transform_parts", "transform_log"}
+TAKES_TOL = {"matrix_inv", "quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix", "euler_from_matrix", "euler_from_matrix_deg", "euler_solutions", "transform_from", "transform_parts", "transform_inv", "transform_log"}
 FLOATS = [np.float32, np.float64]
 
 

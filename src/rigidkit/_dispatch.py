@@ -130,9 +130,27 @@ def call(uf, xpf, *args):
         token = _set_err(_EXTOBJ)
         try:
             return uf(*args)
+        except ValueError as err:  # NumPy refused the shapes: say which argument, in our words
+            raise _shape_error(uf, args, err) from None
         finally:
             _reset_err(token)
     return _call_slow(uf, xpf, args)
+
+
+def _shape_error(uf, args, err):
+    from . import _errors  # noqa: PLC0415 - _errors imports this module
+
+    return _errors.shape_error(uf, args, err)
+
+
+def _check_before(uf, args):
+    """For Dask and Array API input, which would fail with their own words
+    or not at all: the shapes are checked before the call."""
+    from . import _errors  # noqa: PLC0415
+
+    err = _errors.shape_error(uf, args)
+    if err is not None:
+        raise err
 
 
 def _call_slow(uf, xpf, args):
@@ -146,14 +164,28 @@ def _call_slow(uf, xpf, args):
         elif hasattr(a, "__array_namespace__") or _compat_namespace(a) is not None:
             foreign = a
     if foreign is not None and not dask:
+        _check_before(uf, args)
         return xpf(*args)
     if dask:
         # Lazy: the gufunc is applied chunk by chunk when the graph runs, where
         # NumPy's own error state applies; invalid elements come back as NaN.
+        _check_before(uf, args)
         return _dask_call(uf, args)
     # Python numbers stay as they are: NumPy treats them as "weak" scalars that
     # take the dtype of the arrays (a tolerance must not make float32 float64).
-    return gufunc_call(uf, *[a if type(a) in _PY_NUMBERS else _as_numpy(a) for a in args])
+    try:
+        arrays = [a if type(a) in _PY_NUMBERS else _as_numpy(a) for a in args]
+    except (TypeError, ValueError):  # not real numbers, or not an array: name the argument
+        from . import _errors  # noqa: PLC0415
+
+        err = _errors.conversion_error(uf, args)
+        if err is None:
+            raise
+        raise err from None
+    try:
+        return gufunc_call(uf, *arrays)
+    except ValueError as err:
+        raise _shape_error(uf, arrays, err) from None
 
 
 def _dask_call(uf, args):

@@ -1,13 +1,220 @@
-"""Turn a kernel's "invalid element" signal into a ``ValueError`` that names
-the problem.  This runs only after a call failed, so it may be slow: it
-re-examines the inputs with NumPy to find the first bad element and why."""
+"""Every error a public function raises, in one place and one form:
+``func: name must have shape (..., 4); got (3,)``, naming the public
+function and its argument as documented.
+
+- Operands: :func:`shape_error` and :func:`conversion_error` say which
+  argument has the wrong core shape, whose batch shapes do not broadcast, or
+  which one is not an array of real numbers.  :mod:`rigidkit._dispatch` calls
+  them only after NumPy refused a call (the fast path pays nothing), and
+  before a Dask or Array API call (those backends would not say it, or not
+  in these words).  Composite functions call :func:`check_operands` directly.
+- Options: one validator per kind, used by every function that takes it:
+  :func:`tolerance` (``tol``), :func:`flag` (``degrees``, ``return_status``,
+  ...), :func:`count` (integers such as ``chain_cost``'s ``k``).
+- Invalid elements: a kernel's "invalid element" signal becomes a
+  ``ValueError`` that names the problem (:func:`raise_invalid` with the
+  ``check_*`` reasons).  This runs only after a call failed, so it may be
+  slow: it re-examines the inputs with NumPy to find the first bad element
+  and why.
+
+Every error is raised without the internal exception it replaces as its
+context (no "During handling of the above exception" in the traceback).
+"""
 
 from __future__ import annotations
+
+import functools
+import inspect
+import math
+import numbers
+import operator
+import re
 
 import numpy as np
 
 from . import _dispatch
 from ._kernels import _gufuncs as _gu
+
+# --------------------------------------------------------------------------
+# Options.
+# --------------------------------------------------------------------------
+
+
+def tolerance(func, tol):
+    """``tol`` as a Python float, or a named error: a tolerance is one real
+    number, finite and >= 0 (a scalar for the whole call, so that a batch's
+    answer never depends on how it is split).  A Python float keeps the
+    data's dtype (NumPy treats it as a "weak" scalar), so the kernels and
+    :func:`rigidkit.is_rotation` compare with the same rounded value."""
+    scalar = isinstance(tol, numbers.Real) or (isinstance(tol, np.ndarray | np.generic) and tol.ndim == 0)
+    if not scalar or isinstance(tol, bool | np.bool_) or np.asarray(tol).dtype.kind not in "fiu":
+        raise TypeError(f"{func}: tol must be one real number (a scalar, for the whole call); got {tol!r}")
+    value = float(tol)
+    if not (math.isfinite(value) and value >= 0):
+        raise ValueError(f"{func}: tol must be finite and >= 0; got {value!r}")
+    return value
+
+
+def flag(func, name, value):
+    """``value`` as a bool, or a TypeError: a flag such as ``degrees`` is
+    True or False (a NumPy bool included), never a string or a number that
+    Python would read as true (``degrees="False"`` is a TypeError, not a
+    turn in degrees)."""
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    raise TypeError(f"{func}: {name} must be True or False; got {value!r}")
+
+
+def count(func, name, value, minimum):
+    """``value`` as an int >= ``minimum``, or a named error: an integer (a
+    NumPy integer included; not a bool, not a float such as 2.7)."""
+    if isinstance(value, bool | np.bool_):
+        raise TypeError(f"{func}: {name} must be an integer; got {value!r}")
+    try:
+        n = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{func}: {name} must be an integer; got {value!r}") from None
+    if n < minimum:
+        raise ValueError(f"{func}: {name} must be >= {minimum}; got {n}")
+    return n
+
+
+# --------------------------------------------------------------------------
+# Operands: core shapes, broadcasting, dtypes.
+# --------------------------------------------------------------------------
+
+# Gufuncs whose public function has another name (the others: the gufunc's
+# name, less a "_deg" suffix).
+_PUBLIC_NAME = {"orthonormality": "is_rotation", "transform_deviation": "is_transform"}
+
+
+@functools.cache
+def describe(uf):
+    """``(public name, operands)`` of the gufunc ``uf``: the public function
+    that calls it and, per input, ``(argument name, core shape)``.  The
+    arguments are the function's positional parameters, in order; the
+    inputs after them (a tolerance, a sequence code) are filled in by the
+    function, are scalars, and have the name None: they are never shown."""
+    import rigidkit  # noqa: PLC0415 - only on an error path; rigidkit imports this module
+
+    public = _PUBLIC_NAME.get(uf.__name__) or uf.__name__.removesuffix("_deg")
+    params = inspect.signature(getattr(rigidkit, public)).parameters.values()
+    names = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    cores = [tuple(int(d) for d in c.split(",")) if c else () for c in re.findall(r"\(([^)]*)\)", uf.signature.split("->")[0])]
+    return public, tuple((names[i] if i < len(names) else None, core) for i, core in enumerate(cores))
+
+
+def _want(core):
+    return "(" + ", ".join(["...", *map(str, core)]) + ")"
+
+
+def _shape(a):
+    """The shape of an operand as a tuple (Dask's unknown lengths are NaN)."""
+    shape = getattr(a, "shape", None)
+    return tuple(shape) if shape is not None else np.shape(a)
+
+
+def _known(d):
+    return isinstance(d, numbers.Integral)
+
+
+def _broadcast(s, t):
+    """Whether two batch shapes broadcast (an unknown length fits any)."""
+    return all(a == b or a == 1 or b == 1 or not _known(a) or not _known(b) for a, b in zip(reversed(s), reversed(t)))
+
+
+def _hint(func, names, shapes, bad):
+    """A hint for a common swap of arguments, or ""."""
+    if names[bad] == "axis" and "angle" in names:
+        angle = shapes[names.index("angle")]
+        if angle and angle[-1] == 3:
+            args = ", ".join(n for n in names if n is not None)
+            return f" (the angle comes first, as in R(θ, r): {func}({args}))"
+    return ""
+
+
+def check_operands(func, operands):
+    """The ValueError for operands whose shapes do not fit, or None.
+
+    ``operands`` are ``(name, array, core shape)``: each array must end in
+    its core shape, ``name must have shape (..., 3); got (4,)``, and the
+    batch shapes in front must broadcast, ``batch shapes (2,) and (3,) do
+    not broadcast``."""
+    names = [n for n, _, _ in operands]
+    shapes = [_shape(a) for _, a, _ in operands]
+    batches = []
+    for i, ((name, _, core), shape) in enumerate(zip(operands, shapes)):
+        n = len(core)
+        if len(shape) < n or shape[len(shape) - n :] != tuple(core):
+            return ValueError(f"{func}: {name} must have shape {_want(core)}; got {shape}{_hint(func, names, shapes, i)}")
+        batches.append(shape[: len(shape) - n])
+    for j in range(len(batches)):
+        for i in range(j):
+            if not _broadcast(batches[i], batches[j]):
+                return ValueError(
+                    f"{func}: batch shapes {batches[i]} and {batches[j]} do not broadcast "
+                    f"({names[i]} has shape {shapes[i]}, {names[j]} has shape {shapes[j]})"
+                )
+    return None
+
+
+def shape_error(uf, args, err=None):
+    """The error for a call of the gufunc ``uf`` that NumPy refused with
+    ``err`` (its own text names the gufunc and its signature): ours, if the
+    shapes explain it, else ``err`` itself.  With ``err`` None (a check
+    before a Dask or Array API call), None if the shapes fit."""
+    func, operands = describe(uf)
+    named = [(name, a, core) for (name, core), a in zip(operands, args) if name is not None]
+    found = check_operands(func, named)
+    return found if found is not None else err
+
+
+def conversion_error(uf, args):
+    """The error for an operand of ``uf`` that is not an array of real
+    numbers (a TypeError, e.g. complex or strings) or not an array at all
+    (a ValueError, e.g. a ragged list), naming the argument."""
+    func, operands = describe(uf)
+    for (name, _), a in zip(operands, args):
+        err = _conversion(func, name, a)
+        if err is not None:
+            return err
+    return None
+
+
+def _conversion(func, name, a):
+    try:
+        arr = np.asarray(a)
+    except (TypeError, ValueError) as e:
+        return ValueError(f"{func}: {name} must be an array of real numbers; NumPy cannot read it as one ({e})")
+    if arr.dtype.kind not in "fbiu":
+        return TypeError(f"{func}: {name} must be real numbers (rigidkit works on real floating-point numbers); got dtype {arr.dtype}")
+    return None
+
+
+def as_array(func, name, a):
+    """``a`` as a floating-point array of its own namespace (as
+    :func:`rigidkit._xp.asarray_float`), or the named error."""
+    from . import _xp  # noqa: PLC0415
+
+    if _dispatch._is_dask(a):
+        return a  # lazy: the gufuncs it goes to take it as it is
+    if _xp.namespace(a) is np:
+        err = _conversion(func, name, a)
+        if err is not None:
+            raise err
+    return _xp.asarray_float(a)
+
+
+def require_operands(func, *operands):
+    """Raise :func:`check_operands`'s error, if any."""
+    err = check_operands(func, operands)
+    if err is not None:
+        raise err
+
+
+# --------------------------------------------------------------------------
+# Invalid elements.
+# --------------------------------------------------------------------------
 
 
 def _first(mask):
@@ -51,8 +258,14 @@ def check_finite(func, name, a, core_ndim):
     return _nonfinite(func, name, a, core_ndim)
 
 
+# The rotation test's bound on |R_ij| (kRotationEntryBound in _kernels/matrix.hpp).
+from ._xp.matrices import ROTATION_ENTRY_BOUND  # noqa: E402
+
+
 def check_rotation(func, name, R, tol):
-    """The reason ``R`` fails the library's rotation test, or None."""
+    """The reason ``R`` fails the library's rotation test (is_rotation in
+    _kernels/matrix.hpp: entries within the bound, orthonormal to within
+    ``tol``, det > 0), or None."""
     err = _nonfinite(func, name, R, 2)
     if err is not None:
         return err
@@ -61,6 +274,13 @@ def check_rotation(func, name, R, tol):
         dev = _gu.orthonormality(R.astype(_dispatch._float_dtype_for(R.dtype), copy=False))
     orth, det = dev[..., 0], dev[..., 1]
     index = _first(~(orth <= tol))
+    if index is not None and np.isinf(orth[index]):  # the deviation gufunc's mark for entries beyond the bound
+        big = float(np.abs(R[index]).max())
+        return ValueError(
+            f"{func}: {name} is not a rotation matrix{_at(index)}: it has an entry of magnitude {big:.3g}, "
+            f"more than {ROTATION_ENTRY_BOUND:g} (a rotation's entries are at most 1; project_to_rotation "
+            "gives the nearest rotation)"
+        )
     if index is not None:
         return ValueError(
             f"{func}: {name} is not a rotation matrix{_at(index)}: max |RᵀR − I| = "
@@ -100,7 +320,7 @@ def raise_invalid(func, *reasons):
     """Raise the first reason found, or a generic error if none names it."""
     for r in reasons:
         if r is not None:
-            raise r
+            raise r from None  # the private InvalidInput is not the user's concern
     raise ValueError(f"{func}: invalid input (a kernel rejected an element)")
 
 

@@ -171,7 +171,7 @@ def axis_angle_from_matrix(R_AB, /, *, tol=None):
     >>> float(angle), axis
     (0.5, array([ 0.,  0., -1.]))
     """
-    tol = _tol(R_AB, tol)
+    tol = _tol("axis_angle_from_matrix", R_AB, tol)
     try:
         return AxisAngle(*_call(_gu.axis_angle_from_matrix, _xa.axis_angle_from_matrix, R_AB, tol))
     except _Invalid:
@@ -220,7 +220,7 @@ def axis_angle_solutions(R_AB, /, *, tol=None):
     array([[ 0.        ,  0.38268343, -0.92387953],
            [ 0.        , -0.38268343,  0.92387953]])
     """
-    tol = _tol(R_AB, tol)
+    tol = _tol("axis_angle_solutions", R_AB, tol)
     try:
         return AxisAngleSolutions(*_call(_gu.axis_angle_solutions, _xa.axis_angle_solutions, R_AB, tol, _eps(R_AB)))
     except _Invalid:
@@ -305,7 +305,7 @@ def rotvec_from_matrix(R_AB, /, *, tol=None):
         Norm ≤ π; the zero vector at the identity; at θ = π the canonical one
         of ±π r (first non-zero component positive).
     """
-    tol = _tol(R_AB, tol)
+    tol = _tol("rotvec_from_matrix", R_AB, tol)
     try:
         return _call(_gu.rotvec_from_matrix, _xa.rotvec_from_matrix, R_AB, tol)
     except _Invalid:

@@ -61,6 +61,8 @@ class Coordinates(NamedTuple):
 
 def _inverse(func, uf, xpf, p, return_status, n, label):
     """Call an inverse map; ``label`` names its radius, the norm of p[..., :n]."""
+    if return_status is not False and return_status is not True:
+        return_status = _errors.flag(func, "return_status", return_status)
     try:
         coords, status = _call(uf, xpf, p)
     except _Invalid:
@@ -124,8 +126,9 @@ def cylindrical_from_cartesian(p, /, *, degrees=False, return_status=False):
     Coordinates(coords=array([[1.        , 3.14159265, 0.        ],
            [0.        , 0.        , 5.        ]]), status=array([0, 4], dtype=int8))
     """
-    uf, xpf = (
-        (_gu.cylindrical_from_cartesian_deg, _xpc.cylindrical_from_cartesian_deg)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("cylindrical_from_cartesian", "degrees", degrees)
+    uf, xpf = (        (_gu.cylindrical_from_cartesian_deg, _xpc.cylindrical_from_cartesian_deg)
         if degrees
         else (_gu.cylindrical_from_cartesian, _xpc.cylindrical_from_cartesian)
     )
@@ -162,8 +165,9 @@ def cartesian_from_cylindrical(c, /, *, degrees=False):
     >>> rk.cartesian_from_cylindrical([2.0, 90.0, 1.0], degrees=True)
     array([0., 2., 1.])
     """
-    uf, xpf = (
-        (_gu.cartesian_from_cylindrical_deg, _xpc.cartesian_from_cylindrical_deg)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("cartesian_from_cylindrical", "degrees", degrees)
+    uf, xpf = (        (_gu.cartesian_from_cylindrical_deg, _xpc.cartesian_from_cylindrical_deg)
         if degrees
         else (_gu.cartesian_from_cylindrical, _xpc.cartesian_from_cylindrical)
     )
@@ -213,8 +217,9 @@ def spherical_from_cartesian(p, /, *, degrees=False, return_status=False):
     Coordinates(coords=array([[  2., 180.,   0.],
            [  0.,   0.,   0.]]), status=array([4, 5], dtype=int8))
     """
-    uf, xpf = (
-        (_gu.spherical_from_cartesian_deg, _xpc.spherical_from_cartesian_deg)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("spherical_from_cartesian", "degrees", degrees)
+    uf, xpf = (        (_gu.spherical_from_cartesian_deg, _xpc.spherical_from_cartesian_deg)
         if degrees
         else (_gu.spherical_from_cartesian, _xpc.spherical_from_cartesian)
     )
@@ -250,8 +255,9 @@ def cartesian_from_spherical(s, /, *, degrees=False):
     >>> rk.cartesian_from_spherical([2.0, 90.0, 180.0], degrees=True)
     array([-2.,  0.,  0.])
     """
-    uf, xpf = (
-        (_gu.cartesian_from_spherical_deg, _xpc.cartesian_from_spherical_deg)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("cartesian_from_spherical", "degrees", degrees)
+    uf, xpf = (        (_gu.cartesian_from_spherical_deg, _xpc.cartesian_from_spherical_deg)
         if degrees
         else (_gu.cartesian_from_spherical, _xpc.cartesian_from_spherical)
     )

@@ -53,16 +53,26 @@ for _axes in itertools.product(range(3), repeat=3):
 del _axes, _letters, _code
 
 
-def _seq_code(func, seq):
+def _seq_code(func, seq, data, data_name):
+    """The kernels' code of ``seq``, or a ValueError that lists the valid
+    sequences (and, for ``func("ZYX", angles)``, scipy's order, says that
+    the data come first)."""
     code = _SEQ_CODES.get(seq) if isinstance(seq, str) else None
     if code is None:
+        swapped = isinstance(data, str) and data in _SEQ_CODES
+        hint = (
+            f" (the data come first: {func}({data_name}, seq); scipy's Rotation.from_euler takes seq first)"
+            if swapped
+            else ""
+        )
         raise ValueError(
             f"{func}: seq must be three letters from x, y, z with no axis repeated consecutively, "
             "all uppercase (intrinsic, rotating axes, e.g. 'ZYX') or all lowercase (extrinsic, fixed "
             "axes, e.g. 'xyz'): the Tait-Bryan sequences xyz, xzy, yxz, yzx, zxy, zyx and the proper "
-            f"Euler sequences xyx, xzx, yxy, yzy, zxz, zyz; got {seq!r}"
+            f"Euler sequences xyx, xzx, yxy, yzy, zxz, zyz; got {seq!r}{hint}"
         )
     return code
+
 
 
 class EulerSolutions(NamedTuple):
@@ -114,7 +124,9 @@ def matrix_from_euler(angles, seq, /, *, degrees=False):
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    code = _seq_code("matrix_from_euler", seq)
+    code = _seq_code("matrix_from_euler", seq, angles, "angles")
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("matrix_from_euler", "degrees", degrees)
     uf, xf = (_gu.matrix_from_euler_deg, _xe.matrix_from_euler_deg) if degrees else (_gu.matrix_from_euler, _xe.matrix_from_euler)
     try:
         return _call(uf, xf, angles, code)
@@ -148,7 +160,9 @@ def quat_from_euler(angles, seq, /, *, degrees=False):
     >>> bool(np.allclose(rk.matrix_from_quat(q), rk.matrix_from_euler([0.3, -0.2, 0.1], "ZYX")))
     True
     """
-    code = _seq_code("quat_from_euler", seq)
+    code = _seq_code("quat_from_euler", seq, angles, "angles")
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("quat_from_euler", "degrees", degrees)
     uf, xf = (_gu.quat_from_euler_deg, _xe.quat_from_euler_deg) if degrees else (_gu.quat_from_euler, _xe.quat_from_euler)
     try:
         return _call(uf, xf, angles, code)
@@ -202,8 +216,10 @@ def euler_from_matrix(R_AB, seq, /, *, degrees=False, tol=None):
     >>> rk.euler_from_matrix(rk.roty(np.pi / 2), "ZYX", degrees=True)   # gimbal lock
     array([ 0., 90.,  0.])
     """
-    code = _seq_code("euler_from_matrix", seq)
-    tol = _tol(R_AB, tol)
+    code = _seq_code("euler_from_matrix", seq, R_AB, "R_AB")
+    tol = _tol("euler_from_matrix", R_AB, tol)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("euler_from_matrix", "degrees", degrees)
     uf, xf = (_gu.euler_from_matrix_deg, _xe.euler_from_matrix_deg) if degrees else (_gu.euler_from_matrix, _xe.euler_from_matrix)
     try:
         return _call(uf, xf, R_AB, code, tol)
@@ -237,7 +253,9 @@ def euler_from_quat(q_AB, seq, /, *, degrees=False):
     >>> np.round(rk.euler_from_quat(q, "xyz", degrees=True), 10)
     array([10., 20., 30.])
     """
-    code = _seq_code("euler_from_quat", seq)
+    code = _seq_code("euler_from_quat", seq, q_AB, "q_AB")
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("euler_from_quat", "degrees", degrees)
     uf, xf = (_gu.euler_from_quat_deg, _xe.euler_from_quat_deg) if degrees else (_gu.euler_from_quat, _xe.euler_from_quat)
     try:
         return _call(uf, xf, q_AB, code)
@@ -296,8 +314,8 @@ def euler_solutions(R_AB, seq, /, *, tol=None):
     (array([[ 0.3     ,  1.570796,  0.      ],
            [ 0.      ,  1.570796, -0.3     ]]), 'GIMBAL_LOCK')
     """
-    code = _seq_code("euler_solutions", seq)
-    tol = _tol(R_AB, tol)
+    code = _seq_code("euler_solutions", seq, R_AB, "R_AB")
+    tol = _tol("euler_solutions", R_AB, tol)
     try:
         return EulerSolutions(*_call(_gu.euler_solutions, _xe.euler_solutions, R_AB, code, tol))
     except _Invalid:

@@ -79,10 +79,12 @@ def _compute_char(a):
     return "f" if char in ("f", "e") else "d"
 
 
-def _tol(R, tol):
-    """``tol``, or the default tolerance of R's dtype (float64 for non-arrays)."""
+def _tol(func, R, tol):
+    """``tol`` validated (one finite real number >= 0, see
+    :func:`rigidkit._errors.tolerance`), or the default tolerance of R's
+    dtype (float64 for non-arrays)."""
     if tol is not None:
-        return tol
+        return _errors.tolerance(func, tol)
     # The common case first (a float64 or float32 ndarray): this is on the
     # path of every single-matrix call.
     t = _DEFAULT_TOL.get(getattr(getattr(R, "dtype", None), "char", None))
@@ -91,6 +93,8 @@ def _tol(R, tol):
 
 def _elementary(name, uf_rad, uf_deg, axis_letter):
     def rot(angle, /, *, degrees=False):
+        if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+            degrees = _errors.flag(name, "degrees", degrees)
         uf = uf_deg if degrees else uf_rad
         try:
             return _call(uf, lambda a: _xp.matrices.elementary(a, axis_letter, degrees), angle)
@@ -173,24 +177,38 @@ def matrix_mul(R_AB, R_BC, /):
         )
 
 
-def matrix_inv(R_AB, /):
+def matrix_inv(R_AB, /, *, tol=None):
     """Inverse of a rotation, its transpose: ``R_BA = R_ABᵀ``.
 
-    Signature: (3,3)->(3,3)
+    Signature: (3,3),()->(3,3)
+
+    The transpose is the inverse of a rotation only, so ``R_AB`` is checked
+    as :func:`quat_from_matrix` checks it (for the inverse of any matrix,
+    use ``numpy.linalg.inv``).
 
     Parameters
     ----------
     R_AB : array_like, shape (..., 3, 3)
+        A rotation (:func:`is_rotation` with ``tol``).
+    tol : float, optional
+        Orthonormality tolerance, default :func:`rotation_tolerance`.
 
     Returns
     -------
     ndarray, shape (..., 3, 3)
         ``R_BA``, a new array (not a view).
+
+    Raises
+    ------
+    ValueError
+        If a matrix is not a rotation (orthonormality error above ``tol``,
+        det < 0, NaN or inf).
     """
+    tol = _tol("matrix_inv", R_AB, tol)
     try:
-        return _call(_gu.matrix_transpose, _xp.matrices.matrix_transpose, R_AB)
+        return _call(_gu.matrix_inv, _xp.matrices.matrix_inv, R_AB, tol)
     except _Invalid:
-        _errors.raise_invalid("matrix_inv", _errors.check_finite("matrix_inv", "R_AB", R_AB, 2))
+        _errors.raise_invalid("matrix_inv", _errors.check_rotation("matrix_inv", "R_AB", R_AB, tol))
 
 
 def matrix_apply(R_AB, v_B, /):
@@ -302,7 +320,7 @@ def sym_skew(A, /):
         ``(sym, skew)``, each of shape (..., n, n).  In a quadratic form only
         the symmetric part counts: xᵀ A x = xᵀ A_sym x.
     """
-    A = _xp.asarray_float(A)
+    A = _errors.as_array("sym_skew", "A", A)
     if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
         raise ValueError(f"sym_skew: A must be square, with shape (..., n, n); got {tuple(A.shape)}")
     sym, sk = _xp.matrices.sym_skew(A)
@@ -310,14 +328,17 @@ def sym_skew(A, /):
 
 
 def is_rotation(R, /, *, tol=None):
-    """Whether each matrix is a rotation: finite, orthonormal to within
-    ``tol`` (max |RᵀR − I| ≤ tol) and right-handed (det > 0).
+    """Whether each matrix is a rotation: finite, every entry of magnitude at
+    most 2, orthonormal to within ``tol`` (max |RᵀR − I| ≤ tol) and
+    right-handed (det > 0).  The test of every function that requires a
+    rotation, with the same ``tol`` (the entry bound decides only for
+    ``tol`` ≥ 3: below, |R_ij| > 2 already makes max |RᵀR − I| > 3).
 
     Parameters
     ----------
     R : array_like, shape (..., 3, 3)
     tol : float, optional
-        Default :func:`rotation_tolerance` of R's dtype.
+        A finite real number ≥ 0; default :func:`rotation_tolerance` of R's dtype.
 
     Returns
     -------
@@ -331,7 +352,9 @@ def is_rotation(R, /, *, tol=None):
     (True, False)
     """
     dev = _call(_gu.orthonormality, _xp.matrices.orthonormality, R)
-    tol = _tol(dev, tol)
+    # The deviation is (inf, NaN) beyond the entry bound: with a finite tol
+    # this is the kernels' is_rotation (matrix.hpp), element for element.
+    tol = _tol("is_rotation", dev, tol)
     return (dev[..., 0] <= tol) & (dev[..., 1] > 0)
 
 
@@ -370,8 +393,10 @@ def project_to_rotation(M, /, *, return_distance=False):
            [0., 1., 0.],
            [0., 0., 1.]]), 1.0)
     """
-    M = _xp.asarray_float(M)
-    _xp.check_core_shape("project_to_rotation", "M", M, (3, 3))
+    f = "project_to_rotation"
+    return_distance = _errors.flag(f, "return_distance", return_distance)
+    M = _errors.as_array(f, "M", M)
+    _errors.require_operands(f, ("M", M, (3, 3)))
     xp = _xp.namespace(M)
     if xp is np and not np.isfinite(M).all():
         _errors.raise_invalid("project_to_rotation", _errors.check_finite("project_to_rotation", "M", M, 2))
@@ -411,8 +436,11 @@ def matrix_from_axes(x_B, y_B, z_B, /, *, tol=None):
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    R = _xp.matrices.from_columns(_xp.asarray_float(x_B), _xp.asarray_float(y_B), _xp.asarray_float(z_B))
-    return _require_rotation("matrix_from_axes", "[x_B y_B z_B]", R, tol)
+    f = "matrix_from_axes"
+    x_B, y_B, z_B = (_errors.as_array(f, n, a) for n, a in (("x_B", x_B), ("y_B", y_B), ("z_B", z_B)))
+    _errors.require_operands(f, ("x_B", x_B, (3,)), ("y_B", y_B, (3,)), ("z_B", z_B, (3,)))
+    R = _xp.matrices.from_columns(x_B, y_B, z_B)
+    return _require_rotation(f, "[x_B y_B z_B]", R, _tol(f, R, tol))
 
 
 def direction_cosines(axes_A, axes_B, /, *, tol=None):
@@ -436,16 +464,22 @@ def direction_cosines(axes_A, axes_B, /, *, tol=None):
     ValueError
         If either set of axes is not a right-handed orthonormal triad.
     """
-    A = _require_rotation("direction_cosines", "axes_A", _xp.asarray_float(axes_A), tol)
-    B = _require_rotation("direction_cosines", "axes_B", _xp.asarray_float(axes_B), tol)
-    return matrix_mul(matrix_inv(A), B)
+    f = "direction_cosines"
+    A, B = _errors.as_array(f, "axes_A", axes_A), _errors.as_array(f, "axes_B", axes_B)
+    _errors.require_operands(f, ("axes_A", A, (3, 3)), ("axes_B", B, (3, 3)))
+    tol = _tol(f, A, tol)
+    A = _require_rotation(f, "axes_A", A, tol)
+    B = _require_rotation(f, "axes_B", B, tol)
+    return matrix_mul(matrix_inv(A, tol=tol), B)
 
 
 def _require_rotation(func, name, R, tol):
-    _xp.check_core_shape(func, name, R, (3, 3))
+    """``R`` (of core shape (3, 3), checked), if it passes the rotation test
+    with the validated ``tol`` (None: R's default); NaN where it does not on
+    Array API backends, which cannot raise per element."""
     ok = is_rotation(R, tol=tol)
     if _xp.namespace(R) is np and not np.all(ok):
-        _errors.raise_invalid(func, _errors.check_rotation(func, name, R, _tol(R, tol)))
+        _errors.raise_invalid(func, _errors.check_rotation(func, name, R, _tol(func, R, tol)))
     return R
 
 
@@ -474,9 +508,7 @@ def chain_cost(k, n_vectors=1):
     >>> rk.chain_cost(3)
     ChainCost(precompose_products=63, precompose_sums=42, sequential_products=27, sequential_sums=18)
     """
-    k, n = int(k), int(n_vectors)
-    if k < 1 or n < 0:
-        raise ValueError(f"chain_cost: need k >= 1 rotations and n_vectors >= 0; got k={k}, n_vectors={n}")
+    k, n = _errors.count("chain_cost", "k", k, 1), _errors.count("chain_cost", "n_vectors", n_vectors, 0)
     return ChainCost(27 * (k - 1) + 9 * n, 18 * (k - 1) + 6 * n, 9 * k * n, 6 * k * n)
 
 
@@ -500,10 +532,14 @@ def chain_apply(rotations, p, /, *, order="auto"):
     ndarray, shape (..., 3)
         The vectors in frame 0.
     """
-    Rs = [_xp.asarray_float(R) for R in rotations]
+    f = "chain_apply"
+    if order not in ("auto", "precompose", "sequential"):
+        raise ValueError(f"chain_apply: order must be 'auto', 'precompose' or 'sequential'; got {order!r}")
+    Rs = [_errors.as_array(f, f"rotations[{i}]", R) for i, R in enumerate(rotations)]
     if not Rs:
         raise ValueError("chain_apply: need at least one rotation")
-    p = _xp.asarray_float(p)
+    p = _errors.as_array(f, "p", p)
+    _errors.require_operands(f, *((f"rotations[{i}]", R, (3, 3)) for i, R in enumerate(Rs)), ("p", p, (3,)))
     if order == "auto":
         shapes = [R.shape[:-2] for R in Rs]
         pb = p.shape[:-1]
@@ -524,8 +560,6 @@ def chain_apply(rotations, p, /, *, order="auto"):
         for Rn in Rs[1:]:
             R = matrix_mul(R, Rn)
         return matrix_apply(R, p)
-    if order == "sequential":
-        for R in reversed(Rs):
-            p = matrix_apply(R, p)
-        return p
-    raise ValueError(f"chain_apply: order must be 'auto', 'precompose' or 'sequential'; got {order!r}")
+    for R in reversed(Rs):
+        p = matrix_apply(R, p)
+    return p

@@ -14,9 +14,9 @@ Arrays have shape ``(..., 4, 4)`` and ``(..., 6)``; every function broadcasts.
 
 Validation follows the rotation matrices': functions that need a transform
 (:func:`transform_from` for its rotation, :func:`transform_parts`,
-:func:`transform_log`, :func:`transform_interp`) check it with
-:func:`is_transform` at :func:`rotation_tolerance`; products, inverses and
-applications (:func:`transform_mul`, :func:`transform_inv`,
+:func:`transform_inv`, :func:`transform_log`, :func:`transform_interp`)
+check it with :func:`is_transform` at :func:`rotation_tolerance` (or the
+``tol`` given); products and applications (:func:`transform_mul`,
 :func:`transform_apply`) are plain algebra and only check that their
 operands are finite, as :func:`matrix_mul` does.
 """
@@ -92,7 +92,7 @@ def transform_from(R_AB, p_AB, /, *, tol=None):
            [ 0.,  0.,  1.,  3.],
            [ 0.,  0.,  0.,  1.]])
     """
-    tol = _tol(R_AB, tol)
+    tol = _tol("transform_from", R_AB, tol)
     try:
         return _call(_gu.transform_from, _xpp.transform_from, R_AB, p_AB, tol)
     except _Invalid:
@@ -135,7 +135,7 @@ def transform_parts(T_AB, /, *, tol=None):
     >>> p
     array([1., 2., 3.])
     """
-    tol = _tol(T_AB, tol)
+    tol = _tol("transform_parts", T_AB, tol)
     try:
         return TransformParts(*_call(_gu.transform_parts, _xpp.transform_parts, T_AB, tol))
     except _Invalid:
@@ -167,7 +167,7 @@ def is_transform(T, /, *, tol=None):
     (True, False)
     """
     dev = _call(_gu.transform_deviation, _xpp.transform_deviation, T)
-    tol = _tol(dev, tol)
+    tol = _tol("is_transform", dev, tol)
     return (dev[..., 0] <= tol) & (dev[..., 1] <= tol) & (dev[..., 2] > 0)
 
 
@@ -209,22 +209,32 @@ def transform_mul(T_AB, T_BC, /):
         )
 
 
-def transform_inv(T_AB, /):
+def transform_inv(T_AB, /, *, tol=None):
     """Inverse transform ``T_BA = [[R_ABᵀ, −R_ABᵀ p_AB], [0, 0, 0, 1]]``.
 
-    Signature: (4,4)->(4,4)
+    Signature: (4,4),()->(4,4)
 
-    The rotation block is taken to be a rotation (its inverse is its
-    transpose, as in :func:`matrix_inv`); only finiteness is checked.
+    This rigid formula is the inverse of a transform only (the rotation
+    block's inverse is its transpose, as in :func:`matrix_inv`), so
+    ``T_AB`` is checked as :func:`transform_log` checks it (for the inverse
+    of any 4×4 matrix, use ``numpy.linalg.inv``).
 
     Parameters
     ----------
     T_AB : array_like, shape (..., 4, 4)
+        A transform (:func:`is_transform` with ``tol``).
+    tol : float, optional
+        Default :func:`rotation_tolerance`.
 
     Returns
     -------
     ndarray, shape (..., 4, 4)
         ``T_BA``, with the exact last row (0, 0, 0, 1).
+
+    Raises
+    ------
+    ValueError
+        If ``T_AB`` is not a transform.
 
     Examples
     --------
@@ -233,10 +243,11 @@ def transform_inv(T_AB, /):
     >>> bool(np.allclose(rk.transform_mul(rk.transform_inv(T), T), np.eye(4)))
     True
     """
+    tol = _tol("transform_inv", T_AB, tol)
     try:
-        return _call(_gu.transform_inv, _xpp.transform_inv, T_AB)
+        return _call(_gu.transform_inv, _xpp.transform_inv, T_AB, tol)
     except _Invalid:
-        _errors.raise_invalid("transform_inv", _errors.check_finite("transform_inv", "T_AB", T_AB, 2))
+        _errors.raise_invalid("transform_inv", _errors.check_transform("transform_inv", "T_AB", T_AB, tol))
 
 
 def transform_apply(T_AB, p_B, /):
@@ -350,7 +361,7 @@ def transform_log(T_AB, /, *, tol=None):
     >>> bool(np.allclose(rk.transform_log(rk.transform_exp(xi)), xi))
     True
     """
-    tol = _tol(T_AB, tol)
+    tol = _tol("transform_log", T_AB, tol)
     try:
         return _call(_gu.transform_log, _xpp.transform_log, T_AB, tol)
     except _Invalid:
@@ -396,10 +407,13 @@ def transform_interp(T0, T1, t, /, *, tol=None):
     True
     """
     f = "transform_interp"
-    tol0, tol1 = _tol(T0, tol), _tol(T1, tol)  # each operand at its own dtype's default
+    T0, T1, t_arr = _errors.as_array(f, "T0", T0), _errors.as_array(f, "T1", T1), _errors.as_array(f, "t", t)
+    _errors.require_operands(f, ("T0", T0, (4, 4)), ("T1", T1, (4, 4)), ("t", t_arr, ()))
+    if type(t) not in (float, int):
+        t = t_arr
+    tol0, tol1 = _tol(f, T0, tol), _tol(f, T1, tol)  # each operand at its own dtype's default
     numpy = not any(_dispatch._is_dask(a) for a in (T0, T1, t)) and _xp.namespace(T0, T1, t) is np
     if numpy:
-        T0, T1 = np.asarray(T0), np.asarray(T1)
         if not (np.all(is_transform(T0, tol=tol0)) and np.all(is_transform(T1, tol=tol1)) and np.isfinite(t).all()):
             _errors.raise_invalid(
                 f,
@@ -411,9 +425,9 @@ def transform_interp(T0, T1, t, /, *, tol=None):
             )
     tol = max(tol0, tol1)
     if type(t) not in (float, int):
-        t = _xp.asarray_float(t)[..., None]
+        t = t[..., None]
     try:
-        D = _call(_gu.transform_mul, _xpp.transform_mul, _call(_gu.transform_inv, _xpp.transform_inv, T0), T1)
+        D = _call(_gu.transform_mul, _xpp.transform_mul, _call(_gu.transform_inv, _xpp.transform_inv, T0, tol0), T1)
         xi = _call(_gu.transform_log, _xpp.transform_log, D, _RELATIVE_TOL * tol)
         out = _call(_gu.transform_mul, _xpp.transform_mul, T0, _call(_gu.transform_exp, _xpp.transform_exp, xi * t))
     except _Invalid:  # pragma: no cover - the operands were checked above

@@ -115,7 +115,7 @@ def quat_from_matrix(R_AB, /, *, tol=None):
     >>> rk.quat_from_matrix(rk.rotx(180, degrees=True))
     array([0., 1., 0., 0.])
     """
-    tol = _tol(R_AB, tol)
+    tol = _tol("quat_from_matrix", R_AB, tol)
     try:
         return _call(_gu.quat_from_matrix, _xp.quaternions.quat_from_matrix, R_AB, tol)
     except _Invalid:

@@ -47,14 +47,17 @@ struct MatApply {
   }
 };
 
-struct MatTranspose {
-  static constexpr int nin = 1, nout = 1;
-  static constexpr Core core[2] = {{3, 3}, {3, 3}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept {
-    if (!all_finite(in[0], 9)) return false;
+// R_BA = R_ABᵀ for a rotation R_AB (is_rotation with tol): the transpose is
+// the inverse of a rotation only, so anything else is rejected as
+// quat_from_matrix rejects it (matrix_inv(2 I) would otherwise be 2 I).
+struct MatInv {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{3, 3}, {}, {3, 3}};
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
     transpose(in[0], out[0]);
-    return true;
+    return is_rotation(in[0], in[1][0]);
   }
 };
 
@@ -92,13 +95,13 @@ struct Orthonormality {
       out[0][0] = out[0][1] = std::numeric_limits<T>::quiet_NaN();
       return true;
     }
-    // Entries this large are far from a rotation (|R_ij| ≤ 1), and their
-    // products would overflow into inf − inf: answer (inf, NaN) directly.
-    // 1e10, as is_transform's check (gu_pose.cpp), keeps RᵀR (≤ 3e20) and
-    // det R (≤ 6e30) within float32: with a cut-off beyond float32's range
-    // a huge finite float32 matrix gave a finite deviation too large for
-    // float32, which the loop reports as invalid (is_rotation raised).
-    if (max_abs(in[0], 9) > 1e10) {
+    // Entries beyond the rotation test's bound fail it whatever tol is:
+    // (inf, NaN), so that Python's is_rotation (deviation <= tol, a finite
+    // tol) answers as the kernels' is_rotation.  The bound also keeps RᵀR
+    // and det R far from overflow (a huge finite float32 matrix must be a
+    // quiet "no", never a deviation too large for float32, which the loop
+    // would report as invalid).
+    if (max_abs(in[0], 9) > kRotationEntryBound) {
       out[0][0] = std::numeric_limits<T>::infinity();
       out[0][1] = std::numeric_limits<T>::quiet_NaN();
       return true;
@@ -117,7 +120,7 @@ const GufuncDef rows[] = {
     def<Elementary<2, true>>("rotz_deg", "()->(3,3)", "R_z(theta), theta in degrees (exact at multiples of 90)."),
     def<MatMul>("matrix_mul", "(3,3),(3,3)->(3,3)", "A @ B for 3x3 matrices."),
     def<MatApply>("matrix_apply", "(3,3),(3)->(3)", "A @ v for a 3x3 matrix and a 3-vector."),
-    def<MatTranspose>("matrix_transpose", "(3,3)->(3,3)", "A.T for a 3x3 matrix."),
+    def<MatInv>("matrix_inv", "(3,3),()->(3,3)", "R.T for a rotation R (within tol)."),
     def<Skew>("skew", "(3)->(3,3)", "S(v), the skew-symmetric matrix with S(v) w = v x w."),
     def<Vee>("vee", "(3,3)->(3)", "vee of the skew part (S - S.T)/2."),
     def<Orthonormality>("orthonormality", "(3,3)->(2)", "(max |R.T R - I|, det R); NaN for non-finite R."),

@@ -42,10 +42,9 @@ struct TransformDeviation {
     out[0][0] = last_row_deviation(M);
     T R[9], p[3];
     transform_split(M, R, p);
-    // Entries this large are far from a rotation (|R_ij| ≤ 1): (inf, NaN)
-    // directly.  1e10 keeps RᵀR (≤ 3e20) and det R (≤ 6e30) within float32,
-    // so a huge float32 matrix is a quiet "no", never an overflowed output.
-    if (max_abs(R, 9) > 1e10) {
+    // Beyond the rotation test's bound: (inf, NaN), as the orthonormality
+    // gufunc (gu_matrix.cpp), so that is_transform answers as the kernels.
+    if (max_abs(R, 9) > kRotationEntryBound) {
       out[0][1] = std::numeric_limits<T>::infinity();
       out[0][2] = std::numeric_limits<T>::quiet_NaN();
       return true;
@@ -66,14 +65,17 @@ struct TransformMul {
   }
 };
 
+// The rigid inverse [[Rᵀ, −Rᵀp], [0, 1]] is the inverse of a transform only
+// (is_transform with tol): anything else is rejected, as transform_log
+// rejects it.
 struct TransformInv {
-  static constexpr int nin = 1, nout = 1;
-  static constexpr Core core[2] = {{4, 4}, {4, 4}};
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{4, 4}, {}, {4, 4}};
   static constexpr bool lanes = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
     transform_inv(in[0], out[0]);
-    return all_finite(in[0], 16);
+    return is_transform(in[0], in[1][0]);
   }
 };
 
@@ -112,7 +114,7 @@ const GufuncDef rows[] = {
     def<TransformDeviation>("transform_deviation", "(4,4)->(3)",
                             "(max |last row - (0,0,0,1)|, max |R.T R - I|, det R); NaN for non-finite T."),
     def<TransformMul>("transform_mul", "(4,4),(4,4)->(4,4)", "T_AB @ T_BC from the top three rows; exact last row."),
-    def<TransformInv>("transform_inv", "(4,4)->(4,4)", "[[R.T, -R.T p], [0, 1]]."),
+    def<TransformInv>("transform_inv", "(4,4),()->(4,4)", "[[R.T, -R.T p], [0, 1]] for a transform (within tol)."),
     def<TransformApply>("transform_apply", "(4,4),(3)->(3)", "R p + t: a point mapped by a transform."),
     def<TransformExp>("transform_exp", "(6)->(4,4)", "exp of se(3): the transform of the twist (omega, v)."),
     def<TransformLog>("transform_log", "(4,4),()->(6)", "log of SE(3): the canonical twist (omega, v), |omega| <= pi."),

@@ -37,7 +37,7 @@ RK_INLINE void mat_apply(const T A[9], const T v[3], T w[3]) noexcept {
 }
 
 template <class T>
-inline void transpose(const T A[9], T B[9]) noexcept {
+RK_INLINE void transpose(const T A[9], T B[9]) noexcept {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) B[3 * j + i] = A[3 * i + j];
 }
@@ -75,14 +75,22 @@ RK_INLINE void orthonormality(const V R[9], V& err, V& det) noexcept {
         c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]);
 }
 
-/// The library's one test of "is a rotation": entries of magnitude at most 2
-/// (a rotation's are at most 1; this also rejects NaN and inf, and keeps the
-/// products below from overflowing), orthonormal to within tol, and
-/// right-handed (det > 0; with orthonormal columns det is ±1).
+/// The bound on the entries of the rotation test: a rotation's entries are
+/// at most 1 in magnitude, and the test admits up to 2 (with tol < 3 the
+/// bound never decides: |R_ij| > 2 makes (RᵀR)_jj − 1 > 3).  Entries within
+/// it keep RᵀR (≤ 12) and det R (≤ 48) far from overflow in every dtype.
+/// The deviation gufuncs (orthonormality, transform_deviation) report
+/// (inf, NaN) beyond it, so that Python's is_rotation, which compares their
+/// output with tol, answers exactly as is_rotation below.
+constexpr double kRotationEntryBound = 2.0;
+
+/// The library's one test of "is a rotation": entries of magnitude at most
+/// kRotationEntryBound (this also rejects NaN and inf), orthonormal to
+/// within tol, and right-handed (det > 0; with orthonormal columns det is ±1).
 template <class V>
 RK_INLINE Mask<V> is_rotation(const V R[9], V tol) noexcept {
-  Mask<V> ok = vabs(R[0]) <= 2.0;
-  for (int i = 1; i < 9; ++i) ok = mand(ok, vabs(R[i]) <= 2.0);
+  Mask<V> ok = vabs(R[0]) <= kRotationEntryBound;
+  for (int i = 1; i < 9; ++i) ok = mand(ok, vabs(R[i]) <= kRotationEntryBound);
   V err, det;
   orthonormality(R, err, det);
   return mand(ok, mand(err <= tol, det > 0.0));

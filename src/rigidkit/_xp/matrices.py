@@ -9,6 +9,10 @@ import math
 from ._common import all_finite, common, nan_where, namespace
 
 
+# The rotation test's bound on |R_ij|: kRotationEntryBound in matrix.hpp.
+ROTATION_ENTRY_BOUND = 2.0
+
+
 def _stack_matrix(xp, rows):
     """A (..., 3, 3) array from nine (...) arrays, row-major."""
     return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
@@ -75,9 +79,9 @@ def matrix_apply(A, v):
     return nan_where(xp, okA & okv, xp.matmul(A, v[..., None])[..., 0], 1)
 
 
-def matrix_transpose(A):
-    xp, (A,) = common(A)
-    return nan_where(xp, all_finite(xp, A, 2), xp.matrix_transpose(A), 2)
+def matrix_inv(R, tol):
+    xp, (R,) = common(R)
+    return nan_where(xp, is_rotation(R, tol), xp.matrix_transpose(R), 2)
 
 
 def skew(v):
@@ -104,9 +108,10 @@ def orthonormality(R):
     xp, (R,) = common(R)
     ok = all_finite(xp, R, 2)
     R = _finite_or_zero(xp, R, ok, 2)
-    # Entries beyond 1e10: (inf, NaN), as the kernel (gu_matrix.cpp), before
-    # RᵀR can overflow the dtype.
-    big = xp.max(xp.reshape(xp.abs(R), (*R.shape[:-2], 9)), axis=-1) > 1e10
+    # Entries beyond the rotation test's bound: (inf, NaN), as the kernel
+    # (ROTATION_ENTRY_BOUND, kRotationEntryBound in matrix.hpp), before RᵀR
+    # can overflow the dtype.
+    big = xp.max(xp.reshape(xp.abs(R), (*R.shape[:-2], 9)), axis=-1) > ROTATION_ENTRY_BOUND
     R = xp.where(big[..., None, None], xp.zeros_like(R), R)
     G = xp.matmul(xp.matrix_transpose(R), R)
     eye = xp.eye(3, dtype=R.dtype)

@@ -85,12 +85,8 @@ def transform_deviation(T):
     xp, (T,) = common(T)
     ok = all_finite(xp, T, 2)
     T0 = _finite_or_zero(xp, T, ok, 2)
-    dev = orthonormality(T0[..., :3, :3])
-    # Entries beyond 1e10: (inf, NaN), as the kernel (see there).
-    big = xp.max(xp.reshape(xp.abs(T0[..., :3, :3]), (*T0.shape[:-2], 9)), axis=-1) > 1e10
-    err = xp.where(big, xp.asarray(float("inf"), dtype=T.dtype), dev[..., 0])
-    det = xp.where(big, xp.asarray(float("nan"), dtype=T.dtype), dev[..., 1])
-    out = xp.stack([_last_row_deviation(xp, T0), err, det], axis=-1)
+    dev = orthonormality(T0[..., :3, :3])  # (inf, NaN) beyond the rotation test's entry bound, as the kernel
+    out = xp.stack([_last_row_deviation(xp, T0), dev[..., 0], dev[..., 1]], axis=-1)
     return nan_where(xp, ok, out, 1)
 
 
@@ -103,9 +99,9 @@ def transform_mul(A, B):
     return nan_where(xp, okA & okB, _join(xp, R, p), 2)
 
 
-def transform_inv(T):
+def transform_inv(T, tol):
     xp, (T,) = common(T)
-    ok = all_finite(xp, T, 2)
+    ok = is_transform(T, tol)
     T = _finite_or_zero(xp, T, ok, 2)
     Rt = xp.matrix_transpose(T[..., :3, :3])
     p = 0.0 - xp.matmul(Rt, T[..., :3, 3:])[..., 0]
