@@ -51,6 +51,11 @@ class Case:
     kinds: tuple
 
     @property
+    def public(self):
+        """The public function's name, as the messages must give it."""
+        return self.name.removesuffix("_deg")
+
+    @property
     def params(self):
         """Names of the positional operands, as the error messages must call them."""
         f = self.func.func if isinstance(self.func, functools.partial) else self.func
@@ -66,6 +71,56 @@ class Case:
 def _parts_R(T_AB, /):
     """transform_parts's rotation (a tuple's parts have different shapes)."""
     return rk.transform_parts(T_AB).R
+
+
+# The functions with a sequence or a tuple result, as one-array functions
+# whose positional parameters have the public names.
+def _mfe(angles, /):
+    return rk.matrix_from_euler(angles, "ZYX")
+
+
+def _mfe_deg(angles, /):
+    return rk.matrix_from_euler(angles, "xzx", degrees=True)
+
+
+def _qfe(angles, /):
+    return rk.quat_from_euler(angles, "yzx")
+
+
+def _qfe_deg(angles, /):
+    return rk.quat_from_euler(angles, "ZYZ", degrees=True)
+
+
+def _efm(R_AB, /):
+    return rk.euler_from_matrix(R_AB, "XYZ")
+
+
+def _efm_deg(R_AB, /):
+    return rk.euler_from_matrix(R_AB, "zyz", degrees=True)
+
+
+def _efq(q_AB, /):
+    return rk.euler_from_quat(q_AB, "zxy")
+
+
+def _efq_deg(q_AB, /):
+    return rk.euler_from_quat(q_AB, "YXY", degrees=True)
+
+
+def _esol(R_AB, /):
+    return rk.euler_solutions(R_AB, "ZYX").angles
+
+
+def _aafm(R_AB, /):
+    return rk.axis_angle_from_matrix(R_AB).axis
+
+
+def _aasol(R_AB, /):
+    return rk.axis_angle_solutions(R_AB).axis
+
+
+def _aafq(q_AB, /):
+    return rk.axis_angle_from_quat(q_AB).axis
 
 
 CASES = [
@@ -106,6 +161,25 @@ CASES = [
     Case("transform_exp", rk.transform_exp, ("twist",)),
     Case("transform_log", rk.transform_log, ("tf",)),
     Case("transform_interp", rk.transform_interp, ("tf", "tf", "angle")),
+    Case("slerp", rk.slerp, ("quat", "quat", "angle")),
+    Case("matrix_from_euler", _mfe, ("vec",)),
+    Case("matrix_from_euler_deg", _mfe_deg, ("vec",)),
+    Case("quat_from_euler", _qfe, ("vec",)),
+    Case("quat_from_euler_deg", _qfe_deg, ("vec",)),
+    Case("euler_from_matrix", _efm, ("rot",)),
+    Case("euler_from_matrix_deg", _efm_deg, ("rot",)),
+    Case("euler_from_quat", _efq, ("quat",)),
+    Case("euler_from_quat_deg", _efq_deg, ("quat",)),
+    Case("euler_solutions", _esol, ("rot",)),
+    Case("matrix_from_axis_angle", rk.matrix_from_axis_angle, ("angle", "vec")),
+    Case("axis_angle_apply", rk.axis_angle_apply, ("angle", "vec", "vec")),
+    Case("axis_angle_from_matrix", _aafm, ("rot",)),
+    Case("axis_angle_solutions", _aasol, ("rot",)),
+    Case("axis_angle_from_quat", _aafq, ("quat",)),
+    Case("matrix_from_rotvec", rk.matrix_from_rotvec, ("vec",)),
+    Case("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",)),
+    Case("quat_from_rotvec", rk.quat_from_rotvec, ("vec",)),
+    Case("rotvec_from_quat", rk.rotvec_from_quat, ("quat",)),
 ]
 RAISING = [c for c in CASES if c.name not in ("is_rotation", "is_transform")]  # these answer False instead
 
@@ -138,6 +212,12 @@ def raises_cleanly(exc, func, *args, match=None, recover=None):
     assert [str(w.message) for w in caught] == []
     assert np.geterr() == before
     assert not isinstance(info.value, _dispatch.InvalidInput)  # the private signal never leaks
+    # Raised "from None": no "During handling of the above exception" with
+    # an internal exception (InvalidInput, NumPy's gufunc error) in the traceback.
+    assert info.value.__cause__ is None, repr(info.value.__cause__)
+    assert info.value.__context__ is None or info.value.__suppress_context__, repr(info.value.__context__)
+    # Never NumPy's gufunc wording, which names internal operands and signatures.
+    assert not re.search(r"operand|gufunc|signature|->", str(info.value)), str(info.value)
     if recover is not None:
         again = recover[0](*recover[1])
         assert np.asarray(again).tobytes() == np.asarray(expected).tobytes()
@@ -164,13 +244,56 @@ SHAPE_PARAMS = [
 ]
 
 
+def _want(core):
+    return "(" + ", ".join(["...", *map(str, core)]) + ")"
+
+
 @pytest.mark.parametrize(("case", "i", "bad_core"), SHAPE_PARAMS)
 def test_wrong_core_shape(case, i, bad_core):
+    """One form: the public function, the argument's documented name, the
+    core shape it must end in, and the shape it has."""
     rng = np.random.default_rng(_seed(case, i, bad_core))
     good = case.sample(rng, (2,))
     args = list(good)
     args[i] = rng.normal(size=(2, *bad_core))
-    raises_cleanly(ValueError, case.func, *args, recover=(case.func, good))
+    msg = raises_cleanly(ValueError, case.func, *args, recover=(case.func, good))
+    expected = f"{case.public}: {case.params[i]} must have shape {_want(CORE[case.kinds[i]])}; got {(2, *bad_core)}"
+    assert msg.startswith(expected), msg
+
+
+BROADCAST_PARAMS = [
+    pytest.param(c, i, j, id=f"{c}-{c.params[i]}-{c.params[j]}")
+    for c in CASES
+    for j in range(len(c.kinds))
+    for i in range(j)
+]
+
+
+@pytest.mark.parametrize(("case", "i", "j"), BROADCAST_PARAMS)
+def test_batches_that_do_not_broadcast(case, i, j):
+    """``func: batch shapes (2,) and (3,) do not broadcast``, naming both arguments."""
+    rng = np.random.default_rng(_seed(case, i, j))
+    args = case.sample(rng, ())
+    args[i] = case.sample(rng, (2,))[i]
+    args[j] = case.sample(rng, (3,))[j]
+    msg = raises_cleanly(ValueError, case.func, *args, recover=(case.func, case.sample(rng, ())))
+    assert msg.startswith(f"{case.public}: batch shapes (2,) and (3,) do not broadcast"), msg
+    assert _names(msg, case.params[i]) and _names(msg, case.params[j]), msg
+
+
+@pytest.mark.parametrize("as_list", [False, True], ids=["array", "list"])
+@pytest.mark.parametrize(("case", "i"), _operands(CASES, kinds=("quat", "vec", "rot", "tf", "twist", "cyl", "sph", "mat")))
+def test_wrong_core_shape_of_a_single_element(case, i, as_list):
+    """The fast path (one element, float64 arrays) and the slow one (lists)
+    give the same message."""
+    rng = np.random.default_rng(_seed(case, i, as_list))
+    args = case.sample(rng, ())
+    core = CORE[case.kinds[i]]
+    args[i] = rng.normal(size=(*core[:-1], core[-1] + 1))
+    if as_list:
+        args = [a.tolist() for a in args]
+    msg = raises_cleanly(ValueError, case.func, *args)
+    assert msg == f"{case.public}: {case.params[i]} must have shape {_want(core)}; got {(*core[:-1], core[-1] + 1)}", msg
 
 
 def test_wrong_core_shape_three_for_four():
@@ -410,7 +533,8 @@ def test_non_real_dtype_is_type_error(case, i, conv):
     good = case.sample(rng, (2,))
     args = list(good)
     args[i] = BAD_DTYPES[conv](good[i])
-    raises_cleanly(TypeError, case.func, *args, recover=(case.func, good))
+    msg = raises_cleanly(TypeError, case.func, *args, recover=(case.func, good))
+    assert msg.startswith(f"{case.public}: {case.params[i]} must be real numbers"), msg
 
 
 @pytest.mark.parametrize("value", [1j, "0.5", None, b"1"])
@@ -575,3 +699,399 @@ def test_negative_scale_is_the_same_rotation():
     np.testing.assert_allclose(rk.matrix_from_quat(-7.0 * q), rk.matrix_from_quat(q), rtol=0, atol=4 * eps)
     np.testing.assert_allclose(rk.quat_canonical(-7.0 * q), rk.quat_canonical(q), rtol=0, atol=4 * eps)
     np.testing.assert_allclose(rk.quat_normalize(-7.0 * q), -q, rtol=0, atol=4 * eps)
+
+
+# --------------------------------------------------------------------------
+# The same messages on every backend.
+# --------------------------------------------------------------------------
+
+
+def _on_backend(backend, a):
+    if backend == "array_api_strict":
+        return pytest.importorskip("array_api_strict").asarray(a)
+    return pytest.importorskip("dask.array").from_array(np.asarray(a))
+
+
+def _message(func, *args):
+    with pytest.raises(ValueError) as info:
+        func(*args)
+    assert info.value.__context__ is None or info.value.__suppress_context__
+    return str(info.value)
+
+
+@pytest.mark.parametrize("backend", ["array_api_strict", "dask"])
+@pytest.mark.parametrize(("case", "i", "bad_core"), [p for p in SHAPE_PARAMS if p.values[2] == WRONG_CORES[CORE[p.values[0].kinds[p.values[1]]]][0]])
+def test_wrong_core_shape_same_message_on_every_backend(case, i, bad_core, backend):
+    """Dask and the Array API backends are checked before the call: the
+    message is NumPy's, not the backend's own (or a silent wrong answer from
+    an array too long in its last axis)."""
+    rng = np.random.default_rng(_seed(case, i, bad_core, backend))
+    args = case.sample(rng, (2,))
+    args[i] = rng.normal(size=(2, *bad_core))
+    expected = _message(case.func, *args)
+    assert _message(case.func, *(_on_backend(backend, a) for a in args)) == expected
+
+
+@pytest.mark.parametrize("backend", ["array_api_strict", "dask"])
+@pytest.mark.parametrize("case", [c for c in CASES if len(c.kinds) > 1], ids=str)
+def test_batches_that_do_not_broadcast_same_message_on_every_backend(case, backend):
+    rng = np.random.default_rng(_seed(case, backend))
+    args = case.sample(rng, ())
+    args[0], args[1] = case.sample(rng, (2,))[0], case.sample(rng, (3,))[1]
+    expected = _message(case.func, *args)
+    assert expected.startswith(f"{case.public}: batch shapes (2,) and (3,) do not broadcast"), expected
+    assert _message(case.func, *(_on_backend(backend, a) for a in args)) == expected
+
+
+# --------------------------------------------------------------------------
+# Messages name the public function, never an internal gufunc (issue 10, 19).
+# --------------------------------------------------------------------------
+
+INTERNAL_NAMES = {
+    "matrix_inv": (rk.matrix_inv, (np.ones(3),)),  # was "matrix_transpose:"
+    "is_rotation": (rk.is_rotation, (np.ones(3),)),  # was "orthonormality:"
+    "is_transform": (rk.is_transform, (np.ones(3),)),  # was "transform_deviation:"
+    "transform_interp": (rk.transform_interp, (np.eye(4), np.ones(3), 0.5)),  # was "transform_deviation:"
+    "euler_from_matrix": (functools.partial(rk.euler_from_matrix, degrees=True), (np.ones(3), "ZYX")),  # was "euler_from_matrix_deg:"
+    "quat_from_matrix": (rk.quat_from_matrix, (np.ones(3),)),  # showed the hidden tol operand, "(3,3),()->(4)"
+}
+
+
+@pytest.mark.parametrize("public", list(INTERNAL_NAMES))
+def test_messages_name_the_public_function(public):
+    func, args = INTERNAL_NAMES[public]
+    msg = raises_cleanly(ValueError, func, *args)
+    assert msg.startswith(f"{public}: "), msg
+    assert "()" not in msg, msg
+
+
+# --------------------------------------------------------------------------
+# Hints for the common swaps of arguments (issue 10, 6).
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("func", "args", "call"),
+    [
+        (rk.matrix_from_axis_angle, ([0.0, 0.0, 1.0], 0.5), "matrix_from_axis_angle(angle, axis)"),
+        (rk.quat_from_axis_angle, ([0.0, 0.0, 1.0], 0.5), "quat_from_axis_angle(angle, axis)"),
+        (rk.axis_angle_apply, ([0.0, 0.0, 1.0], 0.5, [1.0, 0.0, 0.0]), "axis_angle_apply(angle, axis, v)"),
+        (rk.matrix_from_axis_angle, (np.ones((5, 3)), np.full(5, 0.5)), "matrix_from_axis_angle(angle, axis)"),
+    ],
+    ids=["matrix", "quat", "apply", "batch"],
+)
+def test_hint_axis_before_angle(func, args, call):
+    msg = raises_cleanly(ValueError, func, *args)
+    assert msg.startswith(f"{func.__name__}: axis must have shape (..., 3)"), msg
+    assert "the angle comes first" in msg and call in msg, msg
+
+
+def test_no_hint_without_a_swap():
+    msg = raises_cleanly(ValueError, rk.matrix_from_axis_angle, 0.5, [0.0, 1.0])
+    assert "comes first" not in msg, msg
+
+
+@pytest.mark.parametrize(
+    ("func", "data"),
+    [
+        (rk.matrix_from_euler, "angles"), (rk.quat_from_euler, "angles"), (rk.euler_from_matrix, "R_AB"),
+        (rk.euler_from_quat, "q_AB"), (rk.euler_solutions, "R_AB"),
+    ],
+    ids=lambda v: getattr(v, "__name__", v),
+)  # fmt: skip
+def test_hint_sequence_first_as_in_scipy(func, data):
+    msg = raises_cleanly(ValueError, func, "ZYX", [0.1, 0.2, 0.3])
+    assert msg.startswith(f"{func.__name__}: seq must be"), msg
+    assert f"the data come first: {func.__name__}({data}, seq)" in msg and "scipy" in msg, msg
+    assert "come first" not in raises_cleanly(ValueError, func, [0.1, 0.2, 0.3], "ZYW")
+
+
+def _objects():
+    R = rk.Rotation.from_quat_wxyz([0.9, 0.1, 0.2, 0.3])
+    return {"Rotation": R, "Pose": rk.Pose(R, [1.0, 2.0, 3.0])}
+
+
+@pytest.mark.parametrize("kind", ["Rotation", "Pose"])
+@pytest.mark.parametrize("other", ["same", 2.0, "array", "vector"])
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_star_on_objects_says_use_matmul(kind, other, side):
+    """scipy composes with ``r1 * r2``; here that is ``@``, and ``*`` is a
+    TypeError that says so (on either side, whatever the other operand)."""
+    obj = _objects()[kind]
+    other = {"same": obj, "array": np.ones(3), "vector": rk.Vector([1.0, 0.0, 0.0])}.get(other, other)
+    if side == "left":
+        msg = raises_cleanly(TypeError, lambda: obj * other)
+    else:
+        msg = raises_cleanly(TypeError, lambda: other * obj)
+    assert kind in msg and "@" in msg, msg
+
+
+# --------------------------------------------------------------------------
+# The inverses check their input (issue 10, 8).
+# --------------------------------------------------------------------------
+
+
+def _renamed(msg, func):
+    return msg.replace(func, "FUNC", 1)
+
+
+@pytest.mark.parametrize(
+    "M",
+    [2 * np.eye(3), np.diag([1.0, 1.0, -1.0]), np.full((3, 3), 1e200), _stretched(np.eye(3), 1e-3)],
+    ids=["2I", "reflection", "huge", "stretched"],
+)
+def test_matrix_inv_requires_a_rotation(M):
+    """matrix_inv(2 I) was 2 I: the transpose is the inverse of a rotation
+    only.  The same test, tolerance and message as quat_from_matrix."""
+    msg = raises_cleanly(ValueError, rk.matrix_inv, M, recover=(rk.matrix_inv, (rk.rotx(0.3),)))
+    assert _renamed(msg, "matrix_inv") == _renamed(raises_cleanly(ValueError, rk.quat_from_matrix, M), "quat_from_matrix")
+    batch = np.stack([np.eye(3), M])
+    assert "batch index (1,)" in raises_cleanly(ValueError, rk.matrix_inv, batch)
+
+
+def test_matrix_inv_honours_tol():
+    M = _stretched(rk.rotz(0.4), 1e-3)  # max |MᵀM − I| ≈ 2e-3
+    np.testing.assert_array_equal(rk.matrix_inv(M, tol=1e-2), M.T)
+    raises_cleanly(ValueError, rk.matrix_inv, M, match="not a rotation")
+    M32 = _stretched(rk.rotz(0.4), 1e-5).astype(np.float32)  # within float32's default, sqrt(eps) = 3.5e-4
+    out = rk.matrix_inv(M32)
+    assert out.dtype == np.float32 and out.tobytes() == M32.T.copy().tobytes()
+
+
+@pytest.mark.parametrize(
+    "T",
+    [np.diag([2.0, 1.0, 1.0, 1.0]), np.diag([1.0, 1.0, -1.0, 1.0]), np.diag([1.0, 1.0, 1.0, 2.0]), np.arange(16.0).reshape(4, 4)],
+    ids=["scaled", "reflection", "last_row", "arange"],
+)
+def test_transform_inv_requires_a_transform(T):
+    """transform_inv(diag(2, 1, 1, 1)) applied the rigid formula to a
+    non-rigid matrix: the same test and message as transform_log."""
+    msg = raises_cleanly(ValueError, rk.transform_inv, T, recover=(rk.transform_inv, (np.eye(4),)))
+    assert _renamed(msg, "transform_inv") == _renamed(raises_cleanly(ValueError, rk.transform_log, T), "transform_log")
+
+
+def test_transform_inv_honours_tol():
+    T = np.eye(4)
+    T[:3, :3] = _stretched(rk.rotx(0.2), 1e-3)
+    T[:3, 3] = [1.0, 2.0, 3.0]
+    raises_cleanly(ValueError, rk.transform_inv, T, match="not a rotation")
+    np.testing.assert_array_equal(rk.transform_inv(T, tol=1e-2)[:3, :3], T[:3, :3].T)
+
+
+@pytest.mark.parametrize("backend", ["array_api_strict", "dask"])
+def test_inverses_of_non_rotations_are_nan_on_other_backends(backend):
+    """The documented policy of the backends that cannot raise per element."""
+    R = np.stack([rk.rotx(0.3), 2 * np.eye(3)])
+    T = np.stack([np.eye(4), np.diag([2.0, 1.0, 1.0, 1.0])])
+    for func, a in ((rk.matrix_inv, R), (rk.transform_inv, T)):
+        with np.errstate(invalid="ignore"):  # Dask computes under NumPy's own error state
+            out = np.asarray(func(_on_backend(backend, a)))
+        np.testing.assert_array_equal(out[0], func(a[0]))
+        assert np.isnan(out[1]).all()
+
+
+# --------------------------------------------------------------------------
+# Options are validated before use, with named errors (issue 10, 16).
+# --------------------------------------------------------------------------
+
+_I3, _I4 = np.eye(3), np.eye(4)
+
+
+def _tf(M):
+    """The 4×4 matrix [[M, 0], [0, 1]], whatever M is."""
+    T = np.eye(4, dtype=M.dtype)
+    T[:3, :3] = M
+    return T
+
+TOL_FUNCS = {
+    "matrix_inv": lambda M, tol: rk.matrix_inv(M, tol=tol),
+    "is_rotation": lambda M, tol: rk.is_rotation(M, tol=tol),
+    "quat_from_matrix": lambda M, tol: rk.quat_from_matrix(M, tol=tol),
+    "axis_angle_from_matrix": lambda M, tol: rk.axis_angle_from_matrix(M, tol=tol),
+    "axis_angle_solutions": lambda M, tol: rk.axis_angle_solutions(M, tol=tol),
+    "rotvec_from_matrix": lambda M, tol: rk.rotvec_from_matrix(M, tol=tol),
+    "euler_from_matrix": lambda M, tol: rk.euler_from_matrix(M, "ZYX", tol=tol),
+    "euler_solutions": lambda M, tol: rk.euler_solutions(M, "zxz", tol=tol),
+    "matrix_from_axes": lambda M, tol: rk.matrix_from_axes(M[:, 0], M[:, 1], M[:, 2], tol=tol),
+    "direction_cosines": lambda M, tol: rk.direction_cosines(M, _I3, tol=tol),
+    "transform_from": lambda M, tol: rk.transform_from(M, [1.0, 2.0, 3.0], tol=tol),
+    "transform_parts": lambda M, tol: rk.transform_parts(_tf(M), tol=tol),
+    "is_transform": lambda M, tol: rk.is_transform(_tf(M), tol=tol),
+    "transform_inv": lambda M, tol: rk.transform_inv(_tf(M), tol=tol),
+    "transform_log": lambda M, tol: rk.transform_log(_tf(M), tol=tol),
+    "transform_interp": lambda M, tol: rk.transform_interp(_I4, _tf(M), 0.5, tol=tol),
+}
+BAD_TOLS = {
+    "array(1)": (np.array([1e-6]), TypeError),
+    "[[x]]": ([[1e-6]], TypeError),
+    "[x, x]": ([1e-6, 1e-6], TypeError),
+    "str": ("1e-6", TypeError),
+    "bool": (True, TypeError),
+    "complex": (1e-6j, TypeError),
+    "nan": (np.nan, ValueError),
+    "inf": (np.inf, ValueError),
+    "negative": (-1e-6, ValueError),
+}
+
+
+@pytest.mark.parametrize("data", ["rotation", "not_a_rotation"])
+@pytest.mark.parametrize("bad", list(BAD_TOLS))
+@pytest.mark.parametrize("func", list(TOL_FUNCS))
+def test_bad_tol_is_a_named_error(func, bad, data):
+    """IndexError, "truth value ... ambiguous", "only 0-dimensional arrays"
+    and wrong answers before: tol is one finite real number >= 0, checked
+    before the data are looked at."""
+    tol, exc = BAD_TOLS[bad]
+    M = rk.rotx(0.3) if data == "rotation" else 2 * _I3
+    msg = raises_cleanly(exc, TOL_FUNCS[func], M, tol)
+    assert msg.startswith(f"{func}: tol must"), msg
+
+
+@pytest.mark.parametrize("tol", [1e-3, np.float32(1e-3), np.float64(1e-3), np.array(1e-3), 0, np.int64(1)], ids=repr)
+@pytest.mark.parametrize("func", list(TOL_FUNCS))
+def test_scalar_tol_forms_are_accepted(func, tol):
+    out = TOL_FUNCS[func](rk.rotz(90, degrees=True), tol)  # exact: passes with tol = 0
+    expected = TOL_FUNCS[func](rk.rotz(90, degrees=True), None)
+    out, expected = (x if isinstance(x, tuple) else (x,) for x in (out, expected))
+    assert [np.asarray(a).tobytes() for a in out] == [np.asarray(b).tobytes() for b in expected]
+
+
+def test_issue_reproductions_for_tol():
+    two = 2 * _I3
+    raises_cleanly(TypeError, lambda: rk.quat_from_matrix(two, tol=np.array([1e-6])), match="quat_from_matrix: tol")
+    raises_cleanly(TypeError, lambda: rk.direction_cosines(two, _I3, tol=[[1e-6]]), match="direction_cosines: tol")
+    raises_cleanly(TypeError, lambda: rk.Pose.from_matrix(2 * _I4, tol=[1e-6, 1e-6]), match="tol must")
+    raises_cleanly(TypeError, lambda: rk.transform_interp(2 * _I4, _I4, 0.5, tol=np.ones(2)), match="transform_interp: tol")
+
+
+@pytest.mark.parametrize(
+    ("T1", "got"), [(np.zeros((1, 16)), "(1, 16)"), (np.zeros(16), "(16,)")], ids=["(1,16)", "(16,)"]
+)
+def test_transform_interp_shapes_checked_first(T1, got):
+    """IndexError and "duplicate value in 'axis'" before."""
+    msg = raises_cleanly(ValueError, rk.transform_interp, 2 * _I4, T1, 0.5)
+    assert msg == f"transform_interp: T1 must have shape (..., 4, 4); got {got}", msg
+
+
+def test_transform_interp_t_validated():
+    T = np.stack([_I4, _I4])
+    msg = raises_cleanly(ValueError, rk.transform_interp, T, _I4, np.ones(3))
+    assert msg.startswith("transform_interp: batch shapes (2,) and (3,) do not broadcast") and _names(msg, "t"), msg
+    assert raises_cleanly(TypeError, rk.transform_interp, _I4, _I4, 0.5j).startswith("transform_interp: t must be real numbers")
+    assert raises_cleanly(ValueError, rk.transform_interp, _I4, _I4, np.nan).startswith("transform_interp: t contains NaN")
+
+
+def _d(f, *args):
+    return lambda degrees: f(*args, degrees=degrees)
+
+
+DEGREES_FUNCS = {
+    "rotx": _d(rk.rotx, 90.0), "roty": _d(rk.roty, 90.0), "rotz": _d(rk.rotz, 90.0),
+    "matrix_from_euler": _d(rk.matrix_from_euler, [90.0, 0.0, 0.0], "ZYX"),
+    "quat_from_euler": _d(rk.quat_from_euler, [90.0, 0.0, 0.0], "ZYX"),
+    "euler_from_matrix": _d(rk.euler_from_matrix, rk.rotz(0.5), "ZYX"),
+    "euler_from_quat": _d(rk.euler_from_quat, [0.9, 0.0, 0.0, 0.3], "ZYX"),
+    "cylindrical_from_cartesian": _d(rk.cylindrical_from_cartesian, [1.0, 1.0, 1.0]),
+    "spherical_from_cartesian": _d(rk.spherical_from_cartesian, [1.0, 1.0, 1.0]),
+    "cartesian_from_cylindrical": _d(rk.cartesian_from_cylindrical, [1.0, 90.0, 1.0]),
+    "cartesian_from_spherical": _d(rk.cartesian_from_spherical, [1.0, 90.0, 90.0]),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("value", ["False", "True", "", 0, 1, 1.0, None, np.array([True])], ids=repr)
+@pytest.mark.parametrize("func", list(DEGREES_FUNCS))
+def test_degrees_must_be_a_bool(func, value):
+    """``rotx(90, degrees="False")`` turned by 90°: a truthy string read as True."""
+    msg = raises_cleanly(TypeError, DEGREES_FUNCS[func], value)
+    assert msg.startswith(f"{func}: degrees must be True or False"), msg
+
+
+@pytest.mark.parametrize("func", list(DEGREES_FUNCS))
+def test_numpy_bools_are_bools(func):
+    for np_value, value in ((np.True_, True), (np.False_, False)):
+        assert np.asarray(DEGREES_FUNCS[func](np_value)).tobytes() == np.asarray(DEGREES_FUNCS[func](value)).tobytes()
+
+
+def test_other_flags_must_be_bools():
+    for f in (rk.cylindrical_from_cartesian, rk.spherical_from_cartesian):
+        msg = raises_cleanly(TypeError, lambda: f([1.0, 2.0, 3.0], return_status="no"))
+        assert msg.startswith(f"{f.__name__}: return_status must be True or False"), msg
+    msg = raises_cleanly(TypeError, lambda: rk.project_to_rotation(_I3, return_distance="no"))
+    assert msg.startswith("project_to_rotation: return_distance must be True or False"), msg
+
+
+@pytest.mark.parametrize(
+    ("args", "exc", "text"),
+    [
+        ((2.7,), TypeError, "k must be an integer"),
+        (("3",), TypeError, "k must be an integer"),
+        ((True,), TypeError, "k must be an integer"),
+        ((0,), ValueError, "k must be >= 1"),
+        ((3, 1.5), TypeError, "n_vectors must be an integer"),
+        ((3, -1), ValueError, "n_vectors must be >= 0"),
+    ],
+    ids=repr,
+)
+def test_chain_cost_counts_are_integers(args, exc, text):
+    """``chain_cost(2.7)`` counted 2 rotations."""
+    assert raises_cleanly(exc, rk.chain_cost, *args).startswith(f"chain_cost: {text}")
+    assert rk.chain_cost(np.int64(3)) == rk.chain_cost(3)
+
+
+# --------------------------------------------------------------------------
+# One rotation test: is_rotation says True exactly where the functions that
+# require a rotation accept it, at every tol (issue 10, 19).
+# --------------------------------------------------------------------------
+
+RULE_MATRICES = {
+    "rotation": rk.rotx(0.3),
+    "2I": 2 * _I3,  # entries at the bound, orthonormality error 3
+    "2.0000001I": 2.0000001 * _I3,
+    "3I": 3 * _I3,
+    "1.5R": 1.5 * rk.rotz(0.7),
+    "diag(1,1,2.5)": np.diag([1.0, 1.0, 2.5]),
+    "1e5 I": 1e5 * _I3,
+    "reflection": np.diag([1.0, -1.0, 1.0]),
+    "shear": np.array([[1.0, 2.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+    "shear_2.1": np.array([[1.0, 2.1, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+}
+RULE_TOLS = [None, 0.5, 3.0, 3.5, 10.0, 1e12]
+REQUIRE_ROTATION = {
+    "quat_from_matrix": lambda M, tol: rk.quat_from_matrix(M, tol=tol),
+    "matrix_inv": lambda M, tol: rk.matrix_inv(M, tol=tol),
+    "rotvec_from_matrix": lambda M, tol: rk.rotvec_from_matrix(M, tol=tol),
+    "axis_angle_from_matrix": lambda M, tol: rk.axis_angle_from_matrix(M, tol=tol),
+    "euler_from_matrix": lambda M, tol: rk.euler_from_matrix(M, "xyz", tol=tol),
+    "transform_from": lambda M, tol: rk.transform_from(M, np.zeros(3), tol=tol),
+    "matrix_from_axes": lambda M, tol: rk.matrix_from_axes(M[..., 0], M[..., 1], M[..., 2], tol=tol),
+}
+
+
+def _accepts(f, *args):
+    try:
+        f(*args)
+    except ValueError as e:
+        assert "a kernel rejected" not in str(e) and "not a rotation" in str(e), str(e)
+        return False
+    return True
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("tol", RULE_TOLS, ids=repr)
+@pytest.mark.parametrize("name", list(RULE_MATRICES))
+def test_one_rotation_test(name, tol, dtype):
+    """``is_rotation(3 I, tol=10)`` was True while quat_from_matrix rejected
+    it (the kernels bound the entries by 2): every function that requires a
+    rotation, is_rotation and is_transform agree, on NumPy and _xp."""
+    M = RULE_MATRICES[name].astype(dtype)
+    expected = bool(rk.is_rotation(M, tol=tol))
+    for func, f in REQUIRE_ROTATION.items():
+        assert _accepts(f, M, tol) == expected, func
+    T = np.eye(4, dtype=dtype)
+    T[:3, :3] = M
+    assert bool(rk.is_transform(T, tol=tol)) == expected
+    assert _accepts(lambda: rk.transform_log(T, tol=tol)) == expected
+    assert _accepts(lambda: rk.transform_inv(T, tol=tol)) == expected
+    t = rk.rotation_tolerance(dtype) if tol is None else tol
+    assert bool(rk._xp.matrices.is_rotation(M, t)) == expected
+    assert bool(np.isfinite(rk._xp.quaternions.quat_from_matrix(M, t)).all()) == expected

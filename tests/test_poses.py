@@ -104,14 +104,15 @@ def test_vectors_rotate_with_the_rotation_block():
     np.testing.assert_array_equal(rk.matrix_apply(T[:3, :3], [1.0, 0.0, 0.0]), [0.0, 1.0, 0.0])
 
 
-def test_mul_inv_apply_are_algebra_on_the_top_rows():
-    """As matrix_mul: no transform check, the last rows are not read."""
+def test_mul_apply_are_algebra_on_the_top_rows():
+    """As matrix_mul: no transform check, the last rows are not read.
+    (transform_inv's rigid formula is the inverse of a transform only: it
+    checks its input, see test_errors.py.)"""
     M = np.arange(16.0).reshape(4, 4)
     out = rk.transform_mul(M, np.eye(4))
     np.testing.assert_array_equal(out[:3], M[:3])
     np.testing.assert_array_equal(out[3], [0.0, 0.0, 0.0, 1.0])
     np.testing.assert_array_equal(rk.transform_apply(M, [0.0, 0.0, 0.0]), M[:3, 3])
-    np.testing.assert_array_equal(rk.transform_inv(M)[3], [0.0, 0.0, 0.0, 1.0])
 
 
 # --------------------------------------------------------------------------

@@ -198,11 +198,14 @@ def as_array(func, name, a):
 
     if _dispatch._is_dask(a):
         return a  # lazy: the gufuncs it goes to take it as it is
-    if _xp.namespace(a) is np:
-        err = _conversion(func, name, a)
-        if err is not None:
-            raise err
-    return _xp.asarray_float(a)
+    if not isinstance(a, np.ndarray | np.generic | list | tuple | numbers.Number | str | bytes) and (
+        hasattr(a, "__array_namespace__") or _dispatch._compat_namespace(a) is not None
+    ):
+        return _xp.asarray_float(a)  # an Array API array: its own namespace
+    err = _conversion(func, name, a)
+    if err is not None:
+        raise err
+    return _xp.asarray_float(a, np)
 
 
 def require_operands(func, *operands):

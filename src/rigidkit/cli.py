@@ -36,7 +36,7 @@ from .axis_angle import (
     rotvec_from_quat,
 )
 from .euler import euler_from_matrix, euler_from_quat, euler_solutions, matrix_from_euler
-from .matrices import is_rotation, matrix_inv, matrix_mul, project_to_rotation, rotation_tolerance
+from .matrices import is_rotation, matrix_mul, project_to_rotation, rotation_tolerance
 from .quaternions import matrix_from_quat, quat_canonical, quat_from_matrix
 
 __all__ = ["main", "CLIError"]
@@ -206,7 +206,7 @@ def _interpret_matrices(M, bad, fixed, info, *, strict):
     tol = rotation_tolerance(np.float64)
     R = M.copy()
     ok = is_rotation(M)
-    info["orthonormality_error"] = np.abs(matrix_mul(matrix_inv(M), M) - np.eye(3)).max(axis=(-2, -1))
+    info["orthonormality_error"] = np.abs(matrix_mul(np.swapaxes(M, -1, -2), M) - np.eye(3)).max(axis=(-2, -1))
     info["det"] = np.linalg.det(M)
     info["frobenius_distance"] = np.zeros(n)
     idx = np.flatnonzero(~ok)

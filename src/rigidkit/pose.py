@@ -135,6 +135,18 @@ class Pose(FramedBatch):
         """The inverse ᴮT_A = (R_ABᵀ, −R_ABᵀ p_AB), frames swapped."""
         return self._new(_ps.transform_inv(self._data), (self._frames[1], self._frames[0]))
 
+    def __mul__(self, other):
+        # scipy composes with r1 * r2: here that is @, and * would be
+        # ambiguous (elementwise? scaling?), so it is refused with the fix.
+        raise TypeError(
+            f"Pose * {type(other).__name__} is not defined: use @ (T_AB @ T_BC composes, T_AB @ p_B moves points; scipy's r1 * r2 is r1 @ r2)"
+        )
+
+    def __rmul__(self, other):
+        raise TypeError(
+            f"{type(other).__name__} * Pose is not defined: use @ (T_AB @ T_BC composes, T_AB @ p_B moves points; scipy's r1 * r2 is r1 @ r2)"
+        )
+
     def __matmul__(self, other):
         t = type(other)
         if t is Pose:

@@ -228,6 +228,18 @@ class Rotation(FramedBatch):
         """The inverse ᴮR_A (frames swapped)."""
         return self._new(_qt.quat_conj(self._data), (self._frames[1], self._frames[0]))
 
+    def __mul__(self, other):
+        # scipy composes with r1 * r2: here that is @, and * would be
+        # ambiguous (elementwise? scaling?), so it is refused with the fix.
+        raise TypeError(
+            f"Rotation * {type(other).__name__} is not defined: use @ (R_AB @ R_BC composes, R_AB @ v_B rotates vectors; scipy's r1 * r2 is r1 @ r2)"
+        )
+
+    def __rmul__(self, other):
+        raise TypeError(
+            f"{type(other).__name__} * Rotation is not defined: use @ (R_AB @ R_BC composes, R_AB @ v_B rotates vectors; scipy's r1 * r2 is r1 @ r2)"
+        )
+
     def __matmul__(self, other):
         t = type(other)
         if t is Rotation:
