@@ -743,6 +743,16 @@ def test_batches_that_do_not_broadcast_same_message_on_every_backend(case, backe
     assert _message(case.func, *(_on_backend(backend, a) for a in args)) == expected
 
 
+@pytest.mark.parametrize("backend", ["array_api_strict", "dask"])
+@pytest.mark.parametrize(("case", "i"), _operands(CASES))
+def test_non_real_dtype_same_message_on_every_backend(case, i, backend):
+    rng = np.random.default_rng(_seed(case, i, backend))
+    args = [_on_backend(backend, a) for a in case.sample(rng, (2,))]
+    args[i] = _on_backend(backend, case.sample(rng, (2,))[i].astype(np.complex128))
+    msg = raises_cleanly(TypeError, case.func, *args)
+    assert msg.startswith(f"{case.public}: {case.params[i]} must be real numbers"), msg
+
+
 # --------------------------------------------------------------------------
 # Messages name the public function, never an internal gufunc (issue 10, 19).
 # --------------------------------------------------------------------------

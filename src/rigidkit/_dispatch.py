@@ -15,6 +15,13 @@ that flag, and only that flag, calls :func:`_on_invalid`, which raises
 ``ValueError`` that names the problem.  Overflow, underflow and division
 flags are ignored: the kernels handle those ranges themselves.
 
+Operands that do not fit are NumPy's to find: when it refuses a call (a
+``ValueError``: a core shape, batch shapes that do not broadcast) or cannot
+read an operand as real numbers, :mod:`rigidkit._errors` rebuilds the
+message from the gufunc's signature and the public function's argument
+names, after the fact, so that the fast path pays nothing for it.  Dask and
+Array API input is checked before the call, for the same messages.
+
 Per-call overhead matters (a single rotation should cost about a
 microsecond), so the common case (one float64 or float32 ndarray, or Python
 numbers) takes a short path, and the error state is installed by setting
@@ -148,7 +155,7 @@ def _check_before(uf, args):
     or not at all: the shapes are checked before the call."""
     from . import _errors  # noqa: PLC0415
 
-    err = _errors.shape_error(uf, args)
+    err = _errors.before_call_error(uf, args)
     if err is not None:
         raise err
 

@@ -34,6 +34,7 @@ import numpy as np
 
 from . import _dispatch
 from ._kernels import _gufuncs as _gu
+from ._xp.matrices import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij|: kRotationEntryBound in matrix.hpp
 
 # --------------------------------------------------------------------------
 # Options.
@@ -46,6 +47,8 @@ def tolerance(func, tol):
     answer never depends on how it is split).  A Python float keeps the
     data's dtype (NumPy treats it as a "weak" scalar), so the kernels and
     :func:`rigidkit.is_rotation` compare with the same rounded value."""
+    if type(tol) is float and 0.0 <= tol < math.inf:  # the common case, first
+        return tol
     scalar = isinstance(tol, numbers.Real) or (isinstance(tol, np.ndarray | np.generic) and tol.ndim == 0)
     if not scalar or isinstance(tol, bool | np.bool_) or np.asarray(tol).dtype.kind not in "fiu":
         raise TypeError(f"{func}: tol must be one real number (a scalar, for the whole call); got {tol!r}")
@@ -111,7 +114,9 @@ def _want(core):
 def _shape(a):
     """The shape of an operand as a tuple (Dask's unknown lengths are NaN)."""
     shape = getattr(a, "shape", None)
-    return tuple(shape) if shape is not None else np.shape(a)
+    if shape is None:
+        return () if type(a) in (float, int) else np.shape(a)
+    return shape if type(shape) is tuple else tuple(shape)
 
 
 def _known(d):
@@ -140,21 +145,24 @@ def check_operands(func, operands):
     its core shape, ``name must have shape (..., 3); got (4,)``, and the
     batch shapes in front must broadcast, ``batch shapes (2,) and (3,) do
     not broadcast``."""
-    names = [n for n, _, _ in operands]
     shapes = [_shape(a) for _, a, _ in operands]
     batches = []
     for i, ((name, _, core), shape) in enumerate(zip(operands, shapes)):
-        n = len(core)
-        if len(shape) < n or shape[len(shape) - n :] != tuple(core):
+        k = len(shape) - len(core)
+        if k < 0 or shape[k:] != tuple(core):
+            names = [n for n, _, _ in operands]
             return ValueError(f"{func}: {name} must have shape {_want(core)}; got {shape}{_hint(func, names, shapes, i)}")
-        batches.append(shape[: len(shape) - n])
+        if k:
+            batches.append((i, shape[:k]))
+    if len({b for _, b in batches}) <= 1:  # the common case: one batch shape (or none)
+        return None
+    names = [n for n, _, _ in operands]
+    batches = [(names[i], shapes[i], b) for i, b in batches]
     for j in range(len(batches)):
         for i in range(j):
-            if not _broadcast(batches[i], batches[j]):
-                return ValueError(
-                    f"{func}: batch shapes {batches[i]} and {batches[j]} do not broadcast "
-                    f"({names[i]} has shape {shapes[i]}, {names[j]} has shape {shapes[j]})"
-                )
+            (ni, si, bi), (nj, sj, bj) = batches[i], batches[j]
+            if not _broadcast(bi, bj):
+                return ValueError(f"{func}: batch shapes {bi} and {bj} do not broadcast ({ni} has shape {si}, {nj} has shape {sj})")
     return None
 
 
@@ -167,6 +175,35 @@ def shape_error(uf, args, err=None):
     named = [(name, a, core) for (name, core), a in zip(operands, args) if name is not None]
     found = check_operands(func, named)
     return found if found is not None else err
+
+
+def before_call_error(uf, args):
+    """For Dask and Array API input, checked before the call (the backend
+    would fail in its own words, or not at all): the error for an operand of
+    ``uf`` that is not real numbers or whose shape does not fit, or None."""
+    func, operands = describe(uf)
+    for (name, _), a in zip(operands, args):
+        if name is not None and not _real_dtype(a):
+            return _dtype_error(func, name, a.dtype)
+    return shape_error(uf, args)
+
+
+def _real_dtype(a):
+    """Whether ``a`` (a NumPy, Dask or Array API array, or a Python number)
+    holds real numbers: floating point, integers or booleans."""
+    dtype = getattr(a, "dtype", None)
+    if dtype is None:
+        return not isinstance(a, complex)
+    try:
+        return np.dtype(dtype).kind in "fbiu"
+    except TypeError:  # an Array API dtype (torch, array_api_strict): ask its namespace
+        from . import _xp  # noqa: PLC0415
+
+        return _xp.namespace(a).isdtype(dtype, ("real floating", "integral", "bool"))
+
+
+def _dtype_error(func, name, dtype):
+    return TypeError(f"{func}: {name} must be real numbers (rigidkit works on real floating-point numbers); got dtype {dtype}")
 
 
 def conversion_error(uf, args):
@@ -187,7 +224,7 @@ def _conversion(func, name, a):
     except (TypeError, ValueError) as e:
         return ValueError(f"{func}: {name} must be an array of real numbers; NumPy cannot read it as one ({e})")
     if arr.dtype.kind not in "fbiu":
-        return TypeError(f"{func}: {name} must be real numbers (rigidkit works on real floating-point numbers); got dtype {arr.dtype}")
+        return _dtype_error(func, name, arr.dtype)
     return None
 
 
@@ -196,12 +233,15 @@ def as_array(func, name, a):
     :func:`rigidkit._xp.asarray_float`), or the named error."""
     from . import _xp  # noqa: PLC0415
 
-    if _dispatch._is_dask(a):
-        return a  # lazy: the gufuncs it goes to take it as it is
-    if not isinstance(a, np.ndarray | np.generic | list | tuple | numbers.Number | str | bytes) and (
-        hasattr(a, "__array_namespace__") or _dispatch._compat_namespace(a) is not None
+    if type(a) is np.ndarray and a.dtype.char in "fd":  # the common case, first
+        return a
+    if _dispatch._is_dask(a) or (
+        not isinstance(a, np.ndarray | np.generic | list | tuple | numbers.Number | str | bytes)
+        and (hasattr(a, "__array_namespace__") or _dispatch._compat_namespace(a) is not None)
     ):
-        return _xp.asarray_float(a)  # an Array API array: its own namespace
+        if not _real_dtype(a):
+            raise _dtype_error(func, name, a.dtype)
+        return a if _dispatch._is_dask(a) else _xp.asarray_float(a)  # Dask stays lazy, as the gufuncs take it
     err = _conversion(func, name, a)
     if err is not None:
         raise err
@@ -259,10 +299,6 @@ def check_quat(func, name, q):
 
 def check_finite(func, name, a, core_ndim):
     return _nonfinite(func, name, a, core_ndim)
-
-
-# The rotation test's bound on |R_ij| (kRotationEntryBound in _kernels/matrix.hpp).
-from ._xp.matrices import ROTATION_ENTRY_BOUND  # noqa: E402
 
 
 def check_rotation(func, name, R, tol):

@@ -407,7 +407,8 @@ def transform_interp(T0, T1, t, /, *, tol=None):
     True
     """
     f = "transform_interp"
-    T0, T1, t_arr = _errors.as_array(f, "T0", T0), _errors.as_array(f, "T1", T1), _errors.as_array(f, "t", t)
+    T0, T1 = _errors.as_array(f, "T0", T0), _errors.as_array(f, "T1", T1)
+    t_arr = t if type(t) in (float, int) else _errors.as_array(f, "t", t)
     _errors.require_operands(f, ("T0", T0, (4, 4)), ("T1", T1, (4, 4)), ("t", t_arr, ()))
     if type(t) not in (float, int):
         t = t_arr
