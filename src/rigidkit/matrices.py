@@ -467,16 +467,16 @@ def direction_cosines(axes_A, axes_B, /, *, tol=None):
     f = "direction_cosines"
     A, B = _errors.as_array(f, "axes_A", axes_A), _errors.as_array(f, "axes_B", axes_B)
     _errors.require_operands(f, ("axes_A", A, (3, 3)), ("axes_B", B, (3, 3)))
-    tol = _tol(f, A, tol)
+    tol = None if tol is None else _errors.tolerance(f, tol)  # None: each operand at its own dtype's default
     A = _require_rotation(f, "axes_A", A, tol)
     B = _require_rotation(f, "axes_B", B, tol)
     return matrix_mul(matrix_inv(A, tol=tol), B)
 
 
 def _require_rotation(func, name, R, tol):
-    """``R`` (of core shape (3, 3), checked), if it passes the rotation test
-    with the validated ``tol`` (None: R's default); NaN where it does not on
-    Array API backends, which cannot raise per element."""
+    """``R`` (of core shape (3, 3), checked), after the rotation test with
+    the validated ``tol`` (None: R's default) raised for NumPy input that
+    fails it."""
     ok = is_rotation(R, tol=tol)
     if _xp.namespace(R) is np and not np.all(ok):
         _errors.raise_invalid(func, _errors.check_rotation(func, name, R, _tol(func, R, tol)))
