@@ -281,6 +281,35 @@ def test_batches_that_do_not_broadcast(case, i, j):
     assert _names(msg, case.params[i]) and _names(msg, case.params[j]), msg
 
 
+COMPOSITE = {  # public functions without a gufunc of their own: (call, bad arguments, expected message)
+    "matrix_from_axes": (rk.matrix_from_axes, ([1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0, 0]), "z_B must have shape (..., 3); got (4,)"),
+    "matrix_from_axes_batch": (
+        rk.matrix_from_axes, (np.ones((2, 3)), np.ones((3, 3)), [0, 0, 1.0]),
+        "batch shapes (2,) and (3,) do not broadcast (x_B has shape (2, 3), y_B has shape (3, 3))",
+    ),
+    "direction_cosines": (rk.direction_cosines, (np.eye(3), np.eye(4)), "axes_B must have shape (..., 3, 3); got (4, 4)"),
+    "direction_cosines_batch": (
+        rk.direction_cosines, (np.stack([np.eye(3)] * 2), np.stack([np.eye(3)] * 3)),
+        "batch shapes (2,) and (3,) do not broadcast (axes_A has shape (2, 3, 3), axes_B has shape (3, 3, 3))",
+    ),
+    "project_to_rotation": (rk.project_to_rotation, (np.eye(4),), "M must have shape (..., 3, 3); got (4, 4)"),
+    "chain_apply": (lambda Rs, p: rk.chain_apply(Rs, p), ([np.eye(3), np.eye(2)], [1.0, 0, 0]), "rotations[1] must have shape (..., 3, 3); got (2, 2)"),
+    "chain_apply_batch": (
+        lambda Rs, p: rk.chain_apply(Rs, p), ([np.stack([np.eye(3)] * 2)], np.ones((3, 3))),
+        "batch shapes (2,) and (3,) do not broadcast (rotations[0] has shape (2, 3, 3), p has shape (3, 3))",
+    ),
+    "transform_interp": (rk.transform_interp, (np.eye(3), np.eye(4), 0.5), "T0 must have shape (..., 4, 4); got (3, 3)"),
+    "sym_skew": (rk.sym_skew, (np.ones((2, 3)),), "A must be square, with shape (..., n, n); got (2, 3)"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", list(COMPOSITE))
+def test_composite_functions_same_forms(name):
+    func, args, expected = COMPOSITE[name]
+    msg = raises_cleanly(ValueError, func, *args)
+    assert msg == f"{name.removesuffix('_batch')}: {expected}", msg
+
+
 @pytest.mark.parametrize("as_list", [False, True], ids=["array", "list"])
 @pytest.mark.parametrize(("case", "i"), _operands(CASES, kinds=("quat", "vec", "rot", "tf", "twist", "cyl", "sph", "mat")))
 def test_wrong_core_shape_of_a_single_element(case, i, as_list):

@@ -7,7 +7,8 @@ function and its argument as documented.
   which one is not an array of real numbers.  :mod:`rigidkit._dispatch` calls
   them only after NumPy refused a call (the fast path pays nothing), and
   before a Dask or Array API call (those backends would not say it, or not
-  in these words).  Composite functions call :func:`check_operands` directly.
+  in these words).  Functions without a gufunc of their own call
+  :func:`as_array` and :func:`require_operands` for the same messages.
 - Options: one validator per kind, used by every function that takes it:
   :func:`tolerance` (``tol``), :func:`flag` (``degrees``, ``return_status``,
   ...), :func:`count` (integers such as ``chain_cost``'s ``k``).
@@ -231,10 +232,10 @@ def _conversion(func, name, a):
 def as_array(func, name, a):
     """``a`` as a floating-point array of its own namespace (as
     :func:`rigidkit._xp.asarray_float`), or the named error."""
-    from . import _xp  # noqa: PLC0415
-
     if type(a) is np.ndarray and a.dtype.char in "fd":  # the common case, first
         return a
+    from . import _xp  # noqa: PLC0415
+
     if _dispatch._is_dask(a) or (
         not isinstance(a, np.ndarray | np.generic | list | tuple | numbers.Number | str | bytes)
         and (hasattr(a, "__array_namespace__") or _dispatch._compat_namespace(a) is not None)
