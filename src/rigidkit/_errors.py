@@ -104,7 +104,8 @@ def describe(uf):
     public = _PUBLIC_NAME.get(uf.__name__) or uf.__name__.removesuffix("_deg")
     params = inspect.signature(getattr(rigidkit, public)).parameters.values()
     names = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
-    cores = [tuple(int(d) for d in c.split(",")) if c else () for c in re.findall(r"\(([^)]*)\)", uf.signature.split("->")[0])]
+    inputs = re.findall(r"\(([^)]*)\)", uf.signature.split("->")[0])
+    cores = [tuple(int(d) for d in c.split(",")) if c else () for c in inputs]
     return public, tuple((names[i] if i < len(names) else None, core) for i, core in enumerate(cores))
 
 
@@ -152,7 +153,8 @@ def check_operands(func, operands):
         k = len(shape) - len(core)
         if k < 0 or shape[k:] != tuple(core):
             names = [n for n, _, _ in operands]
-            return ValueError(f"{func}: {name} must have shape {_want(core)}; got {shape}{_hint(func, names, shapes, i)}")
+            hint = _hint(func, names, shapes, i)
+            return ValueError(f"{func}: {name} must have shape {_want(core)}; got {shape}{hint}")
         if k:
             batches.append((i, shape[:k]))
     if len({b for _, b in batches}) <= 1:  # the common case: one batch shape (or none)
@@ -163,7 +165,9 @@ def check_operands(func, operands):
         for i in range(j):
             (ni, si, bi), (nj, sj, bj) = batches[i], batches[j]
             if not _broadcast(bi, bj):
-                return ValueError(f"{func}: batch shapes {bi} and {bj} do not broadcast ({ni} has shape {si}, {nj} has shape {sj})")
+                return ValueError(
+                    f"{func}: batch shapes {bi} and {bj} do not broadcast ({ni} has shape {si}, {nj} has shape {sj})"
+                )
     return None
 
 
@@ -204,7 +208,9 @@ def _real_dtype(a):
 
 
 def _dtype_error(func, name, dtype):
-    return TypeError(f"{func}: {name} must be real numbers (rigidkit works on real floating-point numbers); got dtype {dtype}")
+    return TypeError(
+        f"{func}: {name} must be real numbers (rigidkit works on real floating-point numbers); got dtype {dtype}"
+    )
 
 
 def conversion_error(uf, args):

@@ -139,12 +139,14 @@ class Pose(FramedBatch):
         # scipy composes with r1 * r2: here that is @, and * would be
         # ambiguous (elementwise? scaling?), so it is refused with the fix.
         raise TypeError(
-            f"Pose * {type(other).__name__} is not defined: use @ (T_AB @ T_BC composes, T_AB @ p_B moves points; scipy's r1 * r2 is r1 @ r2)"
+            f"Pose * {type(other).__name__} is not defined: use @ (T_AB @ T_BC composes, T_AB @ p_B moves points; "
+            "scipy's r1 * r2 is r1 @ r2)"
         )
 
     def __rmul__(self, other):
         raise TypeError(
-            f"{type(other).__name__} * Pose is not defined: use @ (T_AB @ T_BC composes, T_AB @ p_B moves points; scipy's r1 * r2 is r1 @ r2)"
+            f"{type(other).__name__} * Pose is not defined: use @ (T_AB @ T_BC composes, T_AB @ p_B moves points; "
+            "scipy's r1 * r2 is r1 @ r2)"
         )
 
     def __matmul__(self, other):

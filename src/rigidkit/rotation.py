@@ -232,12 +232,16 @@ class Rotation(FramedBatch):
         # scipy composes with r1 * r2: here that is @, and * would be
         # ambiguous (elementwise? scaling?), so it is refused with the fix.
         raise TypeError(
-            f"Rotation * {type(other).__name__} is not defined: use @ (R_AB @ R_BC composes, R_AB @ v_B rotates vectors; scipy's r1 * r2 is r1 @ r2)"
+            f"Rotation * {type(other).__name__} is not defined: use @ "
+            "(R_AB @ R_BC composes, R_AB @ v_B rotates vectors; "
+            "scipy's r1 * r2 is r1 @ r2)"
         )
 
     def __rmul__(self, other):
         raise TypeError(
-            f"{type(other).__name__} * Rotation is not defined: use @ (R_AB @ R_BC composes, R_AB @ v_B rotates vectors; scipy's r1 * r2 is r1 @ r2)"
+            f"{type(other).__name__} * Rotation is not defined: use @ "
+            "(R_AB @ R_BC composes, R_AB @ v_B rotates vectors; "
+            "scipy's r1 * r2 is r1 @ r2)"
         )
 
     def __matmul__(self, other):
