@@ -261,6 +261,20 @@ def test_wrong_core_shape(case, i, bad_core):
     assert msg.startswith(expected), msg
 
 
+def test_every_gufunc_names_its_public_function():
+    """Messages name the public function behind a gufunc: its own name less
+    "_deg", or an entry of _errors._PUBLIC_NAME; its array arguments are the
+    function's positional parameters (the inputs after them are scalars the
+    function fills in)."""
+    from rigidkit import _errors
+    from rigidkit._kernels import _gufuncs as gu
+
+    for name in (n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc)):
+        public, operands = _errors.describe(getattr(gu, name))
+        assert callable(getattr(rk, public, None)), name
+        assert all(core == () for arg, core in operands if arg is None), (name, operands)
+
+
 BROADCAST_PARAMS = [
     pytest.param(c, i, j, id=f"{c}-{c.params[i]}-{c.params[j]}")
     for c in CASES

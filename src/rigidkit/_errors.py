@@ -102,8 +102,12 @@ def describe(uf):
     import rigidkit  # noqa: PLC0415 - only on an error path; rigidkit imports this module
 
     public = _PUBLIC_NAME.get(uf.__name__) or uf.__name__.removesuffix("_deg")
-    params = inspect.signature(getattr(rigidkit, public)).parameters.values()
-    names = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    func = getattr(rigidkit, public, None)
+    if func is None:  # pragma: no cover - test_errors checks that every gufunc has its public function
+        public, names = uf.__name__, [f"argument {i + 1}" for i in range(uf.nin)]
+    else:
+        params = inspect.signature(func).parameters.values()
+        names = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
     inputs = re.findall(r"\(([^)]*)\)", uf.signature.split("->")[0])
     cores = [tuple(int(d) for d in c.split(",")) if c else () for c in inputs]
     return public, tuple((names[i] if i < len(names) else None, core) for i, core in enumerate(cores))
