@@ -1,13 +1,274 @@
-"""Turn a kernel's "invalid element" signal into a ``ValueError`` that names
-the problem.  This runs only after a call failed, so it may be slow: it
-re-examines the inputs with NumPy to find the first bad element and why."""
+"""Every error a public function raises, in one place and one form:
+``func: name must have shape (..., 4); got (3,)``, naming the public
+function and its argument as documented.
+
+- Operands: :func:`shape_error` and :func:`conversion_error` say which
+  argument has the wrong core shape, whose batch shapes do not broadcast, or
+  which one is not an array of real numbers.  :mod:`rigidkit._dispatch` calls
+  them only after NumPy refused a call (the fast path pays nothing), and
+  before a Dask or Array API call (those backends would not say it, or not
+  in these words).  Functions without a gufunc of their own call
+  :func:`as_array` and :func:`require_operands` for the same messages.
+- Options: one validator per kind, used by every function that takes it:
+  :func:`tolerance` (``tol``), :func:`flag` (``degrees``, ``return_status``,
+  ...), :func:`count` (integers such as ``chain_cost``'s ``k``).
+- Invalid elements: a kernel's "invalid element" signal becomes a
+  ``ValueError`` that names the problem (:func:`raise_invalid` with the
+  ``check_*`` reasons).  This runs only after a call failed, so it may be
+  slow: it re-examines the inputs with NumPy to find the first bad element
+  and why.
+
+Every error is raised without the internal exception it replaces as its
+context (no "During handling of the above exception" in the traceback).
+"""
 
 from __future__ import annotations
+
+import functools
+import inspect
+import math
+import numbers
+import operator
+import re
 
 import numpy as np
 
 from . import _dispatch
 from ._kernels import _gufuncs as _gu
+from ._xp.matrices import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij|: kRotationEntryBound in matrix.hpp
+
+# --------------------------------------------------------------------------
+# Options.
+# --------------------------------------------------------------------------
+
+
+def tolerance(func, tol):
+    """``tol`` as a Python float, or a named error: a tolerance is one real
+    number, finite and >= 0 (a scalar for the whole call, so that a batch's
+    answer never depends on how it is split).  A Python float keeps the
+    data's dtype (NumPy treats it as a "weak" scalar), so the kernels and
+    :func:`rigidkit.is_rotation` compare with the same rounded value."""
+    if type(tol) is float and 0.0 <= tol < math.inf:  # the common case, first
+        return tol
+    scalar = isinstance(tol, numbers.Real) or (isinstance(tol, np.ndarray | np.generic) and tol.ndim == 0)
+    if not scalar or isinstance(tol, bool | np.bool_) or np.asarray(tol).dtype.kind not in "fiu":
+        raise TypeError(f"{func}: tol must be one real number (a scalar, for the whole call); got {tol!r}")
+    value = float(tol)
+    if not (math.isfinite(value) and value >= 0):
+        raise ValueError(f"{func}: tol must be finite and >= 0; got {value!r}")
+    return value
+
+
+def flag(func, name, value):
+    """``value`` as a bool, or a TypeError: a flag such as ``degrees`` is
+    True or False (a NumPy bool included), never a string or a number that
+    Python would read as true (``degrees="False"`` is a TypeError, not a
+    turn in degrees)."""
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    raise TypeError(f"{func}: {name} must be True or False; got {value!r}")
+
+
+def count(func, name, value, minimum):
+    """``value`` as an int >= ``minimum``, or a named error: an integer (a
+    NumPy integer included; not a bool, not a float such as 2.7)."""
+    if isinstance(value, bool | np.bool_):
+        raise TypeError(f"{func}: {name} must be an integer; got {value!r}")
+    try:
+        n = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{func}: {name} must be an integer; got {value!r}") from None
+    if n < minimum:
+        raise ValueError(f"{func}: {name} must be >= {minimum}; got {n}")
+    return n
+
+
+# --------------------------------------------------------------------------
+# Operands: core shapes, broadcasting, dtypes.
+# --------------------------------------------------------------------------
+
+# Gufuncs whose public function has another name (the others: the gufunc's
+# name, less a "_deg" suffix).
+_PUBLIC_NAME = {"orthonormality": "is_rotation", "transform_deviation": "is_transform"}
+
+
+@functools.cache
+def describe(uf):
+    """``(public name, operands)`` of the gufunc ``uf``: the public function
+    that calls it and, per input, ``(argument name, core shape)``.  The
+    arguments are the function's positional parameters, in order; the
+    inputs after them (a tolerance, a sequence code) are filled in by the
+    function, are scalars, and have the name None: they are never shown."""
+    import rigidkit  # noqa: PLC0415 - only on an error path; rigidkit imports this module
+
+    public = _PUBLIC_NAME.get(uf.__name__) or uf.__name__.removesuffix("_deg")
+    func = getattr(rigidkit, public, None)
+    if func is None:  # pragma: no cover - test_errors checks that every gufunc has its public function
+        public, names = uf.__name__, [f"argument {i + 1}" for i in range(uf.nin)]
+    else:
+        params = inspect.signature(func).parameters.values()
+        names = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    inputs = re.findall(r"\(([^)]*)\)", uf.signature.split("->")[0])
+    cores = [tuple(int(d) for d in c.split(",")) if c else () for c in inputs]
+    return public, tuple((names[i] if i < len(names) else None, core) for i, core in enumerate(cores))
+
+
+def _want(core):
+    return "(" + ", ".join(["...", *map(str, core)]) + ")"
+
+
+def _shape(a):
+    """The shape of an operand as a tuple (Dask's unknown lengths are NaN)."""
+    shape = getattr(a, "shape", None)
+    if shape is None:
+        return () if type(a) in (float, int) else np.shape(a)
+    return shape if type(shape) is tuple else tuple(shape)
+
+
+def _known(d):
+    return isinstance(d, numbers.Integral)
+
+
+def _broadcast(s, t):
+    """Whether two batch shapes broadcast (an unknown length fits any)."""
+    return all(a == b or a == 1 or b == 1 or not _known(a) or not _known(b) for a, b in zip(reversed(s), reversed(t)))
+
+
+def _hint(func, names, shapes, bad):
+    """A hint for a common swap of arguments, or ""."""
+    if names[bad] == "axis" and "angle" in names:
+        angle = shapes[names.index("angle")]
+        if angle and angle[-1] == 3:
+            args = ", ".join(n for n in names if n is not None)
+            return f" (the angle comes first, as in R(θ, r): {func}({args}))"
+    return ""
+
+
+def check_operands(func, operands):
+    """The ValueError for operands whose shapes do not fit, or None.
+
+    ``operands`` are ``(name, array, core shape)``: each array must end in
+    its core shape, ``name must have shape (..., 3); got (4,)``, and the
+    batch shapes in front must broadcast, ``batch shapes (2,) and (3,) do
+    not broadcast``."""
+    shapes = [_shape(a) for _, a, _ in operands]
+    batches = []
+    for i, ((name, _, core), shape) in enumerate(zip(operands, shapes)):
+        k = len(shape) - len(core)
+        if k < 0 or shape[k:] != tuple(core):
+            names = [n for n, _, _ in operands]
+            hint = _hint(func, names, shapes, i)
+            return ValueError(f"{func}: {name} must have shape {_want(core)}; got {shape}{hint}")
+        if k:
+            batches.append((i, shape[:k]))
+    if len({b for _, b in batches}) <= 1:  # the common case: one batch shape (or none)
+        return None
+    names = [n for n, _, _ in operands]
+    batches = [(names[i], shapes[i], b) for i, b in batches]
+    for j in range(len(batches)):
+        for i in range(j):
+            (ni, si, bi), (nj, sj, bj) = batches[i], batches[j]
+            if not _broadcast(bi, bj):
+                return ValueError(
+                    f"{func}: batch shapes {bi} and {bj} do not broadcast ({ni} has shape {si}, {nj} has shape {sj})"
+                )
+    return None
+
+
+def shape_error(uf, args, err=None):
+    """The error for a call of the gufunc ``uf`` that NumPy refused with
+    ``err`` (its own text names the gufunc and its signature): ours, if the
+    shapes explain it, else ``err`` itself.  With ``err`` None (a check
+    before a Dask or Array API call), None if the shapes fit."""
+    func, operands = describe(uf)
+    named = [(name, a, core) for (name, core), a in zip(operands, args) if name is not None]
+    found = check_operands(func, named)
+    return found if found is not None else err
+
+
+def before_call_error(uf, args):
+    """For Dask and Array API input, checked before the call (the backend
+    would fail in its own words, or not at all): the error for an operand of
+    ``uf`` that is not real numbers or whose shape does not fit, or None."""
+    func, operands = describe(uf)
+    for (name, _), a in zip(operands, args):
+        if name is not None and not _real_dtype(a):
+            return _dtype_error(func, name, a.dtype)
+    return shape_error(uf, args)
+
+
+def _real_dtype(a):
+    """Whether ``a`` (a NumPy, Dask or Array API array, or a Python number)
+    holds real numbers: floating point, integers or booleans."""
+    dtype = getattr(a, "dtype", None)
+    if dtype is None:
+        return not isinstance(a, complex)
+    try:
+        return np.dtype(dtype).kind in "fbiu"
+    except TypeError:  # an Array API dtype (torch, array_api_strict): ask its namespace
+        from . import _xp  # noqa: PLC0415
+
+        return _xp.namespace(a).isdtype(dtype, ("real floating", "integral", "bool"))
+
+
+def _dtype_error(func, name, dtype):
+    return TypeError(
+        f"{func}: {name} must be real numbers (rigidkit works on real floating-point numbers); got dtype {dtype}"
+    )
+
+
+def conversion_error(uf, args):
+    """The error for an operand of ``uf`` that is not an array of real
+    numbers (a TypeError, e.g. complex or strings) or not an array at all
+    (a ValueError, e.g. a ragged list), naming the argument."""
+    func, operands = describe(uf)
+    for (name, _), a in zip(operands, args):
+        err = _conversion(func, name, a)
+        if err is not None:
+            return err
+    return None
+
+
+def _conversion(func, name, a):
+    try:
+        arr = np.asarray(a)
+    except (TypeError, ValueError) as e:
+        return ValueError(f"{func}: {name} must be an array of real numbers; NumPy cannot read it as one ({e})")
+    if arr.dtype.kind not in "fbiu":
+        return _dtype_error(func, name, arr.dtype)
+    return None
+
+
+def as_array(func, name, a):
+    """``a`` as a floating-point array of its own namespace (as
+    :func:`rigidkit._xp.asarray_float`), or the named error."""
+    if type(a) is np.ndarray and a.dtype.char in "fd":  # the common case, first
+        return a
+    from . import _xp  # noqa: PLC0415
+
+    if _dispatch._is_dask(a) or (
+        not isinstance(a, np.ndarray | np.generic | list | tuple | numbers.Number | str | bytes)
+        and (hasattr(a, "__array_namespace__") or _dispatch._compat_namespace(a) is not None)
+    ):
+        if not _real_dtype(a):
+            raise _dtype_error(func, name, a.dtype)
+        return a if _dispatch._is_dask(a) else _xp.asarray_float(a)  # Dask stays lazy, as the gufuncs take it
+    err = _conversion(func, name, a)
+    if err is not None:
+        raise err
+    return _xp.asarray_float(a, np, func, name)  # longdouble beyond float64: a named error
+
+
+def require_operands(func, *operands):
+    """Raise :func:`check_operands`'s error, if any."""
+    err = check_operands(func, operands)
+    if err is not None:
+        raise err
+
+
+# --------------------------------------------------------------------------
+# Invalid elements.
+# --------------------------------------------------------------------------
 
 
 def _first(mask):
@@ -52,7 +313,9 @@ def check_finite(func, name, a, core_ndim):
 
 
 def check_rotation(func, name, R, tol):
-    """The reason ``R`` fails the library's rotation test, or None."""
+    """The reason ``R`` fails the library's rotation test (is_rotation in
+    _kernels/matrix.hpp: entries within the bound, orthonormal to within
+    ``tol``, det > 0), or None."""
     err = _nonfinite(func, name, R, 2)
     if err is not None:
         return err
@@ -61,6 +324,13 @@ def check_rotation(func, name, R, tol):
         dev = _gu.orthonormality(R.astype(_dispatch._float_dtype_for(R.dtype), copy=False))
     orth, det = dev[..., 0], dev[..., 1]
     index = _first(~(orth <= tol))
+    if index is not None and np.isinf(orth[index]):  # the deviation gufunc's mark for entries beyond the bound
+        big = float(np.abs(R[index]).max())
+        return ValueError(
+            f"{func}: {name} is not a rotation matrix{_at(index)}: it has an entry of magnitude {big:.3g}, "
+            f"more than {ROTATION_ENTRY_BOUND:g} (a rotation's entries are at most 1; project_to_rotation "
+            "gives the nearest rotation)"
+        )
     if index is not None:
         return ValueError(
             f"{func}: {name} is not a rotation matrix{_at(index)}: max |RᵀR − I| = "
@@ -100,7 +370,7 @@ def raise_invalid(func, *reasons):
     """Raise the first reason found, or a generic error if none names it."""
     for r in reasons:
         if r is not None:
-            raise r
+            raise r from None  # the private InvalidInput is not the user's concern
     raise ValueError(f"{func}: invalid input (a kernel rejected an element)")
 
 

@@ -199,7 +199,7 @@ def axis_angle_from_matrix(R_AB, /, *, degrees=False, tol=None):
     >>> float(angle), axis
     (0.5, array([ 0.,  0., -1.]))
     """
-    tol = _tol(R_AB, tol)
+    tol = _tol("axis_angle_from_matrix", R_AB, tol)
     uf, xf = (_gu.axis_angle_from_matrix_deg, _xa.axis_angle_from_matrix_deg) if degrees else (_gu.axis_angle_from_matrix, _xa.axis_angle_from_matrix)
     try:
         return AxisAngle(*_call(uf, xf, R_AB, tol))
@@ -253,7 +253,7 @@ def axis_angle_solutions(R_AB, /, *, degrees=False, tol=None):
     array([[ 0.        ,  0.38268343, -0.92387953],
            [ 0.        , -0.38268343,  0.92387953]])
     """
-    tol = _tol(R_AB, tol)
+    tol = _tol("axis_angle_solutions", R_AB, tol)
     uf, xf = (_gu.axis_angle_solutions_deg, _xa.axis_angle_solutions_deg) if degrees else (_gu.axis_angle_solutions, _xa.axis_angle_solutions)
     try:
         return AxisAngleSolutions(*_call(uf, xf, R_AB, tol, _eps(R_AB)))
@@ -351,7 +351,7 @@ def rotvec_from_matrix(R_AB, /, *, degrees=False, tol=None):
         (``Status.HALF_TURN``) exactly π r with the canonical r (first
         non-zero component positive).
     """
-    tol = _tol(R_AB, tol)
+    tol = _tol("rotvec_from_matrix", R_AB, tol)
     uf, xf = (_gu.rotvec_from_matrix_deg, _xa.rotvec_from_matrix_deg) if degrees else (_gu.rotvec_from_matrix, _xa.rotvec_from_matrix)
     try:
         return _call(uf, xf, R_AB, tol)
