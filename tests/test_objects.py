@@ -442,7 +442,19 @@ def test_pose_from_matrix_honours_tol():
     default, with the default named."""
     T = np.round(Pose.from_matrix(rk.transform_from(rk.rotz(0.3) @ rk.rotx(0.2), [1.0, 2.0, 3.0])).as_matrix(), 4)
     P = Pose.from_matrix(T, tol=1e-3)
-    np.testing.assert_array_equal(P.as_matrix(), T)  # the stored matrix is the input's (its last row is exact)
+    # A Pose holds a rigid transform: the rotation block is that of the
+    # block's quaternion (as Rotation.from_matrix reads it), within the
+    # input's own error of it, and the translation is the input's.
+    S = P.as_matrix()
+    assert rk.is_rotation(S[:3, :3])
+    assert np.abs(S[:3, :3] - T[:3, :3]).max() < 1e-3
+    np.testing.assert_array_equal(S[:3, 3], T[:3, 3])
+    np.testing.assert_array_equal(S[3], [0.0, 0.0, 0.0, 1.0])
+    # ... so that what is done with it later does not re-refuse it.
+    np.testing.assert_allclose((P @ P.inv()).as_matrix(), np.eye(4), rtol=0, atol=8 * np.finfo(float).eps)
+    assert P.rotation.magnitude() > 0 and np.isfinite(P.log()).all()
+    exact = Pose.from_matrix(rk.transform_from(rk.rotz(0.3), [1.0, 2.0, 3.0]), tol=1e-3).as_matrix()
+    np.testing.assert_array_equal(exact, rk.transform_from(rk.rotz(0.3), [1.0, 2.0, 3.0]))  # within the default: kept bit for bit
     with pytest.raises(ValueError, match=r"Pose\.from_matrix: .*1\.49e-08"):
         Pose.from_matrix(T)
     T_row = T.copy()
@@ -450,6 +462,18 @@ def test_pose_from_matrix_honours_tol():
     np.testing.assert_array_equal(Pose.from_matrix(T_row, tol=1e-3).as_matrix()[3], [0.0, 0.0, 0.0, 1.0])
     with pytest.raises(ValueError, match="Pose.from_matrix"):
         Pose.from_matrix(T_row, tol=1e-4)
+
+
+def test_float32_rotation_in_a_float64_pose():
+    """A float32 Rotation with a float64 translation makes a float64 pose
+    whose rotation block is the float64 matrix of the quaternion: a
+    rotation to float64's tolerance, so inv, rotation and log accept it."""
+    r = Rotation.from_axis_angle(np.float32(0.7), np.array([1.0, 2.0, 3.0], np.float32))
+    P = Pose(r, [1.0, 2.0, 3.0])
+    assert P.dtype == np.float64
+    assert rk.is_rotation(P.as_matrix()[:3, :3])
+    np.testing.assert_array_equal(P.as_matrix()[:3, :3], rk.matrix_from_quat(r.as_quat_wxyz().astype(np.float64)))
+    assert P.inv().dtype == np.float64 and P.rotation.dtype == np.float64 and np.isfinite(P.log()).all()
 
 
 def _assert_canonical(r):

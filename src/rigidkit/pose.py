@@ -21,6 +21,31 @@ __all__ = ["Pose"]
 _LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
 
 
+def _rigid(T, tol):
+    """``T`` as a Pose stores it: a rigid transform to its dtype's default
+    tolerance.  A matrix accepted under a looser ``tol`` has its rotation
+    block replaced by the rotation of its quaternion (the map
+    Rotation.from_matrix applies), so that everything done with the Pose
+    later (inv, rotation, log) sees a rotation; within the default it is
+    kept bit for bit."""
+    if tol is None or _tol("Pose.from_matrix", T, tol) <= _tol("Pose.from_matrix", T, None):
+        return T
+    from .quaternions import quat_from_matrix  # noqa: PLC0415
+
+    numpy = isinstance(T, np.ndarray)
+    ok = _mx.is_rotation(T[..., :3, :3]) if numpy else None
+    if numpy and ok.all():
+        return T
+    fixed = _join(_mx_from_quat(quat_from_matrix(T[..., :3, :3], tol=tol)), T[..., :3, 3])
+    return np.where(ok[..., None, None], T, fixed) if numpy else fixed  # other libraries: every element
+
+
+def _mx_from_quat(q):
+    from .quaternions import matrix_from_quat  # noqa: PLC0415
+
+    return matrix_from_quat(q)
+
+
 def _join(R, p):
     """``[[R, p], [0, 0, 0, 1]]`` from parts already validated (those of
     :func:`rigidkit.transform_parts`), in their own array library."""
@@ -73,6 +98,12 @@ class Pose(FramedBatch):
             else:
                 frames = same_frames(check_frames(frames, "Pose"), rotation.frames, "Pose(rotation, translation)")
             R = rotation.as_matrix()
+            if isinstance(R, np.ndarray) and R.dtype == np.float32 and np.result_type(np.asarray(translation), np.float32) == np.float64:
+                # A float32 Rotation in a float64 pose: its matrix rounded to
+                # float32 is no rotation to float64's tolerance, the float64
+                # matrix of its quaternion is (and is what it stands for).
+                R = rotation.as_quat_wxyz().astype(np.float64)
+                R = _mx_from_quat(R)
         else:
             R = rotation
         if type(translation) is Vector:
@@ -107,13 +138,13 @@ class Pose(FramedBatch):
                 out = _ps.transform_from(T[..., :3, :3], T[..., :3, 3], tol=tol)
             except ValueError:
                 out = None
-            if out is not None and (np.abs(T[..., 3, :] - _LAST_ROW) <= _tol(out, tol)).all():
-                return cls._new(out, frames)
+            if out is not None and (np.abs(T[..., 3, :] - _LAST_ROW) <= _tol("Pose.from_matrix", out, tol)).all():
+                return cls._new(_rigid(out, tol), frames)
         try:
             R, p = _ps.transform_parts(T, tol=tol)
         except ValueError as err:
             raise _renamed("Pose.from_matrix", err) from None
-        return cls._new(_join(R, p), frames)
+        return cls._new(_rigid(_join(R, p), tol), frames)
 
     @classmethod
     def identity(cls, shape=(), *, dtype=np.float64, frames=None):
