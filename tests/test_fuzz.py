@@ -154,11 +154,20 @@ DEGREE_FUNCS = [
     lambda d: rk.matrix_from_euler([90, 0, 0], "ZYX", degrees=d),
     lambda d: rk.euler_from_matrix(np.eye(3), "ZYX", degrees=d),
     lambda d: rk.cylindrical_from_cartesian([1.0, 1.0, 0.0], degrees=d),
+    lambda d: rk.matrix_from_axis_angle(90, [0.0, 0.0, 1.0], degrees=d),
+    lambda d: rk.rotvec_from_quat([1.0, 0.0, 0.0, 0.0], degrees=d),
+    lambda d: rk.euler_solutions(np.eye(3), "ZYX", degrees=d),
+    lambda d: rk.quat_from_axis_angle(90, [0.0, 0.0, 1.0], degrees=d),
+    lambda d: rk.Rotation.identity().magnitude(degrees=d),
 ]
 
 
 @pytest.mark.parametrize("value", ["False", "True", 1, 0.0, None, np.array([True, False])], ids=repr)
-@pytest.mark.parametrize("call", DEGREE_FUNCS, ids=["rotx", "matrix_from_euler", "euler_from_matrix", "cylindrical"])
+@pytest.mark.parametrize(
+    "call",
+    DEGREE_FUNCS,
+    ids=["rotx", "matrix_from_euler", "euler_from_matrix", "cylindrical", "matrix_from_axis_angle", "rotvec_from_quat", "euler_solutions", "quat_from_axis_angle", "Rotation.magnitude"],
+)
 def test_degrees_must_be_a_bool(call, value):
     with pytest.raises(TypeError, match="degrees"):
         call(value)

@@ -118,6 +118,8 @@ def matrix_from_axis_angle(angle, axis, /, *, degrees=False):
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("matrix_from_axis_angle", "degrees", degrees)
     uf, xf = (_gu.matrix_from_axis_angle_deg, _xa.matrix_from_axis_angle_deg) if degrees else (_gu.matrix_from_axis_angle, _xa.matrix_from_axis_angle)
     try:
         return _call(uf, xf, angle, axis)
@@ -153,6 +155,8 @@ def axis_angle_apply(angle, axis, v, /, *, degrees=False):
     >>> np.round(rk.axis_angle_apply(np.pi / 2, [0, 0, 1.0], [1.0, 0, 0]), 12) + 0.0
     array([0., 1., 0.])
     """
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("axis_angle_apply", "degrees", degrees)
     uf, xf = (_gu.axis_angle_apply_deg, _xa.axis_angle_apply_deg) if degrees else (_gu.axis_angle_apply, _xa.axis_angle_apply)
     try:
         return _call(uf, xf, angle, axis, v)
@@ -200,6 +204,8 @@ def axis_angle_from_matrix(R_AB, /, *, degrees=False, tol=None):
     (0.5, array([ 0.,  0., -1.]))
     """
     tol = _tol("axis_angle_from_matrix", R_AB, tol)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("axis_angle_from_matrix", "degrees", degrees)
     uf, xf = (_gu.axis_angle_from_matrix_deg, _xa.axis_angle_from_matrix_deg) if degrees else (_gu.axis_angle_from_matrix, _xa.axis_angle_from_matrix)
     try:
         return AxisAngle(*_call(uf, xf, R_AB, tol))
@@ -254,6 +260,8 @@ def axis_angle_solutions(R_AB, /, *, degrees=False, tol=None):
            [ 0.        , -0.38268343,  0.92387953]])
     """
     tol = _tol("axis_angle_solutions", R_AB, tol)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("axis_angle_solutions", "degrees", degrees)
     uf, xf = (_gu.axis_angle_solutions_deg, _xa.axis_angle_solutions_deg) if degrees else (_gu.axis_angle_solutions, _xa.axis_angle_solutions)
     try:
         return AxisAngleSolutions(*_call(uf, xf, R_AB, tol, _eps(R_AB)))
@@ -288,6 +296,8 @@ def axis_angle_from_quat(q_AB, /, *, degrees=False):
     >>> float(angle) == np.pi, axis
     (True, array([0., 1., 0.]))
     """
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("axis_angle_from_quat", "degrees", degrees)
     uf, xf = (_gu.axis_angle_from_quat_deg, _xa.axis_angle_from_quat_deg) if degrees else (_gu.axis_angle_from_quat, _xa.axis_angle_from_quat)
     try:
         return AxisAngle(*_call(uf, xf, q_AB))
@@ -321,6 +331,8 @@ def matrix_from_rotvec(rotvec, /, *, degrees=False):
     >>> bool(np.allclose(rk.matrix_from_rotvec([0, 0.3, 0]), rk.roty(0.3)))
     True
     """
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("matrix_from_rotvec", "degrees", degrees)
     uf, xf = (_gu.matrix_from_rotvec_deg, _xa.matrix_from_rotvec_deg) if degrees else (_gu.matrix_from_rotvec, _xa.matrix_from_rotvec)
     try:
         return _call(uf, xf, rotvec)
@@ -352,6 +364,8 @@ def rotvec_from_matrix(R_AB, /, *, degrees=False, tol=None):
         non-zero component positive).
     """
     tol = _tol("rotvec_from_matrix", R_AB, tol)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("rotvec_from_matrix", "degrees", degrees)
     uf, xf = (_gu.rotvec_from_matrix_deg, _xa.rotvec_from_matrix_deg) if degrees else (_gu.rotvec_from_matrix, _xa.rotvec_from_matrix)
     try:
         return _call(uf, xf, R_AB, tol)
@@ -382,6 +396,8 @@ def quat_from_rotvec(rotvec, /, *, degrees=False):
     >>> rk.quat_from_rotvec([1e-300, 0.0, 0.0])
     array([1.e+000, 5.e-301, 0.e+000, 0.e+000])
     """
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("quat_from_rotvec", "degrees", degrees)
     uf, xf = (_gu.quat_from_rotvec_deg, _xa.quat_from_rotvec_deg) if degrees else (_gu.quat_from_rotvec, _xa.quat_from_rotvec)
     try:
         return _call(uf, xf, rotvec)
@@ -410,6 +426,8 @@ def rotvec_from_quat(q_AB, /, *, degrees=False):
         θ r with θ = 2 atan2(|ε|, |η|); ≈ 2ε with full relative accuracy for
         tiny rotations; at a half turn exactly π r with the canonical r.
     """
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("rotvec_from_quat", "degrees", degrees)
     uf, xf = (_gu.rotvec_from_quat_deg, _xa.rotvec_from_quat_deg) if degrees else (_gu.rotvec_from_quat, _xa.rotvec_from_quat)
     try:
         return _call(uf, xf, q_AB)

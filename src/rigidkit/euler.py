@@ -319,6 +319,8 @@ def euler_solutions(R_AB, seq, /, *, degrees=False, tol=None):
     """
     code = _seq_code("euler_solutions", seq, R_AB, "R_AB")
     tol = _tol("euler_solutions", R_AB, tol)
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("euler_solutions", "degrees", degrees)
     uf, xf = (_gu.euler_solutions_deg, _xe.euler_solutions_deg) if degrees else (_gu.euler_solutions, _xe.euler_solutions)
     try:
         return EulerSolutions(*_call(uf, xf, R_AB, code, tol))

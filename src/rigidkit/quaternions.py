@@ -330,6 +330,8 @@ def quat_from_axis_angle(angle, axis, /, *, degrees=False):
     >>> rk.quat_from_axis_angle(180, [1.0, 0.0, 0.0], degrees=True)   # w = 0 exactly
     array([0., 1., 0., 0.])
     """
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag("quat_from_axis_angle", "degrees", degrees)
     uf, xf = (_gu.quat_from_axis_angle_deg, _xp.quaternions.quat_from_axis_angle_deg) if degrees else (_gu.quat_from_axis_angle, _xp.quaternions.quat_from_axis_angle)
     try:
         return _call(uf, xf, angle, axis)
