@@ -86,6 +86,7 @@ struct Vee {
 struct Orthonormality {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{3, 3}, {2}};
+  static constexpr bool nonfinite_outputs = true;  // (inf, NaN) and (NaN, NaN) are answers here
   template <class T>
   static bool run(const T* const* in, T* const* out) noexcept {
     if (!all_finite(in[0], 9)) {

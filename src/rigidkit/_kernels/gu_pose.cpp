@@ -32,6 +32,7 @@ struct TransformParts {
 struct TransformDeviation {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{4, 4}, {3}};
+  static constexpr bool nonfinite_outputs = true;  // inf and NaN deviations are answers here
   template <class T>
   static bool run(const T* const* in, T* const* out) noexcept {
     const T* M = in[0];

@@ -9,9 +9,23 @@
 //   template <class T> static bool run(const T* const* in, T* const* out);
 // `run` does the maths on small fixed arrays (row-major, contiguous) and knows
 // nothing of strides.  It returns false when its input is invalid (NaN, a zero
-// quaternion, not a rotation...): the loop then writes NaN to every output of
-// that element and, once the loop is done, raises the IEEE invalid flag, which
-// NumPy reports through its error state.  Kernels never raise or print.
+// quaternion, not a rotation...).
+//
+// The one rule for an invalid element, the same on every thread and for every
+// dtype: `run` returned false, or a real (non-status) output of an element it
+// called valid does not fit the storage type (inf, NaN, or a finite double
+// beyond float32's range): every kernel computes the correctly scaled result
+// of finite input whose exact result is finite, so a valid element with an
+// unrepresentable output is one whose result overflows the dtype.  A kernel
+// whose outputs may legitimately be inf or NaN (a deviation measure that
+// answers "far from a rotation" with inf) opts out with
+//   static constexpr bool nonfinite_outputs = true;
+// The loop writes NaN to every output of an invalid element and, once all
+// threads are done, raises the IEEE invalid flag on the calling thread if any
+// element was invalid; NumPy reports it through its error state.  The flags
+// the arithmetic itself raises (inf − inf in a rejected lane, an overflow in
+// a cast) are held and discarded, so they never decide anything.  Kernels
+// never raise or print.
 #pragma once
 
 #include <cfenv>
@@ -93,6 +107,26 @@ inline bool core_contiguous(Core c, const npy_intp* st) noexcept {
 template <class T> struct Compute { using type = T; };
 template <> struct Compute<float> { using type = double; };
 
+template <class K, class = void>
+struct NonfiniteOutputs : std::false_type {};
+template <class K>
+struct NonfiniteOutputs<K, std::void_t<decltype(K::nonfinite_outputs)>> : std::bool_constant<K::nonfinite_outputs> {};
+
+/// The overflow half of the invalid rule (see the top of this file): `valid`
+/// and, unless K opts out, every real output of the element (every lane) fits
+/// the storage type T: |x| ≤ max(T), which is false for inf and NaN too, and
+/// for a double result beyond float32's range (1/|q| of a tiny float32 q).
+template <class K, class T, class V>
+RK_INLINE Mask<V> outputs_fit(V (*buf)[kMaxCore], Mask<V> valid) noexcept {
+  if constexpr (!NonfiniteOutputs<K>::value) {
+    for (int a = K::nin; a < K::nin + K::nout; ++a)
+      if (!K::core[a].status)
+        for (int k = 0; k < K::core[a].size(); ++k)
+          valid = mand(valid, vabs(buf[a][k]) <= double(std::numeric_limits<T>::max()));
+  }
+  return valid;
+}
+
 /// The loop body over n elements, with every operand copied through locals:
 /// the maths stays free of strides, and in-place calls (out aliasing an
 /// input) are safe because all inputs are read before any output is written.
@@ -114,16 +148,9 @@ RK_INLINE bool run_loop(char** args, npy_intp n, npy_intp const* steps, const np
           : void()),
      ...);
     bool valid = K::template run<C>(in, out);
-    if constexpr (!std::is_same_v<T, C>) {
-      // A finite result too large for T (1/|q| of a tiny float32 q) is invalid
-      // rather than a silent inf.  (Only valid results are read: a rejected
-      // element's outputs may never have been written.)
-      if (valid)
-        for (int a = K::nin; a < nargs; ++a)
-          for (int k = 0; k < K::core[a].size(); ++k)
-            valid &= K::core[a].status ||
-                     !(std::isfinite(buf[a][k]) && std::fabs(buf[a][k]) > C(std::numeric_limits<T>::max()));
-    }
+    // (Only valid results are read: a rejected element's outputs may never
+    // have been written.)
+    if (valid) valid = outputs_fit<K, T>(buf, true);
     if (!valid) {
       any_invalid = true;
       for (int a = K::nin; a < nargs; ++a)  // an invalid element's status is REGULAR (0), its values NaN
@@ -169,14 +196,7 @@ RK_INLINE bool run_lanes(char** args, npy_intp n, npy_intp const* steps, const n
       for (int k = 0; k < K::core[a].size(); ++k)
         buf[a][k] = Vec{double(p[0][k]), double(p[1][k]), double(p[2][k]), double(p[3][k])};
     }
-    VecMask valid = K::template run<Vec>(in, out);
-    if constexpr (!std::is_same_v<T, double>) {
-      // A finite result too large for T (1/|q| of a tiny float32 q) is invalid
-      // rather than a silent inf.
-      for (int a = K::nin; a < nargs; ++a)
-        for (int k = 0; k < K::core[a].size(); ++k)
-          valid = mand(valid, mnot(mand(vfinite(buf[a][k]), vabs(buf[a][k]) > double(std::numeric_limits<T>::max()))));
-    }
+    VecMask valid = outputs_fit<K, T>(buf, K::template run<Vec>(in, out));  // lane kernels write every output
     if (!all_of(valid)) {
       any_invalid = true;
       for (int a = K::nin; a < nargs; ++a)
@@ -239,9 +259,9 @@ inline constexpr npy_intp kMinChunk = npy_intp(1) << 16;
 /// body(first, count) over [0, n) split into contiguous chunks, one per
 /// thread (the calling thread takes the last); true if any chunk saw an
 /// invalid element.  Elements are independent, so the split changes no
-/// result.  The IEEE flags are per thread: chunks report invalid elements
-/// through their return value, and the caller raises the flag.  If a thread
-/// cannot be started, its chunk runs on the calling thread.
+/// result.  The IEEE flags are per thread and are never read: chunks report
+/// invalid elements through their return value, and the caller raises the
+/// flag.  If a thread cannot be started, its chunk runs on the calling thread.
 template <class Body>
 bool parallel_chunks(npy_intp n, const Body& body) noexcept {
   npy_intp chunks = n / kMinChunk;
@@ -272,7 +292,11 @@ bool parallel_chunks(npy_intp n, const Body& body) noexcept {
 
 /// The gufunc loop NumPy calls: picks the body (lanes, contiguous scalar or
 /// strided scalar), runs it on one or more threads, and raises the IEEE
-/// invalid flag once at the end if any element was invalid.
+/// invalid flag once at the end if any element was invalid.  The calling
+/// thread's floating-point environment is held during the loop and restored
+/// after it (feholdexcept / fesetenv): whatever flags the arithmetic raised on
+/// this thread are dropped, as those of the worker threads are, so that only
+/// the per-element rule decides, whatever the number of threads.
 template <class K, class T>
 void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexcept {
   constexpr int nargs = K::nin + K::nout;
@@ -304,7 +328,11 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
       return run_loop<K, T, true>(part, count, steps, core_steps, seq);
     }
   };
-  if (parallel_chunks(dims[0], body)) std::feraiseexcept(FE_INVALID);
+  std::fenv_t env;
+  std::feholdexcept(&env);
+  const bool any_invalid = parallel_chunks(dims[0], body);
+  std::fesetenv(&env);
+  if (any_invalid) std::feraiseexcept(FE_INVALID);
 }
 
 /// One row of a family's gufunc table.
