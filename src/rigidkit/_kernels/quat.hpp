@@ -78,13 +78,18 @@ RK_INLINE Mask<V> quat_from_matrix(const V R[9], V tol, V q[4]) noexcept {
   return ok;
 }
 
-/// Hamilton product p ⊗ q (the lecture's Q1 * Q2).
+/// Hamilton product p ⊗ q (the lecture's Q1 * Q2).  The vector part is
+/// summed in pairs, (η1ε2 + η2ε1) + ε1×ε2 component by component, so that the
+/// terms that cancel for q* ⊗ q and q ⊗ q* (p = (w, −ε) against q = (w, ε):
+/// w x + (−x) w, and (−y) z − (−z) y) cancel exactly, each pair rounding to
+/// exactly 0: the vector part of q* ⊗ q is exactly zero for every q (summed
+/// left to right it was up to 5.6e-17 for unit q).
 template <class V>
 RK_INLINE void hamilton(const V p[4], const V q[4], V r[4]) noexcept {
   r[0] = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];  // η1η2 − ε1ᵀε2
-  r[1] = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];  // η1ε2 + η2ε1 + ε1×ε2
-  r[2] = p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1];
-  r[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
+  r[1] = (p[0] * q[1] + p[1] * q[0]) + (p[2] * q[3] - p[3] * q[2]);  // (η1ε2 + η2ε1) + ε1×ε2
+  r[2] = (p[0] * q[2] + p[2] * q[0]) + (p[3] * q[1] - p[1] * q[3]);
+  r[3] = (p[0] * q[3] + p[3] * q[0]) + (p[1] * q[2] - p[2] * q[1]);
 }
 
 /// p ⊗ q normalised: for unit inputs the normalisation only removes rounding;

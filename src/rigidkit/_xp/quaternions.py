@@ -81,9 +81,11 @@ def hamilton(xp, p, q):
     return xp.stack(
         [
             pw * qw - px * qx - py * qy - pz * qz,
-            pw * qx + px * qw + py * qz - pz * qy,
-            pw * qy - px * qz + py * qw + pz * qx,
-            pw * qz + px * qy - py * qx + pz * qw,
+            # In pairs, as the kernel (quat.hpp, hamilton): the terms that
+            # cancel for q* ⊗ q cancel exactly.
+            (pw * qx + px * qw) + (py * qz - pz * qy),
+            (pw * qy + py * qw) + (pz * qx - px * qz),
+            (pw * qz + pz * qw) + (px * qy - py * qx),
         ],
         axis=-1,
     )
