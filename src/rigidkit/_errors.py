@@ -97,11 +97,95 @@ def inverse_overflows(func, name, q):
 
 
 def raise_invalid(func, *reasons):
-    """Raise the first reason found, or a generic error if none names it."""
+    """Raise the first reason found.  Every element a kernel rejects has a
+    reason among those its public function passes here; none found is a bug
+    in rigidkit, reported as such rather than as a statement about the input.
+    A reason may be a callable returning one (evaluated only if no earlier
+    reason was found: the costlier checks, such as the overflow checks)."""
     for r in reasons:
+        if callable(r):
+            r = r()
         if r is not None:
             raise r
-    raise ValueError(f"{func}: invalid input (a kernel rejected an element)")
+    raise RuntimeError(
+        f"{func}: internal error: a kernel rejected an element for a reason rigidkit does not name "
+        "(please report this input)"
+    )
+
+
+def _result_dtype(args):
+    """The dtype a call on ``args`` computes and returns in (Python numbers weak)."""
+    arrays = [a if type(a) in (float, int) else np.asarray(a) for a in args]
+    return np.dtype(_dispatch._float_dtype_for(np.result_type(*arrays)))
+
+
+def _wide(a):
+    return np.float64(a) if type(a) in (float, int) else np.asarray(a).astype(np.float64)
+
+
+def _unit(x, core_ndim):
+    """x = y·2^e element by element (exact): max|y| ∈ [1/2, 1) over the core,
+    e an integer array of the batch shape (0 for a zero element)."""
+    m = np.abs(x).max(axis=tuple(range(x.ndim - core_ndim, x.ndim))) if core_ndim else np.abs(x)
+    _, e = np.frexp(m)
+    return np.ldexp(x, e.reshape(e.shape + (1,) * core_ndim) * -1), e
+
+
+def _beyond(y, e, big, core_ndim):
+    """Whether y·2^e exceeds ``big`` somewhere in an element's core (exact:
+    ldexp rounds nothing until it overflows to inf)."""
+    m = np.abs(y).max(axis=tuple(range(y.ndim - core_ndim, y.ndim))) if core_ndim else np.abs(y)
+    with np.errstate(over="ignore"):
+        return np.ldexp(m, e) > big
+
+
+def _overflow_error(func, dtype, over):
+    index = _first(over)
+    if index is None:
+        return None
+    return ValueError(f"{func}: the result overflows {dtype.name}{_at(index)}")
+
+
+def product_overflows(func, args, M, X):
+    """The reason M X (M of shape (..., m, k), X of shape (..., k) or
+    (..., k, n)) overflows the dtype of a call on ``args``, or None.
+
+    The kernels compute the correctly scaled result of every finite input
+    (issue 10), so a valid element whose result does not fit the dtype is
+    one whose exact result is beyond its largest finite number; this checks
+    that before saying so.  M and X are brought to unit scale by powers of
+    two (exact), multiplied in float64, where nothing can overflow, and the
+    product compared with the largest number of the dtype at the exponent
+    2^(e_M + e_X) (exact).  The callers' M and X are the operation as a
+    product: e.g. T_top · (p, 1) for transform_apply, R(q) v for quat_apply."""
+    dtype = _result_dtype(args)
+    M, X = _wide(M), _wide(X)
+    vector = X.ndim == M.ndim - 1
+    yM, eM = _unit(M, 2)
+    yX, eX = _unit(X, 1 if vector else 2)
+    with np.errstate(all="ignore"):  # a rejected element's NaN: no warning for it
+        Y = np.matmul(yM, yX[..., None])[..., 0] if vector else np.matmul(yM, yX)
+    return _overflow_error(func, dtype, _beyond(Y, eM + eX, np.finfo(dtype).max, 1 if vector else 2))
+
+
+def linear_overflows(func, uf, args, i, core_ndim, part=None, out_ndim=1):
+    """The reason ``uf(*args)`` overflows its dtype, or None, for a result
+    (or the ``part`` of it) linear in ``args[i]`` (with ``core_ndim`` core
+    dimensions) whose other factors are bounded (a unit quaternion's
+    rotation, V⁻¹ of transform_log): as product_overflows, by evaluating
+    ``uf`` in float64 on ``args[i]`` brought to unit scale, where nothing
+    overflows, and comparing its result with the dtype's largest number at
+    ``args[i]``'s exponent."""
+    dtype = _result_dtype(args)
+    wide = [_wide(a) for a in args]
+    wide[i], e = _unit(wide[i], core_ndim)
+    try:
+        with np.errstate(all="ignore"):
+            out = uf(*wide)
+    except ValueError:  # rejected for another reason even at unit scale: not an overflow
+        return None
+    out = np.asarray(out if part is None else part(out))
+    return _overflow_error(func, dtype, _beyond(out, e, np.finfo(dtype).max, out_ndim))
 
 
 def negative_component(func, name, a, k, label):

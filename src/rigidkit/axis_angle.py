@@ -134,7 +134,13 @@ def axis_angle_apply(angle, axis, v, /):
         return _call(_gu.axis_angle_apply, _xa.axis_angle_apply, angle, axis, v)
     except _Invalid:
         f = "axis_angle_apply"
-        _bad_axis_angle(f, angle, axis, _errors.check_finite(f, "v", v, 1))
+        _bad_axis_angle(
+            f,
+            angle,
+            axis,
+            _errors.check_finite(f, "v", v, 1),
+            lambda: _errors.linear_overflows(f, _gu.axis_angle_apply, (angle, axis, v), 2, 1),
+        )
 
 
 def axis_angle_from_matrix(R_AB, /, *, tol=None):

@@ -170,6 +170,7 @@ def matrix_mul(R_AB, R_BC, /):
             "matrix_mul",
             _errors.check_finite("matrix_mul", "R_AB", R_AB, 2),
             _errors.check_finite("matrix_mul", "R_BC", R_BC, 2),
+            lambda: _errors.product_overflows("matrix_mul", (R_AB, R_BC), R_AB, R_BC),
         )
 
 
@@ -226,6 +227,7 @@ def matrix_apply(R_AB, v_B, /):
             "matrix_apply",
             _errors.check_finite("matrix_apply", "R_AB", R_AB, 2),
             _errors.check_finite("matrix_apply", "v_B", v_B, 1),
+            lambda: _errors.product_overflows("matrix_apply", (R_AB, v_B), R_AB, v_B),
         )
 
 

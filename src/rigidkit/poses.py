@@ -56,6 +56,46 @@ class TransformParts(NamedTuple):
     p: object
 
 
+# Pieces of transforms for the overflow checks of _errors (error path only).
+def _top_rows(T):
+    return np.asarray(T)[..., :3, :]
+
+
+def _rotation(T):
+    return np.asarray(T)[..., :3, :3]
+
+
+def _translation(T):
+    return np.asarray(T)[..., :3, 3]
+
+
+def _homogeneous(T):
+    """T with its last row (0, 0, 0, 1), as the kernels read it."""
+    T = np.array(T, dtype=np.float64)
+    T[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+    return T
+
+
+def _homogeneous_point(p):
+    p = np.asarray(p, dtype=np.float64)
+    return np.concatenate([p, np.ones((*p.shape[:-1], 1))], axis=-1)
+
+
+def _with_translation(T, p):
+    """T (float64) with the translation p (batch shapes broadcast)."""
+    T = np.asarray(T, dtype=np.float64)
+    shape = np.broadcast_shapes(T.shape[:-2], p.shape[:-1])
+    T = np.broadcast_to(T, (*shape, 4, 4)).copy()
+    T[..., :3, 3] = p
+    return T
+
+
+def _with_twist_omega(xi):
+    """v ↦ transform_exp((ω, v)) for the ω of xi, in float64."""
+    omega = np.asarray(xi, dtype=np.float64)[..., :3]
+    return lambda v: _gu.transform_exp(np.concatenate(np.broadcast_arrays(omega, v), axis=-1))
+
+
 def transform_from(R_AB, p_AB, /, *, tol=None):
     """The homogeneous transform ``T_AB = [[R_AB, p_AB], [0, 0, 0, 1]]``.
 
@@ -205,7 +245,11 @@ def transform_mul(T_AB, T_BC, /):
     except _Invalid:
         f = "transform_mul"
         _errors.raise_invalid(
-            f, _errors.check_finite(f, "T_AB", T_AB, 2), _errors.check_finite(f, "T_BC", T_BC, 2)
+            f,
+            _errors.check_finite(f, "T_AB", T_AB, 2),
+            _errors.check_finite(f, "T_BC", T_BC, 2),
+            # T_AC's top rows: T_AB's top rows times T_BC with its last row (0, 0, 0, 1)
+            lambda: _errors.product_overflows(f, (T_AB, T_BC), _top_rows(T_AB), _homogeneous(T_BC)),
         )
 
 
@@ -236,7 +280,13 @@ def transform_inv(T_AB, /):
     try:
         return _call(_gu.transform_inv, _xpp.transform_inv, T_AB)
     except _Invalid:
-        _errors.raise_invalid("transform_inv", _errors.check_finite("transform_inv", "T_AB", T_AB, 2))
+        f = "transform_inv"
+        _errors.raise_invalid(
+            f,
+            _errors.check_finite(f, "T_AB", T_AB, 2),
+            # −Rᵀp (Rᵀ is copied and cannot overflow)
+            lambda: _errors.product_overflows(f, (T_AB,), np.swapaxes(_rotation(T_AB), -1, -2), _translation(T_AB)),
+        )
 
 
 def transform_apply(T_AB, p_B, /):
@@ -272,7 +322,13 @@ def transform_apply(T_AB, p_B, /):
         return _call(_gu.transform_apply, _xpp.transform_apply, T_AB, p_B)
     except _Invalid:
         f = "transform_apply"
-        _errors.raise_invalid(f, _errors.check_finite(f, "T_AB", T_AB, 2), _errors.check_finite(f, "p_B", p_B, 1))
+        _errors.raise_invalid(
+            f,
+            _errors.check_finite(f, "T_AB", T_AB, 2),
+            _errors.check_finite(f, "p_B", p_B, 1),
+            # R p + t = T_AB's top rows times (p, 1)
+            lambda: _errors.product_overflows(f, (T_AB, p_B), _top_rows(T_AB), _homogeneous_point(p_B)),
+        )
 
 
 def transform_exp(xi, /):
@@ -313,7 +369,14 @@ def transform_exp(xi, /):
         return _call(_gu.transform_exp, _xpp.transform_exp, xi)
     except _Invalid:
         f = "transform_exp"
-        _errors.raise_invalid(f, _errors.check_finite(f, "xi", xi, 1), ValueError(f"{f}: the norm of xi[..., :3] overflows"))
+        _errors.raise_invalid(
+            f,
+            _errors.check_finite(f, "xi", xi, 1),
+            # θ = |ω| must be a finite double (float32 input is computed in double)
+            _errors.norm_overflows(f, "xi", np.asarray(xi).astype(np.float64), 3, "the norm of its rotation part xi[..., :3]"),
+            # p = V(ω) v, linear in v; R depends on ω alone
+            lambda: _errors.linear_overflows(f, _with_twist_omega(xi), (np.asarray(xi)[..., 3:],), 0, 1, _translation),
+        )
 
 
 def transform_log(T_AB, /, *, tol=None):
@@ -355,12 +418,56 @@ def transform_log(T_AB, /, *, tol=None):
         return _call(_gu.transform_log, _xpp.transform_log, T_AB, tol)
     except _Invalid:
         f = "transform_log"
-        _errors.raise_invalid(f, _errors.check_transform(f, "T_AB", T_AB, tol))
+        _errors.raise_invalid(
+            f,
+            _errors.check_transform(f, "T_AB", T_AB, tol),
+            # v = V⁻¹ p, linear in p; ω depends on R alone
+            lambda: _errors.linear_overflows(
+                f, lambda p: _gu.transform_log(_with_translation(T_AB, p), tol), (_translation(T_AB),), 0, 1,
+                lambda xi: xi[..., 3:],
+            ),
+        )
 
 
 # The relative transform T0⁻¹T1 of two transforms that pass with tol is
 # orthonormal to within about 2 tol (plus rounding): its log gets 4 tol.
 _RELATIVE_TOL = 4
+
+
+def _interp_overflows(f, T0, T1, t):
+    """The reason the path's translation overflows, or None: it is linear in
+    the two translations together (see _shrink_large_translations)."""
+    T0, T1 = np.broadcast_arrays(np.asarray(T0), np.asarray(T1))
+    P = np.stack([T0[..., :3, 3], T1[..., :3, 3]], axis=-2)
+
+    def path(P):
+        return transform_interp(_with_translation(T0, P[..., 0, :]), _with_translation(T1, P[..., 1, :]), t)
+
+    return _errors.linear_overflows(f, path, (P,), 0, 2, _translation)
+
+
+def _shrink_large_translations(T0, T1):
+    """(T0, T1, e): where a translation of T0 or T1 is beyond 2^1000, both
+    translations of that element times 2^e, e = −8 (exact), else e = 0; e is
+    None when no element needs it.  Screw interpolation commutes with scaling
+    both translations by s ((R, p) ↦ (R, s p) is an automorphism of SE(3),
+    which commutes with products, inverses, exp, log and t·ξ), so the path
+    is the same, at 2^e of the size: T0⁻¹T1's translation R0ᵀ(p1 − p0) then
+    cannot overflow where the path itself does not (p0 = −1e308 and p1 = 1e308
+    at t = 1/2 give 0), and the result's translation is scaled back by 2^−e."""
+    if np.result_type(T0, T1) != np.float64:  # float32 is computed in double: no translation is that large
+        return T0, T1, None
+    m0 = np.abs(T0[..., :3, 3]).max(axis=-1)
+    m1 = np.abs(T1[..., :3, 3]).max(axis=-1)
+    big = np.maximum(m0, m1) > 2.0**1000
+    if not big.any():
+        return T0, T1, None
+    e = np.where(big, -8, 0)
+    T0 = T0.copy() if T0.shape[:-2] == e.shape else np.broadcast_to(T0, (*e.shape, 4, 4)).copy()
+    T1 = T1.copy() if T1.shape[:-2] == e.shape else np.broadcast_to(T1, (*e.shape, 4, 4)).copy()
+    T0[..., :3, 3] = np.ldexp(T0[..., :3, 3], e[..., None])
+    T1[..., :3, 3] = np.ldexp(T1[..., :3, 3], e[..., None])
+    return T0, T1, e
 
 
 def transform_interp(T0, T1, t, /, *, tol=None):
@@ -410,14 +517,36 @@ def transform_interp(T0, T1, t, /, *, tol=None):
                 _errors.check_transform(f, "T1", T1, tol1),
             )
     tol = max(tol0, tol1)
+    T0_in, T1_in, t_in = T0, T1, t
+    e = None
+    if numpy:
+        T0, T1, e = _shrink_large_translations(T0, T1)
     if type(t) not in (float, int):
         t = _xp.asarray_float(t)[..., None]
+    xi = None
     try:
         D = _call(_gu.transform_mul, _xpp.transform_mul, _call(_gu.transform_inv, _xpp.transform_inv, T0), T1)
         xi = _call(_gu.transform_log, _xpp.transform_log, D, _RELATIVE_TOL * tol)
         out = _call(_gu.transform_mul, _xpp.transform_mul, T0, _call(_gu.transform_exp, _xpp.transform_exp, xi * t))
-    except _Invalid:  # pragma: no cover - the operands were checked above
-        _errors.raise_invalid(f)
+    except _Invalid:
+        # The operands were checked above, and T0⁻¹T1 and its log are finite
+        # (the translations are shrunk where they could overflow): what can
+        # fail is exp(t·ξ) for a large t, or a result beyond the dtype.
+        with np.errstate(all="ignore"):
+            txi = None if xi is None else xi * t
+        _errors.raise_invalid(
+            f,
+            None if txi is None else _errors.check_finite(f, "t times the twist log(T0⁻¹ T1)", txi, 1),
+            None if txi is None else _errors.norm_overflows(
+                f, "t times the twist log(T0⁻¹ T1)", txi.astype(np.float64), 3, "its rotation angle"
+            ),
+            lambda: _interp_overflows(f, T0_in, T1_in, t_in),
+        )
+    if e is not None:
+        with np.errstate(over="ignore"):
+            out[..., :3, 3] = np.ldexp(out[..., :3, 3], -e[..., None])
+        if not np.isfinite(out).all():
+            _errors.raise_invalid(f, lambda: _interp_overflows(f, T0_in, T1_in, t_in))
     if not numpy and not any(_dispatch._is_dask(a) for a in (T0, T1)):
         xp = _xp.namespace(out)
         ok = is_transform(T0, tol=tol0) & is_transform(T1, tol=tol1)

@@ -279,6 +279,7 @@ def quat_apply(q_AB, v_B, /):
             "quat_apply",
             _errors.check_quat("quat_apply", "q_AB", q_AB),
             _errors.check_finite("quat_apply", "v_B", v_B, 1),
+            lambda: _errors.linear_overflows("quat_apply", _gu.quat_apply, (q_AB, v_B), 1, 1),
         )
 
 

@@ -112,28 +112,36 @@ RK_INLINE Mask<V> matrix_from_axis_angle(V theta, const V axis[3], V R[9]) noexc
 /// rᵀv, r (rᵀv) − v and C (...) each counts twice (C ≈ 2): up to 4.1 eps of
 /// |v| against long double on 20000 random axes; there R(θ, r) v with the
 /// matrix of matrix_from_unit_axis_angle gives 2.8.
+///
+/// v is brought within 2^±500 first (pow2_scale, exact) and the result
+/// rescaled once at the end, so that |v| near the largest double gives its
+/// image rather than an overflowed intermediate.
 template <class T>
-inline bool axis_angle_apply(T theta, const T axis[3], const T v[3], T out[3]) noexcept {
-  if (!std::isfinite(theta) || !all_finite(axis, 3) || !all_finite(v, 3)) return false;
+inline bool axis_angle_apply(T theta, const T axis[3], const T v_in[3], T out[3]) noexcept {
+  if (!std::isfinite(theta) || !all_finite(axis, 3) || !all_finite(v_in, 3)) return false;
   T r[3], n, scale;
   if (!normalize3_accurate(axis, r, n, scale)) {
     if (theta != T(0)) return false;
-    for (int i = 0; i < 3; ++i) out[i] = v[i];
+    for (int i = 0; i < 3; ++i) out[i] = v_in[i];
     return true;
   }
+  T v[3], sv;
+  const bool plain = pow2_scale(v_in, 3, v, sv);
   T C, c, s;
   half_angle_terms(theta, C, c, s);
   if (C > T(1)) {
     T R[9];
     matrix_from_unit_axis_angle(theta, r, R);
     for (int i = 0; i < 3; ++i) out[i] = (R[3 * i] * v[0] + R[3 * i + 1] * v[1]) + R[3 * i + 2] * v[2];
-    return true;
+  } else {
+    const T rv = r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
+    const T cx = r[1] * v[2] - r[2] * v[1], cy = r[2] * v[0] - r[0] * v[2], cz = r[0] * v[1] - r[1] * v[0];
+    out[0] = v[0] + (cx * s + C * (r[0] * rv - v[0]));
+    out[1] = v[1] + (cy * s + C * (r[1] * rv - v[1]));
+    out[2] = v[2] + (cz * s + C * (r[2] * rv - v[2]));
   }
-  const T rv = r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
-  const T cx = r[1] * v[2] - r[2] * v[1], cy = r[2] * v[0] - r[0] * v[2], cz = r[0] * v[1] - r[1] * v[0];
-  out[0] = v[0] + (cx * s + C * (r[0] * rv - v[0]));
-  out[1] = v[1] + (cy * s + C * (r[1] * rv - v[1]));
-  out[2] = v[2] + (cz * s + C * (r[2] * rv - v[2]));
+  if (!plain)
+    for (int i = 0; i < 3; ++i) out[i] *= sv;
   return true;
 }
 

@@ -31,7 +31,7 @@ struct MatMul {
   static constexpr bool lanes = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    mat_mul(in[0], in[1], out[0]);
+    mat_mul_scaled(in[0], in[1], out[0]);
     return mand(all_finite(in[0], 9), all_finite(in[1], 9));
   }
 };
@@ -42,7 +42,7 @@ struct MatApply {
   static constexpr bool lanes = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    mat_apply(in[0], in[1], out[0]);
+    mat_apply_scaled(in[0], in[1], out[0]);
     return mand(all_finite(in[0], 9), all_finite(in[1], 3));
   }
 };

@@ -36,6 +36,30 @@ RK_INLINE void mat_apply(const T A[9], const T v[3], T w[3]) noexcept {
   for (int i = 0; i < 3; ++i) w[i] = A[3 * i] * v[0] + A[3 * i + 1] * v[1] + A[3 * i + 2] * v[2];
 }
 
+/// C = A B for any finite A and B, correctly scaled: within 2^±500 (every
+/// lane) the plain product; otherwise A and B are brought to unit scale by
+/// powers of two (pow2_scale, exact) and the product rescaled once, so that
+/// no partial product overflows (1e200 I times 1e200 I overflows because its
+/// result does, and a sum of products of 1e308 that cancels is finite).
+template <class V>
+RK_INLINE void mat_mul_scaled(const V A_in[9], const V B_in[9], V C[9]) noexcept {
+  V A[9], B[9], sa, sb;
+  const bool plain = pow2_scale(A_in, 9, A, sa) & pow2_scale(B_in, 9, B, sb);
+  mat_mul(A, B, C);
+  if (!plain)
+    for (int k = 0; k < 9; ++k) C[k] = mul_pow2(C[k], sa, sb);
+}
+
+/// w = A v for any finite A and v, correctly scaled (as mat_mul_scaled).
+template <class V>
+RK_INLINE void mat_apply_scaled(const V A_in[9], const V v_in[3], V w[3]) noexcept {
+  V A[9], v[3], sa, sv;
+  const bool plain = pow2_scale(A_in, 9, A, sa) & pow2_scale(v_in, 3, v, sv);
+  mat_apply(A, v, w);
+  if (!plain)
+    for (int k = 0; k < 3; ++k) w[k] = mul_pow2(w[k], sa, sv);
+}
+
 template <class T>
 inline void transpose(const T A[9], T B[9]) noexcept {
   for (int i = 0; i < 3; ++i)
@@ -52,11 +76,21 @@ inline void skew(const T v[3], T S[9]) noexcept {
 
 /// S^∨ of the skew part (S − Sᵀ)/2: for a skew-symmetric S the exact inverse
 /// of skew(); for any other matrix its symmetric part is ignored.
+/// Each component is (a − b)/2: the difference first (exact halving after
+/// it, but where it is subnormal, where it rounds once) when |a|, |b| ≤ 2^1022,
+/// so that it cannot overflow; the halves first otherwise (exact for
+/// entries that large), so that 1e308 − (−1e308) halves to 1e308, not inf.
+template <class T>
+inline T half_difference(T a, T b) noexcept {
+  const T big = T(0x1p1022);
+  return (std::fabs(a) <= big && std::fabs(b) <= big) ? (a - b) * T(0.5) : a * T(0.5) - b * T(0.5);
+}
+
 template <class T>
 inline void vee(const T S[9], T v[3]) noexcept {
-  v[0] = (S[7] - S[5]) * T(0.5);
-  v[1] = (S[2] - S[6]) * T(0.5);
-  v[2] = (S[3] - S[1]) * T(0.5);
+  v[0] = half_difference(S[7], S[5]);
+  v[1] = half_difference(S[2], S[6]);
+  v[2] = half_difference(S[3], S[1]);
 }
 
 /// How far R is from a rotation: e = max_ij |(RᵀR − I)_ij| (columns orthonormal

@@ -54,6 +54,64 @@ RK_INLINE V scaled_norm2(const V* a, int n, V* scaled, V& scale, double lo = 0.5
   return n2;
 }
 
+/// b = a/scale exactly, with scale a power of two: 1 when max|a| is 0 or
+/// within 2^±500 in every lane (a branch taken per call, not per lane), else,
+/// lane by lane, 2^⌊log2 max|a|⌋ (max|b| ∈ [1, 2)) for the lanes outside.
+/// Products of two operands within 2^±500 neither overflow nor underflow,
+/// and sums of a few of them stay below 2^1003: a kernel computes on b, then
+/// multiplies its result by the scale (mul_pow2), which rounds at most once
+/// where the result is normal, overflows only if the result itself does, and
+/// leaves the inside lanes untouched.  Returns whether every lane was inside
+/// (scale 1, b = a): the rescaling can then be skipped.  a must be finite in
+/// the lanes whose result is used.
+template <class V>
+RK_INLINE bool pow2_scale(const V* a, int n, V* b, V& scale) noexcept {
+  const V m = max_abs(a, n);
+  const Mask<V> inside = mor(mand(m >= 0x1p-500, m <= 0x1p500), m == 0.0);
+  scale = splat<V>(1.0);
+  if (all_of(inside)) {
+    for (int i = 0; i < n; ++i) b[i] = a[i];
+    return true;
+  }
+  // As scaled_norm2: a subnormal m is lifted by 2^600 first (exact).
+  const Mask<V> tiny = m < 0x1p-900;
+  const V lift = select(tiny, splat<V>(0x1p600), splat<V>(1.0));
+  const V p = select(m > 0.0, pow2_floor(m * lift), splat<V>(1.0));
+  for (int i = 0; i < n; ++i) b[i] = select(inside, a[i], (a[i] * lift) / p);
+  scale = select(inside, scale, p / lift);
+  return false;
+}
+
+/// x·s1·s2 for powers of two s1, s2 (pow2_scale's, so 2^-1074 ≤ s ≤ 2^1023),
+/// without a spurious overflow or underflow of s1·s2 itself: when one is ≤ 1
+/// and the other ≥ 1 their product is an exact power of two in range and x is
+/// multiplied once; when both are ≥ 1 (or both ≤ 1) the partial product
+/// x·lo overflows (underflows) only if the result does.  One rounding where
+/// the result is normal; in the subnormal range at most two.
+template <class V>
+RK_INLINE V mul_pow2(V x, V s1, V s2) noexcept {
+  const Mask<V> ordered = s1 <= s2;
+  const V lo = select(ordered, s1, s2), hi = select(ordered, s2, s1);
+  const Mask<V> mixed = mand(lo <= 1.0, hi >= 1.0);
+  return select(mixed, x * (lo * hi), (x * lo) * hi);
+}
+
+/// x·s1·s2 + y·s3 for powers of two s1, s2, s3 (pow2_scale's) and x, y at
+/// unit scale (|x|, |y| ≤ 16), without a spurious overflow: where either term
+/// may be near the overflow threshold (scale above 2^900) both are formed at
+/// 2^-8 of their size and the sum multiplied back by 2^8 (exact), so that
+/// x·s1·s2 beyond the largest double with a finite sum (a large translation
+/// cancelling a large product) is not inf − inf.  The other term is then at
+/// most 2^-8 of the threshold scale: losing it to underflow costs nothing at
+/// the result's scale.
+template <class V>
+RK_INLINE V mul_add_pow2(V x, V s1, V s2, V y, V s3) noexcept {
+  const Mask<V> big = mor(s1 * s2 > 0x1p900, s3 > 0x1p900);  // s1·s2 = inf counts as big
+  const V g = select(big, splat<V>(0x1p-8), splat<V>(1.0));
+  const V hi = vmax(s1, s2), lo = select(s1 > s2, s2, s1);
+  return (mul_pow2(x, lo, hi * g) + y * (s3 * g)) * select(big, splat<V>(0x1p8), splat<V>(1.0));
+}
+
 /// |a|² for a vector that is not needed at unit scale (an axis, a rotation
 /// vector): as scaled_norm2, but left unscaled whenever its largest component
 /// is within 2^±400, where the squares can neither overflow nor underflow.

@@ -55,11 +55,39 @@ RK_INLINE Mask<V> is_transform(const V T[16], V tol) noexcept {
 
 /// T_AC = T_AB T_BC from the top three rows of each (the last rows are taken
 /// as (0, 0, 0, 1), not read): R_AC = R_AB R_BC, p_AC = R_AB p_BC + p_AB.
+///
+/// Correctly scaled for any finite operands: when every block (R_AB, p_AB,
+/// R_BC, p_BC, each on its own) is within 2^±500, the plain formulas; else
+/// each block is brought to unit scale by a power of two (pow2_scale, exact),
+/// the products formed there and rescaled once (mul_pow2, mul_add_pow2), so
+/// that a partial product or sum overflows only where the result does.  Each
+/// block has its own scale: a rotation block stays at full precision next to
+/// a translation of 1e308.
 template <class V>
 RK_INLINE void transform_mul(const V A[16], const V B[16], V C[16]) noexcept {
+  V RA[9], pA[3], RB[9], pB[3], sRA, spA, sRB, spB;
+  {
+    V R[9], p[3];
+    transform_split(A, R, p);
+    bool plain = pow2_scale(R, 9, RA, sRA) & pow2_scale(p, 3, pA, spA);
+    transform_split(B, R, p);
+    plain &= pow2_scale(R, 9, RB, sRB) & pow2_scale(p, 3, pB, spB);
+    if (plain) {
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) C[4 * i + j] = A[4 * i] * B[j] + A[4 * i + 1] * B[4 + j] + A[4 * i + 2] * B[8 + j];
+        C[4 * i + 3] = (A[4 * i] * B[3] + A[4 * i + 1] * B[7] + A[4 * i + 2] * B[11]) + A[4 * i + 3];
+      }
+      C[12] = C[13] = C[14] = splat<V>(0.0);
+      C[15] = splat<V>(1.0);
+      return;
+    }
+  }
+  V R[9], x[3];
+  mat_mul(RA, RB, R);
+  mat_apply(RA, pB, x);
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) C[4 * i + j] = A[4 * i] * B[j] + A[4 * i + 1] * B[4 + j] + A[4 * i + 2] * B[8 + j];
-    C[4 * i + 3] = (A[4 * i] * B[3] + A[4 * i + 1] * B[7] + A[4 * i + 2] * B[11]) + A[4 * i + 3];
+    for (int j = 0; j < 3; ++j) C[4 * i + j] = mul_pow2(R[3 * i + j], sRA, sRB);
+    C[4 * i + 3] = mul_add_pow2(x[i], sRA, spB, pA[i], spA);
   }
   C[12] = C[13] = C[14] = splat<V>(0.0);
   C[15] = splat<V>(1.0);
@@ -67,20 +95,35 @@ RK_INLINE void transform_mul(const V A[16], const V B[16], V C[16]) noexcept {
 
 /// T_BA = T_AB⁻¹ = [[Rᵀ, −Rᵀp], [0 0 0 1]] (the rotation block taken as a
 /// rotation, so that Rᵀ is its inverse).
+/// Rᵀp correctly scaled for any finite block (as transform_mul).
 template <class V>
 RK_INLINE void transform_inv(const V T[16], V Ti[16]) noexcept {
+  V R_in[9], p_in[3], R[9], p[3], sR, sp;
+  transform_split(T, R_in, p_in);
+  const bool plain = pow2_scale(R_in, 9, R, sR) & pow2_scale(p_in, 3, p, sp);
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) Ti[4 * i + j] = T[4 * j + i];
-    Ti[4 * i + 3] = 0.0 - ((T[i] * T[3] + T[4 + i] * T[7]) + T[8 + i] * T[11]);  // 0 − x: exact zeros stay +0
+    V x = (R[i] * p[0] + R[3 + i] * p[1]) + R[6 + i] * p[2];
+    if (!plain) x = mul_pow2(x, sR, sp);
+    Ti[4 * i + 3] = 0.0 - x;  // 0 − x: exact zeros stay +0
   }
   Ti[12] = Ti[13] = Ti[14] = splat<V>(0.0);
   Ti[15] = splat<V>(1.0);
 }
 
 /// p_A = R_AB p_B + p_AB: the point p_B (homogeneous (p_B, 1)) in A.
+/// Correctly scaled for any finite input (as transform_mul).
 template <class V>
-RK_INLINE void transform_apply(const V T[16], const V p[3], V out[3]) noexcept {
-  for (int i = 0; i < 3; ++i) out[i] = (T[4 * i] * p[0] + T[4 * i + 1] * p[1] + T[4 * i + 2] * p[2]) + T[4 * i + 3];
+RK_INLINE void transform_apply(const V T[16], const V p_in[3], V out[3]) noexcept {
+  V R_in[9], t_in[3], R[9], t[3], p[3], sR, st, sp;
+  transform_split(T, R_in, t_in);
+  const bool plain = pow2_scale(R_in, 9, R, sR) & pow2_scale(t_in, 3, t, st) & pow2_scale(p_in, 3, p, sp);
+  if (plain) {
+    for (int i = 0; i < 3; ++i) out[i] = (T[4 * i] * p_in[0] + T[4 * i + 1] * p_in[1] + T[4 * i + 2] * p_in[2]) + T[4 * i + 3];
+    return;
+  }
+  for (int i = 0; i < 3; ++i)
+    out[i] = mul_add_pow2(R[3 * i] * p[0] + R[3 * i + 1] * p[1] + R[3 * i + 2] * p[2], sR, sp, t[i], st);
 }
 
 /// a × b.
@@ -163,12 +206,17 @@ RK_INLINE Mask<V> transform_exp(const V xi_in[6], V T[16]) noexcept {
   const V c_direct = 1.0 - (2.0 * sh * ch) / select(small, splat<V>(2.0), theta);  // sin θ = 2 sin(θ/2) cos(θ/2)
   const V c = select(small, c_series, c_direct);
 
-  const V* v = xi + 3;
+  // v within 2^±500 (pow2_scale, exact; the result rescaled once), so that
+  // |v| near the largest double does not overflow u × v or the sums.
+  V v[3], sv;
+  const bool plain = pow2_scale(xi + 3, 3, v, sv);
   V uv[3], uuv[3];
   cross3(u, v, uv);
   cross3(u, uv, uuv);
   V p[3];
   for (int i = 0; i < 3; ++i) p[i] = v[i] + (b * uv[i] + c * uuv[i]);
+  if (!plain)
+    for (int i = 0; i < 3; ++i) p[i] *= sv;
   transform_join(R, p, T);
   return ok;
 }
@@ -194,8 +242,11 @@ RK_INLINE Mask<V> transform_log(const V T[16], V tol, V xi[6]) noexcept {
   Mask<V> ok = mand(all_finite(T, 16), last_row_deviation(T) <= tol);
   V theta, r[3];
   ok = mand(ok, axis_angle_from_matrix(R, tol, theta, r));  // is_rotation(R, tol) inside
-  V p[3];
-  for (int i = 0; i < 3; ++i) p[i] = select(ok, p_in[i], splat<V>(0.0));
+  V p_ok[3], p[3], sp;
+  for (int i = 0; i < 3; ++i) p_ok[i] = select(ok, p_in[i], splat<V>(0.0));
+  // p within 2^±500 (pow2_scale, exact; v rescaled once at the end), so that
+  // |p| near the largest double does not overflow r × p or the sums.
+  const bool plain = pow2_scale(p_ok, 3, p, sp);
   theta = select(ok, theta, splat<V>(0.0));
 
   const V h = 0.5 * theta;
@@ -216,6 +267,8 @@ RK_INLINE Mask<V> transform_log(const V T[16], V tol, V xi[6]) noexcept {
     xi[i] = theta * r[i];
     xi[3 + i] = p[i] + (d * rrp[i] - h * rp[i]);
   }
+  if (!plain)
+    for (int i = 0; i < 3; ++i) xi[3 + i] *= sp;
   return ok;
 }
 

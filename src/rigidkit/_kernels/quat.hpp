@@ -125,8 +125,11 @@ inline bool quat_inv(const T q_in[4], T c[4]) noexcept {
   T q[4], scale;
   const T n2 = scaled_norm2(q_in, 4, q, scale);
   if (n2 == T(0)) return false;
-  const T f = T(1) / (n2 * scale);  // q_in = scale·q: q_in⁻¹ = q*/(scale |q|²)
-  c[0] = q[0] * f; c[1] = -q[1] * f; c[2] = -q[2] * f; c[3] = -q[3] * f;
+  // q_in = scale·q: q_in⁻¹ = q*/(scale |q|²), the power of two divided out
+  // last (exact but where the result is subnormal): 1/(|q|² scale) itself
+  // would overflow for |q| near 1e308, whose inverse is a fine subnormal.
+  const T f = T(1) / n2;
+  c[0] = (q[0] * f) / scale; c[1] = (-q[1] * f) / scale; c[2] = (-q[2] * f) / scale; c[3] = (-q[3] * f) / scale;
   return all_finite(c, 4);  // false only when 1/|q| overflows
 }
 
@@ -146,11 +149,16 @@ inline bool quat_canonical(const T q[4], T u[4]) noexcept {
 
 /// v' = R(q) v without forming R: with t = (2/|q|²)(ε × v),
 /// v' = v + η t + ε × t  (= v + 2η ε×v + 2 ε×(ε×v) for a unit q).
+/// q is at unit scale (scaled_norm2) and v within 2^±500 of it (pow2_scale:
+/// exact), so that no intermediate (|t| ≤ 32 max|v|, the sums ≤ 400 max|v|)
+/// overflows or underflows: |v| near the largest double gives its rotated
+/// image, not inf − inf, and the result is rescaled once at the end.
 template <class V>
-RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v[3], V out[3]) noexcept {
-  Mask<V> ok = mand(all_finite(q_in, 4), all_finite(v, 3));
-  V q[4], scale;
+RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v_in[3], V out[3]) noexcept {
+  Mask<V> ok = mand(all_finite(q_in, 4), all_finite(v_in, 3));
+  V q[4], scale, v[3], sv;
   const V n2 = scaled_norm2(q_in, 4, q, scale);
+  const bool plain = pow2_scale(v_in, 3, v, sv);
   ok = mand(ok, n2 > 0.0);
   const V s = 2.0 / select(ok, n2, splat<V>(1.0));
   const V w = q[0], x = q[1], y = q[2], z = q[3];
@@ -160,6 +168,8 @@ RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v[3], V out[3]) noexcept {
   out[0] = v[0] + (w * t0 + (y * t2 - z * t1));
   out[1] = v[1] + (w * t1 + (z * t0 - x * t2));
   out[2] = v[2] + (w * t2 + (x * t1 - y * t0));
+  if (!plain)
+    for (int i = 0; i < 3; ++i) out[i] *= sv;
   return ok;
 }
 
