@@ -94,7 +94,7 @@ families = {
 for name, f in families.items():
     try:
         out = f()
-        print(name, hashlib.sha256(np.ascontiguousarray(out).tobytes()).hexdigest(), np.isnan(out).any())
+        print(name, hashlib.sha256(np.ascontiguousarray(out).tobytes()).hexdigest(), np.isfinite(out).all())
     except ValueError as e:
         print(name, type(e).__name__, e)
 """
@@ -110,9 +110,9 @@ def test_extreme_elements_same_answer_at_every_thread_count():
     assert runs["1"] == runs["2"] == runs["8"]
     lines = dict(line.split(" ", 1) for line in runs["1"])
     assert len(lines) == 11
-    # finite exact results are computed (no NaN anywhere), exact overflows named
+    # finite exact results are computed (no NaN or inf anywhere), exact overflows named
     for name, line in lines.items():
         if name.endswith("_over"):
             assert "the result overflows float64 at batch index (0,)" in line, line
         else:
-            assert line.endswith("False"), line
+            assert line.endswith("True"), line

@@ -108,8 +108,8 @@ def raise_invalid(func, *reasons):
         if r is not None:
             raise r
     raise RuntimeError(
-        f"{func}: internal error: a kernel rejected an element for a reason rigidkit does not name "
-        "(please report this input)"
+        f"{func}: internal error: an element was found invalid for a reason {func} does not name "
+        "(a bug in rigidkit: please report this input)"
     )
 
 

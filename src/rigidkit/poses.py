@@ -447,7 +447,8 @@ def _interp_overflows(f, T0, T1, t):
 
 
 def _shrink_large_translations(T0, T1):
-    """(T0, T1, e): where a translation of T0 or T1 is beyond 2^1000, both
+    """(T0, T1, e): where a translation of T0 or T1 is beyond 2^-24 of the
+    dtype's largest number (2^1000 in float64), both
     translations of that element times 2^e, e = −8 (exact), else e = 0; e is
     None when no element needs it.  Screw interpolation commutes with scaling
     both translations by s ((R, p) ↦ (R, s p) is an automorphism of SE(3),
@@ -455,11 +456,13 @@ def _shrink_large_translations(T0, T1):
     is the same, at 2^e of the size: T0⁻¹T1's translation R0ᵀ(p1 − p0) then
     cannot overflow where the path itself does not (p0 = −1e308 and p1 = 1e308
     at t = 1/2 give 0), and the result's translation is scaled back by 2^−e."""
-    if np.result_type(T0, T1) != np.float64:  # float32 is computed in double: no translation is that large
-        return T0, T1, None
+    # The intermediates (T0⁻¹ and T0⁻¹T1, stored in the dtype between the
+    # calls) are at most 8 times the translations: beyond 2^-24 of the
+    # dtype's largest number, 2^-8 of the size keeps them finite.
+    limit = float(np.finfo(_dispatch._float_dtype_for(np.result_type(T0, T1))).max) * 2.0**-24
     m0 = np.abs(T0[..., :3, 3]).max(axis=-1)
     m1 = np.abs(T1[..., :3, 3]).max(axis=-1)
-    big = np.maximum(m0, m1) > 2.0**1000
+    big = np.maximum(m0, m1) > limit
     if not big.any():
         return T0, T1, None
     e = np.where(big, -8, 0)
@@ -527,7 +530,9 @@ def transform_interp(T0, T1, t, /, *, tol=None):
     try:
         D = _call(_gu.transform_mul, _xpp.transform_mul, _call(_gu.transform_inv, _xpp.transform_inv, T0), T1)
         xi = _call(_gu.transform_log, _xpp.transform_log, D, _RELATIVE_TOL * tol)
-        out = _call(_gu.transform_mul, _xpp.transform_mul, T0, _call(_gu.transform_exp, _xpp.transform_exp, xi * t))
+        with np.errstate(over="ignore"):  # t·ξ beyond the dtype: transform_exp rejects it, named below
+            txi = xi * t
+        out = _call(_gu.transform_mul, _xpp.transform_mul, T0, _call(_gu.transform_exp, _xpp.transform_exp, txi))
     except _Invalid:
         # The operands were checked above, and T0⁻¹T1 and its log are finite
         # (the translations are shrunk where they could overflow): what can

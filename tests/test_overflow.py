@@ -1,0 +1,401 @@
+"""Extreme finite input (issue 10, item 5): every gufunc-backed function
+gives the correctly scaled answer for finite input whose exact result is
+finite, and says "the result overflows <dtype>" exactly when it is not.
+
+The reference is exact scaling: each function below is homogeneous in some
+of its inputs (quat_apply(q, 2^k v) = 2^k quat_apply(q, v), matrix_mul of
+2^j A and 2^k B is 2^(j+k) A B, a transform's translations scale its
+log's v, ...), or invariant (the normalising functions), and a power of two
+is exact.  So the function at moderate scale, whose accuracy the oracle
+tests hold to mpmath, scaled by 2^K afterwards (np.ldexp, exact until it
+overflows or reaches the subnormals) is the exact answer at the extreme
+scale, and its overflow is the exact result's overflow.  The kernels work
+at unit scale by exact powers of two, so they agree with it to the last
+bit where the result is normal; the budget allows a few roundings at the
+result's scale and in the subnormal range.
+
+A sweep over every public function in tests/test_errors.py's table then
+checks that finite input at 0, ±0, subnormals and 1e-300...1.7e308 gives
+a finite result or a ValueError with a named reason, never the old generic
+"a kernel rejected an element" and never an internal error.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import rigidkit as rk
+from test_errors import CASES
+
+# Budget: exact scaling agrees to the last bit for normal results; 2 eps of
+# the result's largest component covers a rounding at its scale where
+# components of very different size cancel, and 8 of the smallest subnormal
+# the roundings into the subnormal range (the kernel's final rescaling and
+# the reference's ldexp, each at most one unit there).
+REL_EPS = 2
+ABS_TINY = 8
+
+SCALES = {
+    np.float64: [-1074, -1070, -1040, -1000, -600, -300, 0, 300, 600, 1000, 1020, 1023],
+    np.float32: [-149, -140, -126, -100, -60, 0, 60, 100, 120, 127],
+}
+
+
+def _tf(rng, n):
+    T = np.zeros((n, 4, 4))
+    T[:, :3, :3] = rk.matrix_from_quat(rng.normal(size=(n, 4)))
+    T[:, :3, 3] = _vals(rng, n, 3)
+    T[:, 3, 3] = 1
+    return T
+
+
+def _vals(rng, *shape):
+    """Moderate values with |x| in [1/8, 1.8] (2^1023 x stays finite for
+    most), multiples of 1/16 so that they keep every bit down to 2^-1070 (or
+    float32's 2^-145) in the subnormals."""
+    return np.round(rng.uniform(0.125, 1.8, size=shape) * 16) / 16 * rng.choice([-1.0, 1.0], size=shape)
+
+
+def _rot(rng, n):
+    return rk.matrix_from_quat(rng.normal(size=(n, 4)))
+
+
+_INEXACT = []  # set by _ld when a scaling rounded (a subnormal lost bits)
+
+
+def _ld(a, k):
+    a = np.asarray(a, dtype=np.float64)
+    with np.errstate(over="ignore"):
+        out = np.ldexp(a, k)
+    back = np.ldexp(out, -k)
+    if not np.array_equal(back[np.isfinite(out)], a[np.isfinite(out)]):
+        _INEXACT.append(k)
+    return out
+
+
+def _set_translation(T, p):
+    T = T.copy()
+    T[..., :3, 3] = p
+    return T
+
+
+def _top(T, j, k):
+    """T with its rotation block times 2^j and its translation times 2^k."""
+    T = np.asarray(T, dtype=np.float64).copy()
+    T[..., :3, :3] = _ld(T[..., :3, :3], j)
+    T[..., :3, 3] = _ld(T[..., :3, 3], k)
+    return T
+
+
+# name: (function, base operands(rng, n), scaled operands(ops, j, k), reference(out, j, k))
+# The reference maps the function's output at the base operands to its exact
+# output at the scaled ones (before rounding to the dtype).
+FAMILIES = {
+    "quat_apply": (
+        rk.quat_apply,
+        lambda rng, n: (rng.normal(size=(n, 4)), _vals(rng, n, 3)),
+        lambda o, j, k: (_ld(o[0], j), _ld(o[1], k)),
+        lambda out, j, k: _ld(out, k),
+    ),
+    "axis_angle_apply": (
+        rk.axis_angle_apply,
+        lambda rng, n: (rng.uniform(-4, 4, n), _vals(rng, n, 3), _vals(rng, n, 3)),
+        lambda o, j, k: (o[0], _ld(o[1], j), _ld(o[2], k)),
+        lambda out, j, k: _ld(out, k),
+    ),
+    "matrix_apply": (
+        rk.matrix_apply,
+        lambda rng, n: (_vals(rng, n, 3, 3), _vals(rng, n, 3)),
+        lambda o, j, k: (_ld(o[0], j), _ld(o[1], k)),
+        lambda out, j, k: _ld(out, j + k),
+    ),
+    "matrix_mul": (
+        rk.matrix_mul,
+        lambda rng, n: (_vals(rng, n, 3, 3), _vals(rng, n, 3, 3)),
+        lambda o, j, k: (_ld(o[0], j), _ld(o[1], k)),
+        lambda out, j, k: _ld(out, j + k),
+    ),
+    "matrix_inv": (
+        rk.matrix_inv,
+        lambda rng, n: (_vals(rng, n, 3, 3),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: _ld(out, k),
+    ),
+    "vee": (
+        rk.vee,
+        lambda rng, n: (_vals(rng, n, 3, 3),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: _ld(out, k),
+    ),
+    "skew": (
+        rk.skew,
+        lambda rng, n: (_vals(rng, n, 3),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: _ld(out, k),
+    ),
+    "quat_conj": (
+        rk.quat_conj,
+        lambda rng, n: (_vals(rng, n, 4),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: _ld(out, k),
+    ),
+    "quat_inv": (
+        rk.quat_inv,
+        lambda rng, n: (_vals(rng, n, 4),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: _ld(out, -k),
+    ),
+    # R p + t with R times 2^j, p times 2^k and t times 2^(j+k): all times 2^(j+k)
+    "transform_apply": (
+        rk.transform_apply,
+        lambda rng, n: (_tf(rng, n) * np.r_[[_vals(rng, 1, 4)[0]] * 3 + [[0, 0, 0, 1]]], _vals(rng, n, 3)),
+        lambda o, j, k: (_top(o[0], j, j + k), _ld(o[1], k)),
+        lambda out, j, k: _ld(out, j + k),
+    ),
+    # R_A times 2^j, p_A times 2^(j+k), p_B times 2^k: R_AC times 2^j, p_AC times 2^(j+k)
+    "transform_mul": (
+        rk.transform_mul,
+        lambda rng, n: (_tf(rng, n), _tf(rng, n)),
+        lambda o, j, k: (_top(o[0], j, j + k), _top(o[1], 0, k)),
+        lambda out, j, k: _top(out, j, j + k),
+    ),
+    # R times 2^j, p times 2^k: Rᵀ times 2^j, −Rᵀp times 2^(j+k)
+    "transform_inv": (
+        rk.transform_inv,
+        lambda rng, n: (_tf(rng, n),),
+        lambda o, j, k: (_top(o[0], j, k),),
+        lambda out, j, k: _top(out, j, j + k),
+    ),
+    # v times 2^k: p = V(ω) v times 2^k, R unchanged
+    "transform_exp": (
+        rk.transform_exp,
+        lambda rng, n: (np.concatenate([rng.uniform(-2, 2, (n, 3)), _vals(rng, n, 3)], axis=-1),),
+        lambda o, j, k: (np.concatenate([o[0][..., :3], _ld(o[0][..., 3:], k)], axis=-1),),
+        lambda out, j, k: _top(out, 0, k),
+    ),
+    # p times 2^k: v = V⁻¹ p times 2^k, ω unchanged
+    "transform_log": (
+        rk.transform_log,
+        lambda rng, n: (_tf(rng, n),),
+        lambda o, j, k: (_top(o[0], 0, k),),
+        lambda out, j, k: np.concatenate([out[..., :3], _ld(out[..., 3:], k)], axis=-1),
+    ),
+    # both translations times 2^k: the path's translation times 2^k
+    "transform_interp": (
+        lambda T0, T1: rk.transform_interp(T0, T1, 0.3),
+        lambda rng, n: (_tf(rng, n), _tf(rng, n)),
+        lambda o, j, k: (_top(o[0], 0, k), _top(o[1], 0, k)),
+        lambda out, j, k: _top(out, 0, k),
+    ),
+    # invariant under the scale of their quaternion and axis operands
+    "quat_mul": (
+        rk.quat_mul,
+        lambda rng, n: (_vals(rng, n, 4), _vals(rng, n, 4)),
+        lambda o, j, k: (_ld(o[0], j), _ld(o[1], k)),
+        lambda out, j, k: out,
+    ),
+    "slerp": (
+        lambda p, q: rk.slerp(p, q, 0.3),
+        lambda rng, n: (_vals(rng, n, 4), _vals(rng, n, 4)),
+        lambda o, j, k: (_ld(o[0], j), _ld(o[1], k)),
+        lambda out, j, k: out,
+    ),
+    "matrix_from_quat": (
+        rk.matrix_from_quat,
+        lambda rng, n: (_vals(rng, n, 4),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: out,
+    ),
+    "quat_normalize": (
+        rk.quat_normalize,
+        lambda rng, n: (_vals(rng, n, 4),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: out,
+    ),
+    "rotvec_from_quat": (
+        rk.rotvec_from_quat,
+        lambda rng, n: (_vals(rng, n, 4),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: out,
+    ),
+    "euler_from_quat": (
+        lambda q: rk.euler_from_quat(q, "ZYX"),
+        lambda rng, n: (_vals(rng, n, 4),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: out,
+    ),
+    "matrix_from_axis_angle": (
+        rk.matrix_from_axis_angle,
+        lambda rng, n: (rng.uniform(-4, 4, n), _vals(rng, n, 3)),
+        lambda o, j, k: (o[0], _ld(o[1], k)),
+        lambda out, j, k: out,
+    ),
+    "quat_from_axis_angle": (
+        rk.quat_from_axis_angle,
+        lambda rng, n: (rng.uniform(-4, 4, n), _vals(rng, n, 3)),
+        lambda o, j, k: (o[0], _ld(o[1], k)),
+        lambda out, j, k: out,
+    ),
+    # r and h scale with p, the angles do not
+    "cylindrical_from_cartesian": (
+        rk.cylindrical_from_cartesian,
+        lambda rng, n: (_vals(rng, n, 3),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: np.stack([_ld(out[..., 0], k), out[..., 1], _ld(out[..., 2], k)], axis=-1),
+    ),
+    "spherical_from_cartesian": (
+        rk.spherical_from_cartesian,
+        lambda rng, n: (_vals(rng, n, 3),),
+        lambda o, j, k: (_ld(o[0], k),),
+        lambda out, j, k: np.stack([_ld(out[..., 0], k), out[..., 1], out[..., 2]], axis=-1),
+    ),
+    "cartesian_from_cylindrical": (
+        rk.cartesian_from_cylindrical,
+        lambda rng, n: (np.abs(_vals(rng, n, 3)) * [1, 2, 1],),
+        lambda o, j, k: (np.stack([_ld(o[0][..., 0], k), o[0][..., 1], _ld(o[0][..., 2], k)], axis=-1),),
+        lambda out, j, k: _ld(out, k),
+    ),
+    "cartesian_from_spherical": (
+        rk.cartesian_from_spherical,
+        lambda rng, n: (np.abs(_vals(rng, n, 3)) * [1, 2, 2],),
+        lambda o, j, k: (np.stack([_ld(o[0][..., 0], k), o[0][..., 1], o[0][..., 2]], axis=-1),),
+        lambda out, j, k: _ld(out, k),
+    ),
+}
+
+
+def _call_each(f, ops, dtype):
+    """f on each element: (output or None, message or None) per element."""
+    n = len(ops[0])
+    results = []
+    for i in range(n):
+        args = [np.asarray(o[i], dtype=dtype) for o in ops]
+        try:
+            results.append((f(*args), None))
+        except ValueError as e:
+            results.append((None, str(e)))
+    return results
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("name", list(FAMILIES))
+def test_extreme_scales_match_exact_scaling(name, dtype):
+    f, base, scaled, reference = FAMILIES[name]
+    rng = np.random.default_rng(sum(map(ord, name)))
+    n = 3
+    ops = [np.asarray(o, dtype=dtype) for o in base(rng, n)]
+    base_out = np.asarray(f(*ops), dtype=np.float64)
+    info = np.finfo(dtype)
+    tiny = float(info.smallest_subnormal)
+    top, eps = float(info.max), float(info.eps)  # Python floats: top·(1 + 4 eps) is inf, not a warning
+    checked = overflowed = subnormal = 0
+    for j in SCALES[dtype]:
+        for k in SCALES[dtype]:
+            _INEXACT.clear()
+            sops = [np.asarray(o, dtype=np.float64) for o in scaled(ops, j, k)]
+            exact = not _INEXACT
+            ref = np.asarray(reference(base_out, j, k), dtype=np.float64)
+            if not all(np.isfinite(o).all() and np.abs(o).max() <= info.max for o in sops):
+                continue  # not a finite input of this dtype
+            if not exact or any(not np.array_equal(o.astype(dtype).astype(np.float64), o) for o in sops):
+                continue  # a subnormal input lost bits: it is not the base input scaled
+            subnormal += any(np.any((o != 0) & (np.abs(o) < float(info.tiny))) for o in sops)
+            for i, (out, msg) in enumerate(_call_each(f, [o.astype(dtype) for o in sops], dtype)):
+                r = ref[i]
+                big = np.abs(r).max()
+                if msg is not None:
+                    assert "overflows" in msg, (j, k, i, msg)  # "the result overflows float64", or a named part of it
+                    assert big > top * (1 - 4 * eps), (j, k, i, big, msg)
+                    overflowed += 1
+                    continue
+                out = np.asarray(out, dtype=np.float64)
+                assert np.isfinite(out).all()
+                assert big <= top * (1 + 4 * eps), (j, k, i, big)  # a result that overflows must raise
+                err = np.abs(out - r).max()
+                assert err <= REL_EPS * eps * big + ABS_TINY * tiny, (j, k, i, err, big)
+                checked += 1
+    assert checked > 0 and subnormal > 0
+    if name in OVERFLOWING:
+        assert overflowed > 0  # the overflow branch was reached and its claim checked
+
+
+# Families whose results exceed their inputs' scale here (products of two
+# scaled operands, a norm, an inverse), so that the sweep reaches results
+# beyond the largest number; the rotations (quat_apply, transform_log, ...)
+# overflow only for rare directions: test_rotated_image_that_overflows.
+OVERFLOWING = {"matrix_apply", "matrix_mul", "quat_inv", "transform_apply", "transform_mul", "transform_inv",
+               "cylindrical_from_cartesian"}
+
+
+_H = np.sqrt(0.5)
+
+
+@pytest.mark.parametrize(
+    "name, call",
+    [
+        # a quarter turn about z takes (a, a, 0) to (0, √2 a, 0): beyond the largest double for a = 1.7e308
+        ("quat_apply", lambda a: rk.quat_apply([np.cos(np.pi / 8), 0, 0, np.sin(np.pi / 8)], [a, a, 0.0])),
+        ("axis_angle_apply", lambda a: rk.axis_angle_apply(np.pi / 4, [0, 0, 1.0], [a, a, 0.0])),
+        ("transform_log", lambda a: rk.transform_log(rk.transform_from(rk.rotz(3.0), [a, a, a]))),
+        # p = V v = (0, 1.27 a, 0) for a quarter turn about z and v = (a, a, 0)
+        ("transform_exp", lambda a: rk.transform_exp([0, 0, np.pi / 2, a, a, 0.0])),
+        ("transform_interp", lambda a: rk.transform_interp(np.eye(4), rk.transform_from(np.eye(3), [a, 0, 0]), 2.0)),
+    ],
+)
+def test_rotated_image_that_overflows(name, call):
+    # at a = 1e307 the image is finite, at a = 1.7e308 it is beyond the
+    # largest double (by √2, 1.27, or 2 for the path at t = 2)
+    out = call(1e307)
+    assert np.isfinite(out).all()
+    ref = np.asarray(call(1e307 / 2**64), dtype=np.float64) * 2.0**64  # exact scaling, in range
+    assert np.abs(out - ref).max() <= REL_EPS * np.finfo(float).eps * np.abs(ref).max()
+    with pytest.raises(ValueError, match=f"^{name}: the result overflows float64$"):
+        call(1.7e308)
+
+
+def _magnitudes(dtype):
+    info = np.finfo(dtype)
+    return [0.0, -0.0, float(info.smallest_subnormal), float(info.tiny) / 8, float(info.tiny)] + (
+        [1e-300, 1e-150, 1e150, 1e300, 1e308, float(info.max)] if dtype == np.float64 else [1e-30, 1e30, 1e38, float(info.max)]
+    )
+
+
+def _scaled_operand(a, kind, m):
+    a = np.array(a)
+    if kind == "tf":  # a transform's translation (scaling the whole of it is the "rot" case)
+        a[..., :3, 3] *= m
+        return a
+    return a * m
+
+
+def _outputs(out):
+    if isinstance(out, tuple):
+        return [np.asarray(o) for o in out]
+    return [np.asarray(out)]
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("case", CASES, ids=str)
+def test_no_generic_error_on_finite_input(case, dtype):
+    rng = np.random.default_rng(sum(map(ord, case.name)))
+    raised = 0
+    for i, kind in enumerate(case.kinds):
+        for m in _magnitudes(dtype):
+            for whole in (False, True) if kind == "tf" else (False,):
+                ops = case.sample(rng, (4,), dtype)
+                a = ops[i] / np.abs(ops[i]).max()  # largest entry ±1, so that m is the largest magnitude
+                ops[i] = ((a * dtype(m)) if whole else _scaled_operand(a, kind, dtype(m))).astype(dtype)
+                assert all(np.isfinite(o).all() for o in ops)
+                try:
+                    out = case.func(*ops)
+                except ValueError as e:
+                    msg = str(e)
+                    assert "a kernel rejected an element" not in msg
+                    assert "invalid input" not in msg
+                    assert msg.split(":")[0] in case.name or case.name.startswith(msg.split(":")[0]), msg
+                    raised += 1
+                    continue
+                for o in _outputs(out):
+                    if o.dtype.kind == "f":
+                        assert np.isfinite(o).all(), (case.name, i, m)
