@@ -29,10 +29,10 @@ struct MatMul {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{3, 3}, {3, 3}, {3, 3}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    mat_mul_scaled(in[0], in[1], out[0]);
-    return mand(all_finite(in[0], 9), all_finite(in[1], 9));
+    return mand(mat_mul_scaled(in[0], in[1], out[0]), mand(all_finite(in[0], 9), all_finite(in[1], 9)));
   }
 };
 
@@ -40,10 +40,10 @@ struct MatApply {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{3, 3}, {3}, {3}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    mat_apply_scaled(in[0], in[1], out[0]);
-    return mand(all_finite(in[0], 9), all_finite(in[1], 3));
+    return mand(mat_apply_scaled(in[0], in[1], out[0]), mand(all_finite(in[0], 9), all_finite(in[1], 3)));
   }
 };
 

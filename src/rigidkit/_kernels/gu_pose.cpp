@@ -60,10 +60,10 @@ struct TransformMul {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4, 4}, {4, 4}, {4, 4}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    transform_mul(in[0], in[1], out[0]);
-    return mand(all_finite(in[0], 16), all_finite(in[1], 16));
+    return mand(transform_mul(in[0], in[1], out[0]), mand(all_finite(in[0], 16), all_finite(in[1], 16)));
   }
 };
 
@@ -71,10 +71,10 @@ struct TransformInv {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{4, 4}, {4, 4}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    transform_inv(in[0], out[0]);
-    return all_finite(in[0], 16);
+    return mand(transform_inv(in[0], out[0]), all_finite(in[0], 16));
   }
 };
 
@@ -82,10 +82,10 @@ struct TransformApply {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4, 4}, {3}, {3}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    transform_apply(in[0], in[1], out[0]);
-    return mand(all_finite(in[0], 16), all_finite(in[1], 3));
+    return mand(transform_apply(in[0], in[1], out[0]), mand(all_finite(in[0], 16), all_finite(in[1], 3)));
   }
 };
 

@@ -33,6 +33,7 @@ struct QuatApply {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4}, {3}, {3}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_apply(in[0], in[1], out[0]); }
 };

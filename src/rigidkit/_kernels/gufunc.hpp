@@ -20,6 +20,11 @@
 // whose outputs may legitimately be inf or NaN (a deviation measure that
 // answers "far from a rotation" with inf) opts out with
 //   static constexpr bool nonfinite_outputs = true;
+// and a kernel whose mask is already false wherever an output is not finite
+// (it tests its result to choose its scaled path) says so with
+//   static constexpr bool checks_finite_outputs = true;
+// which spares the loop the same test for float64 (float32 storage is still
+// tested against float32's range).
 // The loop writes NaN to every output of an invalid element and, once all
 // threads are done, raises the IEEE invalid flag on the calling thread if any
 // element was invalid; NumPy reports it through its error state.  The flags
@@ -36,6 +41,10 @@
 #include <utility>
 #include <cstddef>
 #include <limits>
+
+#if defined(__x86_64__) || defined(_M_X64)
+#include <immintrin.h>
+#endif
 
 #include "numpy_api.hpp"
 #include "simd.hpp"
@@ -112,13 +121,20 @@ struct NonfiniteOutputs : std::false_type {};
 template <class K>
 struct NonfiniteOutputs<K, std::void_t<decltype(K::nonfinite_outputs)>> : std::bool_constant<K::nonfinite_outputs> {};
 
+template <class K, class = void>
+struct ChecksFiniteOutputs : std::false_type {};
+template <class K>
+struct ChecksFiniteOutputs<K, std::void_t<decltype(K::checks_finite_outputs)>>
+    : std::bool_constant<K::checks_finite_outputs> {};
+
 /// The overflow half of the invalid rule (see the top of this file): `valid`
 /// and, unless K opts out, every real output of the element (every lane) fits
 /// the storage type T: |x| ≤ max(T), which is false for inf and NaN too, and
 /// for a double result beyond float32's range (1/|q| of a tiny float32 q).
 template <class K, class T, class V>
 RK_INLINE Mask<V> outputs_fit(V (*buf)[kMaxCore], Mask<V> valid) noexcept {
-  if constexpr (!NonfiniteOutputs<K>::value) {
+  constexpr bool checked = ChecksFiniteOutputs<K>::value && std::is_same_v<T, double>;
+  if constexpr (!NonfiniteOutputs<K>::value && !checked) {
     for (int a = K::nin; a < K::nin + K::nout; ++a)
       if (!K::core[a].status)
         for (int k = 0; k < K::core[a].size(); ++k)
@@ -237,6 +253,30 @@ inline bool cpu_has_avx2() noexcept {
 }
 #endif
 
+/// The calling thread's IEEE status flags, saved on construction and put
+/// back on destruction: whatever the arithmetic in between raised is dropped.
+/// On x86-64 the kernels' arithmetic is SSE2 (doubles never go through the
+/// x87 unit there, and libm's sin, cos, atan2 are SSE2 too), so saving and
+/// restoring MXCSR, a few nanoseconds, is enough; feholdexcept/fesetenv,
+/// which also store and reload the x87 environment, cost about 150 ns, a
+/// seventh of a single-rotation call.  Elsewhere the portable pair.
+class HeldFlags {
+ public:
+#if defined(__x86_64__) || defined(_M_X64)
+  HeldFlags() noexcept : csr_(_mm_getcsr()) {}
+  ~HeldFlags() { _mm_setcsr(csr_); }
+
+ private:
+  unsigned csr_;
+#else
+  HeldFlags() noexcept { std::feholdexcept(&env_); }
+  ~HeldFlags() { std::fesetenv(&env_); }
+
+ private:
+  std::fenv_t env_;
+#endif
+};
+
 /// Threads for one large call: RIGIDKIT_NUM_THREADS if set (1 turns threading
 /// off), else the number of processors, at most kMaxThreads.  Read once.
 inline constexpr int kMaxThreads = 8;
@@ -293,10 +333,10 @@ bool parallel_chunks(npy_intp n, const Body& body) noexcept {
 /// The gufunc loop NumPy calls: picks the body (lanes, contiguous scalar or
 /// strided scalar), runs it on one or more threads, and raises the IEEE
 /// invalid flag once at the end if any element was invalid.  The calling
-/// thread's floating-point environment is held during the loop and restored
-/// after it (feholdexcept / fesetenv): whatever flags the arithmetic raised on
-/// this thread are dropped, as those of the worker threads are, so that only
-/// the per-element rule decides, whatever the number of threads.
+/// thread's status flags are held during the loop and restored after it
+/// (HeldFlags): whatever flags the arithmetic raised on this thread are
+/// dropped, as those of the worker threads are, so that only the per-element
+/// rule decides, whatever the number of threads.
 template <class K, class T>
 void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexcept {
   constexpr int nargs = K::nin + K::nout;
@@ -328,10 +368,11 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
       return run_loop<K, T, true>(part, count, steps, core_steps, seq);
     }
   };
-  std::fenv_t env;
-  std::feholdexcept(&env);
-  const bool any_invalid = parallel_chunks(dims[0], body);
-  std::fesetenv(&env);
+  bool any_invalid;
+  {
+    const HeldFlags held;
+    any_invalid = parallel_chunks(dims[0], body);
+  }
   if (any_invalid) std::feraiseexcept(FE_INVALID);
 }
 

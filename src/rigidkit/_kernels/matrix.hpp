@@ -36,28 +36,42 @@ RK_INLINE void mat_apply(const T A[9], const T v[3], T w[3]) noexcept {
   for (int i = 0; i < 3; ++i) w[i] = A[3 * i] * v[0] + A[3 * i + 1] * v[1] + A[3 * i + 2] * v[2];
 }
 
-/// C = A B for any finite A and B, correctly scaled: within 2^±500 (every
-/// lane) the plain product; otherwise A and B are brought to unit scale by
-/// powers of two (pow2_scale, exact) and the product rescaled once, so that
-/// no partial product overflows (1e200 I times 1e200 I overflows because its
-/// result does, and a sum of products of 1e308 that cancels is finite).
+/// C = A B for any finite A and B, correctly scaled.  The plain product
+/// first: if every entry of it is finite (every lane: a branch per call), no
+/// partial product or sum overflowed (an overflow leaves inf or NaN), and it
+/// is the answer; for tiny operands the partial products that fall into the
+/// subnormals lose only what the result's own subnormal storage would.
+/// Otherwise A and B are brought to unit scale by powers of two (pow2_scale,
+/// exact) and the product rescaled once, so that a partial product overflows
+/// only where the result does: 1e200 I times 1e200 I overflows, a sum of
+/// products of 1e308 that cancels does not.  (Checking the result rather
+/// than the 18 inputs keeps the common path within a few percent.)
+/// Returns the mask of the lanes whose C is finite (false where the exact
+/// product overflows, or for non-finite input).
 template <class V>
-RK_INLINE void mat_mul_scaled(const V A_in[9], const V B_in[9], V C[9]) noexcept {
+RK_INLINE Mask<V> mat_mul_scaled(const V A_in[9], const V B_in[9], V C[9]) noexcept {
+  mat_mul(A_in, B_in, C);
+  const Mask<V> fin = all_finite(C, 9);
+  if (all_of(fin)) return fin;
   V A[9], B[9], sa, sb;
-  const bool plain = pow2_scale(A_in, 9, A, sa) & pow2_scale(B_in, 9, B, sb);
+  pow2_scale(A_in, 9, A, sa);
+  pow2_scale(B_in, 9, B, sb);
   mat_mul(A, B, C);
-  if (!plain)
-    for (int k = 0; k < 9; ++k) C[k] = mul_pow2(C[k], sa, sb);
+  for (int k = 0; k < 9; ++k) C[k] = mul_pow2(C[k], sa, sb);
+  return all_finite(C, 9);
 }
 
 /// w = A v for any finite A and v, correctly scaled (as mat_mul_scaled).
 template <class V>
-RK_INLINE void mat_apply_scaled(const V A_in[9], const V v_in[3], V w[3]) noexcept {
+RK_INLINE Mask<V> mat_apply_scaled(const V A_in[9], const V v_in[3], V w[3]) noexcept {
+  mat_apply(A_in, v_in, w);
+  if (all_finite_all_lanes(w, 3)) return all_lanes<V>();
   V A[9], v[3], sa, sv;
-  const bool plain = pow2_scale(A_in, 9, A, sa) & pow2_scale(v_in, 3, v, sv);
+  pow2_scale(A_in, 9, A, sa);
+  pow2_scale(v_in, 3, v, sv);
   mat_apply(A, v, w);
-  if (!plain)
-    for (int k = 0; k < 3; ++k) w[k] = mul_pow2(w[k], sa, sv);
+  for (int k = 0; k < 3; ++k) w[k] = mul_pow2(w[k], sa, sv);
+  return all_finite(w, 3);
 }
 
 template <class T>

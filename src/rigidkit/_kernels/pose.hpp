@@ -56,31 +56,33 @@ RK_INLINE Mask<V> is_transform(const V T[16], V tol) noexcept {
 /// T_AC = T_AB T_BC from the top three rows of each (the last rows are taken
 /// as (0, 0, 0, 1), not read): R_AC = R_AB R_BC, p_AC = R_AB p_BC + p_AB.
 ///
-/// Correctly scaled for any finite operands: when every block (R_AB, p_AB,
-/// R_BC, p_BC, each on its own) is within 2^±500, the plain formulas; else
-/// each block is brought to unit scale by a power of two (pow2_scale, exact),
-/// the products formed there and rescaled once (mul_pow2, mul_add_pow2), so
-/// that a partial product or sum overflows only where the result does.  Each
-/// block has its own scale: a rotation block stays at full precision next to
-/// a translation of 1e308.
+/// Correctly scaled for any finite operands, as mat_mul_scaled: the plain
+/// formulas, kept where all of the result is finite (nothing overflowed);
+/// else each block (R_AB, p_AB, R_BC, p_BC, each on its own) is brought to
+/// unit scale by a power of two (pow2_scale, exact), the products formed
+/// there and rescaled once (mul_pow2, mul_add_pow2), so that a partial
+/// product or sum overflows only where the result does.  Each block has its
+/// own scale: a rotation block stays at full precision next to a
+/// translation of 1e308.
 template <class V>
-RK_INLINE void transform_mul(const V A[16], const V B[16], V C[16]) noexcept {
+RK_INLINE Mask<V> transform_mul(const V A[16], const V B[16], V C[16]) noexcept {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) C[4 * i + j] = A[4 * i] * B[j] + A[4 * i + 1] * B[4 + j] + A[4 * i + 2] * B[8 + j];
+    C[4 * i + 3] = (A[4 * i] * B[3] + A[4 * i + 1] * B[7] + A[4 * i + 2] * B[11]) + A[4 * i + 3];
+  }
+  C[12] = C[13] = C[14] = splat<V>(0.0);
+  C[15] = splat<V>(1.0);
+  const Mask<V> fin = all_finite(C, 12);
+  if (all_of(fin)) return fin;
   V RA[9], pA[3], RB[9], pB[3], sRA, spA, sRB, spB;
   {
     V R[9], p[3];
     transform_split(A, R, p);
-    bool plain = pow2_scale(R, 9, RA, sRA) & pow2_scale(p, 3, pA, spA);
+    pow2_scale(R, 9, RA, sRA);
+    pow2_scale(p, 3, pA, spA);
     transform_split(B, R, p);
-    plain &= pow2_scale(R, 9, RB, sRB) & pow2_scale(p, 3, pB, spB);
-    if (plain) {
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) C[4 * i + j] = A[4 * i] * B[j] + A[4 * i + 1] * B[4 + j] + A[4 * i + 2] * B[8 + j];
-        C[4 * i + 3] = (A[4 * i] * B[3] + A[4 * i + 1] * B[7] + A[4 * i + 2] * B[11]) + A[4 * i + 3];
-      }
-      C[12] = C[13] = C[14] = splat<V>(0.0);
-      C[15] = splat<V>(1.0);
-      return;
-    }
+    pow2_scale(R, 9, RB, sRB);
+    pow2_scale(p, 3, pB, spB);
   }
   V R[9], x[3];
   mat_mul(RA, RB, R);
@@ -89,41 +91,46 @@ RK_INLINE void transform_mul(const V A[16], const V B[16], V C[16]) noexcept {
     for (int j = 0; j < 3; ++j) C[4 * i + j] = mul_pow2(R[3 * i + j], sRA, sRB);
     C[4 * i + 3] = mul_add_pow2(x[i], sRA, spB, pA[i], spA);
   }
-  C[12] = C[13] = C[14] = splat<V>(0.0);
-  C[15] = splat<V>(1.0);
+  return all_finite(C, 12);  // false where the product overflows
 }
 
 /// T_BA = T_AB⁻¹ = [[Rᵀ, −Rᵀp], [0 0 0 1]] (the rotation block taken as a
 /// rotation, so that Rᵀ is its inverse).
 /// Rᵀp correctly scaled for any finite block (as transform_mul).
 template <class V>
-RK_INLINE void transform_inv(const V T[16], V Ti[16]) noexcept {
-  V R_in[9], p_in[3], R[9], p[3], sR, sp;
-  transform_split(T, R_in, p_in);
-  const bool plain = pow2_scale(R_in, 9, R, sR) & pow2_scale(p_in, 3, p, sp);
+RK_INLINE Mask<V> transform_inv(const V T[16], V Ti[16]) noexcept {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) Ti[4 * i + j] = T[4 * j + i];
-    V x = (R[i] * p[0] + R[3 + i] * p[1]) + R[6 + i] * p[2];
-    if (!plain) x = mul_pow2(x, sR, sp);
-    Ti[4 * i + 3] = 0.0 - x;  // 0 − x: exact zeros stay +0
+    Ti[4 * i + 3] = 0.0 - ((T[i] * T[3] + T[4 + i] * T[7]) + T[8 + i] * T[11]);  // 0 − x: exact zeros stay +0
   }
   Ti[12] = Ti[13] = Ti[14] = splat<V>(0.0);
   Ti[15] = splat<V>(1.0);
+  const V t[3] = {Ti[3], Ti[7], Ti[11]};
+  if (all_finite_all_lanes(t, 3)) return all_lanes<V>();
+  V R_in[9], p_in[3], R[9], p[3], sR, sp;
+  transform_split(T, R_in, p_in);
+  pow2_scale(R_in, 9, R, sR);
+  pow2_scale(p_in, 3, p, sp);
+  for (int i = 0; i < 3; ++i)
+    Ti[4 * i + 3] = 0.0 - mul_pow2((R[i] * p[0] + R[3 + i] * p[1]) + R[6 + i] * p[2], sR, sp);
+  const V u[3] = {Ti[3], Ti[7], Ti[11]};
+  return all_finite(u, 3);  // false where −Rᵀp overflows
 }
 
 /// p_A = R_AB p_B + p_AB: the point p_B (homogeneous (p_B, 1)) in A.
 /// Correctly scaled for any finite input (as transform_mul).
 template <class V>
-RK_INLINE void transform_apply(const V T[16], const V p_in[3], V out[3]) noexcept {
+RK_INLINE Mask<V> transform_apply(const V T[16], const V p_in[3], V out[3]) noexcept {
+  for (int i = 0; i < 3; ++i) out[i] = (T[4 * i] * p_in[0] + T[4 * i + 1] * p_in[1] + T[4 * i + 2] * p_in[2]) + T[4 * i + 3];
+  if (all_finite_all_lanes(out, 3)) return all_lanes<V>();
   V R_in[9], t_in[3], R[9], t[3], p[3], sR, st, sp;
   transform_split(T, R_in, t_in);
-  const bool plain = pow2_scale(R_in, 9, R, sR) & pow2_scale(t_in, 3, t, st) & pow2_scale(p_in, 3, p, sp);
-  if (plain) {
-    for (int i = 0; i < 3; ++i) out[i] = (T[4 * i] * p_in[0] + T[4 * i + 1] * p_in[1] + T[4 * i + 2] * p_in[2]) + T[4 * i + 3];
-    return;
-  }
+  pow2_scale(R_in, 9, R, sR);
+  pow2_scale(t_in, 3, t, st);
+  pow2_scale(p_in, 3, p, sp);
   for (int i = 0; i < 3; ++i)
     out[i] = mul_add_pow2(R[3 * i] * p[0] + R[3 * i + 1] * p[1] + R[3 * i + 2] * p[2], sR, sp, t[i], st);
+  return all_finite(out, 3);  // false where R p + t overflows
 }
 
 /// a × b.

@@ -42,9 +42,34 @@ RK_INLINE bool all_of(VecMask m) noexcept {
   return (m[0] & m[1] & m[2] & m[3]) != 0;
 }
 
+/// Whether every a[0..n) is finite, in every lane, as one branch condition
+/// for a short vector (n ≤ 4): x − x is 0 for finite x and NaN for inf and
+/// NaN, so the sum of those over the components and lanes is 0 exactly when
+/// all are finite; two additions per component and one comparison, where a
+/// mask per component and the reduction of the mask cost the three-component
+/// kernels (quat_apply) about 5% more.  (For 9 or 12 components the chain of
+/// dependent additions is slower than the masks: all_of(all_finite(...)).)
+RK_INLINE bool all_finite_all_lanes(const double* a, int n) noexcept {
+  double acc = a[0] - a[0];
+  for (int i = 1; i < n; ++i) acc += a[i] - a[i];
+  return acc == 0.0;
+}
+RK_INLINE bool all_finite_all_lanes(const Vec* a, int n) noexcept {
+  Vec acc = a[0] - a[0];
+  for (int i = 1; i < n; ++i) acc += a[i] - a[i];
+  return (acc[0] + acc[1]) + (acc[2] + acc[3]) == 0.0;
+}
+
 template <class V> struct MaskOf { using type = bool; };
 template <> struct MaskOf<Vec> { using type = VecMask; };
 template <class V> using Mask = typename MaskOf<V>::type;
+
+/// The mask with every lane true.
+template <class V>
+RK_INLINE Mask<V> all_lanes() noexcept {
+  if constexpr (sizeof(V) == sizeof(double)) return true;
+  else return VecMask{} - 1;
+}
 
 RK_INLINE bool mselect(bool m, bool a, bool b) noexcept { return m ? a : b; }
 RK_INLINE VecMask mselect(VecMask m, VecMask a, VecMask b) noexcept { return m ? a : b; }
