@@ -12,8 +12,9 @@
 //
 // Invalid lanes: a kernel returns a mask of the lanes whose input was valid.
 // The operations on an invalid lane may raise IEEE flags (NaN compared,
-// inf − inf); the loop raises the invalid flag for such a call anyway.  On
-// valid lanes every operation, selected or not, stays finite.
+// inf − inf), and so may a kernel's first, unscaled attempt on extreme
+// input; the loop holds and discards those flags (gufunc.hpp): only the
+// masks and the outputs decide which elements are invalid.
 #pragma once
 
 #include <cmath>
