@@ -26,7 +26,32 @@ import numpy as np
 import pytest
 
 import rigidkit as rk
-from test_errors import CASES
+from test_errors import CASES, Case
+
+# test_errors' table covers the matrix, quaternion, coordinate and pose
+# families; the sweep adds the axis-angle, rotation-vector, Euler and slerp
+# functions, so that it reaches every gufunc-backed public function.
+SWEEP = CASES + [
+    Case("matrix_from_axis_angle", rk.matrix_from_axis_angle, ("angle", "vec")),
+    Case("axis_angle_apply", rk.axis_angle_apply, ("angle", "vec", "vec")),
+    Case("axis_angle_from_matrix", rk.axis_angle_from_matrix, ("rot",)),
+    Case("axis_angle_solutions", rk.axis_angle_solutions, ("rot",)),
+    Case("axis_angle_from_quat", rk.axis_angle_from_quat, ("quat",)),
+    Case("matrix_from_rotvec", rk.matrix_from_rotvec, ("vec",)),
+    Case("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",)),
+    Case("quat_from_rotvec", rk.quat_from_rotvec, ("vec",)),
+    Case("rotvec_from_quat", rk.rotvec_from_quat, ("quat",)),
+    Case("matrix_from_euler", lambda a: rk.matrix_from_euler(a, "ZYX"), ("vec",)),
+    Case("matrix_from_euler_deg", lambda a: rk.matrix_from_euler(a, "zxz", degrees=True), ("vec",)),
+    Case("quat_from_euler", lambda a: rk.quat_from_euler(a, "XYZ"), ("vec",)),
+    Case("quat_from_euler_deg", lambda a: rk.quat_from_euler(a, "ZYZ", degrees=True), ("vec",)),
+    Case("euler_from_matrix", lambda R: rk.euler_from_matrix(R, "ZYX"), ("rot",)),
+    Case("euler_from_matrix_deg", lambda R: rk.euler_from_matrix(R, "zyz", degrees=True), ("rot",)),
+    Case("euler_from_quat", lambda q: rk.euler_from_quat(q, "XYZ"), ("quat",)),
+    Case("euler_from_quat_deg", lambda q: rk.euler_from_quat(q, "YXY", degrees=True), ("quat",)),
+    Case("euler_solutions", lambda R: rk.euler_solutions(R, "ZYX"), ("rot",)),
+    Case("slerp", lambda p, q: rk.slerp(p, q, 0.3), ("quat", "quat")),
+]
 
 # Budget: exact scaling agrees to the last bit for normal results; 2 eps of
 # the result's largest component covers a rounding at its scale where
@@ -376,7 +401,7 @@ def _outputs(out):
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-@pytest.mark.parametrize("case", CASES, ids=str)
+@pytest.mark.parametrize("case", SWEEP, ids=str)
 def test_no_generic_error_on_finite_input(case, dtype):
     rng = np.random.default_rng(sum(map(ord, case.name)))
     raised = 0
