@@ -381,9 +381,9 @@ def test_rotated_image_that_overflows(name, call):
 
 def _magnitudes(dtype):
     info = np.finfo(dtype)
-    return [0.0, -0.0, float(info.smallest_subnormal), float(info.tiny) / 8, float(info.tiny)] + (
-        [1e-300, 1e-150, 1e150, 1e300, 1e308, float(info.max)] if dtype == np.float64 else [1e-30, 1e30, 1e38, float(info.max)]
-    )
+    extreme = [1e-300, 1e-150, 1e150, 1e300, 1e308] if dtype == np.float64 else [1e-30, 1e30, 1e38]
+    tiny = [float(info.smallest_subnormal), float(info.tiny) / 8, float(info.tiny)]  # subnormals, smallest normal
+    return [0.0, -0.0, *tiny, *extreme, float(info.max)]
 
 
 def _scaled_operand(a, kind, m):

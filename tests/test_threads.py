@@ -88,8 +88,10 @@ families = {
     "transform_apply": lambda: rk.transform_apply(batch(T, T_big), batch([1.0, 1, 1], [big, -big, -0.25 * big])),
     "transform_log": lambda: rk.transform_log(batch(T, T_big)),
     "transform_log_over": lambda: rk.transform_log(batch(T, T_over)),
-    "axis_angle_apply": lambda: rk.axis_angle_apply(2.0, batch([1.0, 2, 3], [1.0, 2, 3]), batch([1.0, 1, 1], [big, -big, big])),
-    "transform_interp": lambda: rk.transform_interp(batch(np.eye(4), rk.transform_from(np.eye(3), [-big, big, 0.0])), batch(T, T_big), 0.5),
+    "axis_angle_apply": lambda: rk.axis_angle_apply(2.0, batch([1.0, 2, 3], [1.0, 2, 3]),
+                                                    batch([1.0, 1, 1], [big, -big, big])),
+    "transform_interp": lambda: rk.transform_interp(batch(np.eye(4), rk.transform_from(np.eye(3), [-big, big, 0.0])),
+                                                    batch(T, T_big), 0.5),
 }
 for name, f in families.items():
     try:
@@ -104,7 +106,9 @@ def test_extreme_elements_same_answer_at_every_thread_count():
     runs = {}
     for threads in ("1", "2", "8"):
         env = dict(os.environ, RIGIDKIT_NUM_THREADS=threads)
-        out = subprocess.run([sys.executable, "-c", _EXTREME_FAMILIES], env=env, capture_output=True, text=True, check=True)
+        out = subprocess.run(
+            [sys.executable, "-c", _EXTREME_FAMILIES], env=env, capture_output=True, text=True, check=True
+        )
         assert out.stderr == ""  # no warning either
         runs[threads] = out.stdout.splitlines()
     assert runs["1"] == runs["2"] == runs["8"]

@@ -373,7 +373,9 @@ def transform_exp(xi, /):
             f,
             _errors.check_finite(f, "xi", xi, 1),
             # θ = |ω| must be a finite double (float32 input is computed in double)
-            _errors.norm_overflows(f, "xi", np.asarray(xi).astype(np.float64), 3, "the norm of its rotation part xi[..., :3]"),
+            _errors.norm_overflows(
+                f, "xi", np.asarray(xi).astype(np.float64), 3, "the norm of its rotation part xi[..., :3]"
+            ),
             # p = V(ω) v, linear in v; R depends on ω alone
             lambda: _errors.linear_overflows(f, _with_twist_omega(xi), (np.asarray(xi)[..., 3:],), 0, 1, _translation),
         )
