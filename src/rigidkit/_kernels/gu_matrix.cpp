@@ -29,10 +29,10 @@ struct MatMul {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{3, 3}, {3, 3}, {3, 3}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    mat_mul(in[0], in[1], out[0]);
-    return mand(all_finite(in[0], 9), all_finite(in[1], 9));
+    return mand(mat_mul_scaled(in[0], in[1], out[0]), mand(all_finite(in[0], 9), all_finite(in[1], 9)));
   }
 };
 
@@ -40,10 +40,10 @@ struct MatApply {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{3, 3}, {3}, {3}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    mat_apply(in[0], in[1], out[0]);
-    return mand(all_finite(in[0], 9), all_finite(in[1], 3));
+    return mand(mat_apply_scaled(in[0], in[1], out[0]), mand(all_finite(in[0], 9), all_finite(in[1], 3)));
   }
 };
 
@@ -89,6 +89,7 @@ struct Vee {
 struct Orthonormality {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{3, 3}, {2}};
+  static constexpr bool nonfinite_outputs = true;  // (inf, NaN) and (NaN, NaN) are answers here
   template <class T>
   static bool run(const T* const* in, T* const* out) noexcept {
     if (!all_finite(in[0], 9)) {

@@ -32,6 +32,7 @@ struct TransformParts {
 struct TransformDeviation {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{4, 4}, {3}};
+  static constexpr bool nonfinite_outputs = true;  // inf and NaN deviations are answers here
   template <class T>
   static bool run(const T* const* in, T* const* out) noexcept {
     const T* M = in[0];
@@ -58,10 +59,10 @@ struct TransformMul {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4, 4}, {4, 4}, {4, 4}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    transform_mul(in[0], in[1], out[0]);
-    return mand(all_finite(in[0], 16), all_finite(in[1], 16));
+    return mand(transform_mul(in[0], in[1], out[0]), mand(all_finite(in[0], 16), all_finite(in[1], 16)));
   }
 };
 
@@ -72,10 +73,10 @@ struct TransformInv {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4, 4}, {}, {4, 4}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    transform_inv(in[0], out[0]);
-    return is_transform(in[0], in[1][0]);
+    return mand(transform_inv(in[0], out[0]), is_transform(in[0], in[1][0]));
   }
 };
 
@@ -83,10 +84,10 @@ struct TransformApply {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{4, 4}, {3}, {3}};
   static constexpr bool lanes = true;
+  static constexpr bool checks_finite_outputs = true;
   template <class V>
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
-    transform_apply(in[0], in[1], out[0]);
-    return mand(all_finite(in[0], 16), all_finite(in[1], 3));
+    return mand(transform_apply(in[0], in[1], out[0]), mand(all_finite(in[0], 16), all_finite(in[1], 3)));
   }
 };
 

@@ -85,13 +85,18 @@ RK_INLINE Mask<V> quat_from_matrix(const V R[9], V tol, V q[4]) noexcept {
   return ok;
 }
 
-/// Hamilton product p ⊗ q (the lecture's Q1 * Q2).
+/// Hamilton product p ⊗ q (the lecture's Q1 * Q2).  The vector part is
+/// summed in pairs, (η1ε2 + η2ε1) + ε1×ε2 component by component, so that the
+/// terms that cancel for q* ⊗ q and q ⊗ q* (p = (w, −ε) against q = (w, ε):
+/// w x + (−x) w, and (−y) z − (−z) y) cancel exactly, each pair rounding to
+/// exactly 0: the vector part of q* ⊗ q is exactly zero for every q (summed
+/// left to right it was up to 5.6e-17 for unit q).
 template <class V>
 RK_INLINE void hamilton(const V p[4], const V q[4], V r[4]) noexcept {
   r[0] = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];  // η1η2 − ε1ᵀε2
-  r[1] = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];  // η1ε2 + η2ε1 + ε1×ε2
-  r[2] = p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1];
-  r[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
+  r[1] = (p[0] * q[1] + p[1] * q[0]) + (p[2] * q[3] - p[3] * q[2]);  // (η1ε2 + η2ε1) + ε1×ε2
+  r[2] = (p[0] * q[2] + p[2] * q[0]) + (p[3] * q[1] - p[1] * q[3]);
+  r[3] = (p[0] * q[3] + p[3] * q[0]) + (p[1] * q[2] - p[2] * q[1]);
 }
 
 /// p ⊗ q normalised: for unit inputs the normalisation only removes rounding;
@@ -127,8 +132,11 @@ inline bool quat_inv(const T q_in[4], T c[4]) noexcept {
   T q[4], scale;
   const T n2 = scaled_norm2(q_in, 4, q, scale);
   if (n2 == T(0)) return false;
-  const T f = T(1) / (n2 * scale);  // q_in = scale·q: q_in⁻¹ = q*/(scale |q|²)
-  c[0] = q[0] * f; c[1] = -q[1] * f; c[2] = -q[2] * f; c[3] = -q[3] * f;
+  // q_in = scale·q: q_in⁻¹ = q*/(scale |q|²), the power of two divided out
+  // last (exact but where the result is subnormal): 1/(|q|² scale) itself
+  // would overflow for |q| near 1e308, whose inverse is a fine subnormal.
+  const T f = T(1) / n2;
+  c[0] = (q[0] * f) / scale; c[1] = (-q[1] * f) / scale; c[2] = (-q[2] * f) / scale; c[3] = (-q[3] * f) / scale;
   return all_finite(c, 4);  // false only when 1/|q| overflows
 }
 
@@ -148,13 +156,16 @@ inline bool quat_canonical(const T q[4], T u[4]) noexcept {
 
 /// v' = R(q) v without forming R: with t = (2/|q|²)(ε × v),
 /// v' = v + η t + ε × t  (= v + 2η ε×v + 2 ε×(ε×v) for a unit q).
+/// q is at unit scale (scaled_norm2).  The image of v as given first: if it
+/// is finite in every lane (a branch per call), nothing overflowed (an
+/// overflow leaves inf or NaN) and it is the answer; for a tiny v the
+/// products that fall into the subnormals cost at most a few units of the
+/// smallest subnormal (4 measured).  Otherwise again on v brought to unit
+/// scale by a power of two (pow2_scale, exact; |t| ≤ 32 max|v| and the sums
+/// ≤ 400 max|v| there), rescaled once: |v| near the largest double gives its
+/// rotated image, not inf − inf, and inf only where the image overflows.
 template <class V>
-RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v[3], V out[3]) noexcept {
-  Mask<V> ok = mand(all_finite(q_in, 4), all_finite(v, 3));
-  V q[4], scale;
-  const V n2 = scaled_norm2(q_in, 4, q, scale);
-  ok = mand(ok, n2 > 0.0);
-  const V s = 2.0 / select(ok, n2, splat<V>(1.0));
+RK_INLINE void rotate_by_unit_scale_quat(const V q[4], V s, const V v[3], V out[3]) noexcept {
   const V w = q[0], x = q[1], y = q[2], z = q[3];
   const V t0 = s * (y * v[2] - z * v[1]);
   const V t1 = s * (z * v[0] - x * v[2]);
@@ -162,7 +173,22 @@ RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v[3], V out[3]) noexcept {
   out[0] = v[0] + (w * t0 + (y * t2 - z * t1));
   out[1] = v[1] + (w * t1 + (z * t0 - x * t2));
   out[2] = v[2] + (w * t2 + (x * t1 - y * t0));
-  return ok;
+}
+
+template <class V>
+RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v_in[3], V out[3]) noexcept {
+  Mask<V> ok = mand(all_finite(q_in, 4), all_finite(v_in, 3));
+  V q[4], scale;
+  const V n2 = scaled_norm2(q_in, 4, q, scale);
+  ok = mand(ok, n2 > 0.0);
+  const V s = 2.0 / select(ok, n2, splat<V>(1.0));
+  rotate_by_unit_scale_quat(q, s, v_in, out);
+  if (all_finite_all_lanes(out, 3)) return ok;
+  V v[3], sv;
+  pow2_scale(v_in, 3, v, sv);
+  rotate_by_unit_scale_quat(q, s, v, out);
+  for (int i = 0; i < 3; ++i) out[i] *= sv;
+  return mand(ok, all_finite(out, 3));  // false where the image overflows
 }
 
 /// Q = {cos θ/2, sin θ/2 r} for the unit axis r = axis/|axis|, canonical
