@@ -573,10 +573,6 @@ def test_objects_are_truthy(make):
     assert (x or None) is x
 
 
-@pytest.mark.xfail(
-    reason="exact once quat_mul pairs the cancelling terms (branch kernels, issue 10 item 7): remove this mark then",
-    strict=True,
-)
 def test_distance_to_itself_is_exactly_zero():
     """The vector part of conj(q) ⊗ q is exactly zero, so a rotation is at
     angle 0 from itself and isclose with atol=0 (an exact identity: no

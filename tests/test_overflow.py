@@ -141,12 +141,6 @@ FAMILIES = {
         lambda o, j, k: (_ld(o[0], j), _ld(o[1], k)),
         lambda out, j, k: _ld(out, j + k),
     ),
-    "matrix_inv": (
-        rk.matrix_inv,
-        lambda rng, n: (_vals(rng, n, 3, 3),),
-        lambda o, j, k: (_ld(o[0], k),),
-        lambda out, j, k: _ld(out, k),
-    ),
     "vee": (
         rk.vee,
         lambda rng, n: (_vals(rng, n, 3, 3),),
@@ -185,12 +179,13 @@ FAMILIES = {
         lambda o, j, k: (_top(o[0], j, j + k), _top(o[1], 0, k)),
         lambda out, j, k: _top(out, j, j + k),
     ),
-    # R times 2^j, p times 2^k: Rᵀ times 2^j, −Rᵀp times 2^(j+k)
+    # p times 2^k: −Rᵀp times 2^k (R must stay a rotation: transform_inv
+    # inverts transforms only, as matrix_inv inverts rotations only)
     "transform_inv": (
         rk.transform_inv,
         lambda rng, n: (_tf(rng, n),),
-        lambda o, j, k: (_top(o[0], j, k),),
-        lambda out, j, k: _top(out, j, j + k),
+        lambda o, j, k: (_top(o[0], 0, k),),
+        lambda out, j, k: _top(out, 0, k),
     ),
     # v times 2^k: p = V(ω) v times 2^k, R unchanged
     "transform_exp": (
@@ -349,8 +344,22 @@ def test_extreme_scales_match_exact_scaling(name, dtype):
 # scaled operands, a norm, an inverse), so that the sweep reaches results
 # beyond the largest number; the rotations (quat_apply, transform_log, ...)
 # overflow only for rare directions: test_rotated_image_that_overflows.
-OVERFLOWING = {"matrix_apply", "matrix_mul", "quat_inv", "transform_apply", "transform_mul", "transform_inv",
+# (transform_inv, with its rotation block kept a rotation, overflows only
+# for rare directions too: test_transform_inv_result_that_overflows.)
+OVERFLOWING = {"matrix_apply", "matrix_mul", "quat_inv", "transform_apply", "transform_mul",
                "cylindrical_from_cartesian"}
+
+
+def test_transform_inv_result_that_overflows():
+    """−Rᵀp for a quarter turn about z and p = (a, a, 0) is (−√2 a, 0, 0):
+    finite and exact to rounding at a = 1e307, beyond float64 at 1.7e308."""
+    R = rk.rotz(np.pi / 4)
+    out = rk.transform_inv(rk.transform_from(R, [1e307, 1e307, 0.0]))
+    ref = -(R.T @ np.array([1e307 / 2**64, 1e307 / 2**64, 0.0])) * 2.0**64  # exact scaling, in range
+    assert np.abs(out[:3, 3] - ref).max() <= REL_EPS * np.finfo(float).eps * np.abs(ref).max()
+    np.testing.assert_array_equal(out[:3, :3], R.T)
+    with pytest.raises(ValueError, match="^transform_inv: the result overflows float64$"):
+        rk.transform_inv(rk.transform_from(R, [1.7e308, 1.7e308, 0.0]))
 
 
 _H = np.sqrt(0.5)

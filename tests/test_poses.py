@@ -355,3 +355,12 @@ def test_interp_array_api_strict(dtype):
     T1[2, 0, 0] = 2.0
     out = np.asarray(rk.transform_interp(xs.asarray(T0), xs.asarray(T1), xs.asarray(t)))
     np.testing.assert_array_equal(np.isnan(out).all(axis=(-2, -1)), np.arange(7) == 2)
+
+
+def test_float32_interp_far_beyond_float32_is_named_without_a_warning():
+    """t = 1e300 is inf in float32: t·ξ is then inf or inf·0, which must be
+    a named ValueError and no RuntimeWarning (pytest turns warnings into
+    errors)."""
+    T1 = rk.transform_from(rk.rotz(np.float32(0.5)), np.array([1, 0, 0], np.float32))
+    with pytest.raises(ValueError, match=r"^transform_interp: t times the twist"):
+        rk.transform_interp(np.eye(4, dtype=np.float32), T1, 1e300)

@@ -409,6 +409,30 @@ def _beyond(y, e, big, core_ndim):
         return np.ldexp(m, e) > big
 
 
+def slerp_angle_overflows(func, q0, q1, t):
+    """The reason slerp's angle t·θ (θ the angle between q0 and q1 along the
+    shorter arc) is beyond the dtype of the call, or None.  θ is computed in
+    float64 from the unit-scaled quaternions, where nothing overflows, and
+    t·θ is compared with the dtype's largest number."""
+    dtype = _result_dtype((q0, q1, t))
+    with np.errstate(all="ignore"):  # rejected elements (NaN, zero) are other reasons
+        a, _ = _unit(_wide(q0), 1)
+        b, _ = _unit(_wide(q1), 1)
+        a = a / np.sqrt((a * a).sum(axis=-1, keepdims=True))
+        b = b / np.sqrt((b * b).sum(axis=-1, keepdims=True))
+        dot = np.abs((a * b).sum(axis=-1))
+        sin_half = np.sqrt(np.maximum(1 - dot * dot, 0.0))
+        theta = 2 * np.arctan2(sin_half, dot)  # in [0, π]
+        big = np.abs(_wide(t)) * theta > float(np.finfo(dtype).max)
+    index = _first(big)
+    if index is None:
+        return None
+    return ValueError(
+        f"{func}: t·θ, the angle to turn through, overflows {dtype.name}{_at(index)} "
+        "(|t| times the angle between q0 and q1 is beyond the largest finite number)"
+    )
+
+
 def _overflow_error(func, dtype, over):
     index = _first(over)
     if index is None:

@@ -547,7 +547,7 @@ def transform_interp(T0, T1, t, /, *, tol=None):
     try:
         D = _call(_gu.transform_mul, _xpp.transform_mul, _call(_gu.transform_inv, _xpp.transform_inv, T0, tol0), T1)
         xi = _call(_gu.transform_log, _xpp.transform_log, D, _RELATIVE_TOL * tol)
-        with np.errstate(over="ignore"):  # t·ξ beyond the dtype: transform_exp rejects it, named below
+        with np.errstate(all="ignore"):  # t·ξ beyond the dtype (or inf·0): transform_exp rejects it, named below
             txi = xi * t
         out = _call(_gu.transform_mul, _xpp.transform_mul, T0, _call(_gu.transform_exp, _xpp.transform_exp, txi))
     except _Invalid:

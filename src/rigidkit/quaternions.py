@@ -389,4 +389,5 @@ def slerp(q0, q1, t, /):
             _errors.check_quat(f, "q0", q0),
             _errors.check_quat(f, "q1", q1),
             _errors.check_finite(f, "t", t, 0),
+            lambda: _errors.slerp_angle_overflows(f, q0, q1, t),
         )
