@@ -33,6 +33,10 @@ import rigidkit as rk
 FLOATS = [np.float32, np.float64]
 SEED = 10  # the issue's number; any seed must pass
 N = 128
+# The alone-and-batched test runs more: seed 3 at 256 elements once found a
+# batch whose lanes differed from the same elements alone (a lane block
+# rescaled as a whole because one of its lanes overflowed).
+FAMILY_RUNS = [(SEED, N), (3, 256)]
 # Four of the kernels' smallest chunks (65536 elements): 1, 2 and 4 chunks at 1, 2 and 8 threads.
 THREAD_BATCH = 4 * 65536
 _INDEX = re.compile(r"at batch index \((\d+),\)")
@@ -46,10 +50,11 @@ def _finite(args, i):
     return all(np.isfinite(a[i]).all() for a in args)
 
 
+@pytest.mark.parametrize("seed, n", FAMILY_RUNS, ids=lambda x: str(x))
 @pytest.mark.parametrize("dtype", FLOATS, ids=lambda d: np.dtype(d).name)
 @pytest.mark.parametrize("case", fuzz.CASES, ids=str)
-def test_family_alone_and_batched(case, dtype):
-    args = fuzz.family(case, SEED, N, dtype)
+def test_family_alone_and_batched(case, dtype, seed, n):
+    args = fuzz.family(case, seed, n, dtype)
     alone = _alone(case, args)
     problems = []
     for i, o in enumerate(alone):
@@ -58,7 +63,7 @@ def test_family_alone_and_batched(case, dtype):
     assert not problems, "\n".join(problems[:10])
 
     good = [i for i, o in enumerate(alone) if o[0] == "ok"]
-    assert len(good) >= N // 4, "the family should be mostly valid input"
+    assert len(good) >= n // 4, "the family should be mostly valid input"
     # The valid elements as one batch: each element's bits as alone.
     batch = fuzz.outcome(case.func, tuple(a[good] for a in args))
     assert batch[0] == "ok", batch
@@ -75,7 +80,7 @@ def test_family_alone_and_batched(case, dtype):
 
     # The whole family as one batch: the error of the element it names.
     whole = fuzz.outcome(case.func, args)
-    if len(good) == N:
+    if len(good) == n:
         assert whole == batch
         return
     assert whole[0] == "error", "a batch with invalid elements must raise"

@@ -433,3 +433,39 @@ def test_no_generic_error_on_finite_input(case, dtype):
                 for o in _outputs(out):
                     if o.dtype.kind == "f":
                         assert np.isfinite(o).all(), (case.name, i, m)
+
+
+_A = np.array([[2e200, 2e200, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+
+
+@pytest.mark.parametrize(
+    "name, big, other",
+    [
+        # big: an element whose plain result overflows (inf − inf) though its
+        # exact result is finite, so that its lane block takes the rescaled
+        # path; other: one outside 2^±500 whose plain result is finite, which
+        # the rescaled path would round differently (the quat_apply pair was
+        # found by benchmarks/fuzz_long.py, seed 3: a tiny component
+        # underflows at the rescaled scale)
+        ("quat_apply", ([1.0, 1.0, 1.0, 1.0], [1e308, -1e308, 1e308]),
+         ([-6.25558478e-059, -0.0, 1.13931405e294, -1.26305449e281], [1.57038149e-253, -4.07063509e203, -5.15396001e-254])),
+        ("matrix_apply", (_A, [1e108, -1e108, 0.0]), (np.eye(3), [1e-300, 1e300, 0.0])),
+        ("matrix_mul", (_A, [[1e108, 0.0, 0.0], [-1e108, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+         (np.diag([1e-300, 1e300, 1.0]), np.diag([1e-20, 1.0, 1e-300]))),
+        # R p = (0, 2.4e308, 0) overflows before the translation −1e308 brings it back
+        ("transform_apply", (rk.transform_from(rk.rotz(np.pi / 4), [0.0, -1e308, 0.0]), [1.7e308, 1.7e308, 0.0]),
+         (rk.transform_from(np.eye(3), [1e-253, 0.0, 0.0]), [1.57e-253, -4.07e203, 0.0])),
+    ],
+)
+def test_lane_keeps_its_bits_next_to_a_rescaled_lane(name, big, other):
+    """Four elements run as one lane block: an element's result must be the
+    one it has alone, whether or not a neighbour sends the block down the
+    rescaled path (only the lanes whose plain result overflowed take it)."""
+    f = getattr(rk, name)
+    bigs = [np.asarray(b, dtype=np.float64) for b in big]
+    others = [np.asarray(o, dtype=np.float64) for o in other]
+    assert np.isfinite(f(*bigs)).all()
+    alone = np.asarray(f(*others))
+    out = f(*[np.stack([b, o, o, o]) for b, o in zip(bigs, others)])
+    for k in (1, 2, 3):
+        assert out[k].tobytes() == alone.tobytes()

@@ -167,7 +167,7 @@ def axis_angle_apply(angle, axis, v, /, *, degrees=False):
             angle,
             axis,
             _errors.check_finite(f, "v", v, 1),
-            lambda: _errors.linear_overflows(f, _gu.axis_angle_apply, (angle, axis, v), 2, 1),
+            lambda: _errors.linear_overflows(f, uf, (angle, axis, v), 2, 1),
         )
 
 

@@ -53,11 +53,13 @@ RK_INLINE Mask<V> mat_mul_scaled(const V A_in[9], const V B_in[9], V C[9]) noexc
   mat_mul(A_in, B_in, C);
   const Mask<V> fin = all_finite(C, 9);
   if (all_of(fin)) return fin;
-  V A[9], B[9], sa, sb;
+  V A[9], B[9], S[9], sa, sb;
   pow2_scale(A_in, 9, A, sa);
   pow2_scale(B_in, 9, B, sb);
-  mat_mul(A, B, C);
-  for (int k = 0; k < 9; ++k) C[k] = mul_pow2(C[k], sa, sb);
+  mat_mul(A, B, S);
+  // The scaled result only in the lanes whose plain one overflowed: a lane
+  // keeps the bits it has alone, whatever its neighbours in the batch.
+  for (int k = 0; k < 9; ++k) C[k] = select(fin, C[k], mul_pow2(S[k], sa, sb));
   return all_finite(C, 9);
 }
 
@@ -66,11 +68,12 @@ template <class V>
 RK_INLINE Mask<V> mat_apply_scaled(const V A_in[9], const V v_in[3], V w[3]) noexcept {
   mat_apply(A_in, v_in, w);
   if (all_finite_all_lanes(w, 3)) return all_lanes<V>();
-  V A[9], v[3], sa, sv;
+  const Mask<V> fin = all_finite(w, 3);
+  V A[9], v[3], u[3], sa, sv;
   pow2_scale(A_in, 9, A, sa);
   pow2_scale(v_in, 3, v, sv);
-  mat_apply(A, v, w);
-  for (int k = 0; k < 3; ++k) w[k] = mul_pow2(w[k], sa, sv);
+  mat_apply(A, v, u);
+  for (int k = 0; k < 3; ++k) w[k] = select(fin, w[k], mul_pow2(u[k], sa, sv));  // as mat_mul_scaled
   return all_finite(w, 3);
 }
 

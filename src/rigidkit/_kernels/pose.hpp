@@ -87,9 +87,11 @@ RK_INLINE Mask<V> transform_mul(const V A[16], const V B[16], V C[16]) noexcept 
   V R[9], x[3];
   mat_mul(RA, RB, R);
   mat_apply(RA, pB, x);
+  // The scaled result only in the lanes whose plain one overflowed (as
+  // mat_mul_scaled): a lane keeps the bits it has alone.
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) C[4 * i + j] = mul_pow2(R[3 * i + j], sRA, sRB);
-    C[4 * i + 3] = mul_add_pow2(x[i], sRA, spB, pA[i], spA);
+    for (int j = 0; j < 3; ++j) C[4 * i + j] = select(fin, C[4 * i + j], mul_pow2(R[3 * i + j], sRA, sRB));
+    C[4 * i + 3] = select(fin, C[4 * i + 3], mul_add_pow2(x[i], sRA, spB, pA[i], spA));
   }
   return all_finite(C, 12);  // false where the product overflows
 }
@@ -107,12 +109,13 @@ RK_INLINE Mask<V> transform_inv(const V T[16], V Ti[16]) noexcept {
   Ti[15] = splat<V>(1.0);
   const V t[3] = {Ti[3], Ti[7], Ti[11]};
   if (all_finite_all_lanes(t, 3)) return all_lanes<V>();
+  const Mask<V> fin = all_finite(t, 3);
   V R_in[9], p_in[3], R[9], p[3], sR, sp;
   transform_split(T, R_in, p_in);
   pow2_scale(R_in, 9, R, sR);
   pow2_scale(p_in, 3, p, sp);
-  for (int i = 0; i < 3; ++i)
-    Ti[4 * i + 3] = 0.0 - mul_pow2((R[i] * p[0] + R[3 + i] * p[1]) + R[6 + i] * p[2], sR, sp);
+  for (int i = 0; i < 3; ++i)  // scaled only where the plain result overflowed (as transform_mul)
+    Ti[4 * i + 3] = select(fin, Ti[4 * i + 3], 0.0 - mul_pow2((R[i] * p[0] + R[3 + i] * p[1]) + R[6 + i] * p[2], sR, sp));
   const V u[3] = {Ti[3], Ti[7], Ti[11]};
   return all_finite(u, 3);  // false where −Rᵀp overflows
 }
@@ -123,13 +126,14 @@ template <class V>
 RK_INLINE Mask<V> transform_apply(const V T[16], const V p_in[3], V out[3]) noexcept {
   for (int i = 0; i < 3; ++i) out[i] = (T[4 * i] * p_in[0] + T[4 * i + 1] * p_in[1] + T[4 * i + 2] * p_in[2]) + T[4 * i + 3];
   if (all_finite_all_lanes(out, 3)) return all_lanes<V>();
+  const Mask<V> fin = all_finite(out, 3);
   V R_in[9], t_in[3], R[9], t[3], p[3], sR, st, sp;
   transform_split(T, R_in, t_in);
   pow2_scale(R_in, 9, R, sR);
   pow2_scale(t_in, 3, t, st);
   pow2_scale(p_in, 3, p, sp);
-  for (int i = 0; i < 3; ++i)
-    out[i] = mul_add_pow2(R[3 * i] * p[0] + R[3 * i + 1] * p[1] + R[3 * i + 2] * p[2], sR, sp, t[i], st);
+  for (int i = 0; i < 3; ++i)  // scaled only where the plain result overflowed (as transform_mul)
+    out[i] = select(fin, out[i], mul_add_pow2(R[3 * i] * p[0] + R[3 * i + 1] * p[1] + R[3 * i + 2] * p[2], sR, sp, t[i], st));
   return all_finite(out, 3);  // false where R p + t overflows
 }
 

@@ -184,10 +184,13 @@ RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v_in[3], V out[3]) noexcep
   const V s = 2.0 / select(ok, n2, splat<V>(1.0));
   rotate_by_unit_scale_quat(q, s, v_in, out);
   if (all_finite_all_lanes(out, 3)) return ok;
-  V v[3], sv;
+  // Scaled only in the lanes whose plain image overflowed: a lane keeps the
+  // bits it has alone, whatever its neighbours in the batch.
+  const Mask<V> fin = all_finite(out, 3);
+  V v[3], u[3], sv;
   pow2_scale(v_in, 3, v, sv);
-  rotate_by_unit_scale_quat(q, s, v, out);
-  for (int i = 0; i < 3; ++i) out[i] *= sv;
+  rotate_by_unit_scale_quat(q, s, v, u);
+  for (int i = 0; i < 3; ++i) out[i] = select(fin, out[i], u[i] * sv);
   return mand(ok, all_finite(out, 3));  // false where the image overflows
 }
 
