@@ -1,24 +1,30 @@
 """Time rigidkit against scipy.spatial.transform.Rotation, side by side.
 
-Four operations (quat -> matrix, matrix -> quat, quaternion composition,
-rotating vectors) at several batch sizes N, all in this one process, so that
-both libraries see the same machine state.  Every time is the minimum over
-several repeats of the mean over enough loops to fill a repeat (timeit's
-autorange), i.e. the least-disturbed estimate of one call.
+Twelve operations (quat <-> matrix, composition, rotating vectors, the
+axis-angle and rotation-vector conversions, Euler angles <-> matrix) at
+several batch sizes N, with both libraries in one process, so that both see
+the same machine state.  Every time is the minimum over several repeats of
+the mean over enough loops to fill a repeat (timeit's autorange), i.e. the
+least-disturbed estimate of one call.
 
-For the largest N the script also reports
+Before timing, at every N, every row's results are checked to be the same
+rotations in both libraries (rebuilt as matrices, to AGREE_EPS eps); a
+failure prints the row and exits with status 1 (``--mutate ROW`` spoils one
+row on purpose to show it).  rigidkit reads RIGIDKIT_NUM_THREADS once per
+process, so the largest N is timed in one child process per thread count
+(1 and all processors), each timing scipy (single-threaded) beside it and
+the STREAM-style memory-bandwidth limit (Copy and Add over the op's own
+bytes, on the same number of threads, into fresh and reused outputs).  The
+peak memory traced by ``tracemalloc`` during one call is printed too.
 
-- the fraction of the memory-bandwidth limit reached: the time NumPy takes to
-  copy as many bytes as the operation must move (its inputs plus its output),
-  divided by rigidkit's time;
-- the peak memory traced by ``tracemalloc`` during one rigidkit call, next to
-  the size of the output.
-
-Nothing here asserts anything about the times: it measures and prints.
+Nothing here asserts anything about the times: it measures and prints, and
+``--write-tables`` writes the tables into the marked sections of
+benchmarks/README.md, docs/speed.md and README.md.
 
     python benchmarks/bench_foundation.py            # full run
     python benchmarks/bench_foundation.py --quick    # smoke run
     python benchmarks/bench_foundation.py --sizes 1 1000 --dtype float32
+    python benchmarks/bench_foundation.py --check-only --mutate "R -> rotvec"   # must exit 1
 """
 
 from __future__ import annotations

@@ -6,7 +6,10 @@ Python and dispatch.  rigidkit.Rotation / Pose against
 scipy.spatial.transform.Rotation / RigidTransform, side by side in this one
 process, reported as ratios (scipy time / rigidkit time; > 1 means rigidkit
 is faster).  The FrameGraph lookups are timed against pytransform3d's
-TransformManager when it is installed (``pip install pytransform3d``).
+TransformManager when it is installed (``pip install pytransform3d``): the
+uncached lookup is the comparison, the cached one (an LRU hit) has none.
+``--write-tables`` regenerates the marked sections of benchmarks/README.md and
+docs/speed.md from this run.
 
 Times are the minimum over repeats of the mean over enough loops to fill a
 repeat, with the repeats of the two libraries interleaved
@@ -14,6 +17,7 @@ repeat, with the repeats of the two libraries interleaved
 
     python benchmarks/bench_objects.py            # full run
     python benchmarks/bench_objects.py --quick    # smoke run
+    python benchmarks/bench_objects.py --write-tables
 """
 
 from __future__ import annotations
@@ -118,8 +122,8 @@ def run_graph(n, lookups, repeats, min_time):
         "lookup, uncached (path composed)": "cold._cache.clear()\nfor a, b in pairs: cold.get(a, b)",
         "lookup, cached (an LRU hit)": "for a, b in pairs: g.get(a, b)",
     }
-    # pytransform3d's get_transform composes the path on every call (it has
-    # no cache of results), so the like-for-like comparison is the uncached
+    # pytransform3d's get_transform walks its precomputed shortest path and
+    # composes the transforms on every call (it has no cache of results), so the like-for-like comparison is the uncached
     # lookup; the cached one is reported as what it is, with no ratio.
     peer_stmt = None
     try:
@@ -168,9 +172,11 @@ def tables(info, rows, graph, n, lookups):
     out += [
         "",
         f"FrameGraph: a random tree of {n} frames (frame i's parent uniform among the earlier ones), "
-        f"{lookups} random lookups per call. pytransform3d's `TransformManager.get_transform` composes "
-        "the path on every call, so the comparison is rigidkit's uncached lookup (its LRU cleared before "
-        "each call). The cached lookup is a dict hit, reported for what it costs and compared with nothing.",
+        f"{lookups} random lookups per call. pytransform3d's `TransformManager.get_transform` walks the "
+        "path (its shortest paths are precomputed when transforms are added) and composes the transforms "
+        "on every call, with no cache of results, so the comparison is rigidkit's uncached lookup (its LRU "
+        "cleared before each call). rigidkit's cached lookup is a dict hit, reported for what it costs "
+        "and compared with nothing.",
         "",
         "| operation | rigidkit per call | per lookup | pytransform3d per lookup | ratio |",
         "|---|---:|---:|---:|---:|",
