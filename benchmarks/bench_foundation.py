@@ -370,7 +370,8 @@ def discrepancy(kind, a, b):
 # orthogonal only to about 4 eps, which the two libraries may project onto
 # slightly different rotations (≤ 2·4 eps).  So two correct results differ
 # by at most about 2·(4 + 3) + 8 = 22 eps; 32 leaves room for scipy's worst
-# case.  A real defect (a wrong sign, a swapped axis, a lost branch, a
+# case.  (Measured with --check-only: at most about 10 eps, for R -> axis-angle
+# and R -> rotvec at N = 1e6, float64; about 2 eps in float32.)  A real defect (a wrong sign, a swapped axis, a lost branch, a
 # formula off by 1e-12) is orders of magnitude larger: see --mutate, which
 # spoils one row by 256 eps and must fail.
 AGREE_EPS = 32.0
@@ -665,7 +666,8 @@ def tables(info, sizes, small, large):
             if n == big:
                 continue
             r = small[case.name, n]
-            line += f" {mtime(r['rigidkit'])} | {mtime(r[case.target])} | **{fmt_ratio(r[case.target] / r['rigidkit'])}** |"
+            ratio = fmt_ratio(r[case.target] / r["rigidkit"])
+            line += f" {mtime(r['rigidkit'])} | {mtime(r[case.target])} | **{ratio}** |"
         for t in tcounts:
             r = large[t]["rows"][case.name]
             line += f" {mtime(r['rigidkit'])} | {mtime(r['scipy'])} | **{fmt_ratio(r['scipy'] / r['rigidkit'])}** |"
@@ -736,11 +738,15 @@ def headline(info, sizes, small, large, big):
     """The README's speed sentence."""
     t1 = [small[c.name, 1]["rigidkit"] for c in CASES]
     r1 = [small[c.name, 1][c.target] / small[c.name, 1]["rigidkit"] for c in CASES]
-    parts = [f"{min(t1) * 1e6:.1f}–{max(t1) * 1e6:.1f} µs for one rotation ({fmt_ratio(min(r1))}–{fmt_ratio(max(r1))}× scipy)"]
+    parts = [
+        f"{min(t1) * 1e6:.1f}–{max(t1) * 1e6:.1f} µs for one rotation "
+        f"({fmt_ratio(min(r1))}–{fmt_ratio(max(r1))}× scipy)"
+    ]
     for t in sorted(large):
         rows = large[t]["rows"]
         rr = [rows[c.name]["scipy"] / rows[c.name]["rigidkit"] for c in CASES]
-        parts.append(f"{fmt_ratio(min(rr))}–{fmt_ratio(max(rr))}× scipy at N = {fmt_n(big)} on {t} thread{'s' if t > 1 else ''}")
+        threads = f"{t} thread{'s' if t > 1 else ''}"
+        parts.append(f"{fmt_ratio(min(rr))}–{fmt_ratio(max(rr))}× scipy at N = {fmt_n(big)} on {threads}")
     return (
         ", ".join(parts[:-1]) + " and " + parts[-1]
         + f" (scipy on one; {info['machine'].split(' (')[0]}, {info['date'][:10]}, `benchmarks/bench_foundation.py`)"
