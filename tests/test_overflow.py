@@ -469,3 +469,24 @@ def test_lane_keeps_its_bits_next_to_a_rescaled_lane(name, big, other):
     out = f(*[np.stack([b, o, o, o]) for b, o in zip(bigs, others)])
     for k in (1, 2, 3):
         assert out[k].tobytes() == alone.tobytes()
+
+
+@pytest.mark.parametrize(
+    "func, p",
+    [
+        # found by benchmarks/fuzz_long.py (seed 9): |p| in double is just
+        # above float32's largest number, and rounds to it
+        (rk.spherical_from_cartesian, [2.5750667e30, 1.0061044e-04, 3.4028235e38]),
+        (rk.cylindrical_from_cartesian, [3.4028235e38, 1e30, 0.0]),
+    ],
+)
+def test_float32_result_that_rounds_to_the_largest_float32_is_not_an_overflow(func, p):
+    """A result above max(float32) but below the midpoint 2^128 − 2^103 is
+    stored as max(float32) by round-to-nearest: it fits, and is no error
+    (the kernels' and the error layer's one threshold, fits_storage)."""
+    p = np.array(p, dtype=np.float32)
+    out = func(p)
+    assert out.dtype == np.float32 and out[0] == np.finfo(np.float32).max
+    # twice as large is beyond float32 and is the named overflow
+    with pytest.raises(ValueError, match="overflows"):
+        func(np.array([3.4028235e38, 3.4028235e38, 0.0], dtype=np.float32))

@@ -401,12 +401,22 @@ def _unit(x, core_ndim):
     return np.ldexp(x, e.reshape(e.shape + (1,) * core_ndim) * -1), e
 
 
-def _beyond(y, e, big, core_ndim):
+def beyond_dtype(x, dtype):
+    """Whether the non-negative float64 ``x`` is not finite once stored in
+    ``dtype``: above float64's largest number, or for float32 at or above
+    2^128 − 2^103, from which round-to-nearest gives inf (the kernels' one
+    threshold, fits_storage in numerics.hpp)."""
+    if np.dtype(dtype) == np.float32:
+        return x >= 2.0**128 - 2.0**103
+    return x > np.finfo(np.float64).max
+
+
+def _beyond(y, e, dtype, core_ndim):
     """Whether y·2^e exceeds ``big`` somewhere in an element's core (exact:
     ldexp rounds nothing until it overflows to inf)."""
     m = np.abs(y).max(axis=tuple(range(y.ndim - core_ndim, y.ndim))) if core_ndim else np.abs(y)
     with np.errstate(over="ignore"):
-        return np.ldexp(m, e) > big
+        return beyond_dtype(np.ldexp(m, e), dtype)
 
 
 def slerp_angle_overflows(func, q0, q1, t):
@@ -423,7 +433,7 @@ def slerp_angle_overflows(func, q0, q1, t):
         dot = np.abs((a * b).sum(axis=-1))
         sin_half = np.sqrt(np.maximum(1 - dot * dot, 0.0))
         theta = 2 * np.arctan2(sin_half, dot)  # in [0, π]
-        big = np.abs(_wide(t)) * theta > float(np.finfo(dtype).max)
+        big = beyond_dtype(np.abs(_wide(t)) * theta, dtype)
     index = _first(big)
     if index is None:
         return None
@@ -459,7 +469,7 @@ def product_overflows(func, args, M, X):
     yX, eX = _unit(X, 1 if vector else 2)
     with np.errstate(all="ignore"):  # a rejected element's NaN: no warning for it
         Y = np.matmul(yM, yX[..., None])[..., 0] if vector else np.matmul(yM, yX)
-    return _overflow_error(func, dtype, _beyond(Y, eM + eX, np.finfo(dtype).max, 1 if vector else 2))
+    return _overflow_error(func, dtype, _beyond(Y, eM + eX, dtype, 1 if vector else 2))
 
 
 def linear_overflows(func, uf, args, i, core_ndim, part=None, out_ndim=1):
@@ -479,7 +489,7 @@ def linear_overflows(func, uf, args, i, core_ndim, part=None, out_ndim=1):
     except ValueError:  # rejected for another reason even at unit scale: not an overflow
         return None
     out = np.asarray(out if part is None else part(out))
-    return _overflow_error(func, dtype, _beyond(out, e, np.finfo(dtype).max, out_ndim))
+    return _overflow_error(func, dtype, _beyond(out, e, dtype, out_ndim))
 
 
 def negative_component(func, name, a, k, label):
@@ -496,10 +506,9 @@ def norm_overflows(func, name, a, n, label):
     for the dtype of the result, or None."""
     a = np.asarray(a)
     a = a.astype(_dispatch._float_dtype_for(a.dtype), copy=False)
-    big = np.finfo(a.dtype).max
     with np.errstate(all="ignore"):  # the norm overflows float64 itself: inf, no warning
         norm = np.hypot.reduce(a[..., :n].astype(np.float64), axis=-1)
-    index = _first(norm > big)
+    index = _first(beyond_dtype(norm, a.dtype))
     if index is None:
         return None
     return ValueError(f"{func}: {name} is so large that {label} overflows{_at(index)}")

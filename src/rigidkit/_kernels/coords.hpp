@@ -98,7 +98,7 @@ template <class S, bool Degrees, class T>
 inline bool cylindrical_from_cartesian(const T p[3], T c[3], T& status) noexcept {
   if (!all_finite(p, 3)) return false;
   const T r = radius(p, 2);
-  if (!(r <= T(std::numeric_limits<S>::max()))) return false;  // |(x, y)| overflows S
+  if (!fits_storage<S>(r)) return false;  // |(x, y)| overflows S
   const bool on_axis = p[0] == T(0) && p[1] == T(0);  // the lecture's singularity x = y = 0
   c[0] = r;
   c[1] = on_axis ? T(0) : azimuth<S, Degrees>(p[1], p[0]);
@@ -136,7 +136,7 @@ inline bool spherical_from_cartesian(const T p[3], T out[3], T& status) noexcept
   if (!all_finite(p, 3)) return false;
   T u[3], scale, v[2], scale_xy;
   const T r = std::sqrt(scaled_norm2(p, 3, u, scale)) * scale;  // p = scale·u, |u|∞ ∈ [1/2, 2]
-  if (!(r <= T(std::numeric_limits<S>::max()))) return false;  // |p| overflows S
+  if (!fits_storage<S>(r)) return false;  // |p| overflows S
   const T rho_u = std::sqrt(scaled_norm2(p, 2, v, scale_xy)) * (scale_xy / scale);  // ρ/scale
   const bool on_axis = p[0] == T(0) && p[1] == T(0);
   const bool origin = on_axis && p[2] == T(0);

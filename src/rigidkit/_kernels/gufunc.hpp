@@ -47,6 +47,7 @@
 #endif
 
 #include "numpy_api.hpp"
+#include "numerics.hpp"
 #include "simd.hpp"
 
 namespace rigidkit {
@@ -129,16 +130,15 @@ struct ChecksFiniteOutputs<K, std::void_t<decltype(K::checks_finite_outputs)>>
 
 /// The overflow half of the invalid rule (see the top of this file): `valid`
 /// and, unless K opts out, every real output of the element (every lane) fits
-/// the storage type T: |x| ≤ max(T), which is false for inf and NaN too, and
-/// for a double result beyond float32's range (1/|q| of a tiny float32 q).
+/// the storage type T (fits_storage: not inf or NaN, and for float32 storage not a
+/// double result that rounds to inf, such as 1/|q| of a tiny float32 q).
 template <class K, class T, class V>
 RK_INLINE Mask<V> outputs_fit(V (*buf)[kMaxCore], Mask<V> valid) noexcept {
   constexpr bool checked = ChecksFiniteOutputs<K>::value && std::is_same_v<T, double>;
   if constexpr (!NonfiniteOutputs<K>::value && !checked) {
     for (int a = K::nin; a < K::nin + K::nout; ++a)
       if (!K::core[a].status)
-        for (int k = 0; k < K::core[a].size(); ++k)
-          valid = mand(valid, vabs(buf[a][k]) <= double(std::numeric_limits<T>::max()));
+        for (int k = 0; k < K::core[a].size(); ++k) valid = mand(valid, fits_storage<T>(buf[a][k]));
   }
   return valid;
 }

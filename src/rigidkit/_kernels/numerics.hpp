@@ -5,10 +5,26 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "simd.hpp"
 
 namespace rigidkit {
+
+/// Whether x (computed in double) is finite once stored as S: |x| ≤ max(S)
+/// for double, which is false for inf and NaN too; for float, |x| below
+/// 2^128 − 2^103, the midpoint between float32's largest number and 2^128,
+/// from which round-to-nearest gives inf (a double just above max(float)
+/// rounds to max(float): it fits).  The one overflow threshold of the
+/// kernels; rigidkit._errors' reasons use the same.
+template <class S, class V>
+RK_INLINE auto fits_storage(V x) noexcept {
+  if constexpr (std::is_same_v<S, float>) {
+    return vabs(x) < 0x1.ffffffp+127;
+  } else {
+    return vabs(x) <= std::numeric_limits<double>::max();
+  }
+}
 
 /// Whether every a[0..n) is finite (a mask for lanes).
 template <class V>
