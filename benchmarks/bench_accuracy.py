@@ -25,6 +25,19 @@ a library rejected; a NaN result counts as an infinite error.
     python benchmarks/bench_accuracy.py            # default run (1-2 minutes on 2 cores)
     python benchmarks/bench_accuracy.py --quick    # smoke run
     python benchmarks/bench_accuracy.py -n 2000    # more samples per regime
+    python benchmarks/bench_accuracy.py --write-docs docs/accuracy.md
+                                                   # and rewrite the page's generated parts
+
+Each library is scored against the exact conversion of the input it was
+actually given: scipy has no axis-angle call, so its "axis-angle → matrix" is
+``from_rotvec(θ a)`` and its reference is the exact rotation of the rounded
+rotation vector fl(θ a) it received, not R(θ, a) (which would charge it for
+the rounding of the product).
+
+With ``--write-docs`` the tables and every sentence of docs/accuracy.md that
+quotes a number are rewritten from this run, between the markers
+``<!-- bench_accuracy: NAME -->`` and ``<!-- /bench_accuracy: NAME -->``;
+nothing between them is edited by hand.
 """
 
 # ruff: noqa: B023  (the measuring lambdas are called at once, within their iteration)
@@ -35,6 +48,7 @@ import datetime
 import math
 import pathlib
 import platform
+import re
 import subprocess
 import sys
 import time
@@ -60,6 +74,11 @@ except ImportError:  # pragma: no cover
     pytransform3d = None
 
 F64, F32 = np.float64, np.float32
+
+# Libraries with no axis-angle call: their "axis-angle → matrix" is given the
+# rotation vector θ·a (rounded in float64) and is scored against its exact
+# rotation.
+ROTVEC_FOR_AXIS_ANGLE = {"scipy"}
 
 
 # -- exact references (mpmath, from the float input) ---------------------------
@@ -306,6 +325,9 @@ def measure_rotations(libs, dtype, n, rng):
             ref_R_of_q = oracle.matrix_from_quat(q.tolist())
             ref_R_of_v = ref_matrix_of_rotvec(v)
             ref_R_of_aa = oracle.matrix_from_axis_angle(th, ax)[0]  # R(θ, ax/|ax|), exact
+            # what a ROTVEC_FOR_AXIS_ANGLE library is given: fl(θ·a), the same
+            # float64 product its call forms; the reference is its exact rotation
+            ref_R_of_aa_rv = ref_matrix_of_rotvec(th * ax) if ROTVEC_FOR_AXIS_ANGLE & set(libs) else None
             for lib, f in libs.items():
                 cells["quat → matrix"][lib].run(lambda: f["quat → matrix"](q), lambda g: err_abs(g, ref_R_of_q, dtype))
                 cells["matrix → quat"][lib].run(lambda: f["matrix → quat"](R), lambda g: err_quat(g, ref_q, dtype))
@@ -313,8 +335,9 @@ def measure_rotations(libs, dtype, n, rng):
                     lambda: f["matrix → axis-angle"](R),
                     lambda g: max(err_angle(g[0], theta, dtype), err_axis(g[1], axis, theta, dtype)),
                 )
+                ref_aa = ref_R_of_aa_rv if lib in ROTVEC_FOR_AXIS_ANGLE else ref_R_of_aa
                 cells["axis-angle → matrix"][lib].run(
-                    lambda: f["axis-angle → matrix"](th, ax), lambda g: err_abs(g, ref_R_of_aa, dtype)
+                    lambda: f["axis-angle → matrix"](th, ax), lambda g: err_abs(g, ref_aa, dtype)
                 )
                 cells["rotvec → matrix"][lib].run(
                     lambda: f["rotvec → matrix"](v), lambda g: err_abs(g, ref_R_of_v, dtype)
@@ -397,38 +420,161 @@ def header(n):
     )
 
 
+def _lock_eps():
+    """kLockEps, the kernels' gimbal-lock threshold in eps, read from the source."""
+    src = pathlib.Path(__file__).resolve().parents[1] / "src/rigidkit/_kernels/euler.hpp"
+    m = re.search(r"kLockEps\s*=\s*([0-9.eE+-]+)\s*;", src.read_text())
+    return float(m.group(1))
+
+
+def _fmt(x):
+    return f"{x:.2f}" if x < 100 else f"{x:.3g}"
+
+
+def _sci(x, digits=2):
+    """x as 9.0e8, 2.7e3, 2.0e-7 (the page's style), or plainly from 0.01 to 100."""
+    if 0.01 <= x < 100:
+        return _fmt(x)
+    m, e = f"{x:.{digits - 1}e}".split("e")
+    return f"{m}e{int(e)}"
+
+
+def _err(results, fn, regime, lib):
+    return results[(fn, regime)][lib].err
+
+
+def reading(r64, r32, libs):
+    """The "Reading the tables" bullets, every number from this run."""
+    rk_max = max(row["rigidkit"].err for row in r64.values())
+    rk32_max = max(row["rigidkit"].err for row in r32.values()) if r32 else None
+    aa_small = _err(r64, "axis-angle → matrix", "θ = 1e-8", "rigidkit")
+    aa_small_peer = min(_err(r64, "axis-angle → matrix", "θ = 1e-8", lib) for lib in libs if lib != "rigidkit")
+    out = [
+        f"- **rigidkit is {'within' if rk_max <= 4 else 'NOT within'} 4 eps everywhere** ({_fmt(rk_max)} eps at most here). Its",
+        "  axis-angle and rotation-vector → matrix rows used to reach 5.6 eps (random)",
+        "  and 4.5–5.3 eps near π: the diagonal was R_ii = 1 − (1 − r_i²) C with",
+        "  C = 1 − cos θ ≈ 2 for large θ, a product up to 2 in size (an ulp of 2 eps)",
+        "  rounded and then subtracted from 1, on an axis normalised with three",
+        "  roundings. It is now R_ii = (a_i² + (a_j² + a_k²) cos θ)/|a|² on the axis",
+        "  as given, every term at most |a|² and |a|²'s rounding counted once",
+        "  (`matrix_from_axis_terms` in `axis_angle.hpp`); `matrix_from_quat` likewise",
+        "  divides each entry once by |q|². The price is at θ = 1e-8, where the",
+        f"  diagonal ≈ 1 is now within {_fmt(aa_small)} eps instead of the peers' {_fmt(aa_small_peer)}",
+        "  (the off-diagonal entries ≈ ±r_k θ keep full relative accuracy).",
+        "  `tests/test_axis_angle.py` sweeps 2000 axes per regime (unit and of",
+        "  norm 1e-3..1e3) for these conversions, which the former grid of 4 random",
+        "  axes could not catch.",
+    ]
+    if rk32_max is not None:
+        out[-1] += f" Float32 input, computed in double and rounded once, is within {_fmt(rk32_max)} eps of float32."
+    peers = [lib for lib in ("scipy", "pytransform3d") if lib in libs]
+    if peers:
+        euler = [(seq, rg) for seq in LOCKS for rg in EULER_REGIMES]
+        near = {rg: max(_err(r64, f"matrix → Euler {seq} → matrix", rg, lib) for seq in LOCKS for lib in peers)
+                for rg in ("lock − 1e-7", "lock − 1e-12")}
+        eps64 = float(np.finfo(F64).eps)
+        rk_lock = max(_err(r64, f"matrix → Euler {seq} → matrix", rg, "rigidkit") for seq, rg in euler if rg != "random")
+        out += [
+            f"- **Near gimbal lock {' and '.join(peers)} give angles that do not rebuild",
+            "  R.** They test whether the middle angle is within 1e-7 of the lock and, if",
+            "  so, set the third angle to zero (scipy also warns \"Gimbal lock detected\").",
+            "  That is right at the lock, but 1e-7 away the rotation still determines",
+            "  all three angles, and dropping the third one costs up to twice the distance",
+            f"  to the lock: {_sci(near['lock − 1e-7'])} eps ({_sci(near['lock − 1e-7'] * eps64)}) at 1e-7, "
+            f"{_sci(near['lock − 1e-12'])} eps ({_sci(near['lock − 1e-12'] * eps64)}) at 1e-12. rigidkit's",
+            f"  threshold is {_lock_eps():g} eps of the dtype (`kLockEps` in `euler.hpp`, `Status.GIMBAL_LOCK`),",
+            f"  and at and near the lock its round trips rebuild R to {_fmt(rk_lock)} eps.",
+        ]
+    if "pytransform3d" in libs:
+        pt = {rg: _err(r64, "matrix → axis-angle", rg, "pytransform3d") for rg in ROT_REGIMES}
+        out += [
+            "- **pytransform3d's axis-angle near π.** `axis_angle_from_matrix` reads the",
+            "  axis from the skew part, R − Rᵀ = 2 sin θ S(r), whose relative error grows",
+            f"  like eps / sin θ as θ → π ({_fmt(pt['random'])} eps over random rotations, from the few",
+            "  that come close to π); within 1e-6 of π it switches to the diagonal,",
+            "  |r_i| = √((R_ii + 1)/2), where R_ii + 1 cancels for a small component and",
+            f"  its error grows like eps / |r_i|: {_sci(pt['θ = π − 1e-8'])} eps at π − 1e-8 and {_sci(pt['θ = fl(π)'])} eps at",
+            "  fl(π). rigidkit goes through Shepperd's quaternion, which picks the",
+            "  largest component and never divides by a small quantity; scipy does the same.",
+        ]
+    out += [
+        "- **Small angles.** All three libraries get θ = 1e-8 right through their",
+        "  quaternion or atan2 paths. The formula the lecture warns about,",
+        "  θ = arccos((tr R − 1)/2), gives 0 for every one of the θ = 1e-8 matrices",
+        "  (cos θ rounds to 1 below θ ≈ 1e-8), a relative error of 100 % (see",
+        "  [the tour](tour.md#axis-angle-the-inverse-problem)).",
+    ]
+    if "scipy" in libs:
+        split = _err(r64, "matrix → axis-angle", "θ = π − 1e-8", "scipy")
+        own = _err(r64, "matrix → rotvec", "θ = π − 1e-8", "scipy")
+        rt = max(_err(r64, f"matrix → Euler {seq} → matrix", "random", "scipy") for seq in LOCKS)
+        aa = max(_err(r64, "axis-angle → matrix", rg, "scipy") for rg in ROT_REGIMES)
+        out += [
+            f"- scipy's matrix → axis-angle row at π − 1e-8 ({_fmt(split)} eps, against {_fmt(own)} eps for its",
+            "  rotation vector there) is the cost of splitting its rotation vector into",
+            f"  norm and direction, not of scipy's kernel; its axis-angle → matrix rows ({_fmt(aa)} eps at",
+            "  most) are scored against the exact rotation of the rotation vector fl(θ r) it",
+            f"  was given; its Euler round trip away from the lock reaches {_fmt(rt)} eps.",
+        ]
+    return "\n".join(out)
+
+
+def write_docs(path, blocks):
+    """Replace each ``<!-- bench_accuracy: NAME -->`` … ``<!-- /bench_accuracy: NAME -->``
+    block of the page with this run's text."""
+    path = pathlib.Path(path)
+    text = path.read_text()
+    for name, body in blocks.items():
+        pat = re.compile(rf"(<!-- bench_accuracy: {re.escape(name)} -->\n).*?(\n<!-- /bench_accuracy: {re.escape(name)} -->)", re.S)
+        if not pat.search(text):
+            raise SystemExit(f"{path}: no <!-- bench_accuracy: {name} --> block")
+        text = pat.sub(lambda m: m.group(1) + body + m.group(2), text)
+    path.write_text(text)
+    print(f"wrote {', '.join(blocks)} into {path}", file=sys.stderr)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("-n", type=int, default=1000, help="samples per regime (default 1000)")
     ap.add_argument("--quick", action="store_true", help="smoke run: 10 samples per regime")
     ap.add_argument("--seed", type=int, default=2026)
     ap.add_argument("--no-float32", action="store_true", help="skip rigidkit's float32 tables")
+    ap.add_argument("--write-docs", metavar="PAGE", help="rewrite the generated blocks of PAGE (docs/accuracy.md)")
+    ap.add_argument("--machine", default="", help="a sentence naming the machine, for the page")
     args = ap.parse_args(argv)
     n = 10 if args.quick else args.n
     check_conventions()
     t0 = time.perf_counter()
-    print(header(n))
-    print()
-    print("Max error in eps of float64 (2.2e-16), over all samples of a regime:")
-    print()
+    parts = [header(n)]
+    if args.machine:
+        parts[0] += "\n" + args.machine
+    parts[0] += (
+        "\nThe numbers are maxima over random draws: another seed or more samples moves them by a few tenths of an eps."
+    )
+    parts.append("Max error in eps of float64 (2.2e-16), over all samples of a regime:")
     libs = libraries(F64)
-    res = measure_rotations(libs, F64, n, np.random.default_rng(args.seed))
-    print(table(res, libs))
-    print()
+    r64 = measure_rotations(libs, F64, n, np.random.default_rng(args.seed))
+    parts.append(table(r64, libs))
     res = measure_euler(libs, F64, n, np.random.default_rng(args.seed + 1))
-    print(table(res, libs))
-    print()
+    parts.append(table(res, libs))
+    r64.update(res)
+    r32 = {}
     if not args.no_float32:
-        print(
+        parts.append(
             "rigidkit on float32 input, max error in eps of float32 (1.2e-7); "
             "scipy and pytransform3d compute in float64 only:"
         )
-        print()
-        libs = libraries(F32)
-        res = measure_rotations(libs, F32, n, np.random.default_rng(args.seed))
-        res.update(measure_euler(libs, F32, n, np.random.default_rng(args.seed + 1)))
-        print(table(res, libs))
-        print()
+        libs32 = libraries(F32)
+        r32 = measure_rotations(libs32, F32, n, np.random.default_rng(args.seed))
+        r32.update(measure_euler(libs32, F32, n, np.random.default_rng(args.seed + 1)))
+        parts.append(table(r32, libs32))
+    results = "\n\n".join(parts)
+    notes = reading(r64, r32, libs)
+    print(results)
+    print()
+    print(notes)
+    if args.write_docs:
+        write_docs(args.write_docs, {"results": results, "reading": notes})
     print(f"({time.perf_counter() - t0:.0f} s)", file=sys.stderr)
 
 

@@ -542,3 +542,107 @@ def sweep_err_eps(got, ref, scale, dtype):
     d = np.abs((got - ref.hi) - ref.lo)
     scale = np.maximum(np.broadcast_to(np.asarray(scale, dtype=np.float64), d.shape), np.finfo(dtype).tiny)
     return (d / scale).max(axis=-1) / np.finfo(dtype).eps
+
+
+# -- broad sweeps of the quaternion family ------------------------------------
+
+
+def _dd_quat_rotation(qu):
+    """R(q) row-major (..., 9) of a unit double-word quaternion (w, x, y, z)."""
+    w, x, y, z = qu
+    return _dd_stack(
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
+         2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
+         2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)]
+    )  # fmt: skip
+
+
+def _dd_hamilton(a, b):
+    return [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+
+
+def _dd_nearest_quat(R, q0):
+    """Quaternion of the rotation nearest to the float matrices R (..., 9),
+    which are R(q0) rounded, q0 unit and double-word.
+
+    As quat_of_nearest_rotation, the top eigenvector of Bar-Itzhack's K(R);
+    here by first-order perturbation from the exact rotation: K(R(q0)) =
+    4 q0 q0ᵀ − I (eigenvalues 3, −1, −1, −1), so for R = R(q0) + E the top
+    eigenvector is q0 + (I − q0 q0ᵀ) K(R) q0 / 4 + O(|E|²), and |E| ≤ eps
+    leaves an error of about eps² (1e-32 in float64, 1e-15 eps in float32:
+    far below what is measured).  test_oracle.py checks it against the
+    eigenvector of the mpf oracle on a sample."""
+    M = [DD(R[..., k]) for k in range(9)]
+    m = lambda i, j: M[3 * i + j]  # noqa: E731
+    K = [
+        [m(0, 0) + m(1, 1) + m(2, 2), m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1)],
+        [m(2, 1) - m(1, 2), m(0, 0) - m(1, 1) - m(2, 2), m(0, 1) + m(1, 0), m(0, 2) + m(2, 0)],
+        [m(0, 2) - m(2, 0), m(0, 1) + m(1, 0), m(1, 1) - m(0, 0) - m(2, 2), m(1, 2) + m(2, 1)],
+        [m(1, 0) - m(0, 1), m(0, 2) + m(2, 0), m(1, 2) + m(2, 1), m(2, 2) - m(0, 0) - m(1, 1)],
+    ]
+    Kq = [K[i][0] * q0[0] + K[i][1] * q0[1] + K[i][2] * q0[2] + K[i][3] * q0[3] for i in range(4)]
+    lam = Kq[0] * q0[0] + Kq[1] * q0[1] + Kq[2] * q0[2] + Kq[3] * q0[3]
+    q = [q0[i] + (Kq[i] - lam * q0[i]) * 0.25 for i in range(4)]
+    n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt()
+    q = [c / n for c in q]
+    sign = np.where(q[0].hi < 0, -1.0, 1.0)  # canonical: w ≥ 0 (w = 0 is a cut, see the tests)
+    return _dd_stack([c * sign for c in q])
+
+
+def quat_sweep(p, q, v, dtype):
+    """Exact answers for arrays of float quaternions p, q (..., 4) and
+    vectors v (..., 3), read exactly: R(p/|p|) ("Rp"), the product
+    p/|p| ⊗ q/|q| ("pq"), R(p/|p|) v ("Rv"), and for the matrices
+    ``R = Rp rounded to dtype`` ("R", the float input) the canonical
+    quaternion of the nearest rotation ("qR").  DD arrays, "R" float."""
+    f = lambda a: np.asarray(a, dtype=np.float64)  # noqa: E731
+    p, q, v = map(f, (p, q, v))
+    pu, _ = _dd_unit(p)
+    qu, _ = _dd_unit(q)
+    out = {"Rp": _dd_quat_rotation(pu), "pq": _dd_stack(_dd_hamilton(pu, qu))}
+    Rp, vv = out["Rp"], [DD(v[:, j]) for j in range(3)]
+    out["Rv"] = _dd_stack([Rp[:, 3 * i] * vv[0] + Rp[:, 3 * i + 1] * vv[1] + Rp[:, 3 * i + 2] * vv[2] for i in range(3)])
+    out["R"] = Rp.hi.astype(dtype)
+    out["qR"] = _dd_nearest_quat(out["R"].astype(np.float64), pu)
+    return out
+
+
+# -- the ratchet: today's measured worst, per function, path and dtype ---------
+#
+# BUDGET is DESIGN's ceiling; it does not notice a formula getting worse within
+# it (matrix_from_quat measures 1.2 eps: a formula that scores 3.8 eps passes
+# 4).  RATCHET holds each function, on each path ("kernel": the compiled
+# gufuncs; "xp": rigidkit._xp on NumPy, the code torch/JAX/array-api users
+# run) and dtype, to the worst error today's code measures over the sweeps
+# that report it, plus RATCHET_MARGIN.  A change that makes any of them worse
+# by more than the margin fails; one that makes it better should lower the
+# entry (the failure message and the printed worst give the new figure).
+# The margin, 0.3 eps: the sweeps are seeded, so the worst is reproducible
+# on one machine; 0.3 eps covers another platform's libm building the inputs
+# (NumPy's sin/cos in the drivers), which moves maxima by a few hundredths to
+# tenths of an eps, and is a tenth of the 1.2 → 3.8 regression it must catch.
+# Measured on x86_64 Linux, commit of issue 11 (tests/test_oracle.py sweeps,
+# 2000 inputs per regime; test_axis_angle.py's sweeps for its families).
+RATCHET_MARGIN = 0.3
+
+RATCHET = {}
+
+
+def check(name, worst, dtype, path="kernel", where=""):
+    """Assert ``worst`` (eps) is within BUDGET[name] and within the ratchet of
+    (name, path, dtype)."""
+    dt = np.dtype(dtype).name
+    print(f"ratchet {name} {path} {dt} {where}: {worst:.3f} eps")
+    assert worst <= BUDGET[name], f"{name} ({path}, {dt}, {where}): {worst:.3f} eps over the budget {BUDGET[name]}"
+    key = (name, path, dt)
+    assert key in RATCHET, f"no RATCHET entry for {key} (measured {worst:.3f} eps)"
+    limit = RATCHET[key] + RATCHET_MARGIN
+    assert worst <= limit, (
+        f"{name} ({path}, {dt}, {where}): {worst:.3f} eps, worse than today's {RATCHET[key]} eps "
+        f"+ {RATCHET_MARGIN} margin (oracle.RATCHET)"
+    )
