@@ -8,6 +8,8 @@ rigidkit's own rounding."""
 
 from __future__ import annotations
 
+import os
+
 import mpmath as mp
 import numpy as np
 
@@ -599,7 +601,8 @@ def quat_sweep(p, q, v, dtype):
     vectors v (..., 3), read exactly: R(p/|p|) ("Rp"), the product
     p/|p| ⊗ q/|q| ("pq"), R(p/|p|) v ("Rv"), and for the matrices
     ``R = Rp rounded to dtype`` ("R", the float input) the canonical
-    quaternion of the nearest rotation ("qR").  DD arrays, "R" float."""
+    quaternion of the nearest rotation ("qR").  DD arrays, "R" float
+    (..., 3, 3)."""
     f = lambda a: np.asarray(a, dtype=np.float64)  # noqa: E731
     p, q, v = map(f, (p, q, v))
     pu, _ = _dd_unit(p)
@@ -607,8 +610,9 @@ def quat_sweep(p, q, v, dtype):
     out = {"Rp": _dd_quat_rotation(pu), "pq": _dd_stack(_dd_hamilton(pu, qu))}
     Rp, vv = out["Rp"], [DD(v[:, j]) for j in range(3)]
     out["Rv"] = _dd_stack([Rp[:, 3 * i] * vv[0] + Rp[:, 3 * i + 1] * vv[1] + Rp[:, 3 * i + 2] * vv[2] for i in range(3)])
-    out["R"] = Rp.hi.astype(dtype)
-    out["qR"] = _dd_nearest_quat(out["R"].astype(np.float64), pu)
+    R = Rp.hi.astype(dtype)
+    out["R"] = R.reshape(*R.shape[:-1], 3, 3)
+    out["qR"] = _dd_nearest_quat(R.astype(np.float64), pu)
     return out
 
 
@@ -628,17 +632,59 @@ def quat_sweep(p, q, v, dtype):
 # tenths of an eps, and is a tenth of the 1.2 → 3.8 regression it must catch.
 # Measured on x86_64 Linux, commit of issue 11 (tests/test_oracle.py sweeps,
 # 2000 inputs per regime; test_axis_angle.py's sweeps for its families).
+# To re-measure after a deliberate improvement:
+#   RIGIDKIT_RATCHET_MEASURE=1 python -m pytest -q -s -p no:cacheprovider tests/test_oracle.py tests/test_axis_angle.py | grep ^ratchet
+# prints every sweep's worst (the ratchet is then not asserted, the budget is).
 RATCHET_MARGIN = 0.3
 
-RATCHET = {}
+# (function, path, dtype): worst eps measured; "xp" rows only where _xp is swept.
+RATCHET = {
+    ("axis_angle_apply", "kernel", "float32"): 0.48,
+    ("axis_angle_apply", "kernel", "float64"): 2.67,
+    ("matrix_from_axis_angle", "kernel", "float32"): 0.50,
+    ("matrix_from_axis_angle", "kernel", "float64"): 2.48,
+    ("matrix_from_quat", "kernel", "float32"): 0.25,
+    ("matrix_from_quat", "kernel", "float64"): 1.62,
+    ("matrix_from_quat", "xp", "float32"): 1.67,
+    ("matrix_from_quat", "xp", "float64"): 1.54,
+    ("quat_apply", "kernel", "float32"): 0.50,
+    ("quat_apply", "kernel", "float64"): 4.31,  # over BUDGET: see test_oracle.py, test_qsweep_quat_apply_within_budget
+    ("quat_apply", "xp", "float32"): 3.88,
+    ("quat_apply", "xp", "float64"): 4.31,
+    ("quat_from_axis_angle", "kernel", "float32"): 0.25,
+    ("quat_from_axis_angle", "kernel", "float64"): 1.49,
+    ("quat_from_matrix", "kernel", "float32"): 0.37,
+    ("quat_from_matrix", "kernel", "float64"): 1.18,
+    ("quat_from_matrix", "xp", "float32"): 1.11,
+    ("quat_from_matrix", "xp", "float64"): 1.06,
+    ("quat_from_rotvec", "kernel", "float32"): 0.25,
+    ("quat_from_rotvec", "kernel", "float64"): 1.31,
+    ("quat_mul", "kernel", "float32"): 0.25,
+    ("quat_mul", "kernel", "float64"): 1.29,
+    ("quat_mul", "xp", "float32"): 1.35,
+    ("quat_mul", "xp", "float64"): 1.29,
+    ("rotvec", "kernel", "float32"): 0.50,
+    ("rotvec", "kernel", "float64"): 2.49,
+    ("transform_exp_R", "kernel", "float32"): 0.48,
+    ("transform_exp_R", "kernel", "float64"): 2.15,
+    ("transform_exp_p", "kernel", "float32"): 0.47,
+    ("transform_exp_p", "kernel", "float64"): 1.87,
+    ("transform_log_omega", "kernel", "float32"): 0.68,
+    ("transform_log_omega", "kernel", "float64"): 1.88,
+    ("transform_log_v", "kernel", "float32"): 1.11,
+    ("transform_log_v", "kernel", "float64"): 3.70,
+}
 
 
-def check(name, worst, dtype, path="kernel", where=""):
-    """Assert ``worst`` (eps) is within BUDGET[name] and within the ratchet of
+def check(name, worst, dtype, path="kernel", where="", budget=True):
+    """Assert ``worst`` (eps) is within BUDGET[name] (unless ``budget`` is
+    False: a known excess, tested on its own) and within the ratchet of
     (name, path, dtype)."""
     dt = np.dtype(dtype).name
     print(f"ratchet {name} {path} {dt} {where}: {worst:.3f} eps")
-    assert worst <= BUDGET[name], f"{name} ({path}, {dt}, {where}): {worst:.3f} eps over the budget {BUDGET[name]}"
+    assert not budget or worst <= BUDGET[name], f"{name} ({path}, {dt}, {where}): {worst:.3f} eps over the budget {BUDGET[name]}"
+    if os.environ.get("RIGIDKIT_RATCHET_MEASURE"):  # re-measuring: budgets only
+        return
     key = (name, path, dt)
     assert key in RATCHET, f"no RATCHET entry for {key} (measured {worst:.3f} eps)"
     limit = RATCHET[key] + RATCHET_MARGIN

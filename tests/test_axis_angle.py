@@ -314,9 +314,8 @@ def _sweep(dtype, regime):
 
 
 def _sweep_check(name, dtype, regime, errs):
-    worst = float(errs.max())
-    print(f"{name} {np.dtype(dtype).name} {regime}: {worst:.2f} eps")
-    assert worst <= oracle.BUDGET[name], (name, regime, worst, int(errs.argmax()))
+    # the budget and the ratchet of today's worst (oracle.check, oracle.RATCHET)
+    oracle.check(name, float(errs.max()), dtype, "kernel", f"{regime}, worst at input {int(errs.argmax())}")
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
