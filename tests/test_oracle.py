@@ -1,5 +1,8 @@
 """rigidkit against mpmath at 50 digits, in every regime, for float64 and
-float32, with the budgets of oracle.BUDGET."""
+float32, with the budgets of oracle.BUDGET, and the broad sweeps of the
+quaternion family (kernels and rigidkit._xp) held to oracle.RATCHET, today's
+measured worst plus a margin (mutation check: the comment above the sweeps,
+and benchmarks/README.md)."""
 
 from __future__ import annotations
 
