@@ -637,34 +637,45 @@ def quat_sweep(p, q, v, dtype):
 # prints every sweep's worst (the ratchet is then not asserted, the budget is).
 RATCHET_MARGIN = 0.3
 
-# (function, path, dtype): worst eps measured; "xp" rows only where _xp is swept.
+# (function, path, dtype): worst eps measured, the max over every sweep that
+# checks it; "xp" rows only where _xp is swept.
 RATCHET = {
     ("axis_angle_apply", "kernel", "float32"): 0.48,
     ("axis_angle_apply", "kernel", "float64"): 2.67,
+    ("axis_angle_apply", "xp", "float32"): 2.46,
+    ("axis_angle_apply", "xp", "float64"): 2.44,
     ("matrix_from_axis_angle", "kernel", "float32"): 0.50,
     ("matrix_from_axis_angle", "kernel", "float64"): 2.48,
+    ("matrix_from_axis_angle", "xp", "float32"): 2.23,
+    ("matrix_from_axis_angle", "xp", "float64"): 2.48,
     ("matrix_from_quat", "kernel", "float32"): 0.25,
     ("matrix_from_quat", "kernel", "float64"): 1.62,
     ("matrix_from_quat", "xp", "float32"): 1.67,
-    ("matrix_from_quat", "xp", "float64"): 1.54,
+    ("matrix_from_quat", "xp", "float64"): 1.62,
     ("quat_apply", "kernel", "float32"): 0.50,
     ("quat_apply", "kernel", "float64"): 4.31,  # over BUDGET: see test_oracle.py, test_qsweep_quat_apply_within_budget
     ("quat_apply", "xp", "float32"): 3.88,
     ("quat_apply", "xp", "float64"): 4.31,
     ("quat_from_axis_angle", "kernel", "float32"): 0.25,
     ("quat_from_axis_angle", "kernel", "float64"): 1.49,
+    ("quat_from_axis_angle", "xp", "float32"): 1.28,
+    ("quat_from_axis_angle", "xp", "float64"): 1.49,
     ("quat_from_matrix", "kernel", "float32"): 0.37,
     ("quat_from_matrix", "kernel", "float64"): 1.18,
     ("quat_from_matrix", "xp", "float32"): 1.11,
     ("quat_from_matrix", "xp", "float64"): 1.06,
     ("quat_from_rotvec", "kernel", "float32"): 0.25,
     ("quat_from_rotvec", "kernel", "float64"): 1.31,
+    ("quat_from_rotvec", "xp", "float32"): 1.34,
+    ("quat_from_rotvec", "xp", "float64"): 1.31,
     ("quat_mul", "kernel", "float32"): 0.25,
     ("quat_mul", "kernel", "float64"): 1.29,
     ("quat_mul", "xp", "float32"): 1.35,
     ("quat_mul", "xp", "float64"): 1.29,
     ("rotvec", "kernel", "float32"): 0.50,
     ("rotvec", "kernel", "float64"): 2.49,
+    ("rotvec", "xp", "float32"): 2.68,
+    ("rotvec", "xp", "float64"): 2.49,
     ("transform_exp_R", "kernel", "float32"): 0.48,
     ("transform_exp_R", "kernel", "float64"): 2.15,
     ("transform_exp_p", "kernel", "float32"): 0.47,

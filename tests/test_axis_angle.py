@@ -313,74 +313,94 @@ def _sweep(dtype, regime):
     return inputs, oracle.axis_angle_sweep(theta, axis, v, rotvec, quat)
 
 
-def _sweep_check(name, dtype, regime, errs):
+def _sweep_check(name, dtype, regime, errs, path="kernel"):
     # the budget and the ratchet of today's worst (oracle.check, oracle.RATCHET)
-    oracle.check(name, float(errs.max()), dtype, "kernel", f"{regime}, worst at input {int(errs.argmax())}")
+    oracle.check(name, float(errs.max()), dtype, path, f"{regime}, worst at input {int(errs.argmax())}")
 
 
+# Each sweep on the compiled kernels and on rigidkit._xp on NumPy arrays (the
+# code torch, JAX and Array API users run), each held to the oracle and to
+# its own ratchet.
+SWEEP_PATHS = ["kernel", "xp"]
+
+
+def _fn(path, name):
+    if path == "kernel":
+        return getattr(rk, name)
+    from rigidkit import _xp
+
+    return getattr(_xp.quaternions if name.startswith("quat_from_axis") or name == "matrix_from_quat" else _xp.axis_angle, name)
+
+
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_matrix_from_axis_angle(dtype, regime):
+def test_sweep_matrix_from_axis_angle(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    R = rk.matrix_from_axis_angle(inp["theta"], inp["axis"])
+    R = _fn(path, "matrix_from_axis_angle")(inp["theta"], inp["axis"])
     assert R.dtype == dtype
     # entry by entry relative to the size of its terms (as the grid test)
-    _sweep_check("matrix_from_axis_angle", dtype, regime, oracle.sweep_err_eps(R, ref["R"], ref["R_scale"], dtype))
+    _sweep_check("matrix_from_axis_angle", dtype, regime, oracle.sweep_err_eps(R, ref["R"], ref["R_scale"], dtype), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_axis_angle_apply(dtype, regime):
+def test_sweep_axis_angle_apply(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    out = rk.axis_angle_apply(inp["theta"], inp["axis"], inp["v"])
+    out = _fn(path, "axis_angle_apply")(inp["theta"], inp["axis"], inp["v"])
     assert out.dtype == dtype
     nv = np.linalg.norm(inp["v"].astype(np.float64), axis=-1, keepdims=True)
-    _sweep_check("axis_angle_apply", dtype, regime, oracle.sweep_err_eps(out, ref["Rv"], nv, dtype))
+    _sweep_check("axis_angle_apply", dtype, regime, oracle.sweep_err_eps(out, ref["Rv"], nv, dtype), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_quat_from_axis_angle(dtype, regime):
+def test_sweep_quat_from_axis_angle(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    q = rk.quat_from_axis_angle(inp["theta"], inp["axis"])
+    q = _fn(path, "quat_from_axis_angle")(inp["theta"], inp["axis"])
     assert q.dtype == dtype
-    _sweep_check("quat_from_axis_angle", dtype, regime, oracle.sweep_err_eps(q, ref["q"], 1.0, dtype))
+    _sweep_check("quat_from_axis_angle", dtype, regime, oracle.sweep_err_eps(q, ref["q"], 1.0, dtype), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_matrix_from_rotvec(dtype, regime):
+def test_sweep_matrix_from_rotvec(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    R = rk.matrix_from_rotvec(inp["rotvec"])
+    R = _fn(path, "matrix_from_rotvec")(inp["rotvec"])
     assert R.dtype == dtype
     # Relative to the size of the terms below θ = 1; beyond absolute: the
     # rounding of θ = |v| (half an ulp, correctly rounded) moves an entry by
     # up to |dR/dθ| · ulp(θ)/2 ≈ eps whatever the size of its terms.
     scale = np.where(ref["Rr_theta"][:, None] < 1, ref["Rr_scale"], 1.0)
-    _sweep_check("rotvec", dtype, regime, oracle.sweep_err_eps(R, ref["Rr"], scale, dtype))
+    _sweep_check("rotvec", dtype, regime, oracle.sweep_err_eps(R, ref["Rr"], scale, dtype), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_quat_from_rotvec(dtype, regime):
+def test_sweep_quat_from_rotvec(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    q = rk.quat_from_rotvec(inp["rotvec"])
+    q = _fn(path, "quat_from_rotvec")(inp["rotvec"])
     assert q.dtype == dtype
     errs = oracle.sweep_err_eps(q, ref["qr"], 1.0, dtype)
     # |v| rounded beyond π (θ = fl(π) in float32) is a canonical-sign cut: q
     # and −q are then both within rounding of canonical.
     flip = oracle.sweep_err_eps(-q, ref["qr"], 1.0, dtype)
     cut = np.abs(ref["qr"].hi[:, 0]) <= 4 * np.finfo(dtype).eps
-    _sweep_check("quat_from_rotvec", dtype, regime, np.where(cut, np.minimum(errs, flip), errs))
+    _sweep_check("quat_from_rotvec", dtype, regime, np.where(cut, np.minimum(errs, flip), errs), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_matrix_from_quat(dtype, regime):
+def test_sweep_matrix_from_quat(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    R = rk.matrix_from_quat(inp["quat"])
+    R = _fn(path, "matrix_from_quat")(inp["quat"])
     assert R.dtype == dtype
-    _sweep_check("matrix_from_quat", dtype, regime, oracle.sweep_err_eps(R, ref["Rq"], 1.0, dtype))
+    _sweep_check("matrix_from_quat", dtype, regime, oracle.sweep_err_eps(R, ref["Rq"], 1.0, dtype), path)
 
 
 def test_sweep_reference_agrees_with_the_mpf_oracle():
