@@ -684,6 +684,20 @@ RATCHET = {
     ("transform_log_omega", "kernel", "float64"): 1.88,
     ("transform_log_v", "kernel", "float32"): 1.11,
     ("transform_log_v", "kernel", "float64"): 3.70,
+    # From the smaller oracle grids of test_coordinates.py and test_euler.py
+    # (64–200 inputs per case, not yet broad sweeps): they guard those grids.
+    ("cartesian_from_cylindrical", "kernel", "float32"): 0.47,
+    ("cartesian_from_cylindrical", "kernel", "float64"): 0.56,
+    ("cartesian_from_spherical", "kernel", "float32"): 0.47,
+    ("cartesian_from_spherical", "kernel", "float64"): 1.06,
+    ("coordinates_angle", "kernel", "float32"): 1.12,
+    ("coordinates_angle", "kernel", "float64"): 1.61,
+    ("coordinates_radius", "kernel", "float32"): 0.49,
+    ("coordinates_radius", "kernel", "float64"): 0.76,
+    ("euler_middle_angle", "kernel", "float32"): 1.47,
+    ("euler_middle_angle", "kernel", "float64"): 0.50,
+    ("matrix_from_euler", "kernel", "float32"): 0.25,
+    ("matrix_from_euler", "kernel", "float64"): 0.93,
 }
 
 

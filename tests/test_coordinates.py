@@ -368,8 +368,9 @@ def test_oracle_inverse(regime, dtype, degrees):
         )
         assert cyl[i, 2] == p[i, 2]  # h = z, exactly
         assert cyl_status[i] == _status_of(p[i], "cylindrical") and sph_status[i] == _status_of(p[i], "spherical")
-    assert worst_r <= BUDGET["coordinates_radius"], worst_r
-    assert worst_angle <= BUDGET["coordinates_angle"], worst_angle
+    # the budget and the ratchet of today's worst (oracle.RATCHET)
+    oracle.check("coordinates_radius", worst_r, dtype, where=regime)
+    oracle.check("coordinates_angle", worst_angle, dtype, where=regime)
 
 
 def _direct_inputs(rng, dtype, degrees):
@@ -405,7 +406,7 @@ def test_oracle_direct(kind, dtype, degrees):
         worst = max(worst, scaled_err_eps(p[i, :comps], exact[:comps], c[i, 0], dtype))
     if kind == "cylindrical":
         np.testing.assert_array_equal(p[:, 2], c[:, 2])
-    assert worst <= BUDGET[f"cartesian_from_{kind}"], worst
+    oracle.check(f"cartesian_from_{kind}", worst, dtype)  # the budget and the ratchet
 
 
 @pytest.mark.parametrize("scale", [1e-300, 1e-160, 1e160, 1e300, 2.0**-1060], ids=str)

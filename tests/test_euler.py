@@ -324,7 +324,7 @@ def test_oracle(seq, dtype):
     eps = EPS[dtype]
     R = rk.matrix_from_euler(a, seq)
     worst_R = max(oracle.abs_err_eps(R[i], oracle.matrix_from_euler(a[i], seq), dtype) for i in range(len(a)))
-    assert worst_R <= oracle.BUDGET["matrix_from_euler"], worst_R
+    oracle.check("matrix_from_euler", worst_R, dtype)  # the budget and the ratchet
     # The input of the inverse: the exact matrix of the angles, rounded.
     Rx = np.array([np.array(oracle.matrix_from_euler(x, seq), dtype=np.float64) for x in a]).astype(dtype)
     angles = rk.euler_from_matrix(Rx, seq)
@@ -332,7 +332,7 @@ def test_oracle(seq, dtype):
     for i in range(len(a)):
         beta = oracle.euler_middle_angle(oracle.quat_of_nearest_rotation(Rx[i]), seq)
         worst_mid = max(worst_mid, float(abs(mp.mpf(float(angles[i, 1])) - beta) / eps))
-    assert worst_mid <= oracle.BUDGET["euler_middle_angle"], worst_mid
+    oracle.check("euler_middle_angle", worst_mid, dtype)
     assert rebuild_err(Rx, angles, seq).max() <= ROUND_TRIP
 
 
