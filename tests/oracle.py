@@ -685,7 +685,7 @@ RATCHET = {
     ("transform_log_v", "kernel", "float32"): 1.11,
     ("transform_log_v", "kernel", "float64"): 3.70,
     # From the smaller oracle grids of test_coordinates.py and test_euler.py
-    # (64–200 inputs per case, not yet broad sweeps): they guard those grids.
+    # (3 to 64 inputs per case, not broad sweeps): they guard those grids only.
     ("cartesian_from_cylindrical", "kernel", "float32"): 0.47,
     ("cartesian_from_cylindrical", "kernel", "float64"): 0.56,
     ("cartesian_from_spherical", "kernel", "float32"): 0.47,
