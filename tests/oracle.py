@@ -619,8 +619,8 @@ def quat_sweep(p, q, v, dtype):
 # -- the ratchet: today's measured worst, per function, path and dtype ---------
 #
 # BUDGET is DESIGN's ceiling; it does not notice a formula getting worse within
-# it (matrix_from_quat measures 1.2 eps: a formula that scores 3.8 eps passes
-# 4).  RATCHET holds each function, on each path ("kernel": the compiled
+# it (matrix_from_quat measures 1.62 eps over the sweeps: a formula that
+# scores 3.8 eps passes 4).  RATCHET holds each function, on each path ("kernel": the compiled
 # gufuncs; "xp": rigidkit._xp on NumPy, the code torch/JAX/array-api users
 # run) and dtype, to the worst error today's code measures over the sweeps
 # that report it, plus RATCHET_MARGIN.  A change that makes any of them worse
@@ -629,11 +629,15 @@ def quat_sweep(p, q, v, dtype):
 # The margin, 0.3 eps: the sweeps are seeded, so the worst is reproducible
 # on one machine; 0.3 eps covers another platform's libm building the inputs
 # (NumPy's sin/cos in the drivers), which moves maxima by a few hundredths to
-# tenths of an eps, and is a tenth of the 1.2 → 3.8 regression it must catch.
-# Measured on x86_64 Linux, commit of issue 11 (tests/test_oracle.py sweeps,
-# 2000 inputs per regime; test_axis_angle.py's sweeps for its families).
+# tenths of an eps, and is about a tenth of the 1.2 → 3.8 regression it must
+# catch.  Measured on x86_64 Linux at issue 11 (tests/test_oracle.py sweeps,
+# 4000 inputs per regime; test_axis_angle.py's sweeps, 2000 per regime; the
+# grids of test_euler.py and test_coordinates.py as marked below).
+# Mutation check: benchmarks/README.md (a worse matrix_from_quat diagonal,
+# 2.4–2.6 eps, fails the ratchet and passes the budget).
 # To re-measure after a deliberate improvement:
-#   RIGIDKIT_RATCHET_MEASURE=1 python -m pytest -q -s -p no:cacheprovider tests/test_oracle.py tests/test_axis_angle.py | grep ^ratchet
+#   RIGIDKIT_RATCHET_MEASURE=1 python -m pytest -q -s -p no:cacheprovider tests/test_oracle.py \
+#       tests/test_axis_angle.py tests/test_euler.py tests/test_coordinates.py | grep -o 'ratchet .*'
 # prints every sweep's worst (the ratchet is then not asserted, the budget is).
 RATCHET_MARGIN = 0.3
 
