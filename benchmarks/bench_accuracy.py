@@ -450,7 +450,8 @@ def reading(r64, r32, libs):
     aa_small = _err(r64, "axis-angle → matrix", "θ = 1e-8", "rigidkit")
     aa_small_peer = min(_err(r64, "axis-angle → matrix", "θ = 1e-8", lib) for lib in libs if lib != "rigidkit")
     out = [
-        f"- **rigidkit is {'within' if rk_max <= 4 else 'NOT within'} 4 eps everywhere** ({_fmt(rk_max)} eps at most here). Its",
+        f"- **rigidkit is {'within' if rk_max <= 4 else 'NOT within'} 4 eps everywhere** "
+        f"({_fmt(rk_max)} eps at most here). Its",
         "  axis-angle and rotation-vector → matrix rows used to reach 5.6 eps (random)",
         "  and 4.5–5.3 eps near π: the diagonal was R_ii = 1 − (1 − r_i²) C with",
         "  C = 1 − cos θ ≈ 2 for large θ, a product up to 2 in size (an ulp of 2 eps)",
@@ -473,7 +474,9 @@ def reading(r64, r32, libs):
         near = {rg: max(_err(r64, f"matrix → Euler {seq} → matrix", rg, lib) for seq in LOCKS for lib in peers)
                 for rg in ("lock − 1e-7", "lock − 1e-12")}
         eps64 = float(np.finfo(F64).eps)
-        rk_lock = max(_err(r64, f"matrix → Euler {seq} → matrix", rg, "rigidkit") for seq, rg in euler if rg != "random")
+        rk_lock = max(
+            _err(r64, f"matrix → Euler {seq} → matrix", rg, "rigidkit") for seq, rg in euler if rg != "random"
+        )
         out += [
             f"- **Near gimbal lock {' and '.join(peers)} give angles that do not rebuild",
             "  R.** They test whether the middle angle is within 1e-7 of the lock and, if",
@@ -493,7 +496,8 @@ def reading(r64, r32, libs):
             f"  like eps / sin θ as θ → π ({_fmt(pt['random'])} eps over random rotations, from the few",
             "  that come close to π); within 1e-6 of π it switches to the diagonal,",
             "  |r_i| = √((R_ii + 1)/2), where R_ii + 1 cancels for a small component and",
-            f"  its error grows like eps / |r_i|: {_sci(pt['θ = π − 1e-8'])} eps at π − 1e-8 and {_sci(pt['θ = fl(π)'])} eps at",
+            f"  its error grows like eps / |r_i|: {_sci(pt['θ = π − 1e-8'])} eps at π − 1e-8 and "
+            f"{_sci(pt['θ = fl(π)'])} eps at",
             "  fl(π). rigidkit goes through Shepperd's quaternion, which picks the",
             "  largest component and never divides by a small quantity; scipy does the same.",
         ]
@@ -525,7 +529,8 @@ def write_docs(path, blocks):
     path = pathlib.Path(path)
     text = path.read_text()
     for name, body in blocks.items():
-        pat = re.compile(rf"(<!-- bench_accuracy: {re.escape(name)} -->\n).*?(\n<!-- /bench_accuracy: {re.escape(name)} -->)", re.S)
+        tag = re.escape(name)
+        pat = re.compile(rf"(<!-- bench_accuracy: {tag} -->\n).*?(\n<!-- /bench_accuracy: {tag} -->)", re.S)
         if not pat.search(text):
             raise SystemExit(f"{path}: no <!-- bench_accuracy: {name} --> block")
         text = pat.sub(lambda m: m.group(1) + body + m.group(2), text)

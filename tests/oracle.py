@@ -609,7 +609,9 @@ def quat_sweep(p, q, v, dtype):
     qu, _ = _dd_unit(q)
     out = {"Rp": _dd_quat_rotation(pu), "pq": _dd_stack(_dd_hamilton(pu, qu))}
     Rp, vv = out["Rp"], [DD(v[:, j]) for j in range(3)]
-    out["Rv"] = _dd_stack([Rp[:, 3 * i] * vv[0] + Rp[:, 3 * i + 1] * vv[1] + Rp[:, 3 * i + 2] * vv[2] for i in range(3)])
+    out["Rv"] = _dd_stack(
+        [Rp[:, 3 * i] * vv[0] + Rp[:, 3 * i + 1] * vv[1] + Rp[:, 3 * i + 2] * vv[2] for i in range(3)]
+    )
     R = Rp.hi.astype(dtype)
     out["R"] = R.reshape(*R.shape[:-1], 3, 3)
     out["qR"] = _dd_nearest_quat(R.astype(np.float64), pu)
@@ -711,7 +713,9 @@ def check(name, worst, dtype, path="kernel", where="", budget=True):
     (name, path, dtype)."""
     dt = np.dtype(dtype).name
     print(f"ratchet {name} {path} {dt} {where}: {worst:.3f} eps")
-    assert not budget or worst <= BUDGET[name], f"{name} ({path}, {dt}, {where}): {worst:.3f} eps over the budget {BUDGET[name]}"
+    assert not budget or worst <= BUDGET[name], (
+        f"{name} ({path}, {dt}, {where}): {worst:.3f} eps over the budget {BUDGET[name]}"
+    )
     if os.environ.get("RIGIDKIT_RATCHET_MEASURE"):  # re-measuring: budgets only
         return
     key = (name, path, dt)

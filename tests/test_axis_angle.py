@@ -329,7 +329,8 @@ def _fn(path, name):
         return getattr(rk, name)
     from rigidkit import _xp
 
-    return getattr(_xp.quaternions if name.startswith("quat_from_axis") or name == "matrix_from_quat" else _xp.axis_angle, name)
+    in_quaternions = name.startswith("quat_from_axis") or name == "matrix_from_quat"
+    return getattr(_xp.quaternions if in_quaternions else _xp.axis_angle, name)
 
 
 @pytest.mark.parametrize("path", SWEEP_PATHS)
@@ -340,7 +341,8 @@ def test_sweep_matrix_from_axis_angle(path, dtype, regime):
     R = _fn(path, "matrix_from_axis_angle")(inp["theta"], inp["axis"])
     assert R.dtype == dtype
     # entry by entry relative to the size of its terms (as the grid test)
-    _sweep_check("matrix_from_axis_angle", dtype, regime, oracle.sweep_err_eps(R, ref["R"], ref["R_scale"], dtype), path)
+    errs = oracle.sweep_err_eps(R, ref["R"], ref["R_scale"], dtype)
+    _sweep_check("matrix_from_axis_angle", dtype, regime, errs, path)
 
 
 @pytest.mark.parametrize("path", SWEEP_PATHS)

@@ -303,14 +303,16 @@ def test_qsweep_quat_apply(path, dtype, regime):
     errs = oracle.sweep_err_eps(out, ref["Rv"], nv, dtype)
     # float64 is over the budget (test_qsweep_quat_apply_within_budget): the
     # ratchet still holds it to today's figure
-    oracle.check("quat_apply", float(errs.max()), dtype, "kernel" if path == "kernel" else "xp", regime, budget=dtype != np.float64)
+    held = "kernel" if path == "kernel" else "xp"
+    oracle.check("quat_apply", float(errs.max()), dtype, held, regime, budget=dtype != np.float64)
 
 
 @pytest.mark.xfail(
     strict=True,
     reason="quat_apply in float64 measures 4.02 eps (uniform) and 4.31 eps (θ = π − 1e-4) of |v|, "
     "confirmed against the mpf oracle, over DESIGN's 4-eps budget (kernel and _xp alike); "
-    "the grid of 24 inputs per regime above never reached it.  Left to the lead: no numerics change in issue 11's item 5.",
+    "the grid of 24 inputs per regime above never reached it.  "
+    "Left to the lead: no numerics change in issue 11's item 5.",
 )
 def test_qsweep_quat_apply_within_budget():
     worst = 0.0
@@ -357,7 +359,8 @@ def test_qsweep_reference_agrees_with_the_mpf_oracle():
                     "qR": quat_of_nearest_rotation(ref["R"][i].astype(np.float64).tolist()),
                 }
                 if abs(exact["qR"][0]) < 1e-20:  # a half turn: the sign is a cut
-                    exact["qR"] = [c * (1 if (ref["qR"].hi[i] * np.array([float(c) for c in exact["qR"]])).sum() > 0 else -1) for c in exact["qR"]]
+                    sgn = 1 if sum(float(a) * b for a, b in zip(exact["qR"], ref["qR"].hi[i])) > 0 else -1
+                    exact["qR"] = [sgn * c for c in exact["qR"]]
                 for key, want in exact.items():
                     got = ref[key]
                     tol = 1e-28 * (1 + float(np.abs(v[i].astype(np.float64)).max())) if key == "Rv" else 1e-28
