@@ -46,7 +46,9 @@ def _seed(*parts):
 
 
 def _gufuncs():
-    return sorted(n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc))
+    """Every gufunc but the test-only ``_test_*`` ones (gu_testing.cpp), which
+    no public function or _xp twin has."""
+    return sorted(n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc) and not n.startswith("_test_"))
 
 
 def assert_parity(actual, expected, dtype, core_ndim, budget=BUDGET_EPS):

@@ -270,7 +270,10 @@ def test_every_gufunc_names_its_public_function():
     from rigidkit import _errors
     from rigidkit._kernels import _gufuncs as gu
 
-    for name in (n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc)):
+    names = [n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc)]
+    # the test-only gufuncs of gu_testing.cpp are behind no public function
+    assert [n for n in names if n.startswith("_")] == ["_test_atan2", "_test_atan2_q1", "_test_sincos"]
+    for name in (n for n in names if not n.startswith("_test_")):
         public, operands = _errors.describe(getattr(gu, name))
         assert callable(getattr(rk, public, None)), name
         assert all(core == () for arg, core in operands if arg is None), (name, operands)

@@ -643,7 +643,8 @@ def test_docstring_signature_matches_gufunc(case):
 
 def test_every_gufunc_is_behind_a_public_function():
     """Each compiled gufunc is reached by some function of the table above."""
-    gufuncs = {n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc)}
+    # (but the test-only _test_* ones of gu_testing.cpp, for tests/test_trig.py)
+    gufuncs = {n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc) and not n.startswith("_test_")}
     covered = {g for c in CASES for g in c.gufuncs}
     assert gufuncs - covered == set()
     assert covered - gufuncs == set()

@@ -39,6 +39,7 @@ py.extension_module(
   '_kernels/gu_coords.cpp',
   '_kernels/gu_euler.cpp',
   '_kernels/gu_pose.cpp',
+  '_kernels/gu_testing.cpp',
   dependencies: [numpy_dep, dependency('threads')],
   cpp_args: kernel_args,
   install: true,

@@ -238,7 +238,7 @@ RK_INLINE Mask<V> euler_locked(const EulerPairs<V>& p) noexcept {
   return p.h <= kLockEps * double(std::numeric_limits<S>::epsilon());
 }
 
-/// atan2 of the inverse problem: vatan2 (within about 0.57 ulp, the same bits
+/// atan2 of the inverse problem: vatan2 (within 0.58 ulp, the same bits
 /// for a double and a Vec) in radians, atan2_deg in degrees (double only).
 template <bool Degrees, class V>
 RK_INLINE V euler_atan2(V y, V x) noexcept {

@@ -10,6 +10,7 @@ extern const GufuncTable axis_angle_table;
 extern const GufuncTable coords_table;
 extern const GufuncTable euler_table;
 extern const GufuncTable pose_table;
+extern const GufuncTable testing_table;  // test-only _test_* gufuncs (gu_testing.cpp)
 }  // namespace rigidkit
 
 namespace {
@@ -23,6 +24,7 @@ const GufuncTable* const tables[] = {
     &rigidkit::coords_table,
     &rigidkit::euler_table,
     &rigidkit::pose_table,
+    &rigidkit::testing_table,
 };
 
 // No loop takes extra data.

@@ -3,8 +3,11 @@
 // in a batch.  The method is fdlibm's (FreeBSD msun k_sin.c, k_cos.c and
 // e_rem_pio2.c, Sun Microsystems 1993): Cody–Waite reduction by π/2 with a
 // four-part constant, then minimax polynomials on [−π/4, π/4], each within
-// 2^-58 of the function, which gives results within about 0.6 ulp.  Lanes with
-// |x| ≥ 2^19 (where q·π/2 would need more bits) or non-finite x take libm.
+// 2^-58 of the function.  The reduced r is one double (fdlibm keeps its tail):
+// its two or three roundings give results within 2.35 ulp (measured against
+// mpmath over 1.2e7 inputs by benchmarks/measure_trig_ulp.py, tested by
+// tests/test_trig.py; glibc's: 0.52).  Lanes with |x| ≥ 2^19 (where q·π/2
+// would need more bits) or non-finite x take libm.
 #pragma once
 
 #include <cmath>
@@ -97,7 +100,7 @@ RK_INLINE void vsincos(V x, V& s, V& c) noexcept {
 namespace trig_detail {
 // atan on [0, ∞) after fdlibm's s_atan.c: reduce t to |x| ≤ 7/16 around
 // atan(0.5), atan(1), atan(1.5) or π/2 (hi + lo parts), then an odd minimax
-// polynomial of degree 23; within about 1 ulp.
+// polynomial of degree 23.
 inline constexpr double kAtanHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01,
                                       9.82793723247329054082e-01, 1.57079632679489655800e+00};
 inline constexpr double kAtanLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17,
@@ -112,12 +115,18 @@ inline constexpr double aT[11] = {3.33333333333329318027e-01,  -1.99999999998764
 
 /// atan2(y, x) for y ≥ 0, x ≥ 0 (not both 0), the first quadrant, which is all
 /// the angle of a canonical quaternion needs: θ/2 = atan2(|ε|, η).  The ratio
-/// t = y/x is reduced as in fdlibm's atan with a single division; x = 0 gives
+/// t = y/x is reduced as in fdlibm's atan with a single division, within
+/// 1.5 ulp (the division's rounding is not compensated; measured against
+/// mpmath over 1.2e7 pairs by benchmarks/measure_trig_ulp.py); x = 0 gives
 /// π/2 (through t = y/tiny, far beyond the last breakpoint).
 template <class V>
 RK_INLINE V vatan2_q1(V y, V x) noexcept {
   using namespace trig_detail;
-  const V t = y / vmax(x, splat<V>(0x1p-1000));
+  // Both below 2^-500 (subnormal ones included) are scaled up by 2^600,
+  // exactly: the floor 2^-1000 that turns x = 0 into π/2 would otherwise
+  // replace a tiny nonzero x too (atan2(1e-310, 3e-310) gave 1e-9).
+  const V k = select(vmax(x, y) < 0x1p-500, splat<V>(0x1p600), splat<V>(1.0));
+  const V t = (y * k) / vmax(x * k, splat<V>(0x1p-1000));
   const Mask<V> r0 = t < 0.4375, r1 = t < 0.6875, r2 = t < 1.1875, r3 = t < 2.4375;
   // id = −1 (none), 0, 1, 2, 3: xr = (2t − 1)/(2 + t), (t − 1)/(t + 1), (t − 1.5)/(1 + 1.5t), −1/t
   const V num = select(r0, t, select(r1, 2.0 * t - 1.0, select(r2, t - 1.0, select(r3, t - 1.5, splat<V>(-1.0)))));
@@ -141,9 +150,11 @@ inline constexpr double kPiHi = 3.14159265358979311600e+00, kPiLo = 1.2246467991
 
 }  // namespace trig_detail
 
-/// atan2(y, x) for finite (y, x), within 0.57 ulp (glibc's: 0.52; measured
-/// against long double atan2l on 1.2e7 pairs: uniform, on the unit circle,
-/// near the axes, near the diagonals, over 2^±60 and near the −π cut): the
+/// atan2(y, x) for finite (y, x), within 0.58 ulp (glibc's: 0.52; 0.574
+/// measured by benchmarks/measure_trig_ulp.py against long double atan2l and
+/// mpmath on 1.2e7 pairs: uniform, on the unit circle, near the axes, near
+/// the diagonals, near the breakpoints, over 2^±60, near the −π cut, tiny and
+/// huge; tests/test_trig.py checks the same regimes at a few thousand): the
 /// same algorithm for a double and for a Vec, so a lane gives the bits of the
 /// scalar call.  t = min(|x|, |y|) / max(|x|, |y|) ∈ [0, 1] with its division
 /// remainder (t + t_lo exact to ~2^-106), fdlibm's reduction of atan t (t for
@@ -160,12 +171,20 @@ RK_INLINE V vatan2(V y, V x) noexcept {
   using namespace trig_detail;
   const V ay = vabs(y), ax = vabs(x);
   const Mask<V> swap = ay > ax;
-  const V num = select(swap, ax, ay);
-  const V den = vmax(select(swap, ay, ax), splat<V>(0x1p-1000));
+  // two_prod is exact for factors within 2^±400 only (beyond 2^±500 it gave
+  // NaN or ~1e15 ulp): num and den are scaled by the same power of two,
+  // exactly, so that den ∈ [2^-374, 2^400] (or 0) and t is unchanged.
+  const V den0 = select(swap, ay, ax);
+  const V k = select(den0 > 0x1p300, splat<V>(0x1p-700), select(den0 < 0x1p-300, splat<V>(0x1p700), splat<V>(1.0)));
+  const V num = select(swap, ax, ay) * k;  // subnormal only if t < 2^-622
+  const V den = vmax(den0 * k, splat<V>(0x1p-1000));  // the floor: (0, 0) gives t = 0
   const V t = num / den;
   V p, pe;
   two_prod(t, den, p, pe);
-  const V t_lo = ((num - p) - pe) / den;  // num − p exact (Sterbenz)
+  // num − p exact (Sterbenz).  For t < 2^-500 the product t·den may underflow
+  // (and num may have lost bits): there atan t = t, correctly rounded by the
+  // division, and the remainder is dropped.
+  const V t_lo = select(t < 0x1p-500, splat<V>(0.0), ((num - p) - pe) / den);
   const Mask<V> r0 = t < 0.25, r1 = t < 0.6875;
   const V c = select(r1, splat<V>(2.0), splat<V>(1.0));
   const V num2 = select(r0, t, select(r1, 2.0 * t - 1.0, t - 1.0));  // exact (Sterbenz)
