@@ -19,14 +19,36 @@ from __future__ import annotations
 import doctest
 import importlib
 import pathlib
+import pkgutil
 import re
 
 import pytest
 
 import rigidkit
-from rigidkit import _dispatch, _status, _xp, coordinates, euler, frames, matrices, pose, poses, quaternions, rotation
 
-MODULES = [rigidkit, matrices, quaternions, coordinates, euler, poses, _status, _dispatch, _xp, frames, rotation, pose]
+# Every module of the package, found rather than listed (a module added later
+# is checked too); its docstring examples run.  The modules that have none
+# are named here, and the test holds them to that: each other module has
+# examples, and each of these has none, so the list cannot go stale.
+MODULES = sorted(
+    ["rigidkit"] + [m.name for m in pkgutil.walk_packages(rigidkit.__path__, "rigidkit.") if m.name != "rigidkit.__main__"]
+)
+WITHOUT_EXAMPLES = {
+    "rigidkit",  # the package re-exports; each public name is checked on its own below
+    "rigidkit.cli",  # the command line: tests/test_cli.py and the docs run it
+    "rigidkit._dispatch",
+    "rigidkit._errors",
+    "rigidkit._kernels",
+    "rigidkit._kernels._gufuncs",
+    "rigidkit._xp",
+    "rigidkit._xp._common",
+    "rigidkit._xp.axis_angle",
+    "rigidkit._xp.coordinates",
+    "rigidkit._xp.euler",
+    "rigidkit._xp.matrices",
+    "rigidkit._xp.poses",
+    "rigidkit._xp.quaternions",
+}
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DOCS = sorted((ROOT / "docs").glob("*.md"))
 FLAGS = doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS
@@ -35,16 +57,37 @@ _REQUIRES = re.compile(r"^<!--\s*requires:\s*(.*?)\s*-->\s*$", re.MULTILINE)  # 
 _BLOCK = re.compile(r"^```python\n(.*?)^```", re.DOTALL | re.MULTILINE)
 
 
-@pytest.mark.parametrize("module", MODULES, ids=lambda m: m.__name__)
-def test_docstring_examples(module):
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    if name == "rigidkit.plot":
+        pytest.importorskip("matplotlib")
+    module = importlib.import_module(name)
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE, raise_on_error=False)
     assert result.failed == 0
+    if name in WITHOUT_EXAMPLES:
+        assert result.attempted == 0, f"{name} has examples now: take it out of WITHOUT_EXAMPLES"
+    else:
+        assert result.attempted > 0, f"{name} has no docstring example"
 
 
-def test_every_public_function_has_examples_or_is_documented():
-    for name in rigidkit.__all__:
-        doc = getattr(rigidkit, name).__doc__
-        assert doc and len(doc.strip()) > 40, name
+def test_every_public_module_is_checked():
+    """The modules behind rigidkit.__all__ are among those whose examples run."""
+    behind = {getattr(rigidkit, n).__module__ for n in rigidkit.__all__}
+    assert behind <= set(MODULES) - WITHOUT_EXAMPLES, behind - (set(MODULES) - WITHOUT_EXAMPLES)
+
+
+@pytest.mark.parametrize("name", rigidkit.__all__)
+def test_every_public_name_has_an_example_that_runs(name):
+    """Each public name's own docstring (not its module's, not a method's)
+    has at least one ``>>>`` example, and they all pass.  They run in a
+    fresh namespace: an example imports what it uses."""
+    obj = getattr(rigidkit, name)
+    tests = doctest.DocTestFinder(recurse=False).find(obj, name, module=False, globs={})
+    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    for test in tests:
+        runner.run(test)
+    assert runner.tries >= 1, f"{name} has no >>> example in its docstring"
+    assert runner.failures == 0, name
 
 
 def test_readme_examples():

@@ -53,7 +53,14 @@ _EPS = {"d": float(np.finfo(np.float64).eps), "f": float(np.finfo(np.float32).ep
 
 class AxisAngle(NamedTuple):
     """The canonical answer of an inverse problem: ``angle`` (...) in [0, π]
-    and the unit ``axis`` (..., 3), the zero vector where θ = 0."""
+    and the unit ``axis`` (..., 3), the zero vector where θ = 0.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.axis_angle_from_matrix(rk.rotz(90, degrees=True), degrees=True)
+    AxisAngle(angle=np.float64(90.0), axis=array([0., 0., 1.]))
+    """
 
     angle: object
     axis: object
@@ -62,7 +69,15 @@ class AxisAngle(NamedTuple):
 class AxisAngleSolutions(NamedTuple):
     """Both solutions of the inverse problem and the status of each element:
     ``angle`` (..., 2), ``axis`` (..., 2, 3), ``status`` (...) of
-    :class:`rigidkit.Status` codes (int8)."""
+    :class:`rigidkit.Status` codes (int8).
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.axis_angle_solutions(rk.rotz(90, degrees=True), degrees=True)
+    AxisAngleSolutions(angle=array([ 90., -90.]), axis=array([[ 0.,  0.,  1.],
+           [ 0.,  0., -1.]]), status=np.int8(0))
+    """
 
     angle: object
     axis: object
@@ -368,6 +383,12 @@ def rotvec_from_matrix(R_AB, /, *, degrees=False, tol=None):
         Norm ≤ π; the zero vector at the identity; at a half turn
         (``Status.HALF_TURN``) exactly π r with the canonical r (first
         non-zero component positive).
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.rotvec_from_matrix(rk.rotz(90, degrees=True), degrees=True)
+    array([ 0.,  0., 90.])
     """
     tol = _tol("rotvec_from_matrix", R_AB, tol)
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
@@ -431,6 +452,14 @@ def rotvec_from_quat(q_AB, /, *, degrees=False):
     ndarray, shape (..., 3)
         θ r with θ = 2 atan2(|ε|, |η|); ≈ 2ε with full relative accuracy for
         tiny rotations; at a half turn exactly π r with the canonical r.
+
+    Examples
+    --------
+    A half turn about −z is given as π about +z (the canonical axis):
+
+    >>> import rigidkit as rk
+    >>> rk.rotvec_from_quat([0.0, 0.0, 0.0, -1.0])
+    array([0.        , 0.        , 3.14159265])
     """
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("rotvec_from_quat", "degrees", degrees)

@@ -51,7 +51,18 @@ _xpc = _xp.coordinates
 
 
 class Coordinates(NamedTuple):
-    """Coordinates of points and the per-element status of the conversion."""
+    """Coordinates of points and the per-element status of the conversion.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> c = rk.cylindrical_from_cartesian([[3.0, 4.0, 1.0], [0.0, 0.0, 2.0]], return_status=True)
+    >>> c.coords
+    array([[5.        , 0.92729522, 1.        ],
+           [0.        , 0.        , 2.        ]])
+    >>> [rk.Status(s).name for s in c.status]
+    ['REGULAR', 'AZIMUTH_UNDEFINED']
+    """
 
     #: (..., 3): (r, θ, h) or (r, θ, φ).
     coords: object

@@ -78,7 +78,18 @@ def _seq_code(func, seq, data, data_name):
 class EulerSolutions(NamedTuple):
     """Both Euler-angle branches and the status of each element: ``angles``
     (..., 2, 3) in radians (degrees with ``degrees=True``), ``status`` (...) of :class:`rigidkit.Status`
-    codes (int8: ``REGULAR`` or ``GIMBAL_LOCK``)."""
+    codes (int8: ``REGULAR`` or ``GIMBAL_LOCK``).
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> sol = rk.euler_solutions(rk.rotz(30, degrees=True), "ZYX", degrees=True)
+    >>> sol.angles
+    array([[  30.,    0.,    0.],
+           [-150.,  180.,  180.]])
+    >>> rk.Status(sol.status).name
+    'REGULAR'
+    """
 
     angles: object
     status: object

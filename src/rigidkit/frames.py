@@ -33,7 +33,18 @@ __all__ = ["FrameMismatchError", "FrameGraphError", "FrameGraph", "Vector", "Poi
 class FrameMismatchError(ValueError):
     """Two frame labels that must agree (the inner frames of a product, the
     frame of a vector and the frame a rotation expects) are both known and
-    differ."""
+    differ.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> R_AB = rk.Rotation.identity(frames=("A", "B"))
+    >>> R_AB @ rk.Vector([1.0, 0.0, 0.0], frame="C")
+    Traceback (most recent call last):
+        ...
+    rigidkit.frames.FrameMismatchError: cannot apply a Rotation with frames ('A', 'B') to a Vector expressed in 'C':
+    it maps coordinates in 'B' to coordinates in 'A'
+    """
 
 
 def check_frames(frames, where):
@@ -354,6 +365,18 @@ class Point(_Located):
     coords : array_like, shape (..., 3)
     frame : str, optional
         The frame the coordinates are expressed in; None if unknown.
+
+    Examples
+    --------
+    A pose moves a point with its rotation and its translation:
+
+    >>> import rigidkit as rk
+    >>> R = rk.Rotation.from_euler([90.0, 0.0, 0.0], "ZYX", degrees=True)
+    >>> T_AB = rk.Pose(R, [1.0, 0.0, 0.0], frames=("A", "B"))
+    >>> T_AB @ rk.Point([1.0, 0.0, 0.0], frame="B")
+    Point([1., 1., 0.], frame='A')
+    >>> rk.Point([1.0, 2.0, 3.0], frame="A") - rk.Point([1.0, 0.0, 0.0], frame="A")
+    Vector([0., 2., 3.], frame='A')
     """
 
     __slots__ = ()
@@ -498,7 +521,17 @@ class FramedBatch:
 class FrameGraphError(ValueError):
     """A FrameGraph lookup or edge that cannot be honoured: an unknown
     frame, no path between two frames, or an edge inconsistent with the
-    poses already in the graph."""
+    poses already in the graph.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> g = rk.FrameGraph([rk.Pose(rk.Rotation.identity(), [1.0, 0.0, 0.0], frames=("world", "base"))])
+    >>> g.get("world", "moon")
+    Traceback (most recent call last):
+        ...
+    rigidkit.frames.FrameGraphError: unknown frame 'moon'; the graph has frames 'world', 'base'
+    """
 
 
 class FrameGraph:

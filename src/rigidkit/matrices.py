@@ -129,6 +129,24 @@ def _elementary(name, uf_rad, uf_deg, axis_letter):
 rotx = _elementary("rotx", _gu.rotx, _gu.rotx_deg, "x")
 roty = _elementary("roty", _gu.roty, _gu.roty_deg, "y")
 rotz = _elementary("rotz", _gu.rotz, _gu.rotz_deg, "z")
+rotx.__doc__ += """
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.rotx(90, degrees=True)
+    array([[ 1.,  0.,  0.],
+           [ 0.,  0., -1.],
+           [ 0.,  1.,  0.]])
+    """
+roty.__doc__ += """
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.roty(90, degrees=True)
+    array([[ 0.,  0.,  1.],
+           [ 0.,  1.,  0.],
+           [-1.,  0.,  0.]])
+    """
 rotz.__doc__ += """
     Examples
     --------
@@ -204,6 +222,14 @@ def matrix_inv(R_AB, /, *, tol=None):
     ValueError
         If a matrix is not a rotation (orthonormality error above ``tol``,
         det < 0, NaN or inf).
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.matrix_inv(rk.rotz(90, degrees=True))
+    array([[ 0.,  1.,  0.],
+           [-1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
     """
     tol = _tol("matrix_inv", R_AB, tol)
     try:
@@ -294,6 +320,12 @@ def vee(S, /):
     -------
     ndarray, shape (..., 3)
         ``((S₃₂ − S₂₃)/2, (S₁₃ − S₃₁)/2, (S₂₁ − S₁₂)/2)``.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.vee(rk.skew([1.0, 2.0, 3.0]))
+    array([1., 2., 3.])
     """
     try:
         return _call(_gu.vee, _xp.matrices.vee, S)
@@ -327,6 +359,17 @@ def sym_skew(A, /):
     ------
     ValueError
         If A contains NaN or inf (other Array API libraries: NaN matrices).
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> sym, skew = rk.sym_skew([[1.0, 2.0], [0.0, 3.0]])
+    >>> sym
+    array([[1., 1.],
+           [1., 3.]])
+    >>> skew
+    array([[ 0.,  1.],
+           [-1.,  0.]])
     """
     A = _errors.as_array("sym_skew", "A", A)
     if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
@@ -486,6 +529,17 @@ def direction_cosines(axes_A, axes_B, /, *, tol=None):
     ------
     ValueError
         If either set of axes is not a right-handed orthonormal triad.
+
+    Examples
+    --------
+    Frame A is W turned 90° about z, frame B is W turned 180°: B is A
+    turned 90°.
+
+    >>> import rigidkit as rk
+    >>> rk.direction_cosines(rk.rotz(90, degrees=True), rk.rotz(180, degrees=True))
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
     """
     f = "direction_cosines"
     A, B = _errors.as_array(f, "axes_A", axes_A), _errors.as_array(f, "axes_B", axes_B)
@@ -558,6 +612,13 @@ def chain_apply(rotations, p, /, *, order="auto"):
     -------
     ndarray, shape (..., 3)
         The vectors in frame 0.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> R_01, R_12 = rk.rotz(90, degrees=True), rk.rotx(90, degrees=True)
+    >>> rk.chain_apply([R_01, R_12], [0.0, 1.0, 0.0])
+    array([0., 0., 1.])
     """
     f = "chain_apply"
     if order not in ("auto", "precompose", "sequential"):

@@ -50,7 +50,15 @@ _xpp = _xp.poses
 
 
 class TransformParts(NamedTuple):
-    """The rotation ``R`` (..., 3, 3) and translation ``p`` (..., 3) of a transform."""
+    """The rotation ``R`` (..., 3, 3) and translation ``p`` (..., 3) of a transform.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> R, p = rk.transform_parts(rk.transform_from(rk.rotz(90, degrees=True), [1.0, 2.0, 3.0]))
+    >>> p
+    array([1., 2., 3.])
+    """
 
     R: object
     p: object

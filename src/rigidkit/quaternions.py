@@ -166,6 +166,12 @@ def quat_conj(q, /):
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.quat_conj([0.5, 0.5, 0.5, 0.5])
+    array([ 0.5, -0.5, -0.5, -0.5])
     """
     try:
         return _call(_gu.quat_conj, _xp.quaternions.quat_conj, q)
@@ -190,6 +196,12 @@ def quat_inv(q, /):
     ------
     ValueError
         For a zero quaternion, NaN, inf, or a q so small that 1/|q| overflows.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.quat_inv([0.0, 2.0, 0.0, 0.0]) + 0.0
+    array([ 0. , -0.5,  0. ,  0. ])
     """
     try:
         return _call(_gu.quat_inv, _xp.quaternions.quat_inv, q)
@@ -213,6 +225,12 @@ def quat_normalize(q, /):
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.quat_normalize([0.0, 3.0, 0.0, 4.0])
+    array([0. , 0.6, 0. , 0.8])
     """
     try:
         return _call(_gu.quat_normalize, _xp.quaternions.quat_normalize, q)
