@@ -572,11 +572,7 @@ def test_parity_invalid_elements_nan_in_both(name, dtype):
     xpf, _, core_ndim = PARITY[name]
     args = _with_invalid(name, dtype, _seed(name, dtype, "bad"))
     expected = _gufunc_quiet(getattr(gu, name), *args)
-    with warnings.catch_warnings():
-        # Some _xp functions warn on non-finite input (a src bug, pinned by
-        # test_xp_no_warnings_on_invalid_input); here only the values are compared.
-        warnings.simplefilter("ignore", RuntimeWarning)
-        actual = xpf(*args)
+    actual = xpf(*args)  # no warning: pytest turns one into an error (test_xp_no_warnings_on_invalid_input)
     assert _elements_nan(_values(expected), core_ndim).sum() >= 2  # the invalid values did land
     assert_outputs_parity(actual, expected, dtype, core_ndim)
 
@@ -834,9 +830,7 @@ def _invalid_public(case, rng):
 def test_strict_invalid_elements_are_nan(case):
     xs = _xs()
     args, bad = _invalid_public(case, np.random.default_rng(_seed(case)))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # pinned by the next test
-        out = _from_strict(case.func(*(xs.asarray(a) for a in args)))
+    out = _from_strict(case.func(*(xs.asarray(a) for a in args)))  # no warning (the next test)
     np.testing.assert_array_equal(_elements_nan(out, case.out_core), bad)
     # The valid elements are the NumPy results.
     ok = ~bad
@@ -858,9 +852,7 @@ def test_strict_invalid_input_no_warnings(case):
 
 def test_strict_is_rotation_false_for_invalid():
     xs = _xs()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # det of NaN: see above
-        out = rk.is_rotation(xs.asarray(np.stack([np.eye(3), np.full((3, 3), np.nan), -np.eye(3), 2 * np.eye(3)])))
+    out = rk.is_rotation(xs.asarray(np.stack([np.eye(3), np.full((3, 3), np.nan), -np.eye(3), 2 * np.eye(3)])))
     assert out.dtype == xs.bool
     np.testing.assert_array_equal(_from_strict(out), [True, False, False, False])
 

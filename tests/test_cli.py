@@ -77,7 +77,8 @@ def test_each_input_form_gives_every_representation_at_full_precision(args, R, q
     assert r["euler"]["seq"] == "ZYX" and r["euler"]["status"] == "REGULAR" and r["euler"]["note"] is None
     assert np.array_equal(r["euler"]["solutions"], eu.angles)
     for row in r["euler"]["solutions"]:  # each branch rebuilds R
-        assert np.allclose(rk.matrix_from_euler(row, "ZYX", degrees=degrees), R, atol=8 * np.finfo(float).eps)
+        # each of R(angles) and R within 4 eps of the exact matrix (test_euler)
+        assert np.allclose(rk.matrix_from_euler(row, "ZYX", degrees=degrees), R, atol=8 * np.finfo(float).eps, rtol=0)
 
 
 def test_json_numbers_are_repr_digits():
@@ -113,7 +114,9 @@ def test_not_a_rotation_is_reported_and_projected_or_rejected():
     R, d = rk.project_to_rotation(M, return_distance=True)
     assert r["valid_rotation"] is False
     assert np.array_equal(r["matrix"], R) and r["input_check"]["frobenius_distance"] == float(d)
-    assert r["input_check"]["max_abs_RtR_minus_I"] == pytest.approx(0.01, rel=1e-3)
+    # the largest entry of MᵀM − I is the 0.01 off the diagonal, a product by 1
+    # and a sum with 0, so exact up to the one rounding of 0.01 itself
+    assert r["input_check"]["max_abs_RtR_minus_I"] == np.abs(M.T @ M - np.eye(3)).max() == 0.01
     assert "nearest rotation" in r["input_check"]["note"]
     r = convert_json("--quat-wxyz", "2", "0", "0", "0")
     assert r["valid_rotation"] is False and r["input_check"]["norm"] == 2.0 and r["quat_wxyz"] == [1.0, 0.0, 0.0, 0.0]
@@ -229,12 +232,19 @@ def test_gimbal_lock_combination_is_the_determined_one(seq):
     for beta in (0.0, np.pi) if proper else (np.pi / 2, -np.pi / 2):
         sigma = cli._gimbal_lock_combination(seq, beta)
         R = rk.matrix_from_euler([0.4, beta, 0.1], seq)
-        # moving u1 by t and u3 by −σ t keeps u1 + σ u3, and the rotation
-        assert np.allclose(rk.matrix_from_euler([0.7, beta, 0.1 - sigma * 0.3], seq), R)
-        assert not np.allclose(rk.matrix_from_euler([0.7, beta, 0.1 + sigma * 0.3], seq), R)
+        # moving u1 by t and u3 by −σ t keeps u1 + σ u3, and the rotation: each
+        # matrix is within 4 eps of the exact one (test_euler), so the same
+        # rotation twice agrees to 8 eps (measured: 0.75), and the other sign
+        # turns R by 0.6 rad about the lock axis, which moves entries by 0.4 or more
+        eps = float(np.finfo(np.float64).eps)
+        same = rk.matrix_from_euler([0.7, beta, 0.1 - sigma * 0.3], seq)
+        other = rk.matrix_from_euler([0.7, beta, 0.1 + sigma * 0.3], seq)
+        assert np.abs(same - R).max() <= 8 * eps and np.abs(other - R).max() > 0.1
         sol = rk.euler_solutions(R, seq)
         assert rk.Status(sol.status) == rk.Status.GIMBAL_LOCK
-        assert sol.angles[0, 0] == pytest.approx(0.4 + sigma * 0.1)  # the note quotes row 0's first angle
+        # the note quotes row 0's first angle: the determined combination, to
+        # the 8 eps of R times the lock's condition number 1 (measured: exact)
+        assert abs(sol.angles[0, 0] - (0.4 + sigma * 0.1)) <= 8 * eps
     assert cli._gimbal_lock_combination("ZYX", np.pi / 2) == -1  # "only yaw − roll", as the docs say
 
 

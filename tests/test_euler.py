@@ -106,6 +106,20 @@ def matrix_of_quat_rounded(q):
     return np.stack(out, axis=-1).reshape(q.shape[:-1] + (3, 3)).astype(dtype)
 
 
+def angle_condition(beta, seq):
+    """The condition number of the inverse problem at middle angle β,
+    1/|cos β| (Tait–Bryan) or 1/|sin β| (proper Euler): an error of δ in R's
+    entries moves the outer angles by up to about δ times this."""
+    return 1.0 / np.abs(np.sin(beta) if is_proper(seq) else np.cos(beta))
+
+
+# Two solutions of the same inverse problem (rigidkit against scipy, or the
+# degree kernel against the radian one): each is within about 2 eps of R's
+# rounding times the condition number of the exact angles, so they agree to
+# 8 eps times it (measured: 4.3 against scipy, 1.2 in degrees, in these tests).
+AGREE = 8
+
+
 def rebuild_err(R, angles, seq):
     """max |R(angles) − R| in eps of R's dtype, per element."""
     back = rk.matrix_from_euler(angles, seq).astype(np.float64)
@@ -129,7 +143,8 @@ def test_matches_scipy_from_euler(seq):
     ours = rk.euler_from_matrix(R, seq)
     theirs = Rotation.from_matrix(R).as_euler(seq)
     diff = np.angle(np.exp(1j * (ours - theirs)))  # modulo 2π
-    assert np.abs(diff).max() < 1e-6
+    bound = AGREE * EPS[np.float64] * angle_condition(ours[:, 1], seq)
+    assert (np.abs(diff).max(axis=1) <= bound).all(), (np.abs(diff).max(axis=1) / bound).max()
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -144,7 +159,9 @@ def test_round_trip_random(seq, dtype):
     # Off the lock the angles are the ones R was built from (well conditioned here).
     far = np.abs(np.cos(a[:, 1].astype(float))) > 0.1 if not is_proper(seq) else np.abs(np.sin(a[:, 1].astype(float))) > 0.1
     diff = np.angle(np.exp(1j * (angles[far].astype(float) - a[far].astype(float))))
-    assert np.abs(diff).max() < 1e3 * EPS[dtype]
+    # R(a) is within ROUND_TRIP eps of the exact matrix (each entry rounded in
+    # the dtype), and off the lock the condition number is at most 10 (measured: 2 eps).
+    assert np.abs(diff).max() <= 10 * ROUND_TRIP * EPS[dtype]
     # Quaternions: the round trip against R(q) correctly rounded.  (Not
     # against matrix_from_quat(q): that is itself up to 3.2 eps from R(q), its
     # oracle budget 4, and not orthogonal to better, so no angles rebuild it
@@ -276,11 +293,13 @@ def test_degrees(seq):
     Rd = rk.matrix_from_euler(d, seq, degrees=True)
     np.testing.assert_allclose(Rd, rk.matrix_from_euler(a, seq), rtol=0, atol=4 * EPS[np.float64])
     back = rk.euler_from_matrix(Rd, seq, degrees=True)
-    np.testing.assert_allclose(back, rk.euler_from_matrix(Rd, seq) * (180 / math.pi), rtol=0, atol=1e3 * 180 * EPS[np.float64])
+    # Degrees against radians·180/π: AGREE eps of 180° times the condition number.
+    bound = AGREE * 180 * EPS[np.float64] * angle_condition(np.deg2rad(back[:, 1]), seq)[:, None]
+    assert (np.abs(back - rk.euler_from_matrix(Rd, seq) * (180 / math.pi)) <= bound).all()
     assert rebuild_err(Rd, np.deg2rad(back), seq).max() <= ROUND_TRIP + 2  # + the degree conversion
     q = rk.quat_from_euler(d, seq, degrees=True)
     np.testing.assert_allclose(rk.matrix_from_quat(q), Rd, rtol=0, atol=4 * EPS[np.float64])
-    np.testing.assert_allclose(rk.euler_from_quat(q, seq, degrees=True), back, rtol=0, atol=1e3 * 180 * EPS[np.float64])
+    assert (np.abs(rk.euler_from_quat(q, seq, degrees=True) - back) <= bound).all()
     # Exact answers at multiples of 90 degrees off the lock.
     assert (rk.euler_from_matrix(rk.matrix_from_euler([90.0, 0.0 if not is_proper(seq) else 90.0, -90.0], seq, degrees=True), seq, degrees=True) == [90.0, 0.0 if not is_proper(seq) else 90.0, -90.0]).all()
 
