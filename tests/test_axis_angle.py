@@ -121,17 +121,23 @@ def test_tiny_rotation_vectors_keep_relative_accuracy(exponent):
 
 @pytest.mark.parametrize("norm", [10.0, 1e3, 1e5, 1e8, 1e160])
 def test_huge_rotation_vectors(norm):
-    # |v| is known to an ulp of itself, so the angle, and the matrix, to about
-    # eps·|v|: the error is measured in ulp of the norm.  No overflow at 1e160.
+    # The angle |v| of a double vector is a double only to within an ulp of
+    # itself (eps·|v|, far more than 2π at 1e160), so what can be asked is
+    # that R be the exact R(θ̂, v/|v|) for a double θ̂ within one ulp of the
+    # exact |v|, with the budget's absolute error on its entries (≤ 1), as at
+    # unit norm: nothing scaled by |v|.  No overflow at 1e160.
     v = random_axes(np.random.default_rng(int(math.log10(norm))), 6) * norm
     R = rk.matrix_from_rotvec(v)
     assert rk.is_rotation(R).all()
     q = rk.quat_from_rotvec(v)
     for i in range(len(v)):
-        theta = mp.sqrt(sum(mp.mpf(float(c)) ** 2 for c in v[i]))
-        ref, _ = oracle.matrix_from_axis_angle(theta, v[i])
-        err = max(abs(mp.mpf(float(R[i].flat[k])) - ref[k // 3][k % 3]) for k in range(9))
-        assert err <= oracle.BUDGET["rotvec"] * EPS[np.float64] * norm, float(err / (EPS[np.float64] * norm))
+        theta = float(mp.sqrt(sum(mp.mpf(float(c)) ** 2 for c in v[i])))
+        errs = []
+        for t in (np.nextafter(theta, 0.0), theta, np.nextafter(theta, np.inf)):
+            with mp.workdps(mp.mp.dps + 170):  # cos and sin of t to 50 digits after its ~160 integer digits
+                ref, _ = oracle.matrix_from_axis_angle(mp.mpf(float(t)), v[i])
+                errs.append(max(abs(mp.mpf(float(R[i].flat[k])) - ref[k // 3][k % 3]) for k in range(9)))
+        assert min(errs) <= oracle.BUDGET["rotvec"] * EPS[np.float64], [float(e / EPS[np.float64]) for e in errs]
         assert abs(np.linalg.norm(q[i]) - 1) <= 2 * EPS[np.float64]
     assert (q[:, 0] >= 0).all()
 
@@ -211,7 +217,10 @@ def test_properties_of_R(theta):
         np.testing.assert_allclose(rk.matrix_from_axis_angle(-theta, r).T, R, rtol=0, atol=4 * eps)  # = Rᵀ(−θ, r)
         lam = np.linalg.eigvals(R)  # eigenvalues 1 and e^{±iθ}
         want = np.array([1, np.exp(1j * theta), np.exp(-1j * theta)])
-        assert all(np.abs(lam - w).min() <= 1e3 * eps**0.5 for w in want)  # eigvals of a defective (θ=0, π) case: √eps
+        # R is orthogonal to a few eps, so normal: its eigenvalues move by about
+        # ‖R − R_exact‖₂ (Bauer–Fike, unitary eigenvectors), even the repeated
+        # ones at θ = 0, plus LAPACK's own backward error (measured: 9 eps)
+        assert all(np.abs(lam - w).min() <= 16 * eps for w in want)
         assert abs(np.linalg.det(R) - 1) <= 8 * eps
         v = np.array([0.3, -2.0, 1.5])
         np.testing.assert_allclose(rk.axis_angle_apply(theta, r, v), R @ v, rtol=0, atol=8 * eps * np.linalg.norm(v))

@@ -362,8 +362,15 @@ def test_matrix_of_quat_rounded_is_the_rounded_exact_matrix():
     for dtype in DTYPES:
         qd = q.astype(dtype)
         R = matrix_of_quat_rounded(qd)
-        worst = max(oracle.abs_err_eps(R[n], oracle.matrix_from_quat(qd[n]), dtype) for n in range(len(q)))
-        assert worst <= 0.5 + 1e-6, worst
+        nmant = np.finfo(dtype).nmant
+        for n in range(len(q)):
+            ref = oracle.matrix_from_quat(qd[n])
+            for k in range(9):
+                # correctly rounded: within half an ulp of the exact entry
+                # (50 digits, whose own error is some 1e-34 of that ulp)
+                exact = ref[k // 3][k % 3]
+                half_ulp = mp.ldexp(1, int(mp.frexp(exact)[1]) - nmant - 2) if exact != 0 else mp.mpf(0)
+                assert abs(mp.mpf(float(R[n].flat[k])) - exact) <= half_ulp, (dtype, n, k)
 
 
 
