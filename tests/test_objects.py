@@ -447,7 +447,11 @@ def test_pose_from_matrix_honours_tol():
     # input's own error of it, and the translation is the input's.
     S = P.as_matrix()
     assert rk.is_rotation(S[:3, :3])
-    assert np.abs(S[:3, :3] - T[:3, :3]).max() < 1e-3
+    # T's entries are within half a unit of the 4th decimal of a rotation, and
+    # the rotation read from them moves each entry by about that again, so
+    # 2 × 3 half-units (three terms per entry) bound it (measured: 4.4e-5)
+    half_unit = 0.5 * 10.0**-4
+    assert np.abs(S[:3, :3] - T[:3, :3]).max() <= 6 * half_unit
     np.testing.assert_array_equal(S[:3, 3], T[:3, 3])
     np.testing.assert_array_equal(S[3], [0.0, 0.0, 0.0, 1.0])
     # ... so that what is done with it later does not re-refuse it.
