@@ -16,7 +16,7 @@ mpmath figure (it must agree with the long-double one to 0.01 ulp).  Where
 long double is no wider than double, every element is scored with mpmath
 (slow: use a small --n).
 
-    python benchmarks/measure_trig_ulp.py            # 1.2e7 atan2 pairs (1.5e6 per regime) and 1e7 sin/cos; ~1 min on one core
+    python benchmarks/measure_trig_ulp.py            # 1.2e7 atan2 pairs (1.5e6 per regime), 1.2e7 sin/cos inputs: 15-35 s
     python benchmarks/measure_trig_ulp.py --n 20000  # per regime
 
 It prints a Markdown table and checks nothing about timings.

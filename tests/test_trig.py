@@ -27,7 +27,7 @@ N = 300  # per regime: 8 atan2 regimes, 5 sin/cos ones, ~4 s of mpmath in all
 # trig.hpp states them.
 VATAN2_ULP = 0.58  # 0.574 measured
 VATAN2_Q1_ULP = 1.5  # 1.498
-VSINCOS_ULP = 2.35  # sin 2.344, cos 2.278
+VSINCOS_ULP = 0.8  # sin 0.794, cos 0.789 (2.35 before the reduction kept its tail)
 
 
 def _seed(*parts):

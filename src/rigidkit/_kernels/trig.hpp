@@ -3,11 +3,12 @@
 // in a batch.  The method is fdlibm's (FreeBSD msun k_sin.c, k_cos.c and
 // e_rem_pio2.c, Sun Microsystems 1993): Cody–Waite reduction by π/2 with a
 // four-part constant, then minimax polynomials on [−π/4, π/4], each within
-// 2^-58 of the function.  The reduced r is one double (fdlibm keeps its tail):
-// its two or three roundings give results within 2.35 ulp (measured against
-// mpmath over 1.2e7 inputs by benchmarks/measure_trig_ulp.py, tested by
-// tests/test_trig.py; glibc's: 0.52).  Lanes with |x| ≥ 2^19 (where q·π/2
-// would need more bits) or non-finite x take libm.
+// 2^-58 of the function, on the reduced argument in double-double (r + y,
+// as fdlibm), which gives results within 0.8 ulp (0.794 measured against
+// mpmath over 1.2e7 inputs by benchmarks/measure_trig_ulp.py, checked by
+// tests/test_trig.py; glibc's: 0.52; with r rounded to one double, 2.35).
+// Lanes with |x| ≥ 2^19 (where q·π/2 would need more bits) or non-finite x
+// take libm.
 #pragma once
 
 #include <cmath>
@@ -39,16 +40,18 @@ inline constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.388888888887410
                         C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                         C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
 
-/// sin and cos on |r| ≤ π/4 (k_sin.c and k_cos.c with no tail).
+/// sin and cos of r + y on |r| ≤ π/4, |y| ≤ ulp(r)/2 (k_sin.c and k_cos.c
+/// with their tail y: sin(r + y) ≈ sin r + y·cos r, cos(r + y) ≈ cos r − y·r).
 template <class V>
-RK_INLINE void kernel_sincos(V r, V& s, V& c) noexcept {
+RK_INLINE void kernel_sincos(V r, V y, V& s, V& c) noexcept {
   const V z = r * r, w = z * z;
   const V ps = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-  s = r + (z * r) * (S1 + z * ps);
+  const V v = z * r;
+  s = r - ((z * (0.5 * y - v * ps) - y) - v * S1);
   const V pc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
   const V hz = 0.5 * z;
   const V one_minus_hz = 1.0 - hz;
-  c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * pc);  // 1 − z/2 rounded, its error added back
+  c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + (z * pc - r * y));  // 1 − z/2 rounded, its error added back
 }
 
 RK_INLINE double quadrant_bits(double t) noexcept {
@@ -73,9 +76,19 @@ RK_INLINE void vsincos(V x, V& s, V& c) noexcept {
   const V xr = select(reducible, x, splat<V>(0.0));
   const V t = xr * kTwoOverPi + kRoundMagic;
   const V q = t - kRoundMagic;  // the nearest multiple of π/2, as an integer-valued double
-  const V r = (((xr - q * kPio2_1) - q * kPio2_2) - q * kPio2_3) - q * kPio2_3t;
+  // x − q·π/2 in double-double: q·P1, q·P2, q·P3 are exact (33-bit parts,
+  // |q| < 2^20), xr − q·P1 is exact (Sterbenz: xr/(q·P1) ∈ [1/2, 3/2] for
+  // q ≠ 0), and the two further subtractions are TwoSums whose errors go to
+  // the tail with q·P3t.  A single rounded r (three roundings) cost 2.35 ulp.
+  const V r1 = xr - q * kPio2_1;
+  V r2, e2, r3, e3;
+  two_sum(r1, 0.0 - q * kPio2_2, r2, e2);
+  two_sum(r2, 0.0 - q * kPio2_3, r3, e3);
+  const V tail = (e2 + e3) - q * kPio2_3t;
+  const V r = r3 + tail;
+  const V y = tail - (r - r3);  // r + y = r3 + tail exactly (|r3| ≥ |tail|)
   V sr, cr;
-  kernel_sincos(r, sr, cr);
+  kernel_sincos(r, y, sr, cr);
   const V n = quadrant_bits(t);  // q mod 4 (the low bits of t hold q + 2^51)
   const Mask<V> odd = mor(n == 1.0, n == 3.0);
   const Mask<V> neg_s = n >= 2.0, neg_c = mor(n == 1.0, n == 2.0);
