@@ -273,9 +273,9 @@ def test_vectors_and_points():
     v = Vector([1.0, 0.0, 0.0], frame="B")
     p = Point([1.0, 0.0, 0.0], frame="B")
     tol = 4 * _eps(np.float64)
-    np.testing.assert_allclose((T_AB @ v).coords, [0.0, 1.0, 0.0], atol=tol)  # vectors only rotate
-    np.testing.assert_allclose((R_AB @ v).coords, [0.0, 1.0, 0.0], atol=tol)
-    np.testing.assert_allclose((T_AB @ p).coords, [1.0, 3.0, 3.0], atol=tol)  # points also translate
+    np.testing.assert_allclose((T_AB @ v).coords, [0.0, 1.0, 0.0], atol=tol, rtol=0)  # vectors only rotate
+    np.testing.assert_allclose((R_AB @ v).coords, [0.0, 1.0, 0.0], atol=tol, rtol=0)
+    np.testing.assert_allclose((T_AB @ p).coords, [1.0, 3.0, 3.0], atol=tol, rtol=0)  # points also translate
     assert (T_AB @ p).frame == "A" and (T_AB @ v).frame == "A"
     with pytest.raises(TypeError, match="Pose"):
         R_AB @ p
@@ -285,14 +285,14 @@ def test_vectors_and_points():
     q = Point([0.0, 5.0, -1.0], frame="B")
     d = (T_AB @ p) - (T_AB @ q)
     assert type(d) is Vector
-    np.testing.assert_allclose(d.coords, (R_AB @ (p - q)).coords, atol=8 * tol)
+    np.testing.assert_allclose(d.coords, (R_AB @ (p - q)).coords, atol=8 * tol, rtol=0)
     with pytest.raises(TypeError):
         p + q
     with pytest.raises(FrameMismatchError):
         v + Vector([0.0, 0.0, 1.0], frame="A")
     # plain arrays keep working, unlabelled, as vectors for a Rotation and points for a Pose
-    np.testing.assert_allclose(R_AB @ np.array([1.0, 0.0, 0.0]), [0.0, 1.0, 0.0], atol=tol)
-    np.testing.assert_allclose(T_AB @ np.array([1.0, 0.0, 0.0]), [1.0, 3.0, 3.0], atol=tol)
+    np.testing.assert_allclose(R_AB @ np.array([1.0, 0.0, 0.0]), [0.0, 1.0, 0.0], atol=tol, rtol=0)
+    np.testing.assert_allclose(T_AB @ np.array([1.0, 0.0, 0.0]), [1.0, 3.0, 3.0], atol=tol, rtol=0)
 
 
 def test_products_broadcast_like_arrays():
@@ -301,7 +301,7 @@ def test_products_broadcast_like_arrays():
     assert (a @ b).shape == (5, 4)
     v = np.random.default_rng(20).normal(size=(5, 4, 3))
     w = (a @ b) @ v
-    np.testing.assert_allclose(w, np.einsum("...ij,...j->...i", (a @ b).as_matrix(), v), atol=16 * _eps(np.float64) * 4)
+    np.testing.assert_allclose(w, np.einsum("...ij,...j->...i", (a @ b).as_matrix(), v), atol=16 * _eps(np.float64) * 4, rtol=0)
 
 
 # -- construction and reading -------------------------------------------------
@@ -403,10 +403,13 @@ def test_objects_keep_the_backend(backend):
     assert composed.frames == ("A", "A")
     assert isinstance(composed.as_matrix(), kind)
     tol = K * _eps(np.float64)
-    np.testing.assert_allclose(unwrap(composed.as_matrix()), (r_np @ r_np[::-1].inv()).as_matrix(), atol=tol)
-    np.testing.assert_allclose(unwrap(r @ wrap(v)), r_np @ v, atol=tol)
-    np.testing.assert_allclose(unwrap(r.as_quat_xyzw()), r_np.as_quat_xyzw(), atol=0)
-    np.testing.assert_allclose(unwrap(Rotation.concatenate([r, r]).as_quat_wxyz()), np.concatenate([q, q]), atol=0)
+    np.testing.assert_allclose(unwrap(composed.as_matrix()), (r_np @ r_np[::-1].inv()).as_matrix(), atol=tol, rtol=0)
+    np.testing.assert_allclose(unwrap(r @ wrap(v)), r_np @ v, atol=tol, rtol=0)
+    # the _xp path (array_api_strict, dask) against the kernels: the parity budget
+    # of tests/test_backends.py, 4 eps (measured: 1 ulp); atol=0 with the default
+    # rtol allowed 1e-7
+    np.testing.assert_allclose(unwrap(r.as_quat_xyzw()), r_np.as_quat_xyzw(), atol=4 * _eps(np.float64), rtol=0)
+    np.testing.assert_allclose(unwrap(Rotation.concatenate([r, r]).as_quat_wxyz()), np.concatenate([q, q]), atol=4 * _eps(np.float64), rtol=0)
 
 
 @pytest.mark.parametrize("G", GROUPS, ids=lambda G: G.cls.__name__)

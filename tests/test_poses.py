@@ -306,7 +306,7 @@ def test_interp_pure_rotation_is_slerp():
         q1 = -q1
     T = rk.transform_interp(transform(q0, np.zeros(3)), transform(q1, np.zeros(3)), 0.3)
     np.testing.assert_allclose(T[:3, :3], rk.matrix_from_quat(rk.slerp(q0, q1, 0.3)), rtol=0, atol=16 * EPS)
-    np.testing.assert_allclose(T[:3, 3], 0.0, atol=16 * EPS)
+    np.testing.assert_allclose(T[:3, 3], 0.0, atol=16 * EPS, rtol=0)
 
 
 def test_interp_broadcasts_and_keeps_float32():
