@@ -3,8 +3,12 @@
 // in a batch.  The method is fdlibm's (FreeBSD msun k_sin.c, k_cos.c and
 // e_rem_pio2.c, Sun Microsystems 1993): Cody–Waite reduction by π/2 with a
 // four-part constant, then minimax polynomials on [−π/4, π/4], each within
-// 2^-58 of the function, which gives results within about 0.6 ulp.  Lanes with
-// |x| ≥ 2^19 (where q·π/2 would need more bits) or non-finite x take libm.
+// 2^-58 of the function, on the reduced argument in double-double (r + y,
+// as fdlibm), which gives results within 0.8 ulp (0.794 measured against
+// mpmath over 1.2e7 inputs by benchmarks/measure_trig_ulp.py, checked by
+// tests/test_trig.py; glibc's: 0.52; with r rounded to one double, 2.35).
+// Lanes with |x| ≥ 2^19 (where q·π/2 would need more bits) or non-finite x
+// take libm.
 #pragma once
 
 #include <cmath>
@@ -36,16 +40,18 @@ inline constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.388888888887410
                         C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                         C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
 
-/// sin and cos on |r| ≤ π/4 (k_sin.c and k_cos.c with no tail).
+/// sin and cos of r + y on |r| ≤ π/4, |y| ≤ ulp(r)/2 (k_sin.c and k_cos.c
+/// with their tail y: sin(r + y) ≈ sin r + y·cos r, cos(r + y) ≈ cos r − y·r).
 template <class V>
-RK_INLINE void kernel_sincos(V r, V& s, V& c) noexcept {
+RK_INLINE void kernel_sincos(V r, V y, V& s, V& c) noexcept {
   const V z = r * r, w = z * z;
   const V ps = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-  s = r + (z * r) * (S1 + z * ps);
+  const V v = z * r;
+  s = r - ((z * (0.5 * y - v * ps) - y) - v * S1);
   const V pc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
   const V hz = 0.5 * z;
   const V one_minus_hz = 1.0 - hz;
-  c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * pc);  // 1 − z/2 rounded, its error added back
+  c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + (z * pc - r * y));  // 1 − z/2 rounded, its error added back
 }
 
 RK_INLINE double quadrant_bits(double t) noexcept {
@@ -70,9 +76,19 @@ RK_INLINE void vsincos(V x, V& s, V& c) noexcept {
   const V xr = select(reducible, x, splat<V>(0.0));
   const V t = xr * kTwoOverPi + kRoundMagic;
   const V q = t - kRoundMagic;  // the nearest multiple of π/2, as an integer-valued double
-  const V r = (((xr - q * kPio2_1) - q * kPio2_2) - q * kPio2_3) - q * kPio2_3t;
+  // x − q·π/2 in double-double: q·P1, q·P2, q·P3 are exact (33-bit parts,
+  // |q| < 2^20), xr − q·P1 is exact (Sterbenz: xr/(q·P1) ∈ [1/2, 3/2] for
+  // q ≠ 0), and the two further subtractions are TwoSums whose errors go to
+  // the tail with q·P3t.  A single rounded r (three roundings) cost 2.35 ulp.
+  const V r1 = xr - q * kPio2_1;
+  V r2, e2, r3, e3;
+  two_sum(r1, 0.0 - q * kPio2_2, r2, e2);
+  two_sum(r2, 0.0 - q * kPio2_3, r3, e3);
+  const V tail = (e2 + e3) - q * kPio2_3t;
+  const V r = r3 + tail;
+  const V y = tail - (r - r3);  // r + y = r3 + tail exactly (|r3| ≥ |tail|)
   V sr, cr;
-  kernel_sincos(r, sr, cr);
+  kernel_sincos(r, y, sr, cr);
   const V n = quadrant_bits(t);  // q mod 4 (the low bits of t hold q + 2^51)
   const Mask<V> odd = mor(n == 1.0, n == 3.0);
   const Mask<V> neg_s = n >= 2.0, neg_c = mor(n == 1.0, n == 2.0);
@@ -97,7 +113,7 @@ RK_INLINE void vsincos(V x, V& s, V& c) noexcept {
 namespace trig_detail {
 // atan on [0, ∞) after fdlibm's s_atan.c: reduce t to |x| ≤ 7/16 around
 // atan(0.5), atan(1), atan(1.5) or π/2 (hi + lo parts), then an odd minimax
-// polynomial of degree 23; within about 1 ulp.
+// polynomial of degree 23.
 inline constexpr double kAtanHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01,
                                       9.82793723247329054082e-01, 1.57079632679489655800e+00};
 inline constexpr double kAtanLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17,
@@ -112,12 +128,18 @@ inline constexpr double aT[11] = {3.33333333333329318027e-01,  -1.99999999998764
 
 /// atan2(y, x) for y ≥ 0, x ≥ 0 (not both 0), the first quadrant, which is all
 /// the angle of a canonical quaternion needs: θ/2 = atan2(|ε|, η).  The ratio
-/// t = y/x is reduced as in fdlibm's atan with a single division; x = 0 gives
+/// t = y/x is reduced as in fdlibm's atan with a single division, within
+/// 1.5 ulp (the division's rounding is not compensated; measured against
+/// mpmath over 1.2e7 pairs by benchmarks/measure_trig_ulp.py); x = 0 gives
 /// π/2 (through t = y/tiny, far beyond the last breakpoint).
 template <class V>
 RK_INLINE V vatan2_q1(V y, V x) noexcept {
   using namespace trig_detail;
-  const V t = y / vmax(x, splat<V>(0x1p-1000));
+  // Both below 2^-500 (subnormal ones included) are scaled up by 2^600,
+  // exactly: the floor 2^-1000 that turns x = 0 into π/2 would otherwise
+  // replace a tiny nonzero x too (atan2(1e-310, 3e-310) gave 1e-9).
+  const V k = select(vmax(x, y) < 0x1p-500, splat<V>(0x1p600), splat<V>(1.0));
+  const V t = (y * k) / vmax(x * k, splat<V>(0x1p-1000));
   const Mask<V> r0 = t < 0.4375, r1 = t < 0.6875, r2 = t < 1.1875, r3 = t < 2.4375;
   // id = −1 (none), 0, 1, 2, 3: xr = (2t − 1)/(2 + t), (t − 1)/(t + 1), (t − 1.5)/(1 + 1.5t), −1/t
   const V num = select(r0, t, select(r1, 2.0 * t - 1.0, select(r2, t - 1.0, select(r3, t - 1.5, splat<V>(-1.0)))));
@@ -141,9 +163,11 @@ inline constexpr double kPiHi = 3.14159265358979311600e+00, kPiLo = 1.2246467991
 
 }  // namespace trig_detail
 
-/// atan2(y, x) for finite (y, x), within 0.57 ulp (glibc's: 0.52; measured
-/// against long double atan2l on 1.2e7 pairs: uniform, on the unit circle,
-/// near the axes, near the diagonals, over 2^±60 and near the −π cut): the
+/// atan2(y, x) for finite (y, x), within 0.58 ulp (glibc's: 0.52; 0.574
+/// measured by benchmarks/measure_trig_ulp.py against long double atan2l and
+/// mpmath on 1.2e7 pairs: uniform, on the unit circle, near the axes, near
+/// the diagonals, near the breakpoints, over 2^±60, near the −π cut, tiny and
+/// huge; tests/test_trig.py checks the same regimes at a few thousand): the
 /// same algorithm for a double and for a Vec, so a lane gives the bits of the
 /// scalar call.  t = min(|x|, |y|) / max(|x|, |y|) ∈ [0, 1] with its division
 /// remainder (t + t_lo exact to ~2^-106), fdlibm's reduction of atan t (t for
@@ -160,12 +184,20 @@ RK_INLINE V vatan2(V y, V x) noexcept {
   using namespace trig_detail;
   const V ay = vabs(y), ax = vabs(x);
   const Mask<V> swap = ay > ax;
-  const V num = select(swap, ax, ay);
-  const V den = vmax(select(swap, ay, ax), splat<V>(0x1p-1000));
+  // two_prod is exact for factors within 2^±400 only (beyond 2^±500 it gave
+  // NaN or ~1e15 ulp): num and den are scaled by the same power of two,
+  // exactly, so that den ∈ [2^-374, 2^400] (or 0) and t is unchanged.
+  const V den0 = select(swap, ay, ax);
+  const V k = select(den0 > 0x1p300, splat<V>(0x1p-700), select(den0 < 0x1p-300, splat<V>(0x1p700), splat<V>(1.0)));
+  const V num = select(swap, ax, ay) * k;  // subnormal only if t < 2^-622
+  const V den = vmax(den0 * k, splat<V>(0x1p-1000));  // the floor: (0, 0) gives t = 0
   const V t = num / den;
   V p, pe;
   two_prod(t, den, p, pe);
-  const V t_lo = ((num - p) - pe) / den;  // num − p exact (Sterbenz)
+  // num − p exact (Sterbenz).  For t < 2^-500 the product t·den may underflow
+  // (and num may have lost bits): there atan t = t, correctly rounded by the
+  // division, and the remainder is dropped.
+  const V t_lo = select(t < 0x1p-500, splat<V>(0.0), ((num - p) - pe) / den);
   const Mask<V> r0 = t < 0.25, r1 = t < 0.6875;
   const V c = select(r1, splat<V>(2.0), splat<V>(1.0));
   const V num2 = select(r0, t, select(r1, 2.0 * t - 1.0, t - 1.0));  // exact (Sterbenz)
