@@ -121,17 +121,23 @@ def test_tiny_rotation_vectors_keep_relative_accuracy(exponent):
 
 @pytest.mark.parametrize("norm", [10.0, 1e3, 1e5, 1e8, 1e160])
 def test_huge_rotation_vectors(norm):
-    # |v| is known to an ulp of itself, so the angle, and the matrix, to about
-    # eps·|v|: the error is measured in ulp of the norm.  No overflow at 1e160.
+    # The angle |v| of a double vector is a double only to within an ulp of
+    # itself (eps·|v|, far more than 2π at 1e160), so what can be asked is
+    # that R be the exact R(θ̂, v/|v|) for a double θ̂ within one ulp of the
+    # exact |v|, with the budget's absolute error on its entries (≤ 1), as at
+    # unit norm: nothing scaled by |v|.  No overflow at 1e160.
     v = random_axes(np.random.default_rng(int(math.log10(norm))), 6) * norm
     R = rk.matrix_from_rotvec(v)
     assert rk.is_rotation(R).all()
     q = rk.quat_from_rotvec(v)
     for i in range(len(v)):
-        theta = mp.sqrt(sum(mp.mpf(float(c)) ** 2 for c in v[i]))
-        ref, _ = oracle.matrix_from_axis_angle(theta, v[i])
-        err = max(abs(mp.mpf(float(R[i].flat[k])) - ref[k // 3][k % 3]) for k in range(9))
-        assert err <= oracle.BUDGET["rotvec"] * EPS[np.float64] * norm, float(err / (EPS[np.float64] * norm))
+        theta = float(mp.sqrt(sum(mp.mpf(float(c)) ** 2 for c in v[i])))
+        errs = []
+        for t in (np.nextafter(theta, 0.0), theta, np.nextafter(theta, np.inf)):
+            with mp.workdps(mp.mp.dps + 170):  # cos and sin of t to 50 digits after its ~160 integer digits
+                ref, _ = oracle.matrix_from_axis_angle(mp.mpf(float(t)), v[i])
+                errs.append(max(abs(mp.mpf(float(R[i].flat[k])) - ref[k // 3][k % 3]) for k in range(9)))
+        assert min(errs) <= oracle.BUDGET["rotvec"] * EPS[np.float64], [float(e / EPS[np.float64]) for e in errs]
         assert abs(np.linalg.norm(q[i]) - 1) <= 2 * EPS[np.float64]
     assert (q[:, 0] >= 0).all()
 
@@ -211,7 +217,10 @@ def test_properties_of_R(theta):
         np.testing.assert_allclose(rk.matrix_from_axis_angle(-theta, r).T, R, rtol=0, atol=4 * eps)  # = Rᵀ(−θ, r)
         lam = np.linalg.eigvals(R)  # eigenvalues 1 and e^{±iθ}
         want = np.array([1, np.exp(1j * theta), np.exp(-1j * theta)])
-        assert all(np.abs(lam - w).min() <= 1e3 * eps**0.5 for w in want)  # eigvals of a defective (θ=0, π) case: √eps
+        # R is orthogonal to a few eps, so normal: its eigenvalues move by about
+        # ‖R − R_exact‖₂ (Bauer–Fike, unitary eigenvectors), even the repeated
+        # ones at θ = 0, plus LAPACK's own backward error (measured: 9 eps)
+        assert all(np.abs(lam - w).min() <= 16 * eps for w in want)
         assert abs(np.linalg.det(R) - 1) <= 8 * eps
         v = np.array([0.3, -2.0, 1.5])
         np.testing.assert_allclose(rk.axis_angle_apply(theta, r, v), R @ v, rtol=0, atol=8 * eps * np.linalg.norm(v))
@@ -313,75 +322,96 @@ def _sweep(dtype, regime):
     return inputs, oracle.axis_angle_sweep(theta, axis, v, rotvec, quat)
 
 
-def _sweep_check(name, dtype, regime, errs):
-    worst = float(errs.max())
-    print(f"{name} {np.dtype(dtype).name} {regime}: {worst:.2f} eps")
-    assert worst <= oracle.BUDGET[name], (name, regime, worst, int(errs.argmax()))
+def _sweep_check(name, dtype, regime, errs, path="kernel"):
+    # the budget and the ratchet of today's worst (oracle.check, oracle.RATCHET)
+    oracle.check(name, float(errs.max()), dtype, path, f"{regime}, worst at input {int(errs.argmax())}")
 
 
+# Each sweep on the compiled kernels and on rigidkit._xp on NumPy arrays (the
+# code torch, JAX and Array API users run), each held to the oracle and to
+# its own ratchet.
+SWEEP_PATHS = ["kernel", "xp"]
+
+
+def _fn(path, name):
+    if path == "kernel":
+        return getattr(rk, name)
+    from rigidkit import _xp
+
+    in_quaternions = name.startswith("quat_from_axis") or name == "matrix_from_quat"
+    return getattr(_xp.quaternions if in_quaternions else _xp.axis_angle, name)
+
+
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_matrix_from_axis_angle(dtype, regime):
+def test_sweep_matrix_from_axis_angle(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    R = rk.matrix_from_axis_angle(inp["theta"], inp["axis"])
+    R = _fn(path, "matrix_from_axis_angle")(inp["theta"], inp["axis"])
     assert R.dtype == dtype
     # entry by entry relative to the size of its terms (as the grid test)
-    _sweep_check("matrix_from_axis_angle", dtype, regime, oracle.sweep_err_eps(R, ref["R"], ref["R_scale"], dtype))
+    errs = oracle.sweep_err_eps(R, ref["R"], ref["R_scale"], dtype)
+    _sweep_check("matrix_from_axis_angle", dtype, regime, errs, path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_axis_angle_apply(dtype, regime):
+def test_sweep_axis_angle_apply(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    out = rk.axis_angle_apply(inp["theta"], inp["axis"], inp["v"])
+    out = _fn(path, "axis_angle_apply")(inp["theta"], inp["axis"], inp["v"])
     assert out.dtype == dtype
     nv = np.linalg.norm(inp["v"].astype(np.float64), axis=-1, keepdims=True)
-    _sweep_check("axis_angle_apply", dtype, regime, oracle.sweep_err_eps(out, ref["Rv"], nv, dtype))
+    _sweep_check("axis_angle_apply", dtype, regime, oracle.sweep_err_eps(out, ref["Rv"], nv, dtype), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_quat_from_axis_angle(dtype, regime):
+def test_sweep_quat_from_axis_angle(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    q = rk.quat_from_axis_angle(inp["theta"], inp["axis"])
+    q = _fn(path, "quat_from_axis_angle")(inp["theta"], inp["axis"])
     assert q.dtype == dtype
-    _sweep_check("quat_from_axis_angle", dtype, regime, oracle.sweep_err_eps(q, ref["q"], 1.0, dtype))
+    _sweep_check("quat_from_axis_angle", dtype, regime, oracle.sweep_err_eps(q, ref["q"], 1.0, dtype), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_matrix_from_rotvec(dtype, regime):
+def test_sweep_matrix_from_rotvec(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    R = rk.matrix_from_rotvec(inp["rotvec"])
+    R = _fn(path, "matrix_from_rotvec")(inp["rotvec"])
     assert R.dtype == dtype
     # Relative to the size of the terms below θ = 1; beyond absolute: the
     # rounding of θ = |v| (half an ulp, correctly rounded) moves an entry by
     # up to |dR/dθ| · ulp(θ)/2 ≈ eps whatever the size of its terms.
     scale = np.where(ref["Rr_theta"][:, None] < 1, ref["Rr_scale"], 1.0)
-    _sweep_check("rotvec", dtype, regime, oracle.sweep_err_eps(R, ref["Rr"], scale, dtype))
+    _sweep_check("rotvec", dtype, regime, oracle.sweep_err_eps(R, ref["Rr"], scale, dtype), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_quat_from_rotvec(dtype, regime):
+def test_sweep_quat_from_rotvec(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    q = rk.quat_from_rotvec(inp["rotvec"])
+    q = _fn(path, "quat_from_rotvec")(inp["rotvec"])
     assert q.dtype == dtype
     errs = oracle.sweep_err_eps(q, ref["qr"], 1.0, dtype)
     # |v| rounded beyond π (θ = fl(π) in float32) is a canonical-sign cut: q
     # and −q are then both within rounding of canonical.
     flip = oracle.sweep_err_eps(-q, ref["qr"], 1.0, dtype)
     cut = np.abs(ref["qr"].hi[:, 0]) <= 4 * np.finfo(dtype).eps
-    _sweep_check("quat_from_rotvec", dtype, regime, np.where(cut, np.minimum(errs, flip), errs))
+    _sweep_check("quat_from_rotvec", dtype, regime, np.where(cut, np.minimum(errs, flip), errs), path)
 
 
+@pytest.mark.parametrize("path", SWEEP_PATHS)
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("regime", SWEEP_REGIMES)
-def test_sweep_matrix_from_quat(dtype, regime):
+def test_sweep_matrix_from_quat(path, dtype, regime):
     inp, ref = _sweep(dtype, regime)
-    R = rk.matrix_from_quat(inp["quat"])
+    R = _fn(path, "matrix_from_quat")(inp["quat"])
     assert R.dtype == dtype
-    _sweep_check("matrix_from_quat", dtype, regime, oracle.sweep_err_eps(R, ref["Rq"], 1.0, dtype))
+    _sweep_check("matrix_from_quat", dtype, regime, oracle.sweep_err_eps(R, ref["Rq"], 1.0, dtype), path)
 
 
 def test_sweep_reference_agrees_with_the_mpf_oracle():
