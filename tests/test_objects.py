@@ -481,6 +481,9 @@ def test_float32_rotation_in_a_float64_pose():
     assert rk.is_rotation(P.as_matrix()[:3, :3])
     np.testing.assert_array_equal(P.as_matrix()[:3, :3], rk.matrix_from_quat(r.as_quat_wxyz().astype(np.float64)))
     assert P.inv().dtype == np.float64 and P.rotation.dtype == np.float64 and np.isfinite(P.log()).all()
+    # the same with the translation given as a Vector
+    Q = Pose(r, Vector(np.array([1.0, 2.0, 3.0])))
+    np.testing.assert_array_equal(Q.as_matrix(), P.as_matrix())
 
 
 def _assert_canonical(r):

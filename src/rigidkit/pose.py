@@ -13,6 +13,7 @@ from . import matrices as _mx
 from .matrices import _tol
 from . import poses as _ps
 from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, origin_distance, param_array, same_frames
+from .quaternions import matrix_from_quat, quat_from_matrix
 from .rotation import Rotation, _renamed
 
 __all__ = ["Pose"]
@@ -30,20 +31,12 @@ def _rigid(T, tol):
     kept bit for bit."""
     if tol is None or _tol("Pose.from_matrix", T, tol) <= _tol("Pose.from_matrix", T, None):
         return T
-    from .quaternions import quat_from_matrix  # noqa: PLC0415
-
     numpy = isinstance(T, np.ndarray)
     ok = _mx.is_rotation(T[..., :3, :3]) if numpy else None
     if numpy and ok.all():
         return T
-    fixed = _join(_mx_from_quat(quat_from_matrix(T[..., :3, :3], tol=tol)), T[..., :3, 3])
+    fixed = _join(matrix_from_quat(quat_from_matrix(T[..., :3, :3], tol=tol)), T[..., :3, 3])
     return np.where(ok[..., None, None], T, fixed) if numpy else fixed  # other libraries: every element
-
-
-def _mx_from_quat(q):
-    from .quaternions import matrix_from_quat  # noqa: PLC0415
-
-    return matrix_from_quat(q)
 
 
 def _join(R, p):
@@ -98,12 +91,12 @@ class Pose(FramedBatch):
             else:
                 frames = same_frames(check_frames(frames, "Pose"), rotation.frames, "Pose(rotation, translation)")
             R = rotation.as_matrix()
-            if isinstance(R, np.ndarray) and R.dtype == np.float32 and np.result_type(np.asarray(translation), np.float32) == np.float64:
+            p = translation._coords if type(translation) is Vector else translation
+            if isinstance(R, np.ndarray) and R.dtype == np.float32 and np.result_type(np.asarray(p), np.float32) == np.float64:
                 # A float32 Rotation in a float64 pose: its matrix rounded to
                 # float32 is no rotation to float64's tolerance, the float64
                 # matrix of its quaternion is (and is what it stands for).
-                R = rotation.as_quat_wxyz().astype(np.float64)
-                R = _mx_from_quat(R)
+                R = matrix_from_quat(rotation.as_quat_wxyz().astype(np.float64))
         else:
             R = rotation
         if type(translation) is Vector:

@@ -13,6 +13,6 @@ data on the host (a device synchronisation) and cannot work under ``jit``.
 from __future__ import annotations
 
 from . import axis_angle, coordinates, euler, matrices, poses, quaternions
-from ._common import all_finite, asarray_float, check_core_shape, common, namespace, nan_where, norm
+from ._common import all_finite, asarray_float, common, namespace, nan_where, norm
 
-__all__ = ["axis_angle", "coordinates", "euler", "matrices", "poses", "quaternions", "namespace", "asarray_float", "check_core_shape", "common", "nan_where", "all_finite", "norm"]
+__all__ = ["axis_angle", "coordinates", "euler", "matrices", "poses", "quaternions", "namespace", "asarray_float", "common", "nan_where", "all_finite", "norm"]

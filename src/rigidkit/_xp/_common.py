@@ -62,14 +62,6 @@ def cast_float(arr, where="rigidkit", name=None):
     return out
 
 
-def check_core_shape(func, name, a, core):
-    """Raise a ValueError unless ``a`` ends in the core shape ``core``."""
-    n = len(core)
-    if a.ndim < n or tuple(a.shape[a.ndim - n :]) != tuple(core):
-        want = "(..., " + ", ".join(map(str, core)) + ")"
-        raise ValueError(f"{func}: {name} must have shape {want}; got {tuple(a.shape)}")
-
-
 def common(*arrays):
     """Namespace, and the arrays as floats broadcast to one batch shape-free
     dtype (the result type of the inputs)."""
