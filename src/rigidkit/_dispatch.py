@@ -19,7 +19,8 @@ Operands that do not fit are NumPy's to find: when it refuses a call (a
 ``ValueError``: a core shape, batch shapes that do not broadcast) or cannot
 read an operand as real numbers, :mod:`rigidkit._errors` rebuilds the
 message from the gufunc's signature and the public function's argument
-names, after the fact, so that the fast path pays nothing for it.  Dask and
+names (:func:`rigidkit._registry.describe`), after the fact, so that the
+fast path pays nothing for it.  Dask and
 Array API input is checked before the call, for the same messages.
 
 Per-call overhead matters (a single rotation should cost about a
@@ -34,6 +35,8 @@ from __future__ import annotations
 import re
 
 import numpy as np
+
+from . import _errors, _policy, _registry
 
 __all__ = ["InvalidInput", "gufunc_call", "call"]
 
@@ -95,28 +98,13 @@ _PY_NUMBERS = (float, int)
 _FAST_SCALARS = (float, int, np.float64, np.float32)
 
 
-def _float_dtype_for(dtype):
-    """The dtype rigidkit computes in for input of ``dtype``."""
-    if dtype.kind == "f":
-        return np.float32 if dtype.itemsize <= 4 else np.float64
-    if dtype.kind in "biu":
-        return np.float64
-    raise TypeError(
-        f"rigidkit works on real floating-point numbers; got an array of dtype {dtype}"
-    )
-
-
-def _is_dask(a):
-    return type(a).__module__.partition(".")[0] == "dask"
-
-
 def _as_numpy(a):
     if isinstance(a, np.ndarray | np.generic):
         arr = a
     else:
         arr = np.asarray(a)
     if arr.dtype.char not in "fd":
-        arr = arr.astype(_float_dtype_for(arr.dtype))
+        arr = arr.astype(_policy.float_dtype_for(arr.dtype))
     return arr
 
 
@@ -145,17 +133,13 @@ def call(uf, xpf, *args):
 
 
 def _shape_error(uf, args, err):
-    from . import _errors  # noqa: PLC0415 - _errors imports this module
-
-    return _errors.shape_error(uf, args, err)
+    return _errors.shape_error(_registry.describe(uf), args, err)
 
 
 def _check_before(uf, args):
     """For Dask and Array API input, which would fail with their own words
     or not at all: the shapes are checked before the call."""
-    from . import _errors  # noqa: PLC0415
-
-    err = _errors.before_call_error(uf, args)
+    err = _errors.before_call_error(_registry.describe(uf), args)
     if err is not None:
         raise err
 
@@ -166,9 +150,9 @@ def _call_slow(uf, xpf, args):
     for a in args:
         if isinstance(a, np.ndarray | np.generic | list | tuple) or type(a) in _PY_NUMBERS:
             continue
-        if _is_dask(a):
+        if _policy.is_dask(a):
             dask = True
-        elif hasattr(a, "__array_namespace__") or _compat_namespace(a) is not None:
+        elif hasattr(a, "__array_namespace__") or _policy.compat_namespace(a) is not None:
             foreign = a
     if foreign is not None and not dask:
         _check_before(uf, args)
@@ -183,9 +167,7 @@ def _call_slow(uf, xpf, args):
     try:
         arrays = [a if type(a) in _PY_NUMBERS else _as_numpy(a) for a in args]
     except (TypeError, ValueError):  # not real numbers, or not an array: name the argument
-        from . import _errors  # noqa: PLC0415
-
-        err = _errors.conversion_error(uf, args)
+        err = _errors.conversion_error(_registry.describe(uf), args)
         if err is None:
             raise
         raise err from None
@@ -203,9 +185,9 @@ def _dask_call(uf, args):
 
     fixed = []
     for a in args:
-        if _is_dask(a):
+        if _policy.is_dask(a):
             if a.dtype.char not in "fd":
-                a = a.astype(_float_dtype_for(a.dtype))
+                a = a.astype(_policy.float_dtype_for(a.dtype))
         elif not isinstance(a, float | int):
             a = _as_numpy(a)
         fixed.append(a)
@@ -270,15 +252,3 @@ def _named_signature(signature):
         return "_" + m.group(0)
 
     return re.sub(r"\d+", name, signature), sizes
-
-
-def _compat_namespace(a):
-    """The array-api-compat namespace of ``a`` (torch tensors need it), or None."""
-    try:
-        import array_api_compat
-    except ImportError:
-        return None
-    try:
-        return array_api_compat.array_namespace(a)
-    except TypeError:
-        return None

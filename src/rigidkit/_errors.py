@@ -4,17 +4,20 @@ function and its argument as documented.
 
 - Operands: :func:`shape_error` and :func:`conversion_error` say which
   argument has the wrong core shape, whose batch shapes do not broadcast, or
-  which one is not an array of real numbers.  :mod:`rigidkit._dispatch` calls
-  them only after NumPy refused a call (the fast path pays nothing), and
-  before a Dask or Array API call (those backends would not say it, or not
-  in these words).  Functions without a gufunc of their own call
+  which one is not an array of real numbers, given the public name and the
+  operands of the gufunc (:func:`rigidkit._registry.describe`).
+  :mod:`rigidkit._dispatch` calls them only after NumPy refused a call (the
+  fast path pays nothing), and before a Dask or Array API call (those
+  backends would not say it, or not in these words).  Functions without a gufunc of their own call
   :func:`as_array` and :func:`require_operands` for the same messages.
 - Options: one validator per kind, used by every function that takes it:
-  :func:`tolerance` (``tol``), :func:`flag` (``degrees``, ``return_status``,
-  ...), :func:`count` (integers such as ``chain_cost``'s ``k``).
+  :func:`rigidkit._policy.tolerance` (``tol``, with its default),
+  :func:`flag` (``degrees``, ``return_status``, ...), :func:`count`
+  (integers such as ``chain_cost``'s ``k``).
 - Invalid elements: a kernel's "invalid element" signal becomes a
   ``ValueError`` that names the problem (:func:`raise_invalid` with the
-  ``check_*`` reasons).  This runs only after a call failed, so it may be
+  ``check_*`` reasons; :meth:`rigidkit._registry.Row.invalid` picks them
+  from a function's operand kinds).  This runs only after a call failed, so it may be
   slow: it re-examines the inputs with NumPy to find the first bad element
   and why.
 
@@ -24,39 +27,18 @@ context (no "During handling of the above exception" in the traceback).
 
 from __future__ import annotations
 
-import functools
-import inspect
-import math
 import numbers
 import operator
-import re
 
 import numpy as np
 
-from . import _dispatch
+from . import _policy
 from ._kernels import _gufuncs as _gu
 from ._xp.matrices import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij|: kRotationEntryBound in matrix.hpp
 
 # --------------------------------------------------------------------------
 # Options.
 # --------------------------------------------------------------------------
-
-
-def tolerance(func, tol):
-    """``tol`` as a Python float, or a named error: a tolerance is one real
-    number, finite and >= 0 (a scalar for the whole call, so that a batch's
-    answer never depends on how it is split).  A Python float keeps the
-    data's dtype (NumPy treats it as a "weak" scalar), so the kernels and
-    :func:`rigidkit.is_rotation` compare with the same rounded value."""
-    if type(tol) is float and 0.0 <= tol < math.inf:  # the common case, first
-        return tol
-    scalar = isinstance(tol, numbers.Real) or (isinstance(tol, np.ndarray | np.generic) and tol.ndim == 0)
-    if not scalar or isinstance(tol, bool | np.bool_) or np.asarray(tol).dtype.kind not in "fiu":
-        raise TypeError(f"{func}: tol must be one real number (a scalar, for the whole call); got {tol!r}")
-    value = float(tol)
-    if not (math.isfinite(value) and value >= 0):
-        raise ValueError(f"{func}: tol must be finite and >= 0; got {value!r}")
-    return value
 
 
 def flag(func, name, value):
@@ -86,32 +68,6 @@ def count(func, name, value, minimum):
 # --------------------------------------------------------------------------
 # Operands: core shapes, broadcasting, dtypes.
 # --------------------------------------------------------------------------
-
-# Gufuncs whose public function has another name (the others: the gufunc's
-# name, less a "_deg" suffix).
-_PUBLIC_NAME = {"orthonormality": "is_rotation", "transform_deviation": "is_transform"}
-
-
-@functools.cache
-def describe(uf):
-    """``(public name, operands)`` of the gufunc ``uf``: the public function
-    that calls it and, per input, ``(argument name, core shape)``.  The
-    arguments are the function's positional parameters, in order; the
-    inputs after them (a tolerance, a sequence code) are filled in by the
-    function, are scalars, and have the name None: they are never shown."""
-    import rigidkit  # noqa: PLC0415 - only on an error path; rigidkit imports this module
-
-    public = _PUBLIC_NAME.get(uf.__name__) or uf.__name__.removesuffix("_deg")
-    func = getattr(rigidkit, public, None)
-    if func is None:  # pragma: no cover - test_errors checks that every gufunc has its public function
-        public, names = uf.__name__, [f"argument {i + 1}" for i in range(uf.nin)]
-    else:
-        params = inspect.signature(func).parameters.values()
-        names = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
-    inputs = re.findall(r"\(([^)]*)\)", uf.signature.split("->")[0])
-    cores = [tuple(int(d) for d in c.split(",")) if c else () for c in inputs]
-    return public, tuple((names[i] if i < len(names) else None, core) for i, core in enumerate(cores))
-
 
 def _want(core):
     return "(" + ", ".join(["...", *map(str, core)]) + ")"
@@ -175,26 +131,28 @@ def check_operands(func, operands):
     return None
 
 
-def shape_error(uf, args, err=None):
-    """The error for a call of the gufunc ``uf`` that NumPy refused with
-    ``err`` (its own text names the gufunc and its signature): ours, if the
-    shapes explain it, else ``err`` itself.  With ``err`` None (a check
+def shape_error(described, args, err=None):
+    """The error for a call of a gufunc, ``described`` as ``(public name,
+    operands)`` (:func:`rigidkit._registry.describe`), that NumPy refused
+    with ``err`` (its own text names the gufunc and its signature): ours, if
+    the shapes explain it, else ``err`` itself.  With ``err`` None (a check
     before a Dask or Array API call), None if the shapes fit."""
-    func, operands = describe(uf)
+    func, operands = described
     named = [(name, a, core) for (name, core), a in zip(operands, args) if name is not None]
     found = check_operands(func, named)
     return found if found is not None else err
 
 
-def before_call_error(uf, args):
+def before_call_error(described, args):
     """For Dask and Array API input, checked before the call (the backend
     would fail in its own words, or not at all): the error for an operand of
-    ``uf`` that is not real numbers or whose shape does not fit, or None."""
-    func, operands = describe(uf)
+    the gufunc ``described`` that is not real numbers or whose shape does
+    not fit, or None."""
+    func, operands = described
     for (name, _), a in zip(operands, args):
         if name is not None and not _real_dtype(a):
             return _dtype_error(func, name, a.dtype)
-    return shape_error(uf, args)
+    return shape_error(described, args)
 
 
 def _real_dtype(a):
@@ -206,9 +164,7 @@ def _real_dtype(a):
     try:
         return np.dtype(dtype).kind in "fbiu"
     except TypeError:  # an Array API dtype (torch, array_api_strict): ask its namespace
-        from . import _xp  # noqa: PLC0415
-
-        return _xp.namespace(a).isdtype(dtype, ("real floating", "integral", "bool"))
+        return _policy.namespace(a).isdtype(dtype, ("real floating", "integral", "bool"))
 
 
 def _dtype_error(func, name, dtype):
@@ -217,11 +173,11 @@ def _dtype_error(func, name, dtype):
     )
 
 
-def conversion_error(uf, args):
-    """The error for an operand of ``uf`` that is not an array of real
-    numbers (a TypeError, e.g. complex or strings) or not an array at all
-    (a ValueError, e.g. a ragged list), naming the argument."""
-    func, operands = describe(uf)
+def conversion_error(described, args):
+    """The error for an operand of the gufunc ``described`` that is not an
+    array of real numbers (a TypeError, e.g. complex or strings) or not an
+    array at all (a ValueError, e.g. a ragged list), naming the argument."""
+    func, operands = described
     for (name, _), a in zip(operands, args):
         err = _conversion(func, name, a)
         if err is not None:
@@ -241,22 +197,18 @@ def _conversion(func, name, a):
 
 def as_array(func, name, a):
     """``a`` as a floating-point array of its own namespace (as
-    :func:`rigidkit._xp.asarray_float`), or the named error."""
+    :func:`rigidkit._policy.asarray_float`), or the named error."""
     if type(a) is np.ndarray and a.dtype.char in "fd":  # the common case, first
         return a
-    from . import _xp  # noqa: PLC0415
-
-    if _dispatch._is_dask(a) or (
-        not isinstance(a, np.ndarray | np.generic | list | tuple | numbers.Number | str | bytes)
-        and (hasattr(a, "__array_namespace__") or _dispatch._compat_namespace(a) is not None)
-    ):
+    dask = _policy.is_dask(a)
+    if dask or _policy.is_foreign(a):
         if not _real_dtype(a):
             raise _dtype_error(func, name, a.dtype)
-        return a if _dispatch._is_dask(a) else _xp.asarray_float(a)  # Dask stays lazy, as the gufuncs take it
+        return a if dask else _policy.asarray_float(a)  # Dask stays lazy, as the gufuncs take it
     err = _conversion(func, name, a)
     if err is not None:
         raise err
-    return _xp.asarray_float(a, np, func, name)  # longdouble beyond float64: a named error
+    return _policy.asarray_float(a, np, func, name)  # longdouble beyond float64: a named error
 
 
 def require_operands(func, *operands):
@@ -321,7 +273,7 @@ def check_rotation(func, name, R, tol):
         return err
     R = np.asarray(R)
     with np.errstate(all="ignore"):  # RᵀR of a huge matrix overflows: no warning for that
-        dev = _gu.orthonormality(R.astype(_dispatch._float_dtype_for(R.dtype), copy=False))
+        dev = _gu.orthonormality(R.astype(_policy.float_dtype_for(R.dtype), copy=False))
     orth, det = dev[..., 0], dev[..., 1]
     index = _first(~(orth <= tol))
     if index is not None and np.isinf(orth[index]):  # the deviation gufunc's mark for entries beyond the bound
@@ -358,7 +310,7 @@ def zero_axis(func, angle, axis):
 def inverse_overflows(func, name, q):
     """The reason 1/|q| overflows for a tiny q, or None."""
     q = np.asarray(q)
-    q = q.astype(_dispatch._float_dtype_for(q.dtype), copy=False)
+    q = q.astype(_policy.float_dtype_for(q.dtype), copy=False)
     m = np.abs(q).max(axis=-1)
     index = _first((m > 0) & (m < 1 / np.finfo(q.dtype).max))
     if index is None:
@@ -386,7 +338,7 @@ def raise_invalid(func, *reasons):
 def _result_dtype(args):
     """The dtype a call on ``args`` computes and returns in (Python numbers weak)."""
     arrays = [a if type(a) in (float, int) else np.asarray(a) for a in args]
-    return np.dtype(_dispatch._float_dtype_for(np.result_type(*arrays)))
+    return np.dtype(_policy.float_dtype_for(np.result_type(*arrays)))
 
 
 def _wide(a):
@@ -505,13 +457,53 @@ def norm_overflows(func, name, a, n, label):
     """The reason the norm of ``a[..., :n]`` (called ``label``) is too large
     for the dtype of the result, or None."""
     a = np.asarray(a)
-    a = a.astype(_dispatch._float_dtype_for(a.dtype), copy=False)
+    a = a.astype(_policy.float_dtype_for(a.dtype), copy=False)
     with np.errstate(all="ignore"):  # the norm overflows float64 itself: inf, no warning
         norm = np.hypot.reduce(a[..., :n].astype(np.float64), axis=-1)
     index = _first(beyond_dtype(norm, a.dtype))
     if index is None:
         return None
     return ValueError(f"{func}: {name} is so large that {label} overflows{_at(index)}")
+
+
+# Pieces of transforms for the overflow reasons (error path only).
+def top_rows(T):
+    return np.asarray(T)[..., :3, :]
+
+
+def rotation_block(T):
+    return np.asarray(T)[..., :3, :3]
+
+
+def translation(T):
+    return np.asarray(T)[..., :3, 3]
+
+
+def homogeneous(T):
+    """T with its last row (0, 0, 0, 1), as the kernels read it."""
+    T = np.array(T, dtype=np.float64)
+    T[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+    return T
+
+
+def homogeneous_point(p):
+    p = np.asarray(p, dtype=np.float64)
+    return np.concatenate([p, np.ones((*p.shape[:-1], 1))], axis=-1)
+
+
+def with_translation(T, p):
+    """T (float64) with the translation p (batch shapes broadcast)."""
+    T = np.asarray(T, dtype=np.float64)
+    shape = np.broadcast_shapes(T.shape[:-2], p.shape[:-1])
+    T = np.broadcast_to(T, (*shape, 4, 4)).copy()
+    T[..., :3, 3] = p
+    return T
+
+
+def with_twist_omega(xi):
+    """v ↦ transform_exp((ω, v)) for the ω of xi, in float64."""
+    omega = np.asarray(xi, dtype=np.float64)[..., :3]
+    return lambda v: _gu.transform_exp(np.concatenate(np.broadcast_arrays(omega, v), axis=-1))
 
 
 def check_transform(func, name, T, tol):
@@ -522,7 +514,7 @@ def check_transform(func, name, T, tol):
     if err is not None:
         return err
     T = np.asarray(T)
-    T = T.astype(_dispatch._float_dtype_for(T.dtype), copy=False)
+    T = T.astype(_policy.float_dtype_for(T.dtype), copy=False)
     row = np.abs(T[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0], T.dtype)).max(axis=-1)
     index = _first(~(row <= tol))
     if index is not None:

@@ -27,9 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _dispatch, _errors, _xp
-from ._kernels import _gufuncs as _gu
-from .matrices import _compute_char, _tol
+from . import _dispatch, _errors, _policy, _registry
 
 __all__ = [
     "AxisAngle",
@@ -47,7 +45,8 @@ __all__ = [
 
 _call = _dispatch.call
 _Invalid = _dispatch.InvalidInput
-_xa = _xp.axis_angle
+_ROWS = _registry.ROWS
+_tol = _policy.tolerance
 _EPS = {"d": float(np.finfo(np.float64).eps), "f": float(np.finfo(np.float32).eps)}
 
 
@@ -86,19 +85,10 @@ class AxisAngleSolutions(NamedTuple):
 
 def _eps(R):
     """eps of the dtype R is computed in: the half-turn threshold's unit."""
-    return _EPS[_compute_char(R)]
+    return _EPS[_policy.compute_char(R)]
 
 
-def _bad_axis_angle(func, angle, axis, *more):
-    _errors.raise_invalid(
-        func,
-        _errors.check_finite(func, "angle", angle, 0),
-        _errors.check_finite(func, "axis", axis, 1),
-        *more,
-        _errors.zero_axis(func, angle, axis),
-    )
-
-
+@_registry.checked
 def matrix_from_axis_angle(angle, axis, /, *, degrees=False):
     """The direct problem: R(θ, r) = r rᵀ + (I − r rᵀ) cos θ + S(r) sin θ.
 
@@ -135,13 +125,15 @@ def matrix_from_axis_angle(angle, axis, /, *, degrees=False):
     """
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("matrix_from_axis_angle", "degrees", degrees)
-    uf, xf = (_gu.matrix_from_axis_angle_deg, _xa.matrix_from_axis_angle_deg) if degrees else (_gu.matrix_from_axis_angle, _xa.matrix_from_axis_angle)
+    r = _ROWS["matrix_from_axis_angle"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, angle, axis)
     except _Invalid:
-        _bad_axis_angle("matrix_from_axis_angle", angle, axis)
+        r.invalid(uf, (angle, axis))
 
 
+@_registry.checked
 def axis_angle_apply(angle, axis, v, /, *, degrees=False):
     """Rotate vectors by θ about r with Rodrigues' formula,
     v' = v cos θ + (r × v) sin θ + (1 − cos θ)(rᵀv) r, without forming R.
@@ -172,20 +164,15 @@ def axis_angle_apply(angle, axis, v, /, *, degrees=False):
     """
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("axis_angle_apply", "degrees", degrees)
-    uf, xf = (_gu.axis_angle_apply_deg, _xa.axis_angle_apply_deg) if degrees else (_gu.axis_angle_apply, _xa.axis_angle_apply)
+    r = _ROWS["axis_angle_apply"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, angle, axis, v)
     except _Invalid:
-        f = "axis_angle_apply"
-        _bad_axis_angle(
-            f,
-            angle,
-            axis,
-            _errors.check_finite(f, "v", v, 1),
-            lambda: _errors.linear_overflows(f, uf, (angle, axis, v), 2, 1),
-        )
+        r.invalid(uf, (angle, axis, v))
 
 
+@_registry.checked
 def axis_angle_from_matrix(R_AB, /, *, degrees=False, tol=None):
     """The inverse problem, canonical answer: (θ, r) with θ ∈ [0, π].
 
@@ -227,14 +214,15 @@ def axis_angle_from_matrix(R_AB, /, *, degrees=False, tol=None):
     tol = _tol("axis_angle_from_matrix", R_AB, tol)
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("axis_angle_from_matrix", "degrees", degrees)
-    uf, xf = (_gu.axis_angle_from_matrix_deg, _xa.axis_angle_from_matrix_deg) if degrees else (_gu.axis_angle_from_matrix, _xa.axis_angle_from_matrix)
+    r = _ROWS["axis_angle_from_matrix"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return AxisAngle(*_call(uf, xf, R_AB, tol))
     except _Invalid:
-        f = "axis_angle_from_matrix"
-        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+        r.invalid(uf, (R_AB,), tol)
 
 
+@_registry.checked
 def axis_angle_solutions(R_AB, /, *, degrees=False, tol=None):
     """The whole solution set of the inverse problem, with a status per element.
 
@@ -283,14 +271,15 @@ def axis_angle_solutions(R_AB, /, *, degrees=False, tol=None):
     tol = _tol("axis_angle_solutions", R_AB, tol)
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("axis_angle_solutions", "degrees", degrees)
-    uf, xf = (_gu.axis_angle_solutions_deg, _xa.axis_angle_solutions_deg) if degrees else (_gu.axis_angle_solutions, _xa.axis_angle_solutions)
+    r = _ROWS["axis_angle_solutions"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return AxisAngleSolutions(*_call(uf, xf, R_AB, tol, _eps(R_AB)))
     except _Invalid:
-        f = "axis_angle_solutions"
-        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+        r.invalid(uf, (R_AB,), tol)
 
 
+@_registry.checked
 def axis_angle_from_quat(q_AB, /, *, degrees=False):
     """Canonical (θ, r) of a quaternion: θ = 2 atan2(|ε|, η) ∈ [0, π] for the
     canonical sign of q (η ≥ 0), r = ε/|ε|; the zero axis at the identity.
@@ -319,14 +308,15 @@ def axis_angle_from_quat(q_AB, /, *, degrees=False):
     """
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("axis_angle_from_quat", "degrees", degrees)
-    uf, xf = (_gu.axis_angle_from_quat_deg, _xa.axis_angle_from_quat_deg) if degrees else (_gu.axis_angle_from_quat, _xa.axis_angle_from_quat)
+    r = _ROWS["axis_angle_from_quat"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return AxisAngle(*_call(uf, xf, q_AB))
     except _Invalid:
-        f = "axis_angle_from_quat"
-        _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))
+        r.invalid(uf, (q_AB,))
 
 
+@_registry.checked
 def matrix_from_rotvec(rotvec, /, *, degrees=False):
     """The exponential map of SO(3): the rotation by θ = |v| about v/|v|.
 
@@ -354,16 +344,15 @@ def matrix_from_rotvec(rotvec, /, *, degrees=False):
     """
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("matrix_from_rotvec", "degrees", degrees)
-    uf, xf = (_gu.matrix_from_rotvec_deg, _xa.matrix_from_rotvec_deg) if degrees else (_gu.matrix_from_rotvec, _xa.matrix_from_rotvec)
+    r = _ROWS["matrix_from_rotvec"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, rotvec)
     except _Invalid:
-        f = "matrix_from_rotvec"
-        _errors.raise_invalid(
-            f, _errors.check_finite(f, "rotvec", rotvec, 1), ValueError(f"{f}: the norm of rotvec overflows")
-        )
+        r.invalid(uf, (rotvec,))
 
 
+@_registry.checked
 def rotvec_from_matrix(R_AB, /, *, degrees=False, tol=None):
     """The logarithm of SO(3): the canonical rotation vector θ r, θ ∈ [0, π].
 
@@ -393,14 +382,15 @@ def rotvec_from_matrix(R_AB, /, *, degrees=False, tol=None):
     tol = _tol("rotvec_from_matrix", R_AB, tol)
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("rotvec_from_matrix", "degrees", degrees)
-    uf, xf = (_gu.rotvec_from_matrix_deg, _xa.rotvec_from_matrix_deg) if degrees else (_gu.rotvec_from_matrix, _xa.rotvec_from_matrix)
+    r = _ROWS["rotvec_from_matrix"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, R_AB, tol)
     except _Invalid:
-        f = "rotvec_from_matrix"
-        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+        r.invalid(uf, (R_AB,), tol)
 
 
+@_registry.checked
 def quat_from_rotvec(rotvec, /, *, degrees=False):
     """Canonical quaternion {cos(θ/2), sin(θ/2) v/θ} of a rotation vector, θ = |v|.
 
@@ -425,16 +415,15 @@ def quat_from_rotvec(rotvec, /, *, degrees=False):
     """
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("quat_from_rotvec", "degrees", degrees)
-    uf, xf = (_gu.quat_from_rotvec_deg, _xa.quat_from_rotvec_deg) if degrees else (_gu.quat_from_rotvec, _xa.quat_from_rotvec)
+    r = _ROWS["quat_from_rotvec"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, rotvec)
     except _Invalid:
-        f = "quat_from_rotvec"
-        _errors.raise_invalid(
-            f, _errors.check_finite(f, "rotvec", rotvec, 1), ValueError(f"{f}: the norm of rotvec overflows")
-        )
+        r.invalid(uf, (rotvec,))
 
 
+@_registry.checked
 def rotvec_from_quat(q_AB, /, *, degrees=False):
     """Canonical rotation vector (norm ≤ π) of a quaternion.
 
@@ -463,9 +452,9 @@ def rotvec_from_quat(q_AB, /, *, degrees=False):
     """
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("rotvec_from_quat", "degrees", degrees)
-    uf, xf = (_gu.rotvec_from_quat_deg, _xa.rotvec_from_quat_deg) if degrees else (_gu.rotvec_from_quat, _xa.rotvec_from_quat)
+    r = _ROWS["rotvec_from_quat"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, q_AB)
     except _Invalid:
-        f = "rotvec_from_quat"
-        _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))
+        r.invalid(uf, (q_AB,))

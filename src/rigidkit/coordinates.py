@@ -33,9 +33,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from . import _dispatch, _errors
-from . import _xp
-from ._kernels import _gufuncs as _gu
+from . import _dispatch, _errors, _registry
 
 __all__ = [
     "Coordinates",
@@ -47,7 +45,7 @@ __all__ = [
 
 _call = _dispatch.call
 _Invalid = _dispatch.InvalidInput
-_xpc = _xp.coordinates
+_ROWS = _registry.ROWS
 
 
 class Coordinates(NamedTuple):
@@ -70,32 +68,33 @@ class Coordinates(NamedTuple):
     status: object
 
 
-def _inverse(func, uf, xpf, p, return_status, n, label):
-    """Call an inverse map; ``label`` names its radius, the norm of p[..., :n]."""
+def _inverse(func, p, degrees, return_status):
+    """Call an inverse map (its radius's overflow is named by its row)."""
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag(func, "degrees", degrees)
     if return_status is not False and return_status is not True:
         return_status = _errors.flag(func, "return_status", return_status)
+    r = _ROWS[func]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
-        coords, status = _call(uf, xpf, p)
+        coords, status = _call(uf, xf, p)
     except _Invalid:
-        _errors.raise_invalid(
-            func,
-            _errors.check_finite(func, "p", p, 1),
-            _errors.norm_overflows(func, "p", p, n, label),
-        )
+        r.invalid(uf, (p,))
     return Coordinates(coords, status) if return_status else coords
 
 
-def _direct(func, uf, xpf, name, a):
+def _direct(func, a, degrees):
+    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
+        degrees = _errors.flag(func, "degrees", degrees)
+    r = _ROWS[func]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
-        return _call(uf, xpf, a)
+        return _call(uf, xf, a)
     except _Invalid:
-        _errors.raise_invalid(
-            func,
-            _errors.check_finite(func, name, a, 1),
-            _errors.negative_component(func, name, a, 0, "r"),
-        )
+        r.invalid(uf, (a,))
 
 
+@_registry.checked
 def cylindrical_from_cartesian(p, /, *, degrees=False, return_status=False):
     """Cylindrical coordinates (r, θ, h) of the points ``p`` = (x, y, z).
 
@@ -137,15 +136,10 @@ def cylindrical_from_cartesian(p, /, *, degrees=False, return_status=False):
     Coordinates(coords=array([[1.        , 3.14159265, 0.        ],
            [0.        , 0.        , 5.        ]]), status=array([0, 4], dtype=int8))
     """
-    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
-        degrees = _errors.flag("cylindrical_from_cartesian", "degrees", degrees)
-    uf, xpf = (        (_gu.cylindrical_from_cartesian_deg, _xpc.cylindrical_from_cartesian_deg)
-        if degrees
-        else (_gu.cylindrical_from_cartesian, _xpc.cylindrical_from_cartesian)
-    )
-    return _inverse("cylindrical_from_cartesian", uf, xpf, p, return_status, 2, "r = |(x, y)|")
+    return _inverse("cylindrical_from_cartesian", p, degrees, return_status)
 
 
+@_registry.checked
 def cartesian_from_cylindrical(c, /, *, degrees=False):
     """Cartesian coordinates (x, y, z) = (r cos θ, r sin θ, h) of the
     cylindrical coordinates ``c`` = (r, θ, h).
@@ -176,15 +170,10 @@ def cartesian_from_cylindrical(c, /, *, degrees=False):
     >>> rk.cartesian_from_cylindrical([2.0, 90.0, 1.0], degrees=True)
     array([0., 2., 1.])
     """
-    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
-        degrees = _errors.flag("cartesian_from_cylindrical", "degrees", degrees)
-    uf, xpf = (        (_gu.cartesian_from_cylindrical_deg, _xpc.cartesian_from_cylindrical_deg)
-        if degrees
-        else (_gu.cartesian_from_cylindrical, _xpc.cartesian_from_cylindrical)
-    )
-    return _direct("cartesian_from_cylindrical", uf, xpf, "c", c)
+    return _direct("cartesian_from_cylindrical", c, degrees)
 
 
+@_registry.checked
 def spherical_from_cartesian(p, /, *, degrees=False, return_status=False):
     """Spherical coordinates (r, θ, φ) of the points ``p`` = (x, y, z), in the
     ISO 80000-2 convention: θ polar (from +z), φ azimuth.
@@ -228,15 +217,10 @@ def spherical_from_cartesian(p, /, *, degrees=False, return_status=False):
     Coordinates(coords=array([[  2., 180.,   0.],
            [  0.,   0.,   0.]]), status=array([4, 5], dtype=int8))
     """
-    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
-        degrees = _errors.flag("spherical_from_cartesian", "degrees", degrees)
-    uf, xpf = (        (_gu.spherical_from_cartesian_deg, _xpc.spherical_from_cartesian_deg)
-        if degrees
-        else (_gu.spherical_from_cartesian, _xpc.spherical_from_cartesian)
-    )
-    return _inverse("spherical_from_cartesian", uf, xpf, p, return_status, 3, "r = |p|")
+    return _inverse("spherical_from_cartesian", p, degrees, return_status)
 
 
+@_registry.checked
 def cartesian_from_spherical(s, /, *, degrees=False):
     """Cartesian coordinates of the spherical coordinates ``s`` = (r, θ, φ):
     (r sin θ cos φ, r sin θ sin φ, r cos θ).
@@ -266,10 +250,4 @@ def cartesian_from_spherical(s, /, *, degrees=False):
     >>> rk.cartesian_from_spherical([2.0, 90.0, 180.0], degrees=True)
     array([-2.,  0.,  0.])
     """
-    if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
-        degrees = _errors.flag("cartesian_from_spherical", "degrees", degrees)
-    uf, xpf = (        (_gu.cartesian_from_spherical_deg, _xpc.cartesian_from_spherical_deg)
-        if degrees
-        else (_gu.cartesian_from_spherical, _xpc.cartesian_from_spherical)
-    )
-    return _direct("cartesian_from_spherical", uf, xpf, "s", s)
+    return _direct("cartesian_from_spherical", s, degrees)

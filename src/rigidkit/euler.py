@@ -24,9 +24,7 @@ from __future__ import annotations
 import itertools
 from typing import NamedTuple
 
-from . import _dispatch, _errors, _xp
-from ._kernels import _gufuncs as _gu
-from .matrices import _tol
+from . import _dispatch, _errors, _policy, _registry
 
 __all__ = [
     "EulerSolutions",
@@ -39,7 +37,8 @@ __all__ = [
 
 _call = _dispatch.call
 _Invalid = _dispatch.InvalidInput
-_xe = _xp.euler
+_ROWS = _registry.ROWS
+_tol = _policy.tolerance
 
 # The code of each of the 24 sequences (see _kernels/euler.hpp):
 # 9·a0 + 3·a1 + a2 for the axes as written, plus 27 if extrinsic.
@@ -95,10 +94,7 @@ class EulerSolutions(NamedTuple):
     status: object
 
 
-def _bad_angles(func, angles):
-    _errors.raise_invalid(func, _errors.check_finite(func, "angles", angles, 1))
-
-
+@_registry.checked
 def matrix_from_euler(angles, seq, /, *, degrees=False):
     """Rotation matrix of Euler angles in any of the 24 conventions.
 
@@ -138,13 +134,15 @@ def matrix_from_euler(angles, seq, /, *, degrees=False):
     code = _seq_code("matrix_from_euler", seq, angles, "angles")
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("matrix_from_euler", "degrees", degrees)
-    uf, xf = (_gu.matrix_from_euler_deg, _xe.matrix_from_euler_deg) if degrees else (_gu.matrix_from_euler, _xe.matrix_from_euler)
+    r = _ROWS["matrix_from_euler"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, angles, code)
     except _Invalid:
-        _bad_angles("matrix_from_euler", angles)
+        r.invalid(uf, (angles,))
 
 
+@_registry.checked
 def quat_from_euler(angles, seq, /, *, degrees=False):
     """Canonical unit quaternion (w, x, y, z), w ≥ 0, of Euler angles.
 
@@ -174,13 +172,15 @@ def quat_from_euler(angles, seq, /, *, degrees=False):
     code = _seq_code("quat_from_euler", seq, angles, "angles")
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("quat_from_euler", "degrees", degrees)
-    uf, xf = (_gu.quat_from_euler_deg, _xe.quat_from_euler_deg) if degrees else (_gu.quat_from_euler, _xe.quat_from_euler)
+    r = _ROWS["quat_from_euler"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, angles, code)
     except _Invalid:
-        _bad_angles("quat_from_euler", angles)
+        r.invalid(uf, (angles,))
 
 
+@_registry.checked
 def euler_from_matrix(R_AB, seq, /, *, degrees=False, tol=None):
     """Canonical Euler angles of a rotation matrix.
 
@@ -231,14 +231,15 @@ def euler_from_matrix(R_AB, seq, /, *, degrees=False, tol=None):
     tol = _tol("euler_from_matrix", R_AB, tol)
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("euler_from_matrix", "degrees", degrees)
-    uf, xf = (_gu.euler_from_matrix_deg, _xe.euler_from_matrix_deg) if degrees else (_gu.euler_from_matrix, _xe.euler_from_matrix)
+    r = _ROWS["euler_from_matrix"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, R_AB, code, tol)
     except _Invalid:
-        f = "euler_from_matrix"
-        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+        r.invalid(uf, (R_AB,), tol)
 
 
+@_registry.checked
 def euler_from_quat(q_AB, seq, /, *, degrees=False):
     """Canonical Euler angles of a quaternion (w, x, y, z), any finite non-zero
     norm and either sign: :func:`euler_from_matrix` of its matrix, formed in
@@ -267,14 +268,15 @@ def euler_from_quat(q_AB, seq, /, *, degrees=False):
     code = _seq_code("euler_from_quat", seq, q_AB, "q_AB")
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("euler_from_quat", "degrees", degrees)
-    uf, xf = (_gu.euler_from_quat_deg, _xe.euler_from_quat_deg) if degrees else (_gu.euler_from_quat, _xe.euler_from_quat)
+    r = _ROWS["euler_from_quat"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, q_AB, code)
     except _Invalid:
-        f = "euler_from_quat"
-        _errors.raise_invalid(f, _errors.check_quat(f, "q_AB", q_AB))
+        r.invalid(uf, (q_AB,))
 
 
+@_registry.checked
 def euler_solutions(R_AB, seq, /, *, degrees=False, tol=None):
     """Both branches of the inverse problem, with a status per element.
 
@@ -332,9 +334,9 @@ def euler_solutions(R_AB, seq, /, *, degrees=False, tol=None):
     tol = _tol("euler_solutions", R_AB, tol)
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("euler_solutions", "degrees", degrees)
-    uf, xf = (_gu.euler_solutions_deg, _xe.euler_solutions_deg) if degrees else (_gu.euler_solutions, _xe.euler_solutions)
+    r = _ROWS["euler_solutions"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return EulerSolutions(*_call(uf, xf, R_AB, code, tol))
     except _Invalid:
-        f = "euler_solutions"
-        _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+        r.invalid(uf, (R_AB,), tol)

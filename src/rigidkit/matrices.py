@@ -16,9 +16,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _dispatch, _errors
+from . import _dispatch, _errors, _policy, _registry
 from . import _xp
-from ._kernels import _gufuncs as _gu
 
 __all__ = [
     "rotx",
@@ -41,6 +40,8 @@ __all__ = [
 
 _call = _dispatch.call
 _Invalid = _dispatch.InvalidInput
+_ROWS = _registry.ROWS
+_tol = _policy.tolerance
 
 
 def rotation_tolerance(dtype=np.float64):
@@ -59,47 +60,20 @@ def rotation_tolerance(dtype=np.float64):
     >>> float(rk.rotation_tolerance(np.float64)) == float(np.sqrt(np.finfo(np.float64).eps))
     True
     """
-    dtype = np.dtype(dtype)
-    if dtype.kind != "f":
-        dtype = np.dtype(np.float64)
-    return math.sqrt(float(np.finfo(dtype).eps))
+    return _policy.rotation_tolerance(dtype)
 
 
-# By the dtype computed in (float16 input is computed in float32, see _dispatch).
-_DEFAULT_TOL = {"d": rotation_tolerance(np.float64), "f": rotation_tolerance(np.float32)}
+def _elementary(name, axis_letter):
+    r = _ROWS[name]
 
-
-def _compute_char(a):
-    """"f" if ``a`` is computed as float32 (float32 or float16 data), else "d"
-    (float64, integers, Python numbers and lists)."""
-    dtype = getattr(a, "dtype", None)
-    char = getattr(dtype, "char", None)
-    if char is None and dtype is not None:  # Array API dtypes (torch, array_api_strict) have no char
-        char = "f" if str(dtype).endswith(("float32", "float16")) else "d"
-    return "f" if char in ("f", "e") else "d"
-
-
-def _tol(func, R, tol):
-    """``tol`` validated (one finite real number >= 0, see
-    :func:`rigidkit._errors.tolerance`), or the default tolerance of R's
-    dtype (float64 for non-arrays)."""
-    if tol is not None:
-        return _errors.tolerance(func, tol)
-    # The common case first (a float64 or float32 ndarray): this is on the
-    # path of every single-matrix call.
-    t = _DEFAULT_TOL.get(getattr(getattr(R, "dtype", None), "char", None))
-    return t if t is not None else _DEFAULT_TOL[_compute_char(R)]
-
-
-def _elementary(name, uf_rad, uf_deg, axis_letter):
     def rot(angle, /, *, degrees=False):
         if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
             degrees = _errors.flag(name, "degrees", degrees)
-        uf = uf_deg if degrees else uf_rad
+        uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
         try:
-            return _call(uf, lambda a: _xp.matrices.elementary(a, axis_letter, degrees), angle)
+            return _call(uf, xf, angle)
         except _Invalid:
-            _errors.raise_invalid(name, _errors.check_finite(name, "angle", angle, 0))
+            r.invalid(uf, (angle,))
 
     rot.__name__ = rot.__qualname__ = name
     rot.__doc__ = f"""Elementary rotation R_{axis_letter}(θ) about the {axis_letter} axis.
@@ -126,9 +100,9 @@ def _elementary(name, uf_rad, uf_deg, axis_letter):
     return rot
 
 
-rotx = _elementary("rotx", _gu.rotx, _gu.rotx_deg, "x")
-roty = _elementary("roty", _gu.roty, _gu.roty_deg, "y")
-rotz = _elementary("rotz", _gu.rotz, _gu.rotz_deg, "z")
+rotx = _registry.checked(_elementary("rotx", "x"))
+roty = _registry.checked(_elementary("roty", "y"))
+rotz = _registry.checked(_elementary("rotz", "z"))
 rotx.__doc__ += """
     Examples
     --------
@@ -158,6 +132,7 @@ rotz.__doc__ += """
     """
 
 
+@_registry.checked
 def matrix_mul(R_AB, R_BC, /):
     """Compose rotations: ``R_AC = R_AB @ R_BC`` (the chain rule ᴬR_B ᴮR_C = ᴬR_C).
 
@@ -185,17 +160,14 @@ def matrix_mul(R_AB, R_BC, /):
            [1., 0., 0.],
            [0., 1., 0.]])
     """
+    r = _ROWS["matrix_mul"]
     try:
-        return _call(_gu.matrix_mul, _xp.matrices.matrix_mul, R_AB, R_BC)
+        return _call(r.uf, r.xp, R_AB, R_BC)
     except _Invalid:
-        _errors.raise_invalid(
-            "matrix_mul",
-            _errors.check_finite("matrix_mul", "R_AB", R_AB, 2),
-            _errors.check_finite("matrix_mul", "R_BC", R_BC, 2),
-            lambda: _errors.product_overflows("matrix_mul", (R_AB, R_BC), R_AB, R_BC),
-        )
+        r.invalid(r.uf, (R_AB, R_BC))
 
 
+@_registry.checked
 def matrix_inv(R_AB, /, *, tol=None):
     """Inverse of a rotation, its transpose: ``R_BA = R_ABᵀ``.
 
@@ -231,13 +203,15 @@ def matrix_inv(R_AB, /, *, tol=None):
            [-1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
+    r = _ROWS["matrix_inv"]
     tol = _tol("matrix_inv", R_AB, tol)
     try:
-        return _call(_gu.matrix_inv, _xp.matrices.matrix_inv, R_AB, tol)
+        return _call(r.uf, r.xp, R_AB, tol)
     except _Invalid:
-        _errors.raise_invalid("matrix_inv", _errors.check_rotation("matrix_inv", "R_AB", R_AB, tol))
+        r.invalid(r.uf, (R_AB,), tol)
 
 
+@_registry.checked
 def matrix_apply(R_AB, v_B, /):
     """Change coordinates, ``v_A = R_AB @ v_B``, or rotate a vector.
 
@@ -264,17 +238,14 @@ def matrix_apply(R_AB, v_B, /):
     >>> np.allclose(rk.matrix_apply(R_01, [1.0, 1.0, 1.0]), [s3, 0.0, 0.0])
     True
     """
+    r = _ROWS["matrix_apply"]
     try:
-        return _call(_gu.matrix_apply, _xp.matrices.matrix_apply, R_AB, v_B)
+        return _call(r.uf, r.xp, R_AB, v_B)
     except _Invalid:
-        _errors.raise_invalid(
-            "matrix_apply",
-            _errors.check_finite("matrix_apply", "R_AB", R_AB, 2),
-            _errors.check_finite("matrix_apply", "v_B", v_B, 1),
-            lambda: _errors.product_overflows("matrix_apply", (R_AB, v_B), R_AB, v_B),
-        )
+        r.invalid(r.uf, (R_AB, v_B))
 
 
+@_registry.checked
 def skew(v, /):
     """The skew-symmetric matrix S(v), with S(v) w = v × w.
 
@@ -297,12 +268,14 @@ def skew(v, /):
            [ 3.,  0., -1.],
            [-2.,  1.,  0.]])
     """
+    r = _ROWS["skew"]
     try:
-        return _call(_gu.skew, _xp.matrices.skew, v)
+        return _call(r.uf, r.xp, v)
     except _Invalid:
-        _errors.raise_invalid("skew", _errors.check_finite("skew", "v", v, 1))
+        r.invalid(r.uf, (v,))
 
 
+@_registry.checked
 def vee(S, /):
     """The vee map S^∨, inverse of :func:`skew`.
 
@@ -327,10 +300,11 @@ def vee(S, /):
     >>> rk.vee(rk.skew([1.0, 2.0, 3.0]))
     array([1., 2., 3.])
     """
+    r = _ROWS["vee"]
     try:
-        return _call(_gu.vee, _xp.matrices.vee, S)
+        return _call(r.uf, r.xp, S)
     except _Invalid:
-        _errors.raise_invalid("vee", _errors.check_finite("vee", "S", S, 2))
+        r.invalid(r.uf, (S,))
 
 
 class SymSkew(NamedTuple):
@@ -380,6 +354,7 @@ def sym_skew(A, /):
     return SymSkew(sym, sk)
 
 
+@_registry.checked
 def is_rotation(R, /, *, tol=None):
     """Whether each matrix is a rotation: finite, every entry of magnitude at
     most 2, orthonormal to within ``tol`` (max |RᵀR − I| ≤ tol) and
@@ -404,7 +379,8 @@ def is_rotation(R, /, *, tol=None):
     >>> bool(rk.is_rotation(rk.rotx(0.3))), bool(rk.is_rotation(np.diag([1.0, 1.0, -1.0])))
     (True, False)
     """
-    dev = _call(_gu.orthonormality, _xp.matrices.orthonormality, R)
+    r = _ROWS["is_rotation"]
+    dev = _call(r.uf, r.xp, R)
     # The deviation is (inf, NaN) beyond the entry bound: with a finite tol
     # this is the kernels' is_rotation (matrix.hpp), element for element.
     tol = _tol("is_rotation", dev, tol)
@@ -544,7 +520,7 @@ def direction_cosines(axes_A, axes_B, /, *, tol=None):
     f = "direction_cosines"
     A, B = _errors.as_array(f, "axes_A", axes_A), _errors.as_array(f, "axes_B", axes_B)
     _errors.require_operands(f, ("axes_A", A, (3, 3)), ("axes_B", B, (3, 3)))
-    tol = None if tol is None else _errors.tolerance(f, tol)  # None: each operand at its own dtype's default
+    tol = None if tol is None else _policy.check_tolerance(f, tol)  # None: each operand at its own dtype's default
     A = _require_rotation(f, "axes_A", A, tol)
     B = _require_rotation(f, "axes_B", B, tol)
     return matrix_mul(matrix_inv(A, tol=tol), B)

@@ -3,6 +3,8 @@ py.install_sources(
   '__main__.py',
   '_dispatch.py',
   '_errors.py',
+  '_policy.py',
+  '_registry.py',
   '_status.py',
   'axis_angle.py',
   'cli.py',

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import matrices as _mx
-from .matrices import _tol
+from ._policy import tolerance as _tol
 from . import poses as _ps
 from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, origin_distance, param_array, same_frames
 from .quaternions import matrix_from_quat, quat_from_matrix

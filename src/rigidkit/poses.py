@@ -27,9 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _dispatch, _errors, _xp
-from ._kernels import _gufuncs as _gu
-from .matrices import _tol
+from . import _dispatch, _errors, _policy, _registry, _xp
 
 __all__ = [
     "TransformParts",
@@ -46,7 +44,8 @@ __all__ = [
 
 _call = _dispatch.call
 _Invalid = _dispatch.InvalidInput
-_xpp = _xp.poses
+_ROWS = _registry.ROWS
+_tol = _policy.tolerance
 
 
 class TransformParts(NamedTuple):
@@ -64,46 +63,7 @@ class TransformParts(NamedTuple):
     p: object
 
 
-# Pieces of transforms for the overflow checks of _errors (error path only).
-def _top_rows(T):
-    return np.asarray(T)[..., :3, :]
-
-
-def _rotation(T):
-    return np.asarray(T)[..., :3, :3]
-
-
-def _translation(T):
-    return np.asarray(T)[..., :3, 3]
-
-
-def _homogeneous(T):
-    """T with its last row (0, 0, 0, 1), as the kernels read it."""
-    T = np.array(T, dtype=np.float64)
-    T[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
-    return T
-
-
-def _homogeneous_point(p):
-    p = np.asarray(p, dtype=np.float64)
-    return np.concatenate([p, np.ones((*p.shape[:-1], 1))], axis=-1)
-
-
-def _with_translation(T, p):
-    """T (float64) with the translation p (batch shapes broadcast)."""
-    T = np.asarray(T, dtype=np.float64)
-    shape = np.broadcast_shapes(T.shape[:-2], p.shape[:-1])
-    T = np.broadcast_to(T, (*shape, 4, 4)).copy()
-    T[..., :3, 3] = p
-    return T
-
-
-def _with_twist_omega(xi):
-    """v ↦ transform_exp((ω, v)) for the ω of xi, in float64."""
-    omega = np.asarray(xi, dtype=np.float64)[..., :3]
-    return lambda v: _gu.transform_exp(np.concatenate(np.broadcast_arrays(omega, v), axis=-1))
-
-
+@_registry.checked
 def transform_from(R_AB, p_AB, /, *, tol=None):
     """The homogeneous transform ``T_AB = [[R_AB, p_AB], [0, 0, 0, 1]]``.
 
@@ -140,19 +100,15 @@ def transform_from(R_AB, p_AB, /, *, tol=None):
            [ 0.,  0.,  1.,  3.],
            [ 0.,  0.,  0.,  1.]])
     """
+    r = _ROWS["transform_from"]
     tol = _tol("transform_from", R_AB, tol)
     try:
-        return _call(_gu.transform_from, _xpp.transform_from, R_AB, p_AB, tol)
+        return _call(r.uf, r.xp, R_AB, p_AB, tol)
     except _Invalid:
-        f = "transform_from"
-        _errors.raise_invalid(
-            f,
-            _errors.check_finite(f, "R_AB", R_AB, 2),
-            _errors.check_finite(f, "p_AB", p_AB, 1),
-            _errors.check_rotation(f, "R_AB", R_AB, tol),
-        )
+        r.invalid(r.uf, (R_AB, p_AB), tol)
 
 
+@_registry.checked
 def transform_parts(T_AB, /, *, tol=None):
     """Split a transform into its rotation and translation.
 
@@ -183,14 +139,15 @@ def transform_parts(T_AB, /, *, tol=None):
     >>> p
     array([1., 2., 3.])
     """
+    r = _ROWS["transform_parts"]
     tol = _tol("transform_parts", T_AB, tol)
     try:
-        return TransformParts(*_call(_gu.transform_parts, _xpp.transform_parts, T_AB, tol))
+        return TransformParts(*_call(r.uf, r.xp, T_AB, tol))
     except _Invalid:
-        f = "transform_parts"
-        _errors.raise_invalid(f, _errors.check_transform(f, "T_AB", T_AB, tol))
+        r.invalid(r.uf, (T_AB,), tol)
 
 
+@_registry.checked
 def is_transform(T, /, *, tol=None):
     """Whether each matrix is a homogeneous transform: finite, its last row
     (0, 0, 0, 1) to within ``tol`` (max |Δ| ≤ tol), and its rotation block a
@@ -214,11 +171,13 @@ def is_transform(T, /, *, tol=None):
     >>> bool(rk.is_transform(np.eye(4))), bool(rk.is_transform(2 * np.eye(4)))
     (True, False)
     """
-    dev = _call(_gu.transform_deviation, _xpp.transform_deviation, T)
+    r = _ROWS["is_transform"]
+    dev = _call(r.uf, r.xp, T)
     tol = _tol("is_transform", dev, tol)
     return (dev[..., 0] <= tol) & (dev[..., 1] <= tol) & (dev[..., 2] > 0)
 
 
+@_registry.checked
 def transform_mul(T_AB, T_BC, /):
     """Compose transforms: ``T_AC = T_AB T_BC`` (inner letters cancel).
 
@@ -248,19 +207,14 @@ def transform_mul(T_AB, T_BC, /):
     >>> rk.transform_mul(T_AB, T_BC)[:3, 3]     # C's origin: 2 along B's y = A's −x
     array([-1.,  0.,  0.])
     """
+    r = _ROWS["transform_mul"]
     try:
-        return _call(_gu.transform_mul, _xpp.transform_mul, T_AB, T_BC)
+        return _call(r.uf, r.xp, T_AB, T_BC)
     except _Invalid:
-        f = "transform_mul"
-        _errors.raise_invalid(
-            f,
-            _errors.check_finite(f, "T_AB", T_AB, 2),
-            _errors.check_finite(f, "T_BC", T_BC, 2),
-            # T_AC's top rows: T_AB's top rows times T_BC with its last row (0, 0, 0, 1)
-            lambda: _errors.product_overflows(f, (T_AB, T_BC), _top_rows(T_AB), _homogeneous(T_BC)),
-        )
+        r.invalid(r.uf, (T_AB, T_BC))
 
 
+@_registry.checked
 def transform_inv(T_AB, /, *, tol=None):
     """Inverse transform ``T_BA = [[R_ABᵀ, −R_ABᵀ p_AB], [0, 0, 0, 1]]``.
 
@@ -295,19 +249,15 @@ def transform_inv(T_AB, /, *, tol=None):
     >>> bool(np.allclose(rk.transform_mul(rk.transform_inv(T), T), np.eye(4)))
     True
     """
+    r = _ROWS["transform_inv"]
     tol = _tol("transform_inv", T_AB, tol)
     try:
-        return _call(_gu.transform_inv, _xpp.transform_inv, T_AB, tol)
+        return _call(r.uf, r.xp, T_AB, tol)
     except _Invalid:
-        f = "transform_inv"
-        _errors.raise_invalid(
-            f,
-            _errors.check_transform(f, "T_AB", T_AB, tol),
-            # −Rᵀp (Rᵀ is copied and cannot overflow)
-            lambda: _errors.product_overflows(f, (T_AB,), np.swapaxes(_rotation(T_AB), -1, -2), _translation(T_AB)),
-        )
+        r.invalid(r.uf, (T_AB,), tol)
 
 
+@_registry.checked
 def transform_apply(T_AB, p_B, /):
     """Change the frame of points: ``p_A = R_AB p_B + p_AB``, the top three
     entries of ``T_AB · (p_B, 1)``.
@@ -337,19 +287,14 @@ def transform_apply(T_AB, p_B, /):
     >>> rk.transform_apply(T_AB, [1.0, 0.0, 0.0])
     array([1., 1., 0.])
     """
+    r = _ROWS["transform_apply"]
     try:
-        return _call(_gu.transform_apply, _xpp.transform_apply, T_AB, p_B)
+        return _call(r.uf, r.xp, T_AB, p_B)
     except _Invalid:
-        f = "transform_apply"
-        _errors.raise_invalid(
-            f,
-            _errors.check_finite(f, "T_AB", T_AB, 2),
-            _errors.check_finite(f, "p_B", p_B, 1),
-            # R p + t = T_AB's top rows times (p, 1)
-            lambda: _errors.product_overflows(f, (T_AB, p_B), _top_rows(T_AB), _homogeneous_point(p_B)),
-        )
+        r.invalid(r.uf, (T_AB, p_B))
 
 
+@_registry.checked
 def transform_exp(xi, /):
     """The exponential map of SE(3): the transform ``exp([ξ])`` of the twist
     ``ξ = (ω, v)``, rotation first.
@@ -384,22 +329,14 @@ def transform_exp(xi, /):
            [ 0.,  0.,  1.,  0.],
            [ 0.,  0.,  0.,  1.]])
     """
+    r = _ROWS["transform_exp"]
     try:
-        return _call(_gu.transform_exp, _xpp.transform_exp, xi)
+        return _call(r.uf, r.xp, xi)
     except _Invalid:
-        f = "transform_exp"
-        _errors.raise_invalid(
-            f,
-            _errors.check_finite(f, "xi", xi, 1),
-            # θ = |ω| must be a finite double (float32 input is computed in double)
-            _errors.norm_overflows(
-                f, "xi", np.asarray(xi).astype(np.float64), 3, "the norm of its rotation part xi[..., :3]"
-            ),
-            # p = V(ω) v, linear in v; R depends on ω alone
-            lambda: _errors.linear_overflows(f, _with_twist_omega(xi), (np.asarray(xi)[..., 3:],), 0, 1, _translation),
-        )
+        r.invalid(r.uf, (xi,))
 
 
+@_registry.checked
 def transform_log(T_AB, /, *, tol=None):
     """The logarithm of SE(3): the canonical twist ``ξ = (ω, v)`` with
     ``transform_exp(ξ) == T_AB`` and ``|ω| ≤ π``.
@@ -434,20 +371,12 @@ def transform_log(T_AB, /, *, tol=None):
     >>> bool(np.allclose(rk.transform_log(rk.transform_exp(xi)), xi))
     True
     """
+    r = _ROWS["transform_log"]
     tol = _tol("transform_log", T_AB, tol)
     try:
-        return _call(_gu.transform_log, _xpp.transform_log, T_AB, tol)
+        return _call(r.uf, r.xp, T_AB, tol)
     except _Invalid:
-        f = "transform_log"
-        _errors.raise_invalid(
-            f,
-            _errors.check_transform(f, "T_AB", T_AB, tol),
-            # v = V⁻¹ p, linear in p; ω depends on R alone
-            lambda: _errors.linear_overflows(
-                f, lambda p: _gu.transform_log(_with_translation(T_AB, p), tol), (_translation(T_AB),), 0, 1,
-                lambda xi: xi[..., 3:],
-            ),
-        )
+        r.invalid(r.uf, (T_AB,), tol)
 
 
 # The relative transform T0⁻¹T1 of two transforms that pass with tol is
@@ -462,9 +391,9 @@ def _interp_overflows(f, T0, T1, t):
     P = np.stack([T0[..., :3, 3], T1[..., :3, 3]], axis=-2)
 
     def path(P):
-        return transform_interp(_with_translation(T0, P[..., 0, :]), _with_translation(T1, P[..., 1, :]), t)
+        return transform_interp(_errors.with_translation(T0, P[..., 0, :]), _errors.with_translation(T1, P[..., 1, :]), t)
 
-    return _errors.linear_overflows(f, path, (P,), 0, 2, _translation)
+    return _errors.linear_overflows(f, path, (P,), 0, 2, _errors.translation)
 
 
 def _shrink_large_translations(T0, T1):
@@ -480,7 +409,7 @@ def _shrink_large_translations(T0, T1):
     # The intermediates (T0⁻¹ and T0⁻¹T1, stored in the dtype between the
     # calls) are at most 8 times the translations: beyond 2^-24 of the
     # dtype's largest number, 2^-8 of the size keeps them finite.
-    limit = float(np.finfo(_dispatch._float_dtype_for(np.result_type(T0, T1))).max) * 2.0**-24
+    limit = float(np.finfo(_policy.float_dtype_for(np.result_type(T0, T1))).max) * 2.0**-24
     m0 = np.abs(T0[..., :3, 3]).max(axis=-1)
     m1 = np.abs(T1[..., :3, 3]).max(axis=-1)
     big = np.maximum(m0, m1) > limit
@@ -533,7 +462,7 @@ def transform_interp(T0, T1, t, /, *, tol=None):
     if type(t) not in (float, int):
         t = t_arr
     tol0, tol1 = _tol(f, T0, tol), _tol(f, T1, tol)  # each operand at its own dtype's default
-    numpy = not any(_dispatch._is_dask(a) for a in (T0, T1, t)) and _xp.namespace(T0, T1, t) is np
+    numpy = not any(_policy.is_dask(a) for a in (T0, T1, t)) and _policy.namespace(T0, T1, t) is np
     if numpy:
         if not (np.all(is_transform(T0, tol=tol0)) and np.all(is_transform(T1, tol=tol1)) and np.isfinite(t).all()):
             _errors.raise_invalid(
@@ -553,11 +482,12 @@ def transform_interp(T0, T1, t, /, *, tol=None):
         t = t[..., None]
     xi = None
     try:
-        D = _call(_gu.transform_mul, _xpp.transform_mul, _call(_gu.transform_inv, _xpp.transform_inv, T0, tol0), T1)
-        xi = _call(_gu.transform_log, _xpp.transform_log, D, _RELATIVE_TOL * tol)
+        mul, inv, log, exp = (_ROWS[n] for n in ("transform_mul", "transform_inv", "transform_log", "transform_exp"))
+        D = _call(mul.uf, mul.xp, _call(inv.uf, inv.xp, T0, tol0), T1)
+        xi = _call(log.uf, log.xp, D, _RELATIVE_TOL * tol)
         with np.errstate(all="ignore"):  # t·ξ beyond the dtype (or inf·0): transform_exp rejects it, named below
             txi = xi * t
-        out = _call(_gu.transform_mul, _xpp.transform_mul, T0, _call(_gu.transform_exp, _xpp.transform_exp, txi))
+        out = _call(mul.uf, mul.xp, T0, _call(exp.uf, exp.xp, txi))
     except _Invalid:
         # The operands were checked above, and T0⁻¹T1 and its log are finite
         # (the translations are shrunk where they could overflow): what can
@@ -577,7 +507,7 @@ def transform_interp(T0, T1, t, /, *, tol=None):
             out[..., :3, 3] = np.ldexp(out[..., :3, 3], -e[..., None])
         if not np.isfinite(out).all():
             _errors.raise_invalid(f, lambda: _interp_overflows(f, T0_in, T1_in, t_in))
-    if not numpy and not any(_dispatch._is_dask(a) for a in (T0, T1)):
+    if not numpy and not any(_policy.is_dask(a) for a in (T0, T1)):
         xp = _xp.namespace(out)
         ok = is_transform(T0, tol=tol0) & is_transform(T1, tol=tol1)
         out = _xp.nan_where(xp, ok, out, 2)

@@ -15,10 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _dispatch, _errors
-from . import _xp
-from ._kernels import _gufuncs as _gu
-from .matrices import _tol
+from . import _dispatch, _errors, _policy, _registry
 
 __all__ = [
     "matrix_from_quat",
@@ -36,12 +33,11 @@ __all__ = [
 
 _call = _dispatch.call
 _Invalid = _dispatch.InvalidInput
+_ROWS = _registry.ROWS
+_tol = _policy.tolerance
 
 
-def _bad_quat(func, *named):
-    _errors.raise_invalid(func, *(_errors.check_quat(func, n, q) for n, q in named))
-
-
+@_registry.checked
 def matrix_from_quat(q_AB, /):
     """Rotation matrix ``R_AB`` of the quaternion ``q_AB`` = (w, x, y, z).
 
@@ -74,12 +70,14 @@ def matrix_from_quat(q_AB, /):
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
+    r = _ROWS["matrix_from_quat"]
     try:
-        return _call(_gu.matrix_from_quat, _xp.quaternions.matrix_from_quat, q_AB)
+        return _call(r.uf, r.xp, q_AB)
     except _Invalid:
-        _bad_quat("matrix_from_quat", ("q_AB", q_AB))
+        r.invalid(r.uf, (q_AB,))
 
 
+@_registry.checked
 def quat_from_matrix(R_AB, /, *, tol=None):
     """Canonical unit quaternion (w, x, y, z) of the rotation matrix ``R_AB``.
 
@@ -115,13 +113,15 @@ def quat_from_matrix(R_AB, /, *, tol=None):
     >>> rk.quat_from_matrix(rk.rotx(180, degrees=True))
     array([0., 1., 0., 0.])
     """
+    r = _ROWS["quat_from_matrix"]
     tol = _tol("quat_from_matrix", R_AB, tol)
     try:
-        return _call(_gu.quat_from_matrix, _xp.quaternions.quat_from_matrix, R_AB, tol)
+        return _call(r.uf, r.xp, R_AB, tol)
     except _Invalid:
-        _errors.raise_invalid("quat_from_matrix", _errors.check_rotation("quat_from_matrix", "R_AB", R_AB, tol))
+        r.invalid(r.uf, (R_AB,), tol)
 
 
+@_registry.checked
 def quat_mul(p, q, /):
     """Hamilton product p ⊗ q: the composition of rotations, so that
     ``matrix_from_quat(quat_mul(p, q)) == matrix_from_quat(p) @ matrix_from_quat(q)``.
@@ -148,12 +148,14 @@ def quat_mul(p, q, /):
     >>> rk.quat_mul(i, j)          # i j = k
     array([0., 0., 0., 1.])
     """
+    r = _ROWS["quat_mul"]
     try:
-        return _call(_gu.quat_mul, _xp.quaternions.quat_mul, p, q)
+        return _call(r.uf, r.xp, p, q)
     except _Invalid:
-        _bad_quat("quat_mul", ("p", p), ("q", q))
+        r.invalid(r.uf, (p, q))
 
 
+@_registry.checked
 def quat_conj(q, /):
     """Conjugate q* = (w, −x, −y, −z), exactly: for a unit q the inverse rotation.
 
@@ -173,12 +175,14 @@ def quat_conj(q, /):
     >>> rk.quat_conj([0.5, 0.5, 0.5, 0.5])
     array([ 0.5, -0.5, -0.5, -0.5])
     """
+    r = _ROWS["quat_conj"]
     try:
-        return _call(_gu.quat_conj, _xp.quaternions.quat_conj, q)
+        return _call(r.uf, r.xp, q)
     except _Invalid:
-        _bad_quat("quat_conj", ("q", q))
+        r.invalid(r.uf, (q,))
 
 
+@_registry.checked
 def quat_inv(q, /):
     """Inverse q⁻¹ = q*/|q|², with q⁻¹ ⊗ q = 1; the inverse rotation.
 
@@ -203,16 +207,14 @@ def quat_inv(q, /):
     >>> rk.quat_inv([0.0, 2.0, 0.0, 0.0]) + 0.0
     array([ 0. , -0.5,  0. ,  0. ])
     """
+    r = _ROWS["quat_inv"]
     try:
-        return _call(_gu.quat_inv, _xp.quaternions.quat_inv, q)
+        return _call(r.uf, r.xp, q)
     except _Invalid:
-        _errors.raise_invalid(
-            "quat_inv",
-            _errors.check_quat("quat_inv", "q", q),
-            _errors.inverse_overflows("quat_inv", "q", q),
-        )
+        r.invalid(r.uf, (q,))
 
 
+@_registry.checked
 def quat_normalize(q, /):
     """``q/|q|``, with the sign kept; exact for any finite non-zero scale.
 
@@ -232,12 +234,14 @@ def quat_normalize(q, /):
     >>> rk.quat_normalize([0.0, 3.0, 0.0, 4.0])
     array([0. , 0.6, 0. , 0.8])
     """
+    r = _ROWS["quat_normalize"]
     try:
-        return _call(_gu.quat_normalize, _xp.quaternions.quat_normalize, q)
+        return _call(r.uf, r.xp, q)
     except _Invalid:
-        _bad_quat("quat_normalize", ("q", q))
+        r.invalid(r.uf, (q,))
 
 
+@_registry.checked
 def quat_canonical(q, /):
     """The canonical representative of q's rotation: ``±q/|q|`` with w > 0,
     or at w = 0 the first non-zero of x, y, z positive.
@@ -258,12 +262,14 @@ def quat_canonical(q, /):
     >>> rk.quat_canonical([-2.0, 0.0, 0.0, 0.0])
     array([1., 0., 0., 0.])
     """
+    r = _ROWS["quat_canonical"]
     try:
-        return _call(_gu.quat_canonical, _xp.quaternions.quat_canonical, q)
+        return _call(r.uf, r.xp, q)
     except _Invalid:
-        _bad_quat("quat_canonical", ("q", q))
+        r.invalid(r.uf, (q,))
 
 
+@_registry.checked
 def quat_apply(q_AB, v_B, /):
     """Rotate vectors by ``q_AB``, or change their coordinates from B to A:
     ``v_A = R(q_AB) v_B``, without forming the matrix.
@@ -290,15 +296,11 @@ def quat_apply(q_AB, v_B, /):
     >>> np.round(rk.quat_apply([h, 0.0, 0.0, h], [1.0, 0.0, 0.0]), 12) + 0.0
     array([0., 1., 0.])
     """
+    r = _ROWS["quat_apply"]
     try:
-        return _call(_gu.quat_apply, _xp.quaternions.quat_apply, q_AB, v_B)
+        return _call(r.uf, r.xp, q_AB, v_B)
     except _Invalid:
-        _errors.raise_invalid(
-            "quat_apply",
-            _errors.check_quat("quat_apply", "q_AB", q_AB),
-            _errors.check_finite("quat_apply", "v_B", v_B, 1),
-            lambda: _errors.linear_overflows("quat_apply", _gu.quat_apply, (q_AB, v_B), 1, 1),
-        )
+        r.invalid(r.uf, (q_AB, v_B))
 
 
 def quat_identity(shape=(), dtype=np.float64):
@@ -317,6 +319,7 @@ def quat_identity(shape=(), dtype=np.float64):
     return q
 
 
+@_registry.checked
 def quat_from_axis_angle(angle, axis, /, *, degrees=False):
     """Canonical quaternion Q = {cos θ/2, sin θ/2 r} of the rotation by θ
     about the unit axis r = axis/|axis|.
@@ -351,19 +354,15 @@ def quat_from_axis_angle(angle, axis, /, *, degrees=False):
     """
     if degrees is not False and degrees is not True:  # identity tests: the fast path pays nothing
         degrees = _errors.flag("quat_from_axis_angle", "degrees", degrees)
-    uf, xf = (_gu.quat_from_axis_angle_deg, _xp.quaternions.quat_from_axis_angle_deg) if degrees else (_gu.quat_from_axis_angle, _xp.quaternions.quat_from_axis_angle)
+    r = _ROWS["quat_from_axis_angle"]
+    uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
         return _call(uf, xf, angle, axis)
     except _Invalid:
-        func = "quat_from_axis_angle"
-        _errors.raise_invalid(
-            func,
-            _errors.check_finite(func, "angle", angle, 0),
-            _errors.check_finite(func, "axis", axis, 1),
-            _errors.zero_axis(func, angle, axis),
-        )
+        r.invalid(uf, (angle, axis))
 
 
+@_registry.checked
 def slerp(q0, q1, t, /):
     """Spherical linear interpolation between two rotations, along the shorter
     arc: ``q0 ⊗ (q0* ⊗ q1)^t``, constant angular velocity, ``q0`` at t = 0 and
@@ -398,14 +397,8 @@ def slerp(q0, q1, t, /):
     >>> bool(np.allclose(mid, rk.quat_from_axis_angle(0.5, [0.0, 0.0, 1.0])))
     True
     """
+    r = _ROWS["slerp"]
     try:
-        return _call(_gu.slerp, _xp.quaternions.slerp, q0, q1, t)
+        return _call(r.uf, r.xp, q0, q1, t)
     except _Invalid:
-        f = "slerp"
-        _errors.raise_invalid(
-            f,
-            _errors.check_quat(f, "q0", q0),
-            _errors.check_quat(f, "q1", q1),
-            _errors.check_finite(f, "t", t, 0),
-            lambda: _errors.slerp_angle_overflows(f, q0, q1, t),
-        )
+        r.invalid(r.uf, (q0, q1, t))

@@ -6,60 +6,8 @@ import math
 
 import numpy as np
 
-def namespace(*arrays):
-    """The Array API namespace of ``arrays`` (NumPy for NumPy input)."""
-    for a in arrays:
-        if isinstance(a, np.ndarray | np.generic) or isinstance(a, (int, float, list, tuple)):
-            continue
-        ns = getattr(a, "__array_namespace__", None)
-        if ns is not None:
-            return ns()
-        try:
-            import array_api_compat
-        except ImportError:  # pragma: no cover - depends on what is installed
-            raise TypeError(
-                f"rigidkit: arrays of type {type(a).__name__} need the array-api-compat "
-                "package (pip install 'rigidkit[array-api]')"
-            ) from None
-        return array_api_compat.array_namespace(a)
-    return np
-
-
-def asarray_float(a, xp=None, where="rigidkit", name=None):
-    """``a`` as a floating-point array of its own namespace: float32 and
-    float64 kept, integers and booleans to float64 (longdouble too: see
-    cast_float)."""
-    xp = namespace(a) if xp is None else xp
-    if xp is np:
-        arr = np.asarray(a)
-        if arr.dtype.char not in "fd":
-            arr = cast_float(arr, where, name)
-        return arr
-    arr = xp.asarray(a)
-    if not xp.isdtype(arr.dtype, "real floating"):
-        if xp.isdtype(arr.dtype, ("integral", "bool")):
-            arr = xp.astype(arr, xp.float64)
-        else:
-            raise TypeError(f"rigidkit works on real floating-point numbers; got dtype {arr.dtype}")
-    return arr
-
-
-def cast_float(arr, where="rigidkit", name=None):
-    """A NumPy array in the dtype rigidkit computes in (float16 to float32;
-    integers, booleans and longdouble to float64), or a ValueError where a
-    finite longdouble is beyond float64's range (rather than an inf and a
-    RuntimeWarning)."""
-    from .._dispatch import _float_dtype_for  # noqa: PLC0415
-
-    dtype = _float_dtype_for(arr.dtype)
-    if arr.dtype.kind != "f" or arr.dtype.itemsize <= np.dtype(dtype).itemsize:
-        return arr.astype(dtype)
-    with np.errstate(over="ignore"):
-        out = arr.astype(dtype)
-    if not (np.isfinite(out) | ~np.isfinite(arr)).all():
-        what = f"{name} has" if name else "the input has"
-        raise ValueError(f"{where}: {what} {arr.dtype} values beyond the range of {np.dtype(dtype)}, which rigidkit computes in")
-    return out
+# The dtype policy and the backend detector are rigidkit's, one copy each.
+from .._policy import asarray_float, cast_float, namespace
 
 
 def common(*arrays):

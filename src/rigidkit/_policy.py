@@ -1,0 +1,229 @@
+"""The policies every layer shares, each written once: the dtype rigidkit
+computes in, the default tolerance of the rotation test, and which library
+an array belongs to.
+
+- **dtype**: float32 and float64 are kept; float16 is computed in float32;
+  integers, booleans and longdouble in float64 (:func:`float_dtype_for`,
+  :func:`compute_char`; :func:`cast_float` and :func:`asarray_float` apply
+  it to arrays).  Anything else (complex, strings, objects) is a TypeError.
+- **tolerance**: the default of every ``tol`` is sqrt(eps) of the dtype the
+  call computes in (:func:`rotation_tolerance`, :func:`tolerance`); a
+  ``tol`` given is one finite real number >= 0, for the whole call.
+- **backend**: NumPy arrays (and what NumPy converts) go to the gufuncs,
+  Dask arrays too (:func:`is_dask`), any other Array API array to ``_xp``
+  (:func:`is_foreign`, :func:`namespace`); :func:`copy_array` and
+  :func:`concat_arrays` work on all three.
+
+This module imports nothing of rigidkit: every other module may import it.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+__all__ = [
+    "float_dtype_for",
+    "compute_char",
+    "cast_float",
+    "asarray_float",
+    "rotation_tolerance",
+    "tolerance",
+    "check_tolerance",
+    "default_tolerance",
+    "is_dask",
+    "compat_namespace",
+    "is_foreign",
+    "namespace",
+    "copy_array",
+    "concat_arrays",
+]
+
+# --------------------------------------------------------------------------
+# dtype.
+# --------------------------------------------------------------------------
+
+
+def float_dtype_for(dtype):
+    """The dtype rigidkit computes in for input of ``dtype``."""
+    if dtype.kind == "f":
+        return np.float32 if dtype.itemsize <= 4 else np.float64
+    if dtype.kind in "biu":
+        return np.float64
+    raise TypeError(
+        f"rigidkit works on real floating-point numbers; got an array of dtype {dtype}"
+    )
+
+
+def compute_char(a):
+    """"f" if ``a`` is computed as float32 (float32 or float16 data), else "d"
+    (float64, integers, Python numbers and lists)."""
+    dtype = getattr(a, "dtype", None)
+    char = getattr(dtype, "char", None)
+    if char is None and dtype is not None:  # Array API dtypes (torch, array_api_strict) have no char
+        char = "f" if str(dtype).endswith(("float32", "float16")) else "d"
+    return "f" if char in ("f", "e") else "d"
+
+
+def cast_float(arr, where="rigidkit", name=None):
+    """A NumPy array in the dtype rigidkit computes in (float16 to float32;
+    integers, booleans and longdouble to float64), or a ValueError where a
+    finite longdouble is beyond float64's range (rather than an inf and a
+    RuntimeWarning)."""
+    dtype = float_dtype_for(arr.dtype)
+    if arr.dtype.kind != "f" or arr.dtype.itemsize <= np.dtype(dtype).itemsize:
+        return arr.astype(dtype)
+    with np.errstate(over="ignore"):
+        out = arr.astype(dtype)
+    if not (np.isfinite(out) | ~np.isfinite(arr)).all():
+        what = f"{name} has" if name else "the input has"
+        raise ValueError(f"{where}: {what} {arr.dtype} values beyond the range of {np.dtype(dtype)}, which rigidkit computes in")
+    return out
+
+
+def asarray_float(a, xp=None, where="rigidkit", name=None):
+    """``a`` as a floating-point array of its own namespace: float32 and
+    float64 kept, integers and booleans to float64 (longdouble too: see
+    cast_float)."""
+    xp = namespace(a) if xp is None else xp
+    if xp is np:
+        arr = np.asarray(a)
+        if arr.dtype.char not in "fd":
+            arr = cast_float(arr, where, name)
+        return arr
+    arr = xp.asarray(a)
+    if not xp.isdtype(arr.dtype, "real floating"):
+        if xp.isdtype(arr.dtype, ("integral", "bool")):
+            arr = xp.astype(arr, xp.float64)
+        else:
+            raise TypeError(f"rigidkit works on real floating-point numbers; got dtype {arr.dtype}")
+    return arr
+
+
+# --------------------------------------------------------------------------
+# Tolerance.
+# --------------------------------------------------------------------------
+
+
+def rotation_tolerance(dtype=np.float64):
+    """sqrt(eps) of ``dtype`` (float64 for a dtype that is not floating point):
+    the rule behind :func:`rigidkit.rotation_tolerance`."""
+    dtype = np.dtype(dtype)
+    if dtype.kind != "f":
+        dtype = np.dtype(np.float64)
+    return math.sqrt(float(np.finfo(dtype).eps))
+
+
+# By the dtype computed in (float16 input is computed in float32).
+_DEFAULT_TOL = {"d": rotation_tolerance(np.float64), "f": rotation_tolerance(np.float32)}
+
+
+def default_tolerance(a):
+    """The default tolerance for data ``a``: that of the dtype it is computed in."""
+    # The common case first (a float64 or float32 ndarray): this is on the
+    # path of every single-matrix call.
+    t = _DEFAULT_TOL.get(getattr(getattr(a, "dtype", None), "char", None))
+    return t if t is not None else _DEFAULT_TOL[compute_char(a)]
+
+
+def tolerance(func, a, tol):
+    """``tol`` validated (one finite real number >= 0), or the default
+    tolerance of ``a``'s dtype (float64 for non-arrays).
+
+    A tolerance is a scalar for the whole call, so that a batch's answer
+    never depends on how it is split.  A Python float keeps the data's dtype
+    (NumPy treats it as a "weak" scalar), so the kernels and
+    :func:`rigidkit.is_rotation` compare with the same rounded value."""
+    if tol is None:
+        t = _DEFAULT_TOL.get(getattr(getattr(a, "dtype", None), "char", None))
+        return t if t is not None else _DEFAULT_TOL[compute_char(a)]
+    return check_tolerance(func, tol)
+
+
+def check_tolerance(func, tol):
+    """``tol`` as a Python float, or a named error: one real number, finite
+    and >= 0 (see :func:`tolerance`)."""
+    if type(tol) is float and 0.0 <= tol < math.inf:  # the common case, first
+        return tol
+    scalar = isinstance(tol, numbers.Real) or (isinstance(tol, np.ndarray | np.generic) and tol.ndim == 0)
+    if not scalar or isinstance(tol, bool | np.bool_) or np.asarray(tol).dtype.kind not in "fiu":
+        raise TypeError(f"{func}: tol must be one real number (a scalar, for the whole call); got {tol!r}")
+    value = float(tol)
+    if not (math.isfinite(value) and value >= 0):
+        raise ValueError(f"{func}: tol must be finite and >= 0; got {value!r}")
+    return value
+
+
+# --------------------------------------------------------------------------
+# Backend.
+# --------------------------------------------------------------------------
+
+
+def is_dask(a):
+    """Whether ``a`` is a Dask array (without importing Dask)."""
+    return type(a).__module__.partition(".")[0] == "dask"
+
+
+def compat_namespace(a):
+    """The array-api-compat namespace of ``a`` (torch tensors need it), or None."""
+    try:
+        import array_api_compat
+    except ImportError:
+        return None
+    try:
+        return array_api_compat.array_namespace(a)
+    except TypeError:
+        return None
+
+
+def is_foreign(a):
+    """Whether ``a`` is an array of another Array API library (torch, JAX,
+    CuPy, array_api_strict, ...): neither NumPy, nor what NumPy converts,
+    nor Dask."""
+    if isinstance(a, np.ndarray | np.generic | list | tuple | numbers.Number | str | bytes) or is_dask(a):
+        return False
+    return hasattr(a, "__array_namespace__") or compat_namespace(a) is not None
+
+
+def namespace(*arrays):
+    """The Array API namespace of ``arrays`` (NumPy for NumPy input)."""
+    for a in arrays:
+        if isinstance(a, np.ndarray | np.generic) or isinstance(a, (int, float, list, tuple)):
+            continue
+        ns = getattr(a, "__array_namespace__", None)
+        if ns is not None:
+            return ns()
+        try:
+            import array_api_compat
+        except ImportError:  # pragma: no cover - depends on what is installed
+            raise TypeError(
+                f"rigidkit: arrays of type {type(a).__name__} need the array-api-compat "
+                "package (pip install 'rigidkit[array-api]')"
+            ) from None
+        return array_api_compat.array_namespace(a)
+    return np
+
+
+def copy_array(a):
+    """A copy of ``a``, for NumPy, Dask and any Array API array."""
+    if isinstance(a, np.ndarray):
+        return a.copy()
+    if hasattr(a, "__array_namespace__"):
+        return a.__array_namespace__().asarray(a, copy=True)
+    if hasattr(a, "copy"):  # Dask (which needs no array-api-compat for this)
+        return a.copy()
+    return namespace(a).asarray(a, copy=True)
+
+
+def concat_arrays(arrays, axis):
+    """``arrays`` joined along ``axis``, in their own library."""
+    a = arrays[0]
+    if isinstance(a, np.ndarray):
+        return np.concatenate(arrays, axis=axis)
+    if is_dask(a):
+        import dask.array as da
+
+        return da.concatenate(arrays, axis=axis)
+    return namespace(a).concat(arrays, axis=axis)
