@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 import rigidkit as rk
-from rigidkit import _xp
+from rigidkit import _registry, _xp
 from rigidkit._kernels import _gufuncs as gu
 from strategies import point_regimes
 
@@ -375,99 +375,95 @@ def twists(rng, dtype, n=300):
 _ZYX, _xyz, _ZXZ, _yzy = 9 * 2 + 3 * 1 + 0.0, 0 + 3 * 1 + 2 + 27.0, 9 * 2 + 0 + 2.0, 9 + 3 * 2 + 1 + 27.0
 
 
-PARITY = {
-    "rotx": (lambda a: xpm.elementary(a, "x"), lambda r, d: (angles(r, d),), 2),
-    "roty": (lambda a: xpm.elementary(a, "y"), lambda r, d: (angles(r, d),), 2),
-    "rotz": (lambda a: xpm.elementary(a, "z"), lambda r, d: (angles(r, d),), 2),
-    "rotx_deg": (lambda a: xpm.elementary(a, "x", True), lambda r, d: (degrees(r, d),), 2),
-    "roty_deg": (lambda a: xpm.elementary(a, "y", True), lambda r, d: (degrees(r, d),), 2),
-    "rotz_deg": (lambda a: xpm.elementary(a, "z", True), lambda r, d: (degrees(r, d),), 2),
-    "matrix_mul": (xpm.matrix_mul, lambda r, d: (rotations(r, d), rotations(r, d)[::-1]), 2),
-    "matrix_apply": (xpm.matrix_apply, lambda r, d: (rotations(r, d), vectors(r, d, len(rotations(r, d)))), 1),
-    "matrix_inv": (xpm.matrix_inv, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 2),
-    "skew": (xpm.skew, lambda r, d: (vectors(r, d, 100),), 2),
-    "vee": (xpm.vee, lambda r, d: (np.concatenate([rotations(r, d), r.normal(size=(50, 3, 3)).astype(d)]),), 1),
-    "orthonormality": (xpm.orthonormality, lambda r, d: (near_rotations(r, d),), 1),
-    "matrix_from_quat": (xpq.matrix_from_quat, lambda r, d: (quats(r, d),), 2),
-    "quat_from_matrix": (xpq.quat_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 1),
-    "quat_mul": (xpq.quat_mul, _quat_pair, 1),
-    "quat_apply": (xpq.quat_apply, lambda r, d: (quats(r, d), vectors(r, d, len(quats(r, d)))), 1),
-    "quat_conj": (xpq.quat_conj, lambda r, d: (quats(r, d),), 1),
-    "quat_inv": (xpq.quat_inv, lambda r, d: (quats(r, d),), 1),
-    "quat_normalize": (xpq.quat_normalize, lambda r, d: (quats(r, d),), 1),
-    "quat_canonical": (xpq.quat_canonical, lambda r, d: (quats(r, d),), 1),
-    "quat_from_axis_angle": (xpq.quat_from_axis_angle, _axis_angle, 1),
-    "quat_from_axis_angle_deg": (xpq.quat_from_axis_angle_deg, _axis_angle_deg, 1),
-    "cylindrical_from_cartesian": (xpc.cylindrical_from_cartesian, lambda r, d: (points(r, d),), 1),
-    "cylindrical_from_cartesian_deg": (xpc.cylindrical_from_cartesian_deg, lambda r, d: (points(r, d),), 1),
-    "spherical_from_cartesian": (xpc.spherical_from_cartesian, lambda r, d: (points(r, d),), 1),
-    "spherical_from_cartesian_deg": (xpc.spherical_from_cartesian_deg, lambda r, d: (points(r, d),), 1),
-    "cartesian_from_cylindrical": (xpc.cartesian_from_cylindrical, lambda r, d: (cylindricals(r, d),), 1),
-    "cartesian_from_cylindrical_deg": (xpc.cartesian_from_cylindrical_deg, lambda r, d: (cylindricals_deg(r, d),), 1),
-    "cartesian_from_spherical": (xpc.cartesian_from_spherical, lambda r, d: (sphericals(r, d),), 1),
-    "cartesian_from_spherical_deg": (xpc.cartesian_from_spherical_deg, lambda r, d: (sphericals(r, d, True),), 1),
-    "slerp": (xpq.slerp, lambda r, d: (*_quat_pair(r, d), r.uniform(-0.5, 1.5, len(quats(r, d))).astype(d)), 1),
-    "matrix_from_axis_angle": (xpa.matrix_from_axis_angle, _axis_angle, 2),
-    "matrix_from_axis_angle_deg": (xpa.matrix_from_axis_angle_deg, _axis_angle_deg, 2),
-    "axis_angle_apply": (xpa.axis_angle_apply, _axis_angle_vec, 1),
-    "axis_angle_apply_deg": (xpa.axis_angle_apply_deg, _axis_angle_deg_vec, 1),
-    "axis_angle_from_matrix": (xpa.axis_angle_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), (0, 1)),
-    "axis_angle_from_matrix_deg": (
-        xpa.axis_angle_from_matrix_deg, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), (0, 1)
-    ),
-    "axis_angle_solutions": (
-        xpa.axis_angle_solutions,
-        lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
-        (1, 2, 0),
-    ),
-    "axis_angle_solutions_deg": (
-        xpa.axis_angle_solutions_deg,
-        lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
-        (1, 2, 0),
-    ),
-    "axis_angle_from_quat": (xpa.axis_angle_from_quat, lambda r, d: (quats(r, d),), (0, 1)),
-    "axis_angle_from_quat_deg": (xpa.axis_angle_from_quat_deg, lambda r, d: (quats(r, d),), (0, 1)),
-    "matrix_from_rotvec": (xpa.matrix_from_rotvec, lambda r, d: (rotvecs(r, d),), 2),
-    "matrix_from_rotvec_deg": (xpa.matrix_from_rotvec_deg, lambda r, d: (rotvecs_deg(r, d),), 2),
-    "rotvec_from_matrix": (xpa.rotvec_from_matrix, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 1),
-    "rotvec_from_matrix_deg": (xpa.rotvec_from_matrix_deg, lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)), 1),
-    "quat_from_rotvec": (xpa.quat_from_rotvec, lambda r, d: (rotvecs(r, d),), 1),
-    "quat_from_rotvec_deg": (xpa.quat_from_rotvec_deg, lambda r, d: (rotvecs_deg(r, d),), 1),
-    "rotvec_from_quat": (xpa.rotvec_from_quat, lambda r, d: (quats(r, d),), 1),
-    "rotvec_from_quat_deg": (xpa.rotvec_from_quat_deg, lambda r, d: (quats(r, d),), 1),
-    "matrix_from_euler": (xpe.matrix_from_euler, lambda r, d: (euler_angles(r, d), _xyz), 2),
-    "matrix_from_euler_deg": (xpe.matrix_from_euler_deg, lambda r, d: (euler_degrees(r, d), _ZXZ), 2),
-    "quat_from_euler": (xpe.quat_from_euler, lambda r, d: (euler_angles(r, d), _ZYX), 1),
-    "quat_from_euler_deg": (xpe.quat_from_euler_deg, lambda r, d: (euler_degrees(r, d), _yzy), 1),
-    "euler_from_matrix": (
-        xpe.euler_from_matrix, lambda r, d: (euler_rotations(r, d, _ZYX), _ZYX, rk.rotation_tolerance(d)), 1
-    ),
-    "euler_from_matrix_deg": (
-        xpe.euler_from_matrix_deg, lambda r, d: (euler_rotations(r, d, _yzy), _yzy, rk.rotation_tolerance(d)), 1
-    ),
-    "euler_from_quat": (xpe.euler_from_quat, lambda r, d: (quats(r, d), _xyz), 1),
-    "euler_from_quat_deg": (xpe.euler_from_quat_deg, lambda r, d: (quats(r, d), _ZXZ), 1),
-    "euler_solutions": (
-        xpe.euler_solutions, lambda r, d: (euler_rotations(r, d, _ZXZ), _ZXZ, rk.rotation_tolerance(d)), (2, 0)
-    ),
-    "euler_solutions_deg": (
-        xpe.euler_solutions_deg, lambda r, d: (euler_rotations(r, d, _yzy), _yzy, rk.rotation_tolerance(d)), (2, 0)
-    ),
-    "transform_from": (
-        xpp.transform_from, lambda r, d: (near_rotations(r, d), vectors(r, d, len(near_rotations(r, d))), rk.rotation_tolerance(d)), 2
-    ),
-    "transform_parts": (xpp.transform_parts, lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)), (2, 1)),
-    "transform_deviation": (xpp.transform_deviation, lambda r, d: (near_transforms(r, d),), 1),
-    "transform_mul": (xpp.transform_mul, lambda r, d: (transforms(r, d), transforms(r, d)[::-1]), 2),
-    "transform_inv": (xpp.transform_inv, lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)), 2),
-    "transform_apply": (xpp.transform_apply, lambda r, d: (transforms(r, d), vectors(r, d, len(transforms(r, d)))), 1),
-    "transform_exp": (xpp.transform_exp, lambda r, d: (twists(r, d),), 2),
-    "transform_log": (xpp.transform_log, lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)), 1),
+# Test data: the inputs of each gufunc's parity test, inputs(rng, dtype) ->
+# the gufunc's positional arguments (random values and the hard regimes of
+# the operands, tuned per function: see the factories above).
+INPUTS = {
+    "rotx": lambda r, d: (angles(r, d),),
+    "roty": lambda r, d: (angles(r, d),),
+    "rotz": lambda r, d: (angles(r, d),),
+    "rotx_deg": lambda r, d: (degrees(r, d),),
+    "roty_deg": lambda r, d: (degrees(r, d),),
+    "rotz_deg": lambda r, d: (degrees(r, d),),
+    "matrix_mul": lambda r, d: (rotations(r, d), rotations(r, d)[::-1]),
+    "matrix_apply": lambda r, d: (rotations(r, d), vectors(r, d, len(rotations(r, d)))),
+    "matrix_inv": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
+    "skew": lambda r, d: (vectors(r, d, 100),),
+    "vee": lambda r, d: (np.concatenate([rotations(r, d), r.normal(size=(50, 3, 3)).astype(d)]),),
+    "orthonormality": lambda r, d: (near_rotations(r, d),),
+    "matrix_from_quat": lambda r, d: (quats(r, d),),
+    "quat_from_matrix": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
+    "quat_mul": _quat_pair,
+    "quat_apply": lambda r, d: (quats(r, d), vectors(r, d, len(quats(r, d)))),
+    "quat_conj": lambda r, d: (quats(r, d),),
+    "quat_inv": lambda r, d: (quats(r, d),),
+    "quat_normalize": lambda r, d: (quats(r, d),),
+    "quat_canonical": lambda r, d: (quats(r, d),),
+    "quat_from_axis_angle": _axis_angle,
+    "quat_from_axis_angle_deg": _axis_angle_deg,
+    "cylindrical_from_cartesian": lambda r, d: (points(r, d),),
+    "cylindrical_from_cartesian_deg": lambda r, d: (points(r, d),),
+    "spherical_from_cartesian": lambda r, d: (points(r, d),),
+    "spherical_from_cartesian_deg": lambda r, d: (points(r, d),),
+    "cartesian_from_cylindrical": lambda r, d: (cylindricals(r, d),),
+    "cartesian_from_cylindrical_deg": lambda r, d: (cylindricals_deg(r, d),),
+    "cartesian_from_spherical": lambda r, d: (sphericals(r, d),),
+    "cartesian_from_spherical_deg": lambda r, d: (sphericals(r, d, True),),
+    "slerp": lambda r, d: (*_quat_pair(r, d), r.uniform(-0.5, 1.5, len(quats(r, d))).astype(d)),
+    "matrix_from_axis_angle": _axis_angle,
+    "matrix_from_axis_angle_deg": _axis_angle_deg,
+    "axis_angle_apply": _axis_angle_vec,
+    "axis_angle_apply_deg": _axis_angle_deg_vec,
+    "axis_angle_from_matrix": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
+    "axis_angle_from_matrix_deg": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
+    "axis_angle_solutions": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
+    "axis_angle_solutions_deg": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
+    "axis_angle_from_quat": lambda r, d: (quats(r, d),),
+    "axis_angle_from_quat_deg": lambda r, d: (quats(r, d),),
+    "matrix_from_rotvec": lambda r, d: (rotvecs(r, d),),
+    "matrix_from_rotvec_deg": lambda r, d: (rotvecs_deg(r, d),),
+    "rotvec_from_matrix": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
+    "rotvec_from_matrix_deg": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
+    "quat_from_rotvec": lambda r, d: (rotvecs(r, d),),
+    "quat_from_rotvec_deg": lambda r, d: (rotvecs_deg(r, d),),
+    "rotvec_from_quat": lambda r, d: (quats(r, d),),
+    "rotvec_from_quat_deg": lambda r, d: (quats(r, d),),
+    "matrix_from_euler": lambda r, d: (euler_angles(r, d), _xyz),
+    "matrix_from_euler_deg": lambda r, d: (euler_degrees(r, d), _ZXZ),
+    "quat_from_euler": lambda r, d: (euler_angles(r, d), _ZYX),
+    "quat_from_euler_deg": lambda r, d: (euler_degrees(r, d), _yzy),
+    "euler_from_matrix": lambda r, d: (euler_rotations(r, d, _ZYX), _ZYX, rk.rotation_tolerance(d)),
+    "euler_from_matrix_deg": lambda r, d: (euler_rotations(r, d, _yzy), _yzy, rk.rotation_tolerance(d)),
+    "euler_from_quat": lambda r, d: (quats(r, d), _xyz),
+    "euler_from_quat_deg": lambda r, d: (quats(r, d), _ZXZ),
+    "euler_solutions": lambda r, d: (euler_rotations(r, d, _ZXZ), _ZXZ, rk.rotation_tolerance(d)),
+    "euler_solutions_deg": lambda r, d: (euler_rotations(r, d, _yzy), _yzy, rk.rotation_tolerance(d)),
+    "transform_from": lambda r, d: (near_rotations(r, d), vectors(r, d, len(near_rotations(r, d))), rk.rotation_tolerance(d)),
+    "transform_parts": lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)),
+    "transform_deviation": lambda r, d: (near_transforms(r, d),),
+    "transform_mul": lambda r, d: (transforms(r, d), transforms(r, d)[::-1]),
+    "transform_inv": lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)),
+    "transform_apply": lambda r, d: (transforms(r, d), vectors(r, d, len(transforms(r, d)))),
+    "transform_exp": lambda r, d: (twists(r, d),),
+    "transform_log": lambda r, d: (near_transforms(r, d), rk.rotation_tolerance(d)),
 }
+
+
+def _parity_entry(row, uf, xpf):
+    """(the _xp function of the registry, the inputs, the core rank of each output)."""
+    ranks = tuple(len(c) for c in row.outputs)
+    return xpf, INPUTS[uf.__name__], ranks[0] if len(ranks) == 1 else ranks
+
+
+# gufunc name -> (the _xp function with the gufunc's positional arguments,
+#                 inputs(rng, dtype) -> tuple of operands, core rank of the output),
+# for every gufunc of the registry.
+PARITY = {uf.__name__: _parity_entry(row, uf, xpf) for row in _registry.ROWS.values() for uf, xpf, _ in row.variants()}
 
 
 def test_parity_table_covers_every_gufunc():
     assert sorted(PARITY) == _gufuncs()
+    assert sorted(INPUTS) == sorted(PARITY)  # no inputs for a gufunc the registry does not have
 
 
 @pytest.mark.parametrize("name", [n for n in _gufuncs() if not n.startswith("rot")])
@@ -520,37 +516,16 @@ INVALID["twist"] = [[np.nan, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, np.inf], [np.inf, -
 INVALID["deg"] = INVALID["angle"]
 # (r, θ, h) and (r, θ, φ): non-finite, or a negative radius.
 INVALID["cyl"] = INVALID["sph"] = [[np.nan, 0, 0], [1, np.inf, 0], [-1, 0, 0], [-1e-300, 0, 0], [1, 0, -np.inf]]
-_PARITY_KINDS = {
-    "rotx": ("angle",), "roty": ("angle",), "rotz": ("angle",),
-    "rotx_deg": ("deg",), "roty_deg": ("deg",), "rotz_deg": ("deg",),
-    "matrix_mul": ("rot", "rot"), "matrix_apply": ("rot", "vec"), "matrix_inv": ("rot", None),
-    "skew": ("vec",), "vee": ("mat",), "orthonormality": ("mat",),
-    "matrix_from_quat": ("quat",), "quat_from_matrix": ("rot", None), "quat_mul": ("quat", "quat"),
-    "quat_apply": ("quat", "vec"), "quat_conj": ("quat",), "quat_inv": ("quat",),
-    "quat_normalize": ("quat",), "quat_canonical": ("quat",), "quat_from_axis_angle": ("angle", "vec"),
-    "quat_from_axis_angle_deg": ("deg", "vec"),
-    "cylindrical_from_cartesian": ("vec",), "cylindrical_from_cartesian_deg": ("vec",),
-    "spherical_from_cartesian": ("vec",), "spherical_from_cartesian_deg": ("vec",),
-    "cartesian_from_cylindrical": ("cyl",), "cartesian_from_cylindrical_deg": ("cyl",),
-    "cartesian_from_spherical": ("sph",), "cartesian_from_spherical_deg": ("sph",),
-    "slerp": ("quat", "quat", "angle"),
-    "matrix_from_axis_angle": ("angle", "vec"), "axis_angle_apply": ("angle", "vec", "vec"),
-    "axis_angle_from_matrix": ("rot", None), "axis_angle_solutions": ("rot", None, None),
-    "axis_angle_from_quat": ("quat",), "matrix_from_rotvec": ("vec",), "rotvec_from_matrix": ("rot", None),
-    "quat_from_rotvec": ("vec",), "rotvec_from_quat": ("quat",),
-    "matrix_from_axis_angle_deg": ("deg", "vec"), "axis_angle_apply_deg": ("deg", "vec", "vec"),
-    "axis_angle_from_matrix_deg": ("rot", None), "axis_angle_solutions_deg": ("rot", None, None),
-    "axis_angle_from_quat_deg": ("quat",), "matrix_from_rotvec_deg": ("vec",), "rotvec_from_matrix_deg": ("rot", None),
-    "quat_from_rotvec_deg": ("vec",), "rotvec_from_quat_deg": ("quat",), "euler_solutions_deg": ("rot", None, None),
-    "matrix_from_euler": ("vec", None), "matrix_from_euler_deg": ("vec", None),
-    "quat_from_euler": ("vec", None), "quat_from_euler_deg": ("vec", None),
-    "euler_from_matrix": ("rot", None, None), "euler_from_matrix_deg": ("rot", None, None),
-    "euler_from_quat": ("quat", None), "euler_from_quat_deg": ("quat", None),
-    "euler_solutions": ("rot", None, None),
-    "transform_from": ("rot", "vec", None), "transform_parts": ("tf", None), "transform_deviation": ("tf",),
-    "transform_mul": ("tf", "tf"), "transform_inv": ("tf", None), "transform_apply": ("tf", "vec"),
-    "transform_exp": ("twist",), "transform_log": ("tf", None),
-}  # fmt: skip
+
+
+def _parity_kinds(row, degrees):
+    """The INVALID kind of each input of a gufunc of ``row`` (None: a scalar
+    the function fills in, a tolerance or a code, left valid)."""
+    kinds = {"angle": "deg" if degrees else "angle", "axis": "vec", "scalar": "angle"}
+    return tuple(kinds.get(o.kind, o.kind) for o in row.operands) + (None,) * len(row.filled)
+
+
+_PARITY_KINDS = {uf.__name__: _parity_kinds(row, degrees) for row in _registry.ROWS.values() for uf, _, degrees in row.variants()}
 
 
 def _with_invalid(name, dtype, seed):
@@ -661,79 +636,49 @@ def _deg(func):
     return functools.partial(func, degrees=True)
 
 
-PUBLIC_GUFUNC = [
-    Public("rotx", rk.rotx, ("angle",), 2),
-    Public("roty", rk.roty, ("angle",), 2),
-    Public("rotz", rk.rotz, ("angle",), 2),
-    Public("rotx_deg", functools.partial(rk.rotx, degrees=True), ("deg",), 2),
-    Public("roty_deg", functools.partial(rk.roty, degrees=True), ("deg",), 2),
-    Public("rotz_deg", functools.partial(rk.rotz, degrees=True), ("deg",), 2),
-    Public("matrix_mul", rk.matrix_mul, ("rot", "rot"), 2),
-    Public("matrix_inv", rk.matrix_inv, ("rot",), 2),
-    Public("matrix_apply", rk.matrix_apply, ("rot", "vec"), 1),
-    Public("skew", rk.skew, ("vec",), 2),
-    Public("vee", rk.vee, ("mat",), 1),
-    Public("is_rotation", rk.is_rotation, ("rot",), 0, is_bool=True),
-    Public("matrix_from_quat", rk.matrix_from_quat, ("quat",), 2),
-    Public("quat_from_matrix", rk.quat_from_matrix, ("rot",), 1),
-    Public("quat_mul", rk.quat_mul, ("quat", "quat"), 1),
-    Public("quat_conj", rk.quat_conj, ("quat",), 1),
-    Public("quat_inv", rk.quat_inv, ("quat",), 1),
-    Public("quat_normalize", rk.quat_normalize, ("quat",), 1),
-    Public("quat_canonical", rk.quat_canonical, ("quat",), 1),
-    Public("quat_apply", rk.quat_apply, ("quat", "vec"), 1),
-    Public("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec"), 1),
-    Public("quat_from_axis_angle_deg", _deg(rk.quat_from_axis_angle), ("deg", "vec"), 1),
-    Public("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",), 1),
-    Public("cylindrical_from_cartesian_deg", _deg(rk.cylindrical_from_cartesian), ("vec",), 1),
-    Public("spherical_from_cartesian", rk.spherical_from_cartesian, ("vec",), 1),
-    Public("spherical_from_cartesian_deg", _deg(rk.spherical_from_cartesian), ("vec",), 1),
-    Public("cartesian_from_cylindrical", rk.cartesian_from_cylindrical, ("cyl",), 1),
-    Public("cartesian_from_cylindrical_deg", _deg(rk.cartesian_from_cylindrical), ("cyl",), 1),
-    Public("cartesian_from_spherical", rk.cartesian_from_spherical, ("sph",), 1),
-    Public("cartesian_from_spherical_deg", _deg(rk.cartesian_from_spherical), ("sph",), 1),
-    Public("slerp", rk.slerp, ("quat", "quat", "angle"), 1),
-    Public("matrix_from_axis_angle", rk.matrix_from_axis_angle, ("angle", "vec"), 2),
-    Public("axis_angle_apply", rk.axis_angle_apply, ("angle", "vec", "vec"), 1),
-    Public("axis_angle_from_matrix.angle", lambda R: rk.axis_angle_from_matrix(R).angle, ("rot",), 0),
-    Public("axis_angle_from_matrix.axis", lambda R: rk.axis_angle_from_matrix(R).axis, ("rot",), 1),
-    Public("axis_angle_solutions.axis", lambda R: rk.axis_angle_solutions(R).axis, ("rot",), 2),
-    Public("axis_angle_from_quat.axis", lambda q: rk.axis_angle_from_quat(q).axis, ("quat",), 1),
-    Public("matrix_from_rotvec", rk.matrix_from_rotvec, ("vec",), 2),
-    Public("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",), 1),
-    Public("quat_from_rotvec", rk.quat_from_rotvec, ("vec",), 1),
-    Public("rotvec_from_quat", rk.rotvec_from_quat, ("quat",), 1),
-    Public("matrix_from_axis_angle_deg", _deg(rk.matrix_from_axis_angle), ("deg", "vec"), 2),
-    Public("axis_angle_apply_deg", _deg(rk.axis_angle_apply), ("deg", "vec", "vec"), 1),
-    Public("axis_angle_from_matrix_deg.angle", lambda R: rk.axis_angle_from_matrix(R, degrees=True).angle, ("rot",), 0),
-    Public("axis_angle_solutions_deg.angle", lambda R: rk.axis_angle_solutions(R, degrees=True).angle, ("rot",), 1),
-    Public("axis_angle_from_quat_deg.angle", lambda q: rk.axis_angle_from_quat(q, degrees=True).angle, ("quat",), 0),
-    Public("matrix_from_rotvec_deg", _deg(rk.matrix_from_rotvec), ("vec",), 2),
-    Public("rotvec_from_matrix_deg", _deg(rk.rotvec_from_matrix), ("rot",), 1),
-    Public("quat_from_rotvec_deg", _deg(rk.quat_from_rotvec), ("vec",), 1),
-    Public("rotvec_from_quat_deg", _deg(rk.rotvec_from_quat), ("quat",), 1),
-    Public("matrix_from_euler", lambda a: rk.matrix_from_euler(a, "ZYX"), ("vec",), 2),
-    Public("matrix_from_euler_deg", lambda a: rk.matrix_from_euler(a, "xzx", degrees=True), ("vec",), 2),
-    Public("quat_from_euler", lambda a: rk.quat_from_euler(a, "yzx"), ("vec",), 1),
-    Public("quat_from_euler_deg", lambda a: rk.quat_from_euler(a, "ZYZ", degrees=True), ("vec",), 1),
-    Public("euler_from_matrix", lambda R: rk.euler_from_matrix(R, "XYZ"), ("rot",), 1),
-    Public("euler_from_matrix_deg", lambda R: rk.euler_from_matrix(R, "zyz", degrees=True), ("rot",), 1),
-    Public("euler_from_quat", lambda q: rk.euler_from_quat(q, "zxy"), ("quat",), 1),
-    Public("euler_from_quat_deg", lambda q: rk.euler_from_quat(q, "YXY", degrees=True), ("quat",), 1),
-    Public("euler_solutions.angles", lambda R: rk.euler_solutions(R, "ZYX").angles, ("rot",), 2),
-    Public("euler_solutions_deg.angles", lambda R: rk.euler_solutions(R, "zxz", degrees=True).angles, ("rot",), 2),
-]
-PUBLIC_GUFUNC += [
-    Public("transform_from", rk.transform_from, ("rot", "vec"), 2),
-    Public("transform_parts.R", lambda T: rk.transform_parts(T).R, ("tf",), 2),
-    Public("transform_parts.p", lambda T: rk.transform_parts(T).p, ("tf",), 1),
-    Public("is_transform", rk.is_transform, ("tf",), 0, is_bool=True),
-    Public("transform_mul", rk.transform_mul, ("tf", "tf"), 2),
-    Public("transform_inv", rk.transform_inv, ("tf",), 2),
-    Public("transform_apply", rk.transform_apply, ("tf", "vec"), 1),
-    Public("transform_exp", rk.transform_exp, ("twist",), 2),
-    Public("transform_log", rk.transform_log, ("tf",), 1),
-]
+# Test data: the sequence each Euler gufunc is called with.
+SEQS = {
+    "matrix_from_euler": "ZYX", "matrix_from_euler_deg": "xzx", "quat_from_euler": "yzx", "quat_from_euler_deg": "ZYZ",
+    "euler_from_matrix": "XYZ", "euler_from_matrix_deg": "zyz", "euler_from_quat": "zxy", "euler_from_quat_deg": "YXY",
+    "euler_solutions": "ZYX", "euler_solutions_deg": "zxz",
+}  # fmt: skip
+
+
+def _bound(func, extra, kw):
+    """``func`` with the arguments after its operands (a sequence) and keywords filled in."""
+    if not extra and not kw:
+        return func
+    return lambda *args: func(*args, *extra, **kw)
+
+
+def _field(func, k):
+    return lambda *args: func(*args)[k]
+
+
+def _publics(row):
+    """The entries of one registry row: each gufunc variant, and of a
+    function of several outputs each real output (not the int8 statuses)."""
+    base = getattr(rk, row.name)
+    for uf, _, degrees in row.variants():
+        kinds = tuple({"angle": "deg" if degrees else "angle", "axis": "vec", "scalar": "angle"}.get(o.kind, o.kind) for o in row.operands)
+        extra = (SEQS[uf.__name__],) if "seq" in row.filled else ()
+        kw = {"degrees": True} if degrees else {}
+        func = _bound(base, extra, kw)
+        name = row.name + ("_deg" if degrees else "")
+        if row.predicate:
+            yield Public(name, func, kinds, 0, is_bool=True)
+            continue
+        outs = row.outputs[:1] if "return_status" in row.options else row.outputs
+        if len(outs) == 1:
+            yield Public(name, func, kinds, len(outs[0]))
+            continue
+        loop = next(t for t in uf.types if t.startswith("d")).partition("->")[2]
+        for k, core in enumerate(outs):
+            if loop[k] == "d":  # (the int8 statuses are compared in test_parity_*)
+                yield Public(f"{name}[{k}]", _field(func, k), kinds, len(core))
+
+
+PUBLIC_GUFUNC = [p for row in _registry.ROWS.values() for p in _publics(row)]
 PUBLIC_OTHER = [  # public functions without a kernel of their own (transform_interp: test_poses.py)
     Public("project_to_rotation", rk.project_to_rotation, ("mat",), 2),
     Public("sym_skew.skew", lambda A: rk.sym_skew(A).skew, ("mat",), 2),

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 import rigidkit as rk
-from rigidkit import _dispatch
+from rigidkit import _dispatch, _registry
 
 CORE = {"angle": (), "rot": (3, 3), "mat": (3, 3), "vec": (3,), "quat": (4,), "cyl": (3,), "sph": (3,), "tf": (4, 4), "twist": (6,)}
 
@@ -68,119 +68,47 @@ class Case:
         return self.name
 
 
-def _parts_R(T_AB, /):
-    """transform_parts's rotation (a tuple's parts have different shapes)."""
-    return rk.transform_parts(T_AB).R
+# Test data: the sequence each Euler gufunc is called with (``seq`` is an
+# argument of the function, not an operand).
+SEQS = {
+    "matrix_from_euler": "ZYX", "matrix_from_euler_deg": "xzx", "quat_from_euler": "yzx", "quat_from_euler_deg": "ZYZ",
+    "euler_from_matrix": "XYZ", "euler_from_matrix_deg": "zyz", "euler_from_quat": "zxy", "euler_from_quat_deg": "YXY",
+    "euler_solutions": "ZYX", "euler_solutions_deg": "zxz",
+}  # fmt: skip
+# The sample kind of this file for an operand kind of the registry (an axis
+# is sampled as a vector, slerp's t as an angle).
+_KIND = {"axis": "vec", "scalar": "angle"}
 
 
-# The functions with a sequence or a tuple result, as one-array functions
-# whose positional parameters have the public names.
-def _mfe(angles, /):
-    return rk.matrix_from_euler(angles, "ZYX")
+def _one_array(row, uf, degrees):
+    """The public function of ``row`` as a function of its operands alone,
+    with the operands' names as its positional parameters: the sequence of
+    SEQS filled in, ``degrees`` passed on, and of several outputs the one of
+    the highest core rank (the first such: transform_parts's R, an axis)."""
+    func = getattr(rk, row.name)
+    kw = {"degrees": True} if degrees else {}
+    extra = (SEQS[uf.__name__],) if "seq" in row.filled else ()
+    outs = row.outputs[:1] if "return_status" in row.options or row.predicate else row.outputs
+    pick = max(range(len(outs)), key=lambda k: (len(outs[k]), -k)) if len(outs) > 1 else None
+    if not kw and not extra and pick is None:
+        return func
 
+    def one(*args):
+        out = func(*args, *extra, **kw)
+        return out if pick is None else out[pick]
 
-def _mfe_deg(angles, /):
-    return rk.matrix_from_euler(angles, "xzx", degrees=True)
-
-
-def _qfe(angles, /):
-    return rk.quat_from_euler(angles, "yzx")
-
-
-def _qfe_deg(angles, /):
-    return rk.quat_from_euler(angles, "ZYZ", degrees=True)
-
-
-def _efm(R_AB, /):
-    return rk.euler_from_matrix(R_AB, "XYZ")
-
-
-def _efm_deg(R_AB, /):
-    return rk.euler_from_matrix(R_AB, "zyz", degrees=True)
-
-
-def _efq(q_AB, /):
-    return rk.euler_from_quat(q_AB, "zxy")
-
-
-def _efq_deg(q_AB, /):
-    return rk.euler_from_quat(q_AB, "YXY", degrees=True)
-
-
-def _esol(R_AB, /):
-    return rk.euler_solutions(R_AB, "ZYX").angles
-
-
-def _aafm(R_AB, /):
-    return rk.axis_angle_from_matrix(R_AB).axis
-
-
-def _aasol(R_AB, /):
-    return rk.axis_angle_solutions(R_AB).axis
-
-
-def _aafq(q_AB, /):
-    return rk.axis_angle_from_quat(q_AB).axis
+    one.__signature__ = inspect.Signature([inspect.Parameter(o.name, inspect.Parameter.POSITIONAL_ONLY) for o in row.operands])
+    one.__name__ = row.name
+    return one
 
 
 CASES = [
-    Case("rotx", rk.rotx, ("angle",)),
-    Case("roty", rk.roty, ("angle",)),
-    Case("rotz", rk.rotz, ("angle",)),
-    Case("rotx_deg", functools.partial(rk.rotx, degrees=True), ("angle",)),
-    Case("rotz_deg", functools.partial(rk.rotz, degrees=True), ("angle",)),
-    Case("matrix_mul", rk.matrix_mul, ("rot", "rot")),
-    Case("matrix_inv", rk.matrix_inv, ("rot",)),
-    Case("matrix_apply", rk.matrix_apply, ("rot", "vec")),
-    Case("skew", rk.skew, ("vec",)),
-    Case("vee", rk.vee, ("mat",)),
-    Case("is_rotation", rk.is_rotation, ("rot",)),
-    Case("matrix_from_quat", rk.matrix_from_quat, ("quat",)),
-    Case("quat_from_matrix", rk.quat_from_matrix, ("rot",)),
-    Case("quat_mul", rk.quat_mul, ("quat", "quat")),
-    Case("quat_conj", rk.quat_conj, ("quat",)),
-    Case("quat_inv", rk.quat_inv, ("quat",)),
-    Case("quat_normalize", rk.quat_normalize, ("quat",)),
-    Case("quat_canonical", rk.quat_canonical, ("quat",)),
-    Case("quat_apply", rk.quat_apply, ("quat", "vec")),
-    Case("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "vec")),
-    Case("quat_from_axis_angle_deg", functools.partial(rk.quat_from_axis_angle, degrees=True), ("angle", "vec")),
-    Case("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",)),
-    Case("cylindrical_from_cartesian_deg", functools.partial(rk.cylindrical_from_cartesian, degrees=True), ("vec",)),
-    Case("spherical_from_cartesian", rk.spherical_from_cartesian, ("vec",)),
-    Case("spherical_from_cartesian_deg", functools.partial(rk.spherical_from_cartesian, degrees=True), ("vec",)),
-    Case("cartesian_from_cylindrical", rk.cartesian_from_cylindrical, ("cyl",)),
-    Case("cartesian_from_cylindrical_deg", functools.partial(rk.cartesian_from_cylindrical, degrees=True), ("cyl",)),
-    Case("cartesian_from_spherical", rk.cartesian_from_spherical, ("sph",)),
-    Case("cartesian_from_spherical_deg", functools.partial(rk.cartesian_from_spherical, degrees=True), ("sph",)),
-    Case("transform_from", rk.transform_from, ("rot", "vec")),
-    Case("transform_parts", _parts_R, ("tf",)),
-    Case("is_transform", rk.is_transform, ("tf",)),
-    Case("transform_mul", rk.transform_mul, ("tf", "tf")),
-    Case("transform_inv", rk.transform_inv, ("tf",)),
-    Case("transform_apply", rk.transform_apply, ("tf", "vec")),
-    Case("transform_exp", rk.transform_exp, ("twist",)),
-    Case("transform_log", rk.transform_log, ("tf",)),
+    Case(row.name + ("_deg" if degrees else ""), _one_array(row, uf, degrees), tuple(_KIND.get(o.kind, o.kind) for o in row.operands))
+    for row in _registry.ROWS.values()
+    for uf, _, degrees in row.variants()
+] + [
+    # a public function without a gufunc of its own that validates as those do
     Case("transform_interp", rk.transform_interp, ("tf", "tf", "angle")),
-    Case("slerp", rk.slerp, ("quat", "quat", "angle")),
-    Case("matrix_from_euler", _mfe, ("vec",)),
-    Case("matrix_from_euler_deg", _mfe_deg, ("vec",)),
-    Case("quat_from_euler", _qfe, ("vec",)),
-    Case("quat_from_euler_deg", _qfe_deg, ("vec",)),
-    Case("euler_from_matrix", _efm, ("rot",)),
-    Case("euler_from_matrix_deg", _efm_deg, ("rot",)),
-    Case("euler_from_quat", _efq, ("quat",)),
-    Case("euler_from_quat_deg", _efq_deg, ("quat",)),
-    Case("euler_solutions", _esol, ("rot",)),
-    Case("matrix_from_axis_angle", rk.matrix_from_axis_angle, ("angle", "vec")),
-    Case("axis_angle_apply", rk.axis_angle_apply, ("angle", "vec", "vec")),
-    Case("axis_angle_from_matrix", _aafm, ("rot",)),
-    Case("axis_angle_solutions", _aasol, ("rot",)),
-    Case("axis_angle_from_quat", _aafq, ("quat",)),
-    Case("matrix_from_rotvec", rk.matrix_from_rotvec, ("vec",)),
-    Case("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",)),
-    Case("quat_from_rotvec", rk.quat_from_rotvec, ("vec",)),
-    Case("rotvec_from_quat", rk.rotvec_from_quat, ("quat",)),
 ]
 RAISING = [c for c in CASES if c.name not in ("is_rotation", "is_transform")]  # these answer False instead
 
@@ -263,18 +191,17 @@ def test_wrong_core_shape(case, i, bad_core):
 
 
 def test_every_gufunc_names_its_public_function():
-    """Messages name the public function behind a gufunc: its own name less
-    "_deg", or an entry of _errors._PUBLIC_NAME; its array arguments are the
-    function's positional parameters (the inputs after them are scalars the
-    function fills in)."""
-    from rigidkit import _errors
+    """Messages name the public function behind a gufunc: its registry row's
+    name; its array arguments are the function's positional parameters (the
+    inputs after them are scalars the function fills in)."""
+    from rigidkit import _registry
     from rigidkit._kernels import _gufuncs as gu
 
     names = [n for n in dir(gu) if isinstance(getattr(gu, n), np.ufunc)]
     # the test-only gufuncs of gu_testing.cpp are behind no public function
     assert [n for n in names if n.startswith("_")] == ["_test_atan2", "_test_atan2_q1", "_test_sincos"]
     for name in (n for n in names if not n.startswith("_test_")):
-        public, operands = _errors.describe(getattr(gu, name))
+        public, operands = _registry.describe(getattr(gu, name))
         assert callable(getattr(rk, public, None)), name
         assert all(core == () for arg, core in operands if arg is None), (name, operands)
 

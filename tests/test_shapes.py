@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 import rigidkit as rk
+from rigidkit import _registry
 from rigidkit._kernels import _gufuncs as gu
 
 # --------------------------------------------------------------------------
@@ -139,74 +140,12 @@ class Case:
         return self.name
 
 
-CASES = [
-    Case("rotx", rk.rotx, ("angle",), (3, 3), ("rotx",)),
-    Case("roty", rk.roty, ("angle",), (3, 3), ("roty",)),
-    Case("rotz", rk.rotz, ("angle",), (3, 3), ("rotz",)),
-    Case("rotx_deg", functools.partial(rk.rotx, degrees=True), ("deg",), (3, 3), ("rotx_deg",)),
-    Case("roty_deg", functools.partial(rk.roty, degrees=True), ("deg",), (3, 3), ("roty_deg",)),
-    Case("rotz_deg", functools.partial(rk.rotz, degrees=True), ("deg",), (3, 3), ("rotz_deg",)),
-    Case("matrix_mul", rk.matrix_mul, ("rot", "rot"), (3, 3), ("matrix_mul",)),
-    Case("matrix_inv", rk.matrix_inv, ("rot",), (3, 3), ("matrix_inv",)),
-    Case("matrix_apply", rk.matrix_apply, ("rot", "vec"), (3,), ("matrix_apply",)),
-    Case("skew", rk.skew, ("vec",), (3, 3), ("skew",)),
-    Case("vee", rk.vee, ("mat",), (3,), ("vee",)),
-    Case("is_rotation", rk.is_rotation, ("maybe_rot",), (), ("orthonormality",), out_bool=True),
-    Case("matrix_from_quat", rk.matrix_from_quat, ("quat",), (3, 3), ("matrix_from_quat",)),
-    Case("quat_from_matrix", rk.quat_from_matrix, ("rot",), (4,), ("quat_from_matrix",)),
-    Case("quat_mul", rk.quat_mul, ("quat", "quat"), (4,), ("quat_mul",)),
-    Case("quat_conj", rk.quat_conj, ("quat",), (4,), ("quat_conj",)),
-    Case("quat_inv", rk.quat_inv, ("quat",), (4,), ("quat_inv",)),
-    Case("quat_normalize", rk.quat_normalize, ("quat",), (4,), ("quat_normalize",)),
-    Case("quat_canonical", rk.quat_canonical, ("quat",), (4,), ("quat_canonical",)),
-    Case("quat_apply", rk.quat_apply, ("quat", "vec"), (3,), ("quat_apply",)),
-    Case("quat_from_axis_angle", rk.quat_from_axis_angle, ("angle", "axis"), (4,), ("quat_from_axis_angle",)),
-    Case("quat_from_axis_angle_deg", functools.partial(rk.quat_from_axis_angle, degrees=True), ("deg", "axis"), (4,), ("quat_from_axis_angle_deg",)),
-    Case("cylindrical_from_cartesian", rk.cylindrical_from_cartesian, ("vec",), (3,), ("cylindrical_from_cartesian",)),
-    Case(
-        "cylindrical_from_cartesian_deg",
-        functools.partial(rk.cylindrical_from_cartesian, degrees=True),
-        ("vec",),
-        (3,),
-        ("cylindrical_from_cartesian_deg",),
-    ),
-    Case("cartesian_from_cylindrical", rk.cartesian_from_cylindrical, ("cyl",), (3,), ("cartesian_from_cylindrical",)),
-    Case(
-        "cartesian_from_cylindrical_deg",
-        functools.partial(rk.cartesian_from_cylindrical, degrees=True),
-        ("cyl",),
-        (3,),
-        ("cartesian_from_cylindrical_deg",),
-    ),
-    Case("spherical_from_cartesian", rk.spherical_from_cartesian, ("vec",), (3,), ("spherical_from_cartesian",)),
-    Case(
-        "spherical_from_cartesian_deg",
-        functools.partial(rk.spherical_from_cartesian, degrees=True),
-        ("vec",),
-        (3,),
-        ("spherical_from_cartesian_deg",),
-    ),
-    Case("cartesian_from_spherical", rk.cartesian_from_spherical, ("sph",), (3,), ("cartesian_from_spherical",)),
-    Case(
-        "cartesian_from_spherical_deg",
-        functools.partial(rk.cartesian_from_spherical, degrees=True),
-        ("sph",),
-        (3,),
-        ("cartesian_from_spherical_deg",),
-    ),
-]
-
-
-# Core ranks of the outputs of the multi-output functions.
-_core_ndims = {"axis_angle_from_matrix": (0, 1), "axis_angle_from_quat": (0, 1), "axis_angle_solutions": (1, 2, 0), "euler_solutions": (2, 0), "transform_parts": (2, 1)}
-
-
-def _joined(func, **kw):
+def _joined(func, ranks, **kw):
     """A function of several outputs as one array, for the tests of this
-    file: the outputs flattened along one core axis and concatenated (status
-    codes cast to the real dtype).  Keeps ``func``'s docstring (its
-    Signature line).  ``kw`` (e.g. degrees=True) is passed on."""
-    ranks = _core_ndims[func.__name__]
+    file: the outputs (of core ranks ``ranks``) flattened along one core axis
+    and concatenated (status codes cast to the real dtype).  Keeps
+    ``func``'s docstring (its Signature line).  ``kw`` (e.g. degrees=True)
+    is passed on."""
 
     def joined(*args, **kwargs):
         outs = [np.asarray(o) for o in func(*args, **kw, **kwargs)]
@@ -222,28 +161,6 @@ def _joined(func, **kw):
     return joined
 
 
-CASES += [
-    Case("slerp", rk.slerp, ("quat", "quat", "angle"), (4,), ("slerp",)),
-    Case("matrix_from_axis_angle", rk.matrix_from_axis_angle, ("angle", "axis"), (3, 3), ("matrix_from_axis_angle",)),
-    Case("axis_angle_apply", rk.axis_angle_apply, ("angle", "axis", "vec"), (3,), ("axis_angle_apply",)),
-    Case("axis_angle_from_matrix", _joined(rk.axis_angle_from_matrix), ("rot",), (4,), ("axis_angle_from_matrix",)),
-    Case("axis_angle_solutions", _joined(rk.axis_angle_solutions), ("rot",), (9,), ("axis_angle_solutions",)),
-    Case("axis_angle_from_quat", _joined(rk.axis_angle_from_quat), ("quat",), (4,), ("axis_angle_from_quat",)),
-    Case("matrix_from_rotvec", rk.matrix_from_rotvec, ("vec",), (3, 3), ("matrix_from_rotvec",)),
-    Case("rotvec_from_matrix", rk.rotvec_from_matrix, ("rot",), (3,), ("rotvec_from_matrix",)),
-    Case("quat_from_rotvec", rk.quat_from_rotvec, ("vec",), (4,), ("quat_from_rotvec",)),
-    Case("rotvec_from_quat", rk.rotvec_from_quat, ("quat",), (3,), ("rotvec_from_quat",)),
-    Case("matrix_from_axis_angle_deg", functools.partial(rk.matrix_from_axis_angle, degrees=True), ("deg", "axis"), (3, 3), ("matrix_from_axis_angle_deg",)),
-    Case("axis_angle_apply_deg", functools.partial(rk.axis_angle_apply, degrees=True), ("deg", "axis", "vec"), (3,), ("axis_angle_apply_deg",)),
-    Case("axis_angle_from_matrix_deg", _joined(rk.axis_angle_from_matrix, degrees=True), ("rot",), (4,), ("axis_angle_from_matrix_deg",)),
-    Case("axis_angle_solutions_deg", _joined(rk.axis_angle_solutions, degrees=True), ("rot",), (9,), ("axis_angle_solutions_deg",)),
-    Case("axis_angle_from_quat_deg", _joined(rk.axis_angle_from_quat, degrees=True), ("quat",), (4,), ("axis_angle_from_quat_deg",)),
-    Case("matrix_from_rotvec_deg", functools.partial(rk.matrix_from_rotvec, degrees=True), ("vec",), (3, 3), ("matrix_from_rotvec_deg",)),
-    Case("rotvec_from_matrix_deg", functools.partial(rk.rotvec_from_matrix, degrees=True), ("rot",), (3,), ("rotvec_from_matrix_deg",)),
-    Case("quat_from_rotvec_deg", functools.partial(rk.quat_from_rotvec, degrees=True), ("vec",), (4,), ("quat_from_rotvec_deg",)),
-    Case("rotvec_from_quat_deg", functools.partial(rk.rotvec_from_quat, degrees=True), ("quat",), (3,), ("rotvec_from_quat_deg",)),
-]
-
 def _seq(func, seq, **kw):
     """A public Euler function with its sequence fixed (keeps the docstring)."""
 
@@ -254,34 +171,56 @@ def _seq(func, seq, **kw):
     return f
 
 
-CASES += [
-    Case(f"matrix_from_euler_{s}", _seq(rk.matrix_from_euler, s), ("vec",), (3, 3), ("matrix_from_euler",))
-    for s in ("ZYX", "xyz", "zxz")
-] + [
-    Case("matrix_from_euler_deg", _seq(rk.matrix_from_euler, "ZYZ", degrees=True), ("vec",), (3, 3), ("matrix_from_euler_deg",)),
-    Case("quat_from_euler", _seq(rk.quat_from_euler, "yxz"), ("vec",), (4,), ("quat_from_euler",)),
-    Case("quat_from_euler_deg", _seq(rk.quat_from_euler, "XZX", degrees=True), ("vec",), (4,), ("quat_from_euler_deg",)),
-    Case("euler_from_matrix", _seq(rk.euler_from_matrix, "ZYX"), ("rot",), (3,), ("euler_from_matrix",)),
-    Case("euler_from_matrix_deg", _seq(rk.euler_from_matrix, "zxz", degrees=True), ("rot",), (3,), ("euler_from_matrix_deg",)),
-    Case("euler_from_quat", _seq(rk.euler_from_quat, "XYZ"), ("quat",), (3,), ("euler_from_quat",)),
-    Case("euler_from_quat_deg", _seq(rk.euler_from_quat, "yzy", degrees=True), ("quat",), (3,), ("euler_from_quat_deg",)),
-    Case("euler_solutions", _joined(_seq(rk.euler_solutions, "ZXZ")), ("rot",), (7,), ("euler_solutions",)),
-    Case("euler_solutions_deg", _joined(_seq(rk.euler_solutions, "xyx", degrees=True)), ("rot",), (7,), ("euler_solutions_deg",)),
-]
-CASES += [
-    Case("transform_from", rk.transform_from, ("rot", "vec"), (4, 4), ("transform_from",)),
-    Case("transform_parts", _joined(rk.transform_parts), ("tf",), (12,), ("transform_parts",)),
-    Case("is_transform", rk.is_transform, ("maybe_tf",), (), ("transform_deviation",), out_bool=True),
-    Case("transform_mul", rk.transform_mul, ("tf", "tf"), (4, 4), ("transform_mul",)),
-    Case("transform_inv", rk.transform_inv, ("tf",), (4, 4), ("transform_inv",)),
-    Case("transform_apply", rk.transform_apply, ("tf", "vec"), (3,), ("transform_apply",)),
-    Case("transform_exp", rk.transform_exp, ("twist",), (4, 4), ("transform_exp",)),
-    Case("transform_log", rk.transform_log, ("tf",), (6,), ("transform_log",)),
-]
+# Test data: the sequences each Euler gufunc is sampled with (``seq`` is an
+# argument of the function, not an operand; several give several cases).
+SEQS = {
+    "matrix_from_euler": ("ZYX", "xyz", "zxz"), "matrix_from_euler_deg": ("ZYZ",),
+    "quat_from_euler": ("yxz",), "quat_from_euler_deg": ("XZX",),
+    "euler_from_matrix": ("ZYX",), "euler_from_matrix_deg": ("zxz",),
+    "euler_from_quat": ("XYZ",), "euler_from_quat_deg": ("yzy",),
+    "euler_solutions": ("ZXZ",), "euler_solutions_deg": ("xyx",),
+}  # fmt: skip
+
+
+def _sample_kind(row, kind, degrees):
+    """The sample kind of this file for an operand kind of the registry."""
+    if row.predicate:  # is_rotation, is_transform: rotations and non-rotations, element by element
+        return {"rot": "maybe_rot", "tf": "maybe_tf"}[kind]
+    if kind == "angle":
+        return "deg" if degrees else "angle"
+    return "angle" if kind == "scalar" else kind
+
+
+def _cases(row):
+    """The cases of one registry row: each gufunc variant (radian, degree),
+    and for Euler functions each sequence of SEQS."""
+    base = getattr(rk, row.name)
+    for uf, _, degrees in row.variants():
+        kw = {"degrees": True} if degrees else {}
+        kinds = tuple(_sample_kind(row, o.kind, degrees) for o in row.operands)
+        outs = row.outputs[:1] if "return_status" in row.options else row.outputs
+        if row.predicate:
+            out_core = ()
+        elif len(outs) == 1:
+            out_core = outs[0]
+        else:
+            out_core = (sum(math.prod(c) for c in outs),)
+        seqs = SEQS[uf.__name__] if "seq" in row.filled else (None,)
+        for seq in seqs:
+            func = base if seq is None else _seq(base, seq)
+            name = row.name + ("_deg" if degrees else "") + ("" if len(seqs) == 1 else f"_{seq}")
+            if len(outs) > 1:
+                func = _joined(func, [len(c) for c in outs], **kw)
+            elif kw:
+                func = functools.partial(func, **kw)
+            yield Case(name, func, kinds, out_core, (uf.__name__,), out_bool=row.predicate)
+
+
+# Every row of the registry, each gufunc behind it.
+CASES = [c for row in _registry.ROWS.values() for c in _cases(row)]
 BINARY = [c for c in CASES if len(c.kinds) == 2]
 # The functions that require a rotation and take its tolerance as ``tol``.
-TAKES_TOL = {"matrix_inv", "quat_from_matrix", "axis_angle_from_matrix", "axis_angle_solutions", "rotvec_from_matrix", "euler_from_matrix", "euler_from_matrix_deg", "euler_solutions", "transform_from", "transform_parts", "transform_inv", "transform_log",
-             "axis_angle_from_matrix_deg", "axis_angle_solutions_deg", "rotvec_from_matrix_deg", "euler_solutions_deg"}
+TAKES_TOL = {c.name for row in _registry.ROWS.values() if "tol" in row.options and not row.predicate for c in _cases(row)}
 FLOATS = [np.float32, np.float64]
 
 
