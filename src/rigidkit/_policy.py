@@ -15,6 +15,15 @@ an array belongs to.
   :func:`concat_arrays` work on all three.
 
 This module imports nothing of rigidkit: every other module may import it.
+
+Examples
+--------
+>>> import numpy as np
+>>> from rigidkit import _policy
+>>> _policy.float_dtype_for(np.dtype(np.int32)), _policy.float_dtype_for(np.dtype(np.float16))
+(<class 'numpy.float64'>, <class 'numpy.float32'>)
+>>> _policy.tolerance("f", np.zeros(3, np.float32), None) == _policy.rotation_tolerance(np.float32)
+True
 """
 
 from __future__ import annotations
