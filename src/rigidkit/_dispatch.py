@@ -152,7 +152,7 @@ def _call_slow(uf, xpf, args):
             continue
         if _policy.is_dask(a):
             dask = True
-        elif hasattr(a, "__array_namespace__") or _policy.compat_namespace(a) is not None:
+        elif _policy.is_foreign(a):
             foreign = a
     if foreign is not None and not dask:
         _check_before(uf, args)
