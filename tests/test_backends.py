@@ -458,7 +458,11 @@ def _parity_entry(row, uf, xpf):
 # gufunc name -> (the _xp function with the gufunc's positional arguments,
 #                 inputs(rng, dtype) -> tuple of operands, core rank of the output),
 # for every gufunc of the registry.
-PARITY = {uf.__name__: _parity_entry(row, uf, xpf) for row in _registry.ROWS.values() for uf, xpf, _ in row.variants()}
+# (A gufunc behind two public functions is tested once, with its first row's _xp function.)
+PARITY = {}
+for _row in _registry.ROWS.values():
+    for _uf, _xpf, _ in _row.variants():
+        PARITY.setdefault(_uf.__name__, _parity_entry(_row, _uf, _xpf))
 
 
 def test_parity_table_covers_every_gufunc():
@@ -525,7 +529,10 @@ def _parity_kinds(row, degrees):
     return tuple(kinds.get(o.kind, o.kind) for o in row.operands) + (None,) * len(row.filled)
 
 
-_PARITY_KINDS = {uf.__name__: _parity_kinds(row, degrees) for row in _registry.ROWS.values() for uf, _, degrees in row.variants()}
+_PARITY_KINDS = {}
+for _row in _registry.ROWS.values():
+    for _uf, _, _deg in _row.variants():
+        _PARITY_KINDS.setdefault(_uf.__name__, _parity_kinds(_row, _deg))
 
 
 def _with_invalid(name, dtype, seed):

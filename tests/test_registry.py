@@ -120,3 +120,19 @@ def test_functional_modules_import_no_private_name_of_a_sibling(name):
     for module, names in _imports(SRC / name):
         if module in siblings:
             assert not [n for n in names if n.startswith("_")], (module, names)
+
+
+def test_two_functions_behind_one_gufunc_keep_their_names(monkeypatch):
+    """A second public function over is_rotation's gufunc (as an
+    orthonormality(R) would be) gets its own messages: the call names its
+    row by the pair (gufunc, _xp function)."""
+    from rigidkit import _dispatch
+    from rigidkit._xp import matrices as xpm
+
+    xpf = functools.partial(xpm.orthonormality)
+    other = _registry.Row("orthonormality", gu.orthonormality, xpf, [("M", "mat")])
+    monkeypatch.setitem(_registry._BY_CALL, (gu.orthonormality, xpf), other)
+    with pytest.raises(ValueError, match=r"^orthonormality: M must have shape \(\.\.\., 3, 3\); got \(2, 2\)$"):
+        _dispatch.call(gu.orthonormality, xpf, np.eye(2))
+    with pytest.raises(ValueError, match=r"^is_rotation: R must have shape \(\.\.\., 3, 3\); got \(2, 2\)$"):
+        rk.is_rotation(np.eye(2))

@@ -126,20 +126,20 @@ def call(uf, xpf, *args):
         try:
             return uf(*args)
         except ValueError as err:  # NumPy refused the shapes: say which argument, in our words
-            raise _shape_error(uf, args, err) from None
+            raise _shape_error(uf, xpf, args, err) from None
         finally:
             _reset_err(token)
     return _call_slow(uf, xpf, args)
 
 
-def _shape_error(uf, args, err):
-    return _errors.shape_error(_registry.describe(uf), args, err)
+def _shape_error(uf, xpf, args, err):
+    return _errors.shape_error(_registry.describe(uf, xpf), args, err)
 
 
-def _check_before(uf, args):
+def _check_before(uf, xpf, args):
     """For Dask and Array API input, which would fail with their own words
     or not at all: the shapes are checked before the call."""
-    err = _errors.before_call_error(_registry.describe(uf), args)
+    err = _errors.before_call_error(_registry.describe(uf, xpf), args)
     if err is not None:
         raise err
 
@@ -155,26 +155,26 @@ def _call_slow(uf, xpf, args):
         elif _policy.is_foreign(a):
             foreign = a
     if foreign is not None and not dask:
-        _check_before(uf, args)
+        _check_before(uf, xpf, args)
         return xpf(*args)
     if dask:
         # Lazy: the gufunc is applied chunk by chunk when the graph runs, where
         # NumPy's own error state applies; invalid elements come back as NaN.
-        _check_before(uf, args)
+        _check_before(uf, xpf, args)
         return _dask_call(uf, args)
     # Python numbers stay as they are: NumPy treats them as "weak" scalars that
     # take the dtype of the arrays (a tolerance must not make float32 float64).
     try:
         arrays = [a if type(a) in _PY_NUMBERS else _as_numpy(a) for a in args]
     except (TypeError, ValueError):  # not real numbers, or not an array: name the argument
-        err = _errors.conversion_error(_registry.describe(uf), args)
+        err = _errors.conversion_error(_registry.describe(uf, xpf), args)
         if err is None:
             raise
         raise err from None
     try:
         return gufunc_call(uf, *arrays)
     except ValueError as err:
-        raise _shape_error(uf, arrays, err) from None
+        raise _shape_error(uf, xpf, arrays, err) from None
 
 
 def _dask_call(uf, args):

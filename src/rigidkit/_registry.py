@@ -306,19 +306,31 @@ ROWS = {r.name: r for r in _ROWS}
 if len(ROWS) != len(_ROWS):  # pragma: no cover - a row written twice
     raise ImportError("rigidkit registry: a public function has two rows")
 
-_BY_GUFUNC = {}
+# A gufunc may be behind two public functions (is_rotation tests the
+# deviation a public orthonormality would return): the pair (gufunc, _xp
+# function) a wrapper passes to _dispatch.call names its row, so each of two
+# such rows needs its own _xp function object (e.g. functools.partial(f)).
+_BY_GUFUNC = {}  # gufunc name -> the first row that uses it
+_BY_CALL = {}  # (gufunc, _xp function) -> row
 for _r in _ROWS:
-    for _uf, _, _ in _r.variants():
-        _BY_GUFUNC[_uf.__name__] = _r
-del _r, _uf
+    for _uf, _xpf, _ in _r.variants():
+        _BY_GUFUNC.setdefault(_uf.__name__, _r)
+        if (_uf, _xpf) in _BY_CALL:  # pragma: no cover - a row written so
+            raise ImportError(
+                f"rigidkit registry: {_r.name} and {_BY_CALL[_uf, _xpf].name} call {_uf.__name__} with the same _xp "
+                "function: give one its own function object (functools.partial(f)), so that errors name the right one"
+            )
+        _BY_CALL[_uf, _xpf] = _r
+del _r, _uf, _xpf
 
 
-def describe(uf):
-    """``(public name, operands)`` of the gufunc ``uf``: the public function
-    that calls it and, per input, ``(argument name, core shape)``; the
-    scalar inputs the function fills in (a tolerance, a sequence code) have
-    the name None: they are never shown."""
-    r = _BY_GUFUNC.get(uf.__name__)
+def describe(uf, xpf=None):
+    """``(public name, operands)`` of the call of gufunc ``uf`` (with the
+    ``_xp`` function ``xpf``, which tells apart two public functions behind
+    one gufunc): the public function and, per input, ``(argument name, core
+    shape)``; the scalar inputs the function fills in (a tolerance, a
+    sequence code) have the name None: they are never shown."""
+    r = _BY_CALL.get((uf, xpf)) or _BY_GUFUNC.get(uf.__name__)
     ins, _ = core_shapes(uf.signature)
     if r is None:  # pragma: no cover - a gufunc without a row (test_shapes checks that there is none)
         return uf.__name__, tuple((f"argument {i + 1}", core) for i, core in enumerate(ins))
