@@ -449,10 +449,38 @@ INPUTS = {
 }
 
 
-def _parity_entry(row, uf, xpf):
+# The inputs of a gufunc without an INPUTS entry: one factory per operand
+# kind of the registry (a rotation or transform that the function checks, at
+# a tol, gets valid and invalid ones), truncated to a common length, and the
+# dtype's tolerance and eps for the scalars the function fills in.
+_KIND_INPUTS = {
+    "angle": angles, "deg": degrees, "scalar": lambda r, d: r.uniform(-0.5, 1.5, 300).astype(d),
+    "quat": quats, "rot": rotations, "checked_rot": near_rotations, "tf": transforms, "checked_tf": near_transforms,
+    "mat": lambda r, d: np.concatenate([rotations(r, d), r.normal(size=(50, 3, 3)).astype(d)]),
+    "vec": lambda r, d: vectors(r, d, 300), "axis": lambda r, d: vectors(r, d, 300),
+    "cyl": cylindricals, "sph": sphericals, "twist": twists,
+}  # fmt: skip
+_FILLED_INPUTS = {"tol": lambda d: rk.rotation_tolerance(d), "eps": lambda d: float(np.finfo(d).eps)}
+
+
+def _kind_inputs(row, degrees):
+    checked = "tol" in row.filled or row.predicate
+
+    def inputs(rng, dtype):
+        kinds = [("checked_" + o.kind if checked and o.kind in ("rot", "tf") else o.kind) for o in row.operands]
+        kinds = ["deg" if degrees and k == "angle" else k for k in kinds]
+        ops = [_KIND_INPUTS[k](rng, dtype) for k in kinds]
+        n = min(len(a) for a in ops)
+        return (*(a[:n] for a in ops), *(_FILLED_INPUTS[f](dtype) for f in row.filled))
+
+    return inputs
+
+
+def _parity_entry(row, uf, xpf, degrees):
     """(the _xp function of the registry, the inputs, the core rank of each output)."""
     ranks = tuple(len(c) for c in row.outputs)
-    return xpf, INPUTS[uf.__name__], ranks[0] if len(ranks) == 1 else ranks
+    inputs = INPUTS.get(uf.__name__) or _kind_inputs(row, degrees)  # a sequence code: INPUTS needs a row
+    return xpf, inputs, ranks[0] if len(ranks) == 1 else ranks
 
 
 # gufunc name -> (the _xp function with the gufunc's positional arguments,
@@ -461,13 +489,25 @@ def _parity_entry(row, uf, xpf):
 # (A gufunc behind two public functions is tested once, with its first row's _xp function.)
 PARITY = {}
 for _row in _registry.ROWS.values():
-    for _uf, _xpf, _ in _row.variants():
-        PARITY.setdefault(_uf.__name__, _parity_entry(_row, _uf, _xpf))
+    for _uf, _xpf, _deg in _row.variants():
+        PARITY.setdefault(_uf.__name__, _parity_entry(_row, _uf, _xpf, _deg))
 
 
 def test_parity_table_covers_every_gufunc():
     assert sorted(PARITY) == _gufuncs()
-    assert sorted(INPUTS) == sorted(PARITY)  # no inputs for a gufunc the registry does not have
+    assert set(INPUTS) <= set(PARITY)  # no inputs for a gufunc the registry does not have
+
+
+@pytest.mark.parametrize("dtype", FLOATS)
+def test_kind_inputs_give_parity_where_tuned_inputs_exist(dtype):
+    """The per-kind inputs (for a gufunc without tuned INPUTS) are valid
+    parity inputs: on a few rows whose tuned inputs exist they agree too."""
+    for name in ("quat_mul", "matrix_apply", "quat_from_matrix", "transform_log", "cartesian_from_spherical"):
+        row = _registry.ROWS[name]
+        uf, xpf, _ = row.variants()[0]
+        args = _kind_inputs(row, False)(np.random.default_rng(_seed(name, dtype, "kind")), dtype)
+        expected = _gufunc_quiet(uf, *args)
+        assert_outputs_parity(xpf(*args), expected, dtype, PARITY[name][2])
 
 
 @pytest.mark.parametrize("name", [n for n in _gufuncs() if not n.startswith("rot")])

@@ -199,7 +199,7 @@ def is_foreign(a):
 def namespace(*arrays):
     """The Array API namespace of ``arrays`` (NumPy for NumPy input)."""
     for a in arrays:
-        if isinstance(a, np.ndarray | np.generic) or isinstance(a, (int, float, list, tuple)):
+        if isinstance(a, np.ndarray | np.generic | int | float | list | tuple):
             continue
         ns = getattr(a, "__array_namespace__", None)
         if ns is not None:

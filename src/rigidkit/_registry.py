@@ -48,8 +48,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _errors
-from . import _xp
+from . import _errors, _xp
 from ._kernels import _gufuncs as _gu
 
 __all__ = ["KIND_CORE", "Operand", "Row", "ROWS", "describe", "checked", "core_shapes"]
