@@ -38,8 +38,10 @@ WITHOUT_EXAMPLES = {
     "rigidkit.cli",  # the command line: tests/test_cli.py and the docs run it
     "rigidkit._dispatch",
     "rigidkit._errors",
+    "rigidkit._frames",
     "rigidkit._kernels",
     "rigidkit._kernels._gufuncs",
+    "rigidkit._policy",
     "rigidkit._xp",
     "rigidkit._xp._common",
     "rigidkit._xp.axis_angle",

@@ -3,11 +3,14 @@ py.install_sources(
   '__main__.py',
   '_dispatch.py',
   '_errors.py',
+  '_frames.py',
+  '_policy.py',
   '_status.py',
   'axis_angle.py',
   'cli.py',
   'coordinates.py',
   'euler.py',
+  'frame_graph.py',
   'frames.py',
   'matrices.py',
   'plot.py',
@@ -15,6 +18,7 @@ py.install_sources(
   'poses.py',
   'quaternions.py',
   'rotation.py',
+  'vectors.py',
   subdir: 'rigidkit',
 )
 py.install_sources(

@@ -12,9 +12,11 @@ import numpy as np
 from . import matrices as _mx
 from .matrices import _tol
 from . import poses as _ps
-from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, origin_distance, param_array, same_frames
+from ._frames import FramedBatch, apply_frame, check_frames, compose_frames, origin_distance, param_array, renamed, same_frames
+from ._policy import concat_arrays, copy_array
 from .quaternions import matrix_from_quat, quat_from_matrix
-from .rotation import Rotation, _renamed
+from .rotation import Rotation
+from .vectors import Point, Vector
 
 __all__ = ["Pose"]
 
@@ -109,7 +111,7 @@ class Pose(FramedBatch):
         try:
             self._data = _ps.transform_from(R, translation)
         except ValueError as err:
-            raise _renamed("Pose", err) from None
+            raise renamed("Pose", err) from None
         self._frames = check_frames(frames, "Pose")
 
     @classmethod
@@ -136,7 +138,7 @@ class Pose(FramedBatch):
         try:
             R, p = _ps.transform_parts(T, tol=tol)
         except ValueError as err:
-            raise _renamed("Pose.from_matrix", err) from None
+            raise renamed("Pose.from_matrix", err) from None
         return cls._new(_rigid(_join(R, p), tol), frames)
 
     @classmethod
@@ -166,7 +168,7 @@ class Pose(FramedBatch):
         try:
             return cls._new(_ps.transform_exp(xi), frames)
         except ValueError as err:
-            raise _renamed("Pose.exp", err) from None
+            raise renamed("Pose.exp", err) from None
 
     # -- readers --------------------------------------------------------------
 
@@ -227,7 +229,7 @@ class Pose(FramedBatch):
         try:
             return _ps.transform_apply(self._data, other)
         except ValueError as err:
-            raise _renamed("Pose @ p", err) from None
+            raise renamed("Pose @ p", err) from None
 
     def interp(self, other, t):
         """Screw interpolation from ``self`` (t = 0) to ``other`` (t = 1):

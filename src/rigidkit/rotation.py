@@ -16,19 +16,14 @@ from . import axis_angle as _aa
 from . import euler as _eu
 from . import matrices as _mx
 from . import quaternions as _qt
-from .frames import FramedBatch, concat_arrays, copy_array, Point, Vector, apply_frame, check_frames, compose_frames, param_array, same_frames
+from ._frames import FramedBatch, apply_frame, check_frames, compose_frames, param_array, renamed, same_frames
+from ._policy import concat_arrays, copy_array
+from .vectors import Point, Vector
 
 __all__ = ["Rotation"]
 
 _XYZW = np.array([1, 2, 3, 0])
 _WXYZ = np.array([3, 0, 1, 2])
-
-
-def _renamed(where, err):
-    """``err`` (a functional API ValueError) re-raised under the method's name."""
-    msg = str(err)
-    head, sep, tail = msg.partition(": ")
-    return ValueError(f"{where}: {tail if sep else msg}")
 
 
 def _reorder(q, order):
@@ -92,7 +87,7 @@ class Rotation(FramedBatch):
         try:
             return cls._new(_qt.quat_canonical(q_AB), frames)
         except ValueError as err:
-            raise _renamed("Rotation.from_quat_wxyz", err) from None
+            raise renamed("Rotation.from_quat_wxyz", err) from None
 
     @classmethod
     def from_quat_xyzw(cls, q_AB, *, frames=None):
@@ -105,7 +100,7 @@ class Rotation(FramedBatch):
         try:
             return cls._new(_qt.quat_canonical(_reorder(q, _WXYZ)), frames)
         except ValueError as err:
-            raise _renamed("Rotation.from_quat_xyzw", err) from None
+            raise renamed("Rotation.from_quat_xyzw", err) from None
 
     @classmethod
     def from_matrix(cls, R_AB, *, tol=None, frames=None):
@@ -117,7 +112,7 @@ class Rotation(FramedBatch):
         try:
             return cls._new(_qt.quat_from_matrix(R_AB, tol=tol), frames)
         except ValueError as err:
-            raise _renamed("Rotation.from_matrix", err) from None
+            raise renamed("Rotation.from_matrix", err) from None
 
     @classmethod
     def from_axis_angle(cls, angle, axis, *, degrees=False, frames=None):
@@ -130,7 +125,7 @@ class Rotation(FramedBatch):
         try:
             return cls._new(_qt.quat_from_axis_angle(angle, axis, degrees=degrees), frames)  # already canonical
         except ValueError as err:
-            raise _renamed("Rotation.from_axis_angle", err) from None
+            raise renamed("Rotation.from_axis_angle", err) from None
 
     @classmethod
     def from_rotvec(cls, rotvec, *, degrees=False, frames=None):
@@ -140,7 +135,7 @@ class Rotation(FramedBatch):
         try:
             return cls._new(_aa.quat_from_rotvec(rotvec, degrees=degrees), frames)  # already canonical
         except ValueError as err:
-            raise _renamed("Rotation.from_rotvec", err) from None
+            raise renamed("Rotation.from_rotvec", err) from None
 
     @classmethod
     def from_euler(cls, angles, seq, *, degrees=False, frames=None):
@@ -150,7 +145,7 @@ class Rotation(FramedBatch):
         try:
             return cls._new(_eu.quat_from_euler(angles, seq, degrees=degrees), frames)
         except ValueError as err:
-            raise _renamed("Rotation.from_euler", err) from None
+            raise renamed("Rotation.from_euler", err) from None
 
     @classmethod
     def identity(cls, shape=(), *, dtype=np.float64, frames=None):
@@ -266,7 +261,7 @@ class Rotation(FramedBatch):
         try:
             return _qt.quat_apply(self._data, other)
         except ValueError as err:
-            raise _renamed("Rotation @ v", err) from None
+            raise renamed("Rotation @ v", err) from None
 
     def angle_between(self, other, *, degrees=False):
         """The geodesic distance to ``other``: the angle in [0, π] (degrees:

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 
 from ._common import all_finite, common, nan_where, normalize, normalize3_accurate, scaled_norm2
-from .coordinates import _atan2_deg
+from .coordinates import atan2_deg
 from .matrices import sincos_deg
 from .quaternions import canonicalize, half_sincos, quat_canonical, quat_from_matrix
 
@@ -145,7 +145,7 @@ def _angle_axis_of_unit_quat(xp, q, degrees=False, half_eta=None):
     e, n2, scale = scaled_norm2(xp, q[..., 1:])
     nonzero = n2 > 0
     n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
-    atan2 = _atan2_deg if degrees else (lambda xp_, y, x: xp_.atan2(y, x))
+    atan2 = atan2_deg if degrees else (lambda xp_, y, x: xp_.atan2(y, x))
     en = xp.where(nonzero, n * scale, xp.zeros_like(n2))
     theta = xp.where(nonzero, 2.0 * atan2(xp, en, q[..., 0]), xp.zeros_like(n2))
     r = xp.where(nonzero[..., None], e / n[..., None], xp.zeros_like(e))

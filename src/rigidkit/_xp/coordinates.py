@@ -29,7 +29,7 @@ def _norm(xp, a):
     return unit * xp.where(over, xp.ones_like(scale), scale), ~over, u, unit, scale
 
 
-def _atan2_deg(xp, y, x):
+def atan2_deg(xp, y, x):
     """atan2 in degrees, exact on the axes: the first-octant angle placed by
     exact reflections, as ``atan2_deg`` in coords.hpp."""
     ax, ay = xp.abs(x), xp.abs(y)
@@ -41,7 +41,7 @@ def _atan2_deg(xp, y, x):
 
 
 def _angle(xp, y, x, degrees):
-    return _atan2_deg(xp, y, x) if degrees else xp.atan2(y, x)
+    return atan2_deg(xp, y, x) if degrees else xp.atan2(y, x)
 
 
 def _azimuth(xp, y, x, degrees):

@@ -12,8 +12,8 @@ from __future__ import annotations
 import math
 
 from ._common import all_finite, common, nan_where, scaled_norm2
-from .coordinates import _atan2_deg
-from .matrices import _stack_matrix, is_rotation, sincos_deg
+from .coordinates import atan2_deg
+from .matrices import stack_matrix, is_rotation, sincos_deg
 from .quaternions import canonicalize, hamilton
 
 _REGULAR, _GIMBAL_LOCK = 0, 3
@@ -40,7 +40,7 @@ def _sincos(xp, a, degrees):
 
 
 def _atan2(xp, y, x, degrees):
-    return _atan2_deg(xp, y, x) if degrees else xp.atan2(y, x)
+    return atan2_deg(xp, y, x) if degrees else xp.atan2(y, x)
 
 
 def _elementary(xp, axis, s, c):
@@ -51,7 +51,7 @@ def _elementary(xp, axis, s, c):
         rows = [c, zero, s, zero, one, zero, -s, zero, c]
     else:
         rows = [c, -s, zero, s, c, zero, zero, zero, one]
-    return _stack_matrix(xp, rows)
+    return stack_matrix(xp, rows)
 
 
 def _inputs(t, code):
@@ -222,7 +222,7 @@ def _matrix_from_quat_exact(xp, q):
         entry(_dd_add(xy, wz), 2.0), entry(_dd_add(wmx, ymz), 1.0), entry(_dd_sub(yz, wx), 2.0),
         entry(_dd_sub(xz, wy), 2.0), entry(_dd_add(yz, wx), 2.0), entry(_dd_sub(wmx, ymz), 1.0),
     ]  # fmt: skip
-    return _stack_matrix(xp, rows)
+    return stack_matrix(xp, rows)
 
 
 _SEQ0 = (0, 1, 2, False, False, 1)

@@ -13,7 +13,7 @@ from ._common import all_finite, common, nan_where, namespace
 ROTATION_ENTRY_BOUND = 2.0
 
 
-def _stack_matrix(xp, rows):
+def stack_matrix(xp, rows):
     """A (..., 3, 3) array from nine (...) arrays, row-major."""
     return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
 
@@ -42,7 +42,7 @@ def elementary(angle, axis, degrees=False):
         rows = [c, zero, s, zero, one, zero, -s, zero, c]
     else:
         rows = [c, -s, zero, s, c, zero, zero, zero, one]
-    return nan_where(xp, ok, _stack_matrix(xp, rows), 2)
+    return nan_where(xp, ok, stack_matrix(xp, rows), 2)
 
 
 def sincos_deg(xp, x):
@@ -90,7 +90,7 @@ def skew(v):
     xp, (v,) = common(v)
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
     zero = xp.zeros_like(x)
-    S = _stack_matrix(xp, [zero, -z, y, z, zero, -x, -y, x, zero])
+    S = stack_matrix(xp, [zero, -z, y, z, zero, -x, -y, x, zero])
     return nan_where(xp, all_finite(xp, v, 1), S, 2)
 
 
