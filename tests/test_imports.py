@@ -61,10 +61,10 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "src" / "rigidkit"
 
-# From the bottom up.  An entry names a module and its submodules (the most
-# specific entry wins); "rigidkit", the package itself, names only itself.
+# From the bottom up.  An entry names one module; "X.*" names the submodules
+# of X that no entry names (the longest such X wins).
 LAYERS = [
-    ["rigidkit._kernels"],  # the compiled gufuncs and the constants they export
+    ["rigidkit._kernels", "rigidkit._kernels._gufuncs"],  # the compiled gufuncs and the constants they export
     ["rigidkit._status", "rigidkit._policy"],  # status codes; the one dtype/tolerance/backend policy
     # the Array API implementation, family by family as they build on each other
     ["rigidkit._xp._common"],
@@ -72,7 +72,7 @@ LAYERS = [
     ["rigidkit._xp.coordinates", "rigidkit._xp.quaternions"],
     ["rigidkit._xp.axis_angle", "rigidkit._xp.euler"],
     ["rigidkit._xp.poses"],
-    ["rigidkit._xp"],  # the package, which re-exports them (and a new _xp module until placed)
+    ["rigidkit._xp"],  # the package, which re-exports them
     ["rigidkit._dispatch", "rigidkit._errors", "rigidkit._registry"],
     [  # the functional API
         "rigidkit.axis_angle",
@@ -89,7 +89,7 @@ LAYERS = [
     ["rigidkit.frame_graph"],
     ["rigidkit.frames"],  # the former module name: a re-export
     ["rigidkit"],  # the public facade
-    ["rigidkit.plot", "rigidkit.cli"],  # over the public API
+    ["rigidkit.plot", "rigidkit.cli", "rigidkit.cli.*"],  # over the public API (cli may become a package)
     ["rigidkit.__main__"],
 ]
 
@@ -145,8 +145,8 @@ def imports_of(name, path, known, package):
     edges, aliases, unknown = [], {}, []
 
     def resolve(node):
-        if node.level:
-            base = here[: len(here) - (node.level - 1)] if node.level > 1 else list(here)
+        if node.level:  # level 1 is the package itself, 2 its parent, ...
+            base = here[: len(here) - node.level + 1]
             return ".".join(base + ([node.module] if node.module else []))
         return node.module
 
@@ -188,13 +188,14 @@ def imports_of(name, path, known, package):
     return edges, unknown
 
 
-def layer_of(module, layers, package):
+def layer_of(module, layers):
     """The index of ``module``'s layer, or None if it has none."""
     best, depth = None, -1
     for i, layer in enumerate(layers):
         for entry in layer:
-            hit = module == entry if entry == package else module == entry or module.startswith(entry + ".")
-            if hit and entry.count(".") > depth:
+            if entry == module:
+                return i
+            if entry.endswith(".*") and module.startswith(entry[:-1]) and entry.count(".") > depth:
                 best, depth = i, entry.count(".")
     return best
 
@@ -241,7 +242,7 @@ def cycles(graph):
     return out
 
 
-def describe_cycle(comp, graph, layers, package, line):
+def describe_cycle(comp, graph, layers, package, where):
     """One line for the strongly connected ``comp``: a shortest cycle in it,
     and the edges in it that do not go down a layer (every cycle has one: a
     sideways edge between modules of one layer, or an upward one, which
@@ -249,7 +250,7 @@ def describe_cycle(comp, graph, layers, package, line):
     inside = set(comp)
 
     def rank(m):
-        r = layer_of(m, layers, package)
+        r = layer_of(m, layers)
         return -1 if r is None else r
 
     def path(a, b):  # the shortest path a -> ... -> b inside comp (breadth first)
@@ -266,11 +267,10 @@ def describe_cycle(comp, graph, layers, package, line):
 
     cut = [(u, v) for u in comp for v in sorted(graph[u] & inside) if rank(v) >= rank(u)]
     u, v = cut[0]
-    cycle = [u, *path(v, u)] if u != v else [u, u]
-    return (
-        f"{len(comp)} modules in a cycle, e.g. " + " -> ".join(cycle) + " [" + ", ".join(line[e] for e in zip(cycle, cycle[1:]))
-        + "]; its edges that do not go down a layer: " + ", ".join(f"{a} -> {b} ({line[a, b]})" for a, b in cut)
-    )
+    cycle = [u, *path(v, u)]
+    lines = ", ".join(where[e] for e in zip(cycle, cycle[1:]))
+    cuts = ", ".join(f"{a} -> {b} ({where[a, b]})" for a, b in cut)
+    return f"{len(comp)} modules in a cycle, e.g. {' -> '.join(cycle)} [{lines}]; the edges that do not go down: {cuts}"
 
 
 def violations(root, package="rigidkit", layers=LAYERS):
@@ -283,21 +283,21 @@ def violations(root, package="rigidkit", layers=LAYERS):
     for name, path in paths.items():
         e, unknown = imports_of(name, path, known, package)
         edges += e
-        found["unknown import"] += [f"{path}:{line}: {name} imports {mod}, which is not a module" for line, mod in unknown]
+        found["unknown import"] += [f"{path}:{n}: {name} imports {mod}, which is not a module" for n, mod in unknown]
     for name in sorted(known):
-        if layer_of(name, layers, package) is None:
+        if layer_of(name, layers) is None:
             found["no layer"].append(f"{name} is in no layer of LAYERS")
     graph = {m: set() for m in known}
     for e in edges:
         if e.target != e.source:
             graph[e.source].add(e.target)
-    line = {}
-    for e in edges:
-        line.setdefault((e.source, e.target), e.where(paths))
+    where = {}  # (source, target) -> the first line of source that imports target
+    for e in sorted(edges, key=lambda e: e.line):
+        where.setdefault((e.source, e.target), e.where(paths))
     for comp in cycles(graph):
-        found["(a) cycle"].append(describe_cycle(comp, graph, layers, package, line))
+        found["(a) cycle"].append(describe_cycle(comp, graph, layers, package, where))
     for e in edges:
-        a, b = layer_of(e.source, layers, package), layer_of(e.target, layers, package)
+        a, b = layer_of(e.source, layers), layer_of(e.target, layers)
         if a is not None and b is not None and b > a:
             found["(b) upward"].append(f"{e.where(paths)}: {e.source} (layer {a}) imports {e.target} (layer {b})")
         for n in e.private:
@@ -324,25 +324,28 @@ def test_the_layers_place_every_module_once():
     paths = modules_of(PACKAGE, "rigidkit")
     known = set(paths) | extension_modules(PACKAGE, "rigidkit")
     assert "rigidkit._kernels._gufuncs" in known and "rigidkit.frame_graph" in known
-    assert [m for m in sorted(known) if layer_of(m, LAYERS, "rigidkit") is None] == []
+    assert [m for m in sorted(known) if layer_of(m, LAYERS) is None] == []
 
 
 # -- the checker fires: one small package per rule ------------------------------
 
-_TOY_LAYERS = [["toy._low"], ["toy.mid", "toy.side"], ["toy.high"], ["toy"]]
+_TOY_LAYERS = [["toy._low"], ["toy.mid", "toy.side"], ["toy.high", "toy.sub", "toy.sub.*"], ["toy"]]
 _TOY = {
     "__init__.py": "from .high import top\n",
     "_low.py": "def shared():\n    return 1\n\n\ndef _own():\n    return 2\n",
     "mid.py": "from ._low import shared\n",
     "side.py": "from . import mid\n",
     "high.py": "from . import mid as _m\nfrom ._low import shared\n\n\ndef top():\n    return shared()\n",
+    "sub/__init__.py": "",
+    "sub/deep.py": "from .._low import shared\nfrom ..mid import shared as again\n",
 }
 
 
 def _toy(tmp_path, **changes):
     root = tmp_path / "toy"
-    root.mkdir()
+    root.mkdir(parents=True)
     for name, text in {**_TOY, **changes}.items():
+        (root / name).parent.mkdir(exist_ok=True)
         (root / name).write_text(textwrap.dedent(text))
     return violations(root, "toy", _TOY_LAYERS)
 
@@ -375,6 +378,41 @@ def test_a_private_name_of_another_module_is_found(tmp_path, code, name):
     assert list(found) == ["(c) private"] and found["(c) private"][0].endswith(f"uses {name}")
 
 
+def test_relative_imports_from_a_subpackage_resolve(tmp_path):
+    """``from .._low import _own`` in toy/sub/deep.py is toy._low's name;
+    ``from .sub import deep`` in toy/mid.py is an import of toy.sub.deep."""
+    found = _toy(tmp_path, **{"sub/deep.py": "from .._low import _own\n"})
+    assert list(found) == ["(c) private"] and found["(c) private"][0].endswith("uses toy._low._own")
+    found = _toy(tmp_path / "again", **{"mid.py": "from .sub import deep\n"})  # deep imports mid
+    assert list(found) == ["(a) cycle", "(b) upward"]
+    assert "toy.mid (layer 1) imports toy.sub.deep (layer 2)" in found["(b) upward"][0]
+
+
 def test_a_module_without_a_layer_and_an_import_of_no_module_are_found(tmp_path):
     found = _toy(tmp_path, **{"extra.py": "from .nowhere import x\n"})
     assert set(found) == {"no layer", "unknown import"}
+
+
+# -- the former module ------------------------------------------------------------
+
+
+def test_rigidkit_frames_still_holds_its_five_names():
+    """``rigidkit.frames``, where these names lived before the split,
+    re-exports them: code that imports them from there, the exceptions'
+    names in tracebacks (``rigidkit.frames.FrameMismatchError``, as the docs
+    print them) and pickles written before the split keep working."""
+    import pickle  # noqa: PLC0415 - only this test imports the package
+
+    import rigidkit as rk  # noqa: PLC0415
+    import rigidkit.frames as old  # noqa: PLC0415
+
+    assert old.__all__ == ["FrameMismatchError", "FrameGraphError", "FrameGraph", "Vector", "Point"]
+    assert all(getattr(old, n) is getattr(rk, n) for n in old.__all__)
+    assert rk.FrameMismatchError.__module__ == rk.FrameGraphError.__module__ == "rigidkit.frames"
+    err = pickle.loads(pickle.dumps(rk.FrameMismatchError("frames differ")))
+    assert type(err) is rk.FrameMismatchError and str(err) == "frames differ"
+    v = rk.Vector([1.0, 2.0, 3.0], frame="A")
+    text = pickle.dumps(v, protocol=0)  # the text protocol: the class is named in plain words
+    assert b"rigidkit.vectors\nVector\n" in text
+    w = pickle.loads(text.replace(b"rigidkit.vectors\nVector\n", b"rigidkit.frames\nVector\n"))  # as written before
+    assert type(w) is rk.Vector and w.frame == "A" and w.coords.tolist() == [1.0, 2.0, 3.0]

@@ -12,7 +12,16 @@ import numpy as np
 from . import matrices as _mx
 from .matrices import _tol
 from . import poses as _ps
-from ._frames import FramedBatch, apply_frame, check_frames, compose_frames, origin_distance, param_array, renamed, same_frames
+from ._frames import (
+    FramedBatch,
+    apply_frame,
+    check_frames,
+    compose_frames,
+    origin_distance,
+    param_array,
+    renamed,
+    same_frames,
+)
 from ._policy import concat_arrays, copy_array
 from .quaternions import matrix_from_quat, quat_from_matrix
 from .rotation import Rotation
