@@ -20,9 +20,10 @@ The three rules:
     up, written once here.  A module may import modules of its own layer
     (a cycle among them is rule (a)'s) and of the layers below, never one
     above.  Every module must be in a layer, so a new module is placed on
-    purpose.  The order is DESIGN.md's: the kernels; the leaf helpers
-    (status codes, the one dtype/tolerance/backend policy); the Array API
-    implementation ``_xp`` (its ``_common`` below its family modules);
+    purpose (an entry ``X.*`` places the submodules of a package at once).
+    The order is DESIGN.md's: the kernels; the leaf helpers (status codes, the one dtype/tolerance/backend policy); the Array API
+    implementation ``_xp`` (``_common``, then its family modules in the
+    order they build on each other, then the package that re-exports them);
     dispatch, error diagnosis and the registry; the functional API (the
     family modules); the objects, strictly ordered as they build on each
     other (``_frames`` labels and the shared batch < ``vectors`` <
@@ -32,14 +33,14 @@ The three rules:
     facade, which re-exports all of the above); and the consumers of the
     public API, ``plot`` and the ``cli`` (with ``__main__`` over it).
 
-(c) **No private name of another module**: a name with one leading
-    underscore (``_tol``, not ``__version__``) belongs to the module that
-    defines it, whatever the module.  No other module may import it
+(c) **No private name of another module**: a name with a leading
+    underscore (``_tol``; not a dunder such as ``__version__``) belongs to
+    the module that defines it, whatever the module.  No other module may import it
     (``from .matrices import _tol``) or read it as an attribute of the
     imported module (``_mx._tol``; attributes of classes and instances,
     such as ``Pose._new``, are the objects' own protocol and not checked).
-    The shared private API of the package is the *public* names of its
-    *private modules* (``_frames``, ``_policy``, ``_dispatch``,
+    Public names of any module may be imported, and the shared private
+    API of the package is the *public* names of its *private modules* (``_frames``, ``_policy``, ``_dispatch``,
     ``_xp._common``, ...): the leading underscore on a module says "not for
     users", the one on a name says "not for other modules".  Importing a
     private module itself (``from . import _dispatch``) is fine.  So what
