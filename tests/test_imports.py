@@ -21,10 +21,11 @@ The three rules:
     (a cycle among them is rule (a)'s) and of the layers below, never one
     above.  Every module must be in a layer, so a new module is placed on
     purpose (an entry ``X.*`` places the submodules of a package at once).
-    The order is DESIGN.md's: the kernels; the leaf helpers (status codes, the one dtype/tolerance/backend policy); the Array API
+    The order is DESIGN.md's: the kernels; the leaf helpers (status
+    codes, the one dtype/tolerance/backend policy); the Array API
     implementation ``_xp`` (``_common``, then its family modules in the
-    order they build on each other, then the package that re-exports them);
-    dispatch, error diagnosis and the registry; the functional API (the
+    order they build on each other, then the package that re-exports
+    them); dispatch, error diagnosis and the registry; the functional API (the
     family modules); the objects, strictly ordered as they build on each
     other (``_frames`` labels and the shared batch < ``vectors`` <
     ``rotation`` < ``pose``); ``frame_graph`` (it composes Poses, so it
