@@ -3,6 +3,7 @@ py.install_sources(
   '__main__.py',
   '_dispatch.py',
   '_errors.py',
+  '_frames.py',
   '_policy.py',
   '_registry.py',
   '_status.py',
@@ -10,6 +11,7 @@ py.install_sources(
   'cli.py',
   'coordinates.py',
   'euler.py',
+  'frame_graph.py',
   'frames.py',
   'matrices.py',
   'plot.py',
@@ -17,6 +19,7 @@ py.install_sources(
   'poses.py',
   'quaternions.py',
   'rotation.py',
+  'vectors.py',
   subdir: 'rigidkit',
 )
 py.install_sources(
