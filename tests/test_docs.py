@@ -41,7 +41,6 @@ WITHOUT_EXAMPLES = {
     "rigidkit._frames",
     "rigidkit._kernels",
     "rigidkit._kernels._gufuncs",
-    "rigidkit._policy",
     "rigidkit._xp",
     "rigidkit._xp._common",
     "rigidkit._xp.axis_angle",
