@@ -22,9 +22,13 @@ and third angles in (−π, π] (degrees: [−90, 90], [0, 180], (−180, 180]).
 from __future__ import annotations
 
 import itertools
+import math
 from typing import NamedTuple
 
+import numpy as np
+
 from . import _dispatch, _errors, _xp
+from ._status import Status
 from ._kernels import _gufuncs as _gu
 from .matrices import _tol
 
@@ -78,7 +82,9 @@ def _seq_code(func, seq, data, data_name):
 class EulerSolutions(NamedTuple):
     """Both Euler-angle branches and the status of each element: ``angles``
     (..., 2, 3) in radians (degrees with ``degrees=True``), ``status`` (...) of :class:`rigidkit.Status`
-    codes (int8: ``REGULAR`` or ``GIMBAL_LOCK``).
+    codes (int8: ``REGULAR`` or ``GIMBAL_LOCK``), and ``sigma`` (...) int8:
+    at gimbal lock the sign σ = ±1 for which only u1 + σ·u3 (the first and
+    third angles) is determined, 0 at a regular element (both are).
 
     Examples
     --------
@@ -87,12 +93,46 @@ class EulerSolutions(NamedTuple):
     >>> sol.angles
     array([[  30.,    0.,    0.],
            [-150.,  180.,  180.]])
-    >>> rk.Status(sol.status).name
-    'REGULAR'
+    >>> rk.Status(sol.status).name, int(sol.sigma)
+    ('REGULAR', 0)
+    >>> sol = rk.euler_solutions(rk.roty(90, degrees=True), "ZYX")
+    >>> rk.Status(sol.status).name, int(sol.sigma)       # only α − γ is determined
+    ('GIMBAL_LOCK', -1)
     """
 
     angles: object
     status: object
+    sigma: object
+
+
+def _lock_sigmas(seq):
+    """(σ at the lock with sin β > 0 (Tait–Bryan, β = +π/2) or cos β > 0
+    (proper, β = 0), σ at the other lock) of ``seq``: the rule stated in
+    :func:`euler_solutions` (and docs/conventions.md)."""
+    letters = seq.lower()
+    if letters[0] == letters[2]:  # proper: the sum at β = 0, the difference at β = π
+        return 1, -1
+    p = 1 if letters in ("xyz", "yzx", "zxy") else -1  # cyclic or not
+    return (p, -p) if seq.isupper() else (-p, p)
+
+
+# The σ of each of the 24 sequences at its two locks.
+_LOCK_SIGMA = {seq: _lock_sigmas(seq) for seq in _SEQ_CODES}
+
+
+def _sigma(seq, angles, status, degrees):
+    """σ per element (int8): ``_LOCK_SIGMA[seq]`` by the lock of row 0's
+    middle angle at GIMBAL_LOCK, 0 elsewhere."""
+    xp = _xp.namespace(angles)
+    beta = angles[..., 0, 1]
+    first, other = _LOCK_SIGMA[seq]
+    quarter = 90.0 if degrees else math.pi / 2
+    # At the lock β is within an eps of ±π/2 (Tait–Bryan) or of 0 or π (proper).
+    positive = (beta < quarter) if seq[0].lower() == seq[2].lower() else (beta > 0)
+    one = xp.ones_like(status)
+    sigma = xp.where(positive, first * one, other * one)
+    sigma = xp.where(status == int(Status.GIMBAL_LOCK), sigma, 0 * one)
+    return sigma[()] if xp is np else sigma
 
 
 def _bad_angles(func, angles):
@@ -314,7 +354,8 @@ def euler_solutions(R_AB, seq, /, *, degrees=False, tol=None):
     Returns
     -------
     EulerSolutions
-        ``angles`` (..., 2, 3), ``status`` (...) int8.
+        ``angles`` (..., 2, 3), ``status`` (...) int8, and ``sigma`` (...)
+        int8: σ above at ``GIMBAL_LOCK``, 0 at ``REGULAR``.
 
     Examples
     --------
@@ -327,6 +368,8 @@ def euler_solutions(R_AB, seq, /, *, degrees=False, tol=None):
     >>> np.round(sol.angles, 6), rk.Status(sol.status).name   # only α − γ = 0.3 is determined
     (array([[ 0.3     ,  1.570796,  0.      ],
            [ 0.      ,  1.570796, -0.3     ]]), 'GIMBAL_LOCK')
+    >>> int(sol.sigma)                                         # α + σγ with σ = −1
+    -1
     """
     code = _seq_code("euler_solutions", seq, R_AB, "R_AB")
     tol = _tol("euler_solutions", R_AB, tol)
@@ -334,7 +377,8 @@ def euler_solutions(R_AB, seq, /, *, degrees=False, tol=None):
         degrees = _errors.flag("euler_solutions", "degrees", degrees)
     uf, xf = (_gu.euler_solutions_deg, _xe.euler_solutions_deg) if degrees else (_gu.euler_solutions, _xe.euler_solutions)
     try:
-        return EulerSolutions(*_call(uf, xf, R_AB, code, tol))
+        angles, status = _call(uf, xf, R_AB, code, tol)
     except _Invalid:
         f = "euler_solutions"
         _errors.raise_invalid(f, _errors.check_rotation(f, "R_AB", R_AB, tol))
+    return EulerSolutions(angles, status, _sigma(seq, angles, status, degrees))

@@ -37,6 +37,8 @@ __all__ = [
     "skew",
     "vee",
     "sym_skew",
+    "orthonormality",
+    "numerical_rank",
 ]
 
 _call = _dispatch.call
@@ -651,3 +653,156 @@ def chain_apply(rotations, p, /, *, order="auto"):
     for R in reversed(Rs):
         p = matrix_apply(R, p)
     return p
+
+
+class Orthonormality(NamedTuple):
+    """How far each matrix is from a rotation: ``error`` = max |RᵀR − I|
+    and ``det`` = det R, each of shape (...)."""
+
+    error: object
+    det: object
+
+
+def _pow2_scaled(xp, M):
+    """``(M / s, s)`` per matrix, ``s`` a power of two (exact) that brings the
+    largest |M_ij| of each matrix to within [1/2, 2) (``s`` = 1 for a zero
+    matrix), as :func:`rigidkit._xp.norm` scales vectors."""
+    m = xp.max(xp.reshape(xp.abs(M), (*M.shape[:-2], 9)), axis=-1)
+    safe = xp.where(m > 0, m, xp.ones_like(m))
+    # floor(log2 m) may round up past the largest finite power of two
+    # (log2(1.797e308) rounds to 1024): capped there, the scaled maximum is
+    # still below 2, and any power of two scales exactly.
+    emax = float(math.frexp(float(xp.finfo(M.dtype).max))[1] - 1)
+    e = xp.minimum(xp.floor(xp.log2(safe)), xp.asarray(emax, dtype=M.dtype))
+    s = xp.pow(xp.asarray(2.0, dtype=M.dtype), e)
+    return M / s[..., None, None], s
+
+
+def _det3(xp, M):
+    """det M = c0 · (c1 × c2) over the columns, in the kernel's order (matrix.hpp)."""
+    c = [[M[..., k, j] for k in range(3)] for j in range(3)]
+    return (
+        c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
+        + c[0][1] * (c[1][2] * c[2][0] - c[1][0] * c[2][2])
+        + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
+    )
+
+
+def orthonormality(R, /):
+    """How far each matrix is from a rotation: max |RᵀR − I| and det R, the
+    two numbers of the rotation test (:func:`is_rotation`).
+
+    Both are the matrix's own for every finite matrix, however large or
+    small its entries: within the entry bound of :func:`is_rotation` (|R_ij|
+    ≤ 2) they are the test's own numbers, bit for bit; beyond it they are
+    computed from R scaled by a power of two (exactly) and scaled back, so
+    that a value beyond the dtype's range is ±inf (it is then beyond the
+    largest finite number) and every other value is finite, rounded as the
+    dtype rounds it.  No NaN and no inf stand in for a finite number.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Any finite matrices.
+
+    Returns
+    -------
+    Orthonormality
+        ``(error, det)``, each of shape (...): ``error`` = max_ij |(RᵀR − I)_ij|
+        (≥ 0), ``det`` = det R.  A rotation has error ≤ ``tol`` and det > 0
+        (:func:`is_rotation`).
+
+    Raises
+    ------
+    ValueError
+        If R contains NaN or inf (other Array API libraries: NaN for such
+        a matrix).
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> rk.orthonormality(rk.rotx(np.pi / 2))
+    Orthonormality(error=np.float64(0.0), det=np.float64(1.0))
+    >>> rk.orthonormality(np.diag([3.0, 1.0, -1.0]))           # max |RᵀR − I| = 3² − 1
+    Orthonormality(error=np.float64(8.0), det=np.float64(-3.0))
+    >>> rk.orthonormality(1e200 * np.eye(3))                   # (1e200)² and (1e200)³: beyond float64
+    Orthonormality(error=np.float64(inf), det=np.float64(inf))
+    """
+    f = "orthonormality"
+    R = _errors.as_array(f, "R", R)
+    _errors.require_operands(f, ("R", R, (3, 3)))
+    xp = _xp.namespace(R)
+    if xp is np and not np.isfinite(R).all():
+        _errors.raise_invalid(f, _errors.check_finite(f, "R", R, 2))
+    # Within the entry bound: the rotation test's own numbers (the gufunc).
+    dev = _call(_gu.orthonormality, _xp.matrices.orthonormality, R)
+    error, det = dev[..., 0], dev[..., 1]
+    big = xp.max(xp.reshape(xp.abs(R), (*R.shape[:-2], 9)), axis=-1) > 2.0
+    if xp is np and not big.any():
+        return Orthonormality(error[()], det[()])  # [()]: a scalar for one matrix, as the gufuncs give
+    # Beyond it (where the gufunc gives (inf, NaN)): R = s·Rs with Rs of unit
+    # scale, RᵀR − I = s²·(RsᵀRs − I/s²) and det R = s³·det Rs.  The products
+    # by s round as the unscaled ones would (a power of two), or overflow to
+    # ±inf exactly where the value is beyond the dtype's range; I/s² may
+    # underflow, where it is below half an ulp of (RsᵀRs)_ii ≥ 1/4.
+    Rs, s = _pow2_scaled(xp, R)
+    G = xp.matmul(xp.matrix_transpose(Rs), Rs)
+    inv = (1.0 / s) / s
+    D = G - inv[..., None, None] * xp.eye(3, dtype=R.dtype)
+    big_error = xp.max(xp.reshape(xp.abs(D), (*D.shape[:-2], 9)), axis=-1)
+    big_det = _det3(xp, Rs)
+    with np.errstate(over="ignore", under="ignore"):
+        big_error = (big_error * s) * s
+        big_det = ((big_det * s) * s) * s
+    error, det = xp.where(big, big_error, error), xp.where(big, big_det, det)
+    return Orthonormality(error[()], det[()]) if xp is np else Orthonormality(error, det)
+
+
+def numerical_rank(M, /):
+    """The rank of each 3×3 matrix to within rounding.
+
+    The number of singular values above 3 eps of the largest (of M scaled by
+    a power of two, exactly, so that any finite M has one), where a matrix
+    of full rank whose determinant has one sign from its entries and the
+    other from its SVD counts as rank 2: it is singular to within rounding
+    (as near a reflection as a rotation).  A matrix of rank 3 has a unique
+    nearest rotation if det > 0 (:func:`project_to_rotation`); at rank 0 or
+    1 the nearest rotations are a whole family.
+
+    Parameters
+    ----------
+    M : array_like, shape (..., 3, 3)
+        Any finite matrices.
+
+    Returns
+    -------
+    ndarray of int8, shape (...)
+        0, 1, 2 or 3.
+
+    Raises
+    ------
+    ValueError
+        If M contains NaN or inf.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> rk.numerical_rank(np.stack([rk.rotz(0.3), np.diag([1.0, 1.0, 0.0]), np.zeros((3, 3))]))
+    array([3, 2, 0], dtype=int8)
+    >>> int(rk.numerical_rank(1e300 * np.ones((3, 3))))   # one direction: rank 1
+    1
+    """
+    f = "numerical_rank"
+    M = _errors.as_array(f, "M", M)
+    _errors.require_operands(f, ("M", M, (3, 3)))
+    xp = _xp.namespace(M)
+    if xp is np and not np.isfinite(M).all():
+        _errors.raise_invalid(f, _errors.check_finite(f, "M", M, 2))
+    Ms, _ = _pow2_scaled(xp, M)
+    U, S, Vt = xp.linalg.svd(Ms)
+    eps = float(xp.finfo(M.dtype).eps)
+    rank = xp.sum(xp.astype(S > S[..., :1] * (3 * eps), xp.int8), axis=-1, dtype=xp.int8)
+    svd_sign = xp.sign(xp.linalg.det(U) * xp.linalg.det(Vt))
+    disagree = (rank == 3) & (svd_sign != xp.sign(_det3(xp, Ms)))
+    rank = xp.where(disagree, xp.asarray(2, dtype=xp.int8), rank)
+    return rank[()] if xp is np else rank

@@ -27,6 +27,7 @@ __all__ = [
     "quat_conj",
     "quat_inv",
     "quat_normalize",
+    "quat_norm",
     "quat_canonical",
     "quat_apply",
     "quat_identity",
@@ -409,3 +410,48 @@ def slerp(q0, q1, t, /):
             _errors.check_finite(f, "t", t, 0),
             lambda: _errors.slerp_angle_overflows(f, q0, q1, t),
         )
+
+
+def quat_norm(q, /):
+    """The norm |q| = √(w² + x² + y² + z²) of each quaternion.
+
+    The quaternion's own norm for every finite q, however large or small its
+    components: computed at unit scale (q divided by a power of two, exactly)
+    and scaled back, so that it is inf only where |q| is beyond the dtype's
+    largest number, and never 0 for a non-zero q whose norm the dtype holds.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Any finite quaternions, (w, x, y, z).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        |q|; a unit quaternion has |q| = 1 to within rounding.
+
+    Raises
+    ------
+    ValueError
+        If q contains NaN or inf (other Array API libraries: NaN for such
+        a quaternion).
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> float(rk.quat_norm([1.0, 2.0, 2.0, 4.0]))
+    5.0
+    >>> rk.quat_norm(np.array([[3e300, 0.0, 4e300, 0.0], [3e-320, 0.0, 4e-320, 0.0]]))
+    array([5.e+300, 5.e-320])
+    """
+    f = "quat_norm"
+    q = _errors.as_array(f, "q", q)
+    _errors.require_operands(f, ("q", q, (4,)))
+    xp = _xp.namespace(q)
+    if xp is np and not np.isfinite(q).all():
+        _errors.raise_invalid(f, _errors.check_finite(f, "q", q, 1))
+    n = _xp.norm(xp, q)
+    if xp is np:
+        return n[()]  # a scalar for one quaternion, as the gufuncs give
+    ok = _xp.all_finite(xp, q, 1)
+    return _xp.nan_where(xp, ok, xp.where(ok, n, xp.zeros_like(n)), 0)
