@@ -230,8 +230,8 @@ def test_batch_stdin_csv_and_projection_notes():
 def test_gimbal_lock_combination_is_the_determined_one(seq):
     proper = seq[0].lower() == seq[2].lower()
     for beta in (0.0, np.pi) if proper else (np.pi / 2, -np.pi / 2):
-        sigma = cli._gimbal_lock_combination(seq, beta)
         R = rk.matrix_from_euler([0.4, beta, 0.1], seq)
+        sigma = int(rk.euler_solutions(R, seq).sigma)  # the σ the note quotes (EulerSolutions.sigma)
         # moving u1 by t and u3 by −σ t keeps u1 + σ u3, and the rotation: each
         # matrix is within 4 eps of the exact one (test_euler), so the same
         # rotation twice agrees to 8 eps (measured: 0.75), and the other sign
@@ -245,7 +245,7 @@ def test_gimbal_lock_combination_is_the_determined_one(seq):
         # the note quotes row 0's first angle: the determined combination, to
         # the 8 eps of R times the lock's condition number 1 (measured: exact)
         assert abs(sol.angles[0, 0] - (0.4 + sigma * 0.1)) <= 8 * eps
-    assert cli._gimbal_lock_combination("ZYX", np.pi / 2) == -1  # "only yaw − roll", as the docs say
+    assert int(rk.euler_solutions(rk.roty(np.pi / 2), "ZYX").sigma) == -1  # "only yaw − roll", as the docs say
 
 
 class _Terminal(io.StringIO):
@@ -777,3 +777,41 @@ def test_batch_notes_are_true():
     rows = [[float(x) for x in line.split()] for line in out.splitlines()]
     assert rc == 0 and "2 rows at gimbal lock in ZYX (first at <stdin>:1)" in err
     assert "the row written has the third angle 0" in err and rows[0][2] == rows[2][2] == 0 and rows[1][2] != 0
+
+
+# issue 12, item 5: the measures of a matrix with entries beyond 2 are its own.  The CLI took them from
+# the rotation test's gufunc, which stops at the test's entry bound (2) with (inf, NaN), and printed
+# "max |RᵀR − I| > 1.79e+308" for 3·I, whose max |RᵀR − I| is 8: now rk.orthonormality gives them.
+@pytest.mark.parametrize("args", [mat(3 * np.eye(3)), mat(2.5 * rk.rotx(1.0)), mat(1e100 * rk.rotz(0.3)),
+                                  mat(np.diag([4.0, 1.0, 1.0])) + ["--strict"]], ids=lambda a: " ".join(a)[:60])
+def test_every_statement_about_a_matrix_beyond_the_entry_bound_is_true(monkeypatch, capsys, args):
+    test_every_statement_about_the_input_is_true(monkeypatch, capsys, args)
+
+
+def test_batch_reader_reads_as_the_per_row_reader():
+    """NumPy's text reader reads the blocks of good rows; each row, good or bad, is read to the numbers (or
+    the message) of the per-row reader, whatever the characters between and in the fields."""
+    from rigidkit.cli import batch
+
+    rng = np.random.default_rng(12)
+    pieces = ["1", "-0.5", "2e-3", "\u22121", "1_0", "nan", "inf", "1e400", "", "x", "0x1p3", "+.5", "5."]
+    seps = [" ", "  ", "\t", ",", " , ", "\xa0", "\x0c", "\x1c", "\u2003", ";"]
+    texts = []
+    for _ in range(3000):
+        k = int(rng.integers(2, 6))
+        fields = [pieces[i] for i in rng.integers(0, len(pieces), k)] if rng.random() < 0.3 else \
+            [repr(float(x)) for x in rng.normal(size=k)]
+        sep = seps[int(rng.integers(0, len(seps)))] if rng.random() < 0.3 else " "
+        texts.append(sep.join(fields).strip() or "0")
+    texts += ["1 0 0 0"] * 500  # long runs of good rows, read by NumPy's reader
+    texts = [texts[i] for i in rng.permutation(len(texts))]
+    for need in (3, 4):
+        data, bad = np.zeros((len(texts), need)), {}
+        comma = np.array(["," in t for t in texts])
+        batch._parse_block(texts, np.flatnonzero(comma), ",", need, data, bad)
+        batch._parse_block(texts, np.flatnonzero(~comma), None, need, data, bad)
+        for i, t in enumerate(texts):
+            values, reason = batch._parse_row(t, need)
+            assert bad.get(i) == reason, (t, bad.get(i), reason)
+            if reason is None:
+                assert data[i].tolist() == values, t

@@ -36,6 +36,11 @@ MODULES = sorted(
 WITHOUT_EXAMPLES = {
     "rigidkit",  # the package re-exports; each public name is checked on its own below
     "rigidkit.cli",  # the command line: tests/test_cli.py and the docs run it
+    "rigidkit.cli.batch",
+    "rigidkit.cli.forms",
+    "rigidkit.cli.parser",
+    "rigidkit.cli.report",
+    "rigidkit.cli.text",
     "rigidkit._dispatch",
     "rigidkit._errors",
     "rigidkit._kernels",

@@ -745,15 +745,16 @@ def orthonormality(R, /):
     # by s round as the unscaled ones would (a power of two), or overflow to
     # ±inf exactly where the value is beyond the dtype's range; I/s² may
     # underflow, where it is below half an ulp of (RsᵀRs)_ii ≥ 1/4.
-    Rs, s = _pow2_scaled(xp, R)
-    G = xp.matmul(xp.matrix_transpose(Rs), Rs)
-    inv = (1.0 / s) / s
-    D = G - inv[..., None, None] * xp.eye(3, dtype=R.dtype)
-    big_error = xp.max(xp.reshape(xp.abs(D), (*D.shape[:-2], 9)), axis=-1)
-    big_det = _det3(xp, Rs)
-    with np.errstate(over="ignore", under="ignore"):
+    # (Computed for every matrix, kept where ``big``: elsewhere, e.g. for a
+    # subnormal matrix, 1/s may overflow, silently.)
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        Rs, s = _pow2_scaled(xp, R)
+        G = xp.matmul(xp.matrix_transpose(Rs), Rs)
+        inv = (1.0 / s) / s
+        D = G - inv[..., None, None] * xp.eye(3, dtype=R.dtype)
+        big_error = xp.max(xp.reshape(xp.abs(D), (*D.shape[:-2], 9)), axis=-1)
         big_error = (big_error * s) * s
-        big_det = ((big_det * s) * s) * s
+        big_det = ((_det3(xp, Rs) * s) * s) * s
     error, det = xp.where(big, big_error, error), xp.where(big, big_det, det)
     return Orthonormality(error[()], det[()]) if xp is np else Orthonormality(error, det)
 

@@ -5,7 +5,6 @@ py.install_sources(
   '_errors.py',
   '_status.py',
   'axis_angle.py',
-  'cli.py',
   'coordinates.py',
   'euler.py',
   'frames.py',
@@ -27,6 +26,15 @@ py.install_sources(
   '_xp/poses.py',
   '_xp/quaternions.py',
   subdir: 'rigidkit/_xp',
+)
+py.install_sources(
+  'cli/__init__.py',
+  'cli/batch.py',
+  'cli/forms.py',
+  'cli/parser.py',
+  'cli/report.py',
+  'cli/text.py',
+  subdir: 'rigidkit/cli',
 )
 py.install_sources('_kernels/__init__.py', subdir: 'rigidkit/_kernels')
 
