@@ -5,8 +5,10 @@ number and the rows that were not exact rotations summarised."""
 from __future__ import annotations
 
 import io
+import itertools
 import math
 import os
+import re
 import sys
 import time
 
@@ -166,38 +168,62 @@ _PER_ROW = 16
 def _parse_block(texts, rows, delimiter, need, data, bad):
     """Read ``texts[i]`` for ``i`` in ``rows`` (all with a comma, delimiter
     ",", or none, delimiter None: whitespace) into ``data[i]``, or the reason
-    into ``bad[i]``.  NumPy's text reader reads a block at once; a block it
-    refuses (a bad row in it) is halved until the halves it reads are left
-    and the rest is at most :data:`_PER_ROW` rows, which are read one by one
-    (:func:`_parse_row`, whose messages say what is wrong).  NumPy's reader
-    accepts a subset of what :func:`_parse_row` reads (not U+2212, not
-    ``1_000``), to the same numbers, splitting the fields as it does; rows
-    with a NaN or inf are read again one by one for the message."""
-    def one_by_one(part):
-        for i in part:
-            values, reason = _parse_row(texts[i], need)
-            if reason:
-                bad[int(i)] = reason
-            else:
-                data[i] = values
+    into ``bad[i]``.
 
-    stack = [rows]
+    NumPy's text reader reads the rows a block at a time.  Where it refuses a
+    block, the row it names is read on its own (:func:`_parse_row`, whose
+    message says what is wrong) and the rows before and after it are blocks
+    again; where it names none, the block is halved, and a block of at most
+    :data:`_PER_ROW` rows is read row by row.  NumPy's reader reads a subset
+    of what :func:`_parse_row` reads (not U+2212, not ``1_000``), to the same
+    numbers, and a row it reads with a NaN or inf is read again on its own
+    for the message; its naming of a row is only a hint (every row is read
+    by one of the two readers either way), so the result does not depend on
+    its wording."""
+    g = [texts[i] for i in rows]
+
+    def one(k):
+        values, reason = _parse_row(g[k], need)
+        if reason:
+            bad[int(rows[k])] = reason
+        else:
+            data[rows[k]] = values
+
+    stack = [(0, len(g))]
     while stack:
-        part = stack.pop()
-        if len(part) <= _PER_ROW:
-            one_by_one(part)
+        s, e = stack.pop()
+        if e - s <= _PER_ROW:
+            for k in range(s, e):
+                one(k)
             continue
         try:
-            block = np.loadtxt([texts[i] for i in part], dtype=np.float64, delimiter=delimiter, comments=None, ndmin=2)
-        except ValueError:
-            block = None
-        if block is not None and block.shape == (len(part), need):
+            block = np.loadtxt(itertools.islice(g, s, e), dtype=np.float64, delimiter=delimiter, comments=None,
+                               ndmin=2)
+        except ValueError as err:
+            block, at = None, _refused_row(str(err))
+        if block is not None and block.shape == (e - s, need):
             ok = np.isfinite(block).all(axis=1)
-            data[part[ok]] = block[ok]
-            one_by_one(part[~ok])  # NaN or inf: the message names the number
+            data[rows[s:e][ok]] = block[ok]
+            for k in s + np.flatnonzero(~ok):  # NaN or inf: the message names the number
+                one(k)
+        elif block is None and at is not None and at < e - s:
+            one(s + at)
+            stack += [(s + at + 1, e), (s, s + at)]
         else:
-            half = len(part) // 2
-            stack += [part[half:], part[:half]]
+            half = (s + e) // 2
+            stack += [(half, e), (s, half)]
+
+
+def _refused_row(message):
+    """The row (0-based) that NumPy's text reader names in ``message``, or None."""
+    m = re.search(r"at row (\d+)", message)
+    if m is None:
+        return None
+    if message.startswith("could not convert"):
+        return int(m[1])
+    if message.startswith("the number of columns changed"):  # counted from 1, the row that differs
+        return max(int(m[1]) - 1, 0)
+    return None
 
 
 def _targets(rot, form, seq, degrees):
