@@ -803,8 +803,14 @@ def test_batch_reader_reads_as_the_per_row_reader():
             [repr(float(x)) for x in rng.normal(size=k)]
         sep = seps[int(rng.integers(0, len(seps)))] if rng.random() < 0.3 else " "
         texts.append(sep.join(fields).strip() or "0")
-    texts += ["1 0 0 0"] * 500  # long runs of good rows, read by NumPy's reader
+    texts += ["1 0 0 0"] * 500
     texts = [texts[i] for i in rng.permutation(len(texts))]
+    # long runs of good rows, read by NumPy's reader, with a bad row now and then (and one of 3 numbers)
+    run = [repr(float(x)) for x in rng.normal(size=4)]
+    texts += [" ".join(run)] * 9000 + [",".join(run)] * 9000
+    for i in (3600, 9100, 12000, 12001, 17990):
+        texts[i] = texts[i].replace(run[1], "oops" if i % 2 else "\u22121", 1)
+    texts[15000] = ",".join(run[:3])
     for need in (3, 4):
         data, bad = np.zeros((len(texts), need)), {}
         comma = np.array(["," in t for t in texts])

@@ -5,7 +5,6 @@ number and the rows that were not exact rotations summarised."""
 from __future__ import annotations
 
 import io
-import itertools
 import math
 import os
 import re
@@ -163,6 +162,12 @@ def _parse_row(text, need):
 
 #: Below this many rows, a block that NumPy's reader refuses is read row by row.
 _PER_ROW = 16
+#: The most rows NumPy's reader is given at once.
+_BLOCK = 4096
+#: Rows read one by one after a bad row among the first _PER_ROW of a block
+#: (where bad rows are that close, one call of NumPy's reader per bad row
+#: costs more than reading the rows one by one).
+_DENSE = 256
 
 
 def _parse_block(texts, rows, delimiter, need, data, bad):
@@ -172,9 +177,11 @@ def _parse_block(texts, rows, delimiter, need, data, bad):
 
     NumPy's text reader reads the rows a block at a time.  Where it refuses a
     block, the row it names is read on its own (:func:`_parse_row`, whose
-    message says what is wrong) and the rows before and after it are blocks
-    again; where it names none, the block is halved, and a block of at most
-    :data:`_PER_ROW` rows is read row by row.  NumPy's reader reads a subset
+    message says what is wrong; with the :data:`_DENSE` rows after it where
+    bad rows are close together) and the rows before and after it are
+    blocks again; where it names none, the block is halved, and a block of
+    at most :data:`_PER_ROW` rows is read row by row, as is a block whose
+    rows all have the wrong number of fields.  NumPy's reader reads a subset
     of what :func:`_parse_row` reads (not U+2212, not ``1_000``), to the same
     numbers, and a row it reads with a NaN or inf is read again on its own
     for the message; its naming of a row is only a hint (every row is read
@@ -189,7 +196,8 @@ def _parse_block(texts, rows, delimiter, need, data, bad):
         else:
             data[rows[k]] = values
 
-    stack = [(0, len(g))]
+    # Blocks of at most _BLOCK rows: NumPy's reader refuses a block only after reading ahead in it.
+    stack = [(s, min(s + _BLOCK, len(g))) for s in range(0, len(g), _BLOCK)][::-1]
     while stack:
         s, e = stack.pop()
         if e - s <= _PER_ROW:
@@ -197,8 +205,7 @@ def _parse_block(texts, rows, delimiter, need, data, bad):
                 one(k)
             continue
         try:
-            block = np.loadtxt(itertools.islice(g, s, e), dtype=np.float64, delimiter=delimiter, comments=None,
-                               ndmin=2)
+            block = np.loadtxt(g[s:e], dtype=np.float64, delimiter=delimiter, comments=None, ndmin=2)
         except ValueError as err:
             block, at = None, _refused_row(str(err))
         if block is not None and block.shape == (e - s, need):
@@ -206,9 +213,17 @@ def _parse_block(texts, rows, delimiter, need, data, bad):
             data[rows[s:e][ok]] = block[ok]
             for k in s + np.flatnonzero(~ok):  # NaN or inf: the message names the number
                 one(k)
+        elif block is not None and block.shape[0] == e - s:  # read, every row with the wrong count
+            for k in range(s, e):
+                one(k)
         elif block is None and at is not None and at < e - s:
-            one(s + at)
-            stack += [(s + at + 1, e), (s, s + at)]
+            if at < _PER_ROW:  # bad rows close together: the next _DENSE rows one by one
+                for k in range(s, min(s + _DENSE, e)):
+                    one(k)
+                stack.append((min(s + _DENSE, e), e))
+            else:
+                one(s + at)
+                stack += [(s + at + 1, e), (s, s + at)]
         else:
             half = (s + e) // 2
             stack += [(half, e), (s, half)]
