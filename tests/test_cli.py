@@ -255,9 +255,9 @@ class _Terminal(io.StringIO):
 
 def test_progress_only_on_a_terminal(monkeypatch):
     t = [0.0]
-    monkeypatch.setattr(cli.time, "monotonic", lambda: t[0])
-    quiet = cli._Progress(io.StringIO())
-    tty = cli._Progress(_Terminal())
+    monkeypatch.setattr(cli.batch.time, "monotonic", lambda: t[0])
+    quiet = cli.batch._Progress(io.StringIO())
+    tty = cli.batch._Progress(_Terminal())
     for p in (quiet, tty):
         p.update("reading", 10, 100)  # too soon: nothing yet
     assert tty.stream.getvalue() == ""
@@ -328,7 +328,7 @@ def test_extreme_inputs_never_crash(monkeypatch, capsys, form):
             assert (rc == 0) == (out != ""), (single, mode, err)
             if rc == 0:
                 assert "nan" not in out.lower(), (single, mode, out)
-    rows.append(list(cli._IDENTITY[name] if name != "euler" else (0.0, 0.0, 0.0)))  # one good row at least
+    rows.append(list(cli.forms.IDENTITY[name] if name != "euler" else (0.0, 0.0, 0.0)))  # one good row at least
     text = "".join(" ".join(map(str, r)) + "\n" for r in rows)
     for to in ("matrix", "quat-xyzw", "axis-angle", "rotvec", "euler:YXY"):
         for mode in (["--on-error", "skip"], ["--on-error", "nan"], ["--strict", "--on-error", "nan"], [],
@@ -480,7 +480,7 @@ def test_lines_are_bounded(monkeypatch, capsys):
     assert out.splitlines() == ["1.0 0.0 0.0 0.0", "nan nan nan nan", "1.0 0.0 0.0 0.0"]
     assert f"<stdin>:2: the line is longer than {cli.MAX_LINE} characters (the most a line may have)" in err
     # the rest of a long line is read in pieces and dropped: memory stays bounded (_lines never holds more)
-    pieces = list(cli._lines(io.StringIO("x" * (50 * cli.MAX_LINE) + "\n1 0 0 0\n")))
+    pieces = list(cli.batch._lines(io.StringIO("x" * (50 * cli.MAX_LINE) + "\n1 0 0 0\n")))
     assert [(n, t) for n, t, _ in pieces] == [(1, None), (2, "1 0 0 0\n")]
     assert max(len(start) for _, _, start in pieces) <= cli.MAX_LINE + 1
 
@@ -680,7 +680,7 @@ def check_gimbal_note(r, degrees):
     assert m, eu["note"]
     seq, middle, beta, unit, first, sign, third, value = m.group(1, 2, 3, 4, 5, 6, 7, 8)
     assert seq == eu["seq"] and unit == m[9] == ("°" if degrees else " rad")
-    assert (first, middle, third) == cli._angle_names(seq) and (m[10], m[11]) == (first, third)
+    assert (first, middle, third) == cli.report._angle_names(seq) and (m[10], m[11]) == (first, third)
     assert m[12] == ("sum" if sign == "+" else "difference") and (m[13], m[14]) == (third, first)
     row0, row1 = eu["solutions"]
     assert float(beta) == row0[1] == row1[1] and float(value) == row0[0]
@@ -720,7 +720,7 @@ def check_error(form, values, err, tol):
 
 @pytest.mark.parametrize("args", STATEMENT_INPUTS, ids=lambda a: " ".join(a)[:60])
 def test_every_statement_about_the_input_is_true(monkeypatch, capsys, args):
-    form = next(f for f in cli._SINGLE_OPTS if f"--{f}" == args[0])
+    form = next(f for f in cli.forms.SINGLE_OPTS if f"--{f}" == args[0])
     values = [float(x.replace("\u2212", "-")) for x in args[1:] if re.fullmatch(NUM, x)][: cli.FORMS[form][0]]
     degrees = "--degrees" in args
     tol = float(args[args.index("--tol") + 1]) if "--tol" in args else TOL

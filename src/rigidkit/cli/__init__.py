@@ -10,7 +10,7 @@ of the input is a call to rigidkit's public API; what the CLI adds is the
 report.  Each measure it prints about the input (|q|, max |RᵀR − I|, det,
 the distance to the nearest rotation) is the input's own, computed from the
 input scaled by a power of two where float64 cannot hold it, so that it is
-true for entries near 1e308 and 1e-308 too (``text._pow2_split``).  Errors
+true for entries near 1e308 and 1e-308 too (``text.pow2_split``).  Errors
 in the input are one line on stderr, ``rigidkit: error: ...``, and exit
 status 2; a traceback means a bug in rigidkit.
 
@@ -21,12 +21,9 @@ rotations), :mod:`.text` (numbers in and out) and :mod:`.parser` (the options
 and :func:`main`).
 """
 
-import time  # noqa: F401  (tests replace time.monotonic through it, as before the split)
-
-from .batch import MAX_LINE, _lines, _Progress
-from .forms import _IDENTITY, _SINGLE_OPTS, FORMS, Form
+from .batch import MAX_LINE
+from .forms import FORMS, Form
 from .parser import main
-from .report import _angle_names
 from .text import CLIError
 
 __all__ = ["main", "CLIError", "FORMS", "Form", "MAX_LINE"]

@@ -28,8 +28,8 @@ from .. import (
     rotvec_from_matrix,
     rotvec_from_quat,
 )
-from .forms import FORMS, _IDENTITY, _interpret, _parse_form
-from .text import PROG, CLIError, _fmt_pow2, _fmt_up, _largest_pow2, _looks_numeric, _parse_number
+from .forms import FORMS, IDENTITY, interpret, parse_form
+from .text import CLIError, PROG, fmt_pow2, fmt_up, largest_pow2, looks_numeric, parse_number
 
 
 class _Progress:
@@ -125,7 +125,7 @@ def _read_rows(stream, need, progress, total_bytes, *, header, source):
         texts.append(text)
         if csv is None:
             csv = "," in text
-        if row == 0 and all(f and not _looks_numeric(f) for f in _fields(text)):
+        if row == 0 and all(f and not looks_numeric(f) for f in _fields(text)):
             raise CLIError(f"{source}:{lineno}: {text[:60]!r} is not numbers: a header line? use --header to skip it")
     data = np.zeros((len(texts), need), dtype=np.float64)
     comma = np.array([t is not None and "," in t for t in texts], dtype=bool)
@@ -153,7 +153,7 @@ def _parse_row(text, need):
         pass
     values = []
     for f in fields:
-        x, reason = _parse_number(f)
+        x, reason = parse_number(f)
         if reason:
             return None, reason
         values.append(x)
@@ -304,12 +304,12 @@ def _batch_notes(rot, good, lines, form_from, to_form, to_seq, status, source, s
         if form_from == "matrix":
             orth = info["orthonormality_error"][fixed]
             worst_orth = (
-                f"up to {_fmt_up(float(orth.max()))}"
+                f"up to {fmt_up(float(orth.max()))}"
                 if np.isfinite(orth).all()
                 else "some > 1.79e+308 (beyond float64's range)"
             )
-            k = _largest_pow2(info["distance_m"][fixed], info["distance_e"][fixed])
-            worst = _fmt_pow2(info["distance_m"][fixed][k], info["distance_e"][fixed][k], _fmt_up, up=True)
+            k = largest_pow2(info["distance_m"][fixed], info["distance_e"][fixed])
+            worst = fmt_pow2(info["distance_m"][fixed][k], info["distance_e"][fixed][k], fmt_up, up=True)
             notes.append(
                 f"{rows} not a rotation matrix (max |RᵀR − I| > {exact_tol:.3g}, {worst_orth}) "
                 f"(first at {source}:{first}): replaced by the nearest rotation, at Frobenius distance up to "
@@ -318,10 +318,10 @@ def _batch_notes(rot, good, lines, form_from, to_form, to_seq, status, source, s
         else:
             dev = info["norm_dev"][fixed]
             if np.isfinite(dev).all():
-                worst = _fmt_up(float(dev.max()))
+                worst = fmt_up(float(dev.max()))
             else:  # | |q| − 1 | = |q| to 3 digits where |q| is beyond float64's range
-                k = _largest_pow2(info["norm_m"][fixed], info["norm_e"][fixed])
-                worst = _fmt_pow2(info["norm_m"][fixed][k], info["norm_e"][fixed][k], _fmt_up, up=True)
+                k = largest_pow2(info["norm_m"][fixed], info["norm_e"][fixed])
+                worst = fmt_pow2(info["norm_m"][fixed][k], info["norm_e"][fixed][k], fmt_up, up=True)
             notes.append(
                 f"{rows} not a unit quaternion (| |q| − 1 | > {exact_tol:.3g}) (first at {source}:{first}): "
                 f"normalised, | |q| − 1 | up to {worst}; {strict_words}"
@@ -373,11 +373,11 @@ def _stdin():
     return io.TextIOWrapper(buf, encoding="utf-8-sig", newline=None)
 
 
-def _convert_batch(args):
-    form_from, seq_from = _parse_form(args.from_, "--from")
+def convert_batch(args):
+    form_from, seq_from = parse_form(args.from_, "--from")
     if args.to is None:
         raise CLIError("--from needs --to, e.g. --from quat-wxyz --to euler:ZYX")
-    form_to, seq_to = _parse_form(args.to, "--to")
+    form_to, seq_to = parse_form(args.to, "--to")
     need = FORMS[form_from].count
     progress = _Progress()
     path = args.file
@@ -400,8 +400,8 @@ def _convert_batch(args):
         raise CLIError(f"cannot read {source}: not UTF-8 text") from None
     progress.update("converting")
     for i in bad:  # rows that could not be read: a placeholder that converts (the identity)
-        data[i] = _IDENTITY[form_from]
-    rot = _interpret(form_from, seq_from, data, degrees=args.degrees, strict=args.strict, tol=args.tol)
+        data[i] = IDENTITY[form_from]
+    rot = interpret(form_from, seq_from, data, degrees=args.degrees, strict=args.strict, tol=args.tol)
     bad = {**rot.bad, **bad}  # a row that could not be read is reported for that
     rot.bad = bad
     if bad:

@@ -22,10 +22,10 @@ from .. import (
     quat_normalize,
     rotation_tolerance,
 )
-from .text import CLIError, _fmt_cmp, _fmt_pow2, _pow2_split, _scaled_norm
+from .text import CLIError, fmt_cmp, fmt_pow2, pow2_split, scaled_norm
 
 
-class _Rotations:
+class Rotations:
     """Rows of input turned into rotations, each row checked on its own.
 
     ``kind`` is ``"matrix"`` (``value`` of shape (n, 3, 3)) or ``"quat"``
@@ -35,7 +35,7 @@ class _Rotations:
     rotation (matrices) or normalised (quaternions), with the measures of
     how far they were in ``info`` (``tol``; ``valid``, the rows within it;
     and per form the measures, as ``(m, e)`` pairs where float64 may not
-    hold them, see :func:`_pow2_split`).
+    hold them, see :func:`pow2_split`).
     """
 
     def __init__(self, kind, value, bad, fixed, info):
@@ -54,7 +54,7 @@ def _quats(data, seq, *, degrees, strict, tol, order):
     q = np.array(data[:, order])  # a copy: rows are replaced below
     # |q| = m · 2**e, m the library's norm of q scaled by a power of two: |q|
     # may be beyond float64's range.
-    qs, e = _pow2_split(q, (-1,))
+    qs, e = pow2_split(q, (-1,))
     m = quat_norm(qs)
     info["norm_m"], info["norm_e"] = m, e
     # | |q| − 1 |: exact to rounding wherever |q| is a normal float64; inf
@@ -70,10 +70,10 @@ def _quats(data, seq, *, degrees, strict, tol, order):
     if strict:
         for i in np.flatnonzero((m != 0) & ~valid):
             bad[int(i)] = (
-                f"not a unit quaternion: |q| = {_fmt_pow2(m[i], e[i])}, "
-                f"| |q| − 1 | = {_fmt_cmp(float(dev[i]), '>', tol)} (the tolerance, --tol)"
+                f"not a unit quaternion: |q| = {fmt_pow2(m[i], e[i])}, "
+                f"| |q| − 1 | = {fmt_cmp(float(dev[i]), '>', tol)} (the tolerance, --tol)"
                 if math.isfinite(dev[i])
-                else f"not a unit quaternion: |q| = {_fmt_pow2(m[i], e[i])}"
+                else f"not a unit quaternion: |q| = {fmt_pow2(m[i], e[i])}"
             )
     fixed[(m != 0) & ~(dev <= exact_tol)] = True
     fixed[list(bad)] = False
@@ -82,7 +82,7 @@ def _quats(data, seq, *, degrees, strict, tol, order):
     # Normalised from the scaled quaternion: |q| can be beyond float64's range.
     idx = np.flatnonzero(fixed)
     q[idx] = quat_normalize(qs[idx])
-    return _Rotations("quat", q, bad, fixed, info)
+    return Rotations("quat", q, bad, fixed, info)
 
 
 def _matrices(data, seq, *, degrees, strict, tol):
@@ -96,7 +96,7 @@ def _axis_angles(data, seq, *, degrees, strict, tol):
     n = data.shape[0]
     bad, fixed, info = {}, np.zeros(n, dtype=bool), {"tol": tol}
     angle, axis = data[:, 0], np.ascontiguousarray(data[:, 1:4])
-    info["axis_norm_m"], info["axis_norm_e"] = _scaled_norm(axis)
+    info["axis_norm_m"], info["axis_norm_e"] = scaled_norm(axis)
     for i in np.flatnonzero((info["axis_norm_m"] == 0) & (angle != 0)):
         bad[int(i)] = "the axis is the zero vector but the angle is not zero"
     return _convert_rows(lambda a, r: matrix_from_axis_angle(a, r, degrees=degrees), (angle, axis), bad, fixed, info)
@@ -120,7 +120,7 @@ class Form(NamedTuple):
     (``{seq}`` for the sequence), ``angles`` whether they include angles
     (so --degrees applies), ``identity`` a row of the identity rotation
     (the placeholder of a bad row), and ``parse(data, seq, *, degrees,
-    strict, tol)``, the rows (n, count) as :class:`_Rotations`."""
+    strict, tol)``, the rows (n, count) as :class:`Rotations`."""
 
     count: int
     numbers: str
@@ -144,12 +144,12 @@ FORMS = {
 }
 
 #: The option of one rotation in each form.
-_SINGLE_OPTS = {name: f"--{name}" for name in FORMS}
+SINGLE_OPTS = {name: f"--{name}" for name in FORMS}
 #: A row of each form that is the identity rotation.
-_IDENTITY = {name: form.identity for name, form in FORMS.items()}
+IDENTITY = {name: form.identity for name, form in FORMS.items()}
 
 
-def _check_seq(seq, where):
+def check_seq(seq, where):
     """``seq`` if it is one of the 24 Euler sequences, else a CLIError."""
     try:
         matrix_from_euler([0.0, 0.0, 0.0], seq)
@@ -162,26 +162,26 @@ def _check_seq(seq, where):
     return seq
 
 
-def _parse_form(text, where):
+def parse_form(text, where):
     """(form, seq) from ``matrix``, ``quat-wxyz``, ..., ``euler:SEQ``."""
     name, _, seq = text.partition(":")
     if name not in FORMS:
-        raise CLIError(f"{where}: unknown representation {text!r}: use one of {', '.join(_form_names())}")
+        raise CLIError(f"{where}: unknown representation {text!r}: use one of {', '.join(form_names())}")
     if name == "euler":
         if not seq:
             raise CLIError(f"{where}: give the Euler sequence as euler:SEQ, e.g. euler:ZYX")
-        return name, _check_seq(seq, where)
+        return name, check_seq(seq, where)
     if seq:
         raise CLIError(f"{where}: {name} takes no ':' suffix")
     return name, None
 
 
-def _form_names():
+def form_names():
     return [n if n != "euler" else "euler:SEQ" for n in FORMS]
 
 
-def _interpret(form, seq, data, *, degrees, strict, tol):
-    """Rotations from the rows of ``data`` (n, k) in ``form``; see :class:`_Rotations`.
+def interpret(form, seq, data, *, degrees, strict, tol):
+    """Rotations from the rows of ``data`` (n, k) in ``form``; see :class:`Rotations`.
 
     ``tol`` is the validity tolerance: rows within it are valid rotations,
     rows beyond it are refused under ``strict``.  Rows that are not exact
@@ -194,7 +194,7 @@ def _interpret(form, seq, data, *, degrees, strict, tol):
 
 
 def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
-    """The matrix case of :func:`_interpret`.
+    """The matrix case of :func:`interpret`.
 
     The measures reported are those of the input itself: max |RᵀR − I| from
     the library's check, det and the distance to the nearest rotation from
@@ -205,7 +205,7 @@ def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
     tol = info["tol"]
     R = M.copy()
     orth = orthonormality(M).error  # the matrix's own: inf only where beyond float64's range
-    Ms, e = _pow2_split(M, (-2, -1))  # M = Ms · 2**e, max |Ms_ij| in [1/2, 1)
+    Ms, e = pow2_split(M, (-2, -1))  # M = Ms · 2**e, max |Ms_ij| in [1/2, 1)
     det_m = orthonormality(Ms).det  # det M = det_m · 2**(3e), which may be beyond float64's range
     info["orthonormality_error"] = orth
     info["det_m"], info["det_e"] = det_m, 3 * e
@@ -237,12 +237,12 @@ def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
                 )
             elif reflection[k]:
                 bad[i] = (
-                    f"not a rotation matrix: det = {_fmt_pow2(det_m[i], 3 * e[i], lambda x: f'{x:.6g}')} "
+                    f"not a rotation matrix: det = {fmt_pow2(det_m[i], 3 * e[i], lambda x: f'{x:.6g}')} "
                     "(a reflection: rotations have det = +1)"
                 )
             else:
                 bad[i] = (
-                    f"not a rotation matrix: max |RᵀR − I| = {_fmt_cmp(float(orth[i]), '>', tol)} "
+                    f"not a rotation matrix: max |RᵀR − I| = {fmt_cmp(float(orth[i]), '>', tol)} "
                     "(the tolerance, --tol)"
                     if math.isfinite(orth[i])
                     else "not a rotation matrix: max |RᵀR − I| > 1.79e+308 (beyond float64's range)"
@@ -251,12 +251,12 @@ def _interpret_matrices(M, bad, fixed, info, *, strict, exact_tol):
         if proj.size:
             P = project_to_rotation(Ms[proj])
             # ‖M − R‖_F: M − R does not overflow (|R_ij| ≤ 1); its norm may be beyond float64's range.
-            info["distance_m"][proj], info["distance_e"][proj] = _scaled_norm((M[proj] - P).reshape(-1, 9))
+            info["distance_m"][proj], info["distance_e"][proj] = scaled_norm((M[proj] - P).reshape(-1, 9))
             R[proj] = P
             fixed[proj] = True
     for i in bad:
         R[i] = np.eye(3)
-    return _Rotations("matrix", R, bad, fixed, info)
+    return Rotations("matrix", R, bad, fixed, info)
 
 
 def _convert_rows(func, args, bad, fixed, info):
@@ -279,5 +279,5 @@ def _convert_rows(func, args, bad, fixed, info):
             except ValueError as err:
                 bad[i] = str(err).partition(": ")[2] or str(err)
                 R[i] = np.eye(3)
-    return _Rotations("matrix", R, bad, fixed, info)
+    return Rotations("matrix", R, bad, fixed, info)
 

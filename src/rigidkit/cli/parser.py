@@ -10,10 +10,10 @@ import sys
 import numpy as np
 
 from .. import __version__, rotation_tolerance
-from .batch import MAX_LINE, _convert_batch
-from .forms import _SINGLE_OPTS, _form_names
-from .report import _convert_one
-from .text import PROG, CLIError
+from .batch import MAX_LINE, convert_batch
+from .forms import SINGLE_OPTS, form_names
+from .report import convert_one
+from .text import CLIError, PROG
 
 
 class _Parser(argparse.ArgumentParser):
@@ -106,7 +106,7 @@ def _build_parser():
     )
     one.add_argument("--plot", metavar="PNG", help="save a picture of the frame against the reference frame")
     many = c.add_argument_group("many rotations, one per line (CSV or whitespace; '#' starts a comment line)")
-    many.add_argument("--from", dest="from_", metavar="FORM", help=f"input form: {', '.join(_form_names())}")
+    many.add_argument("--from", dest="from_", metavar="FORM", help=f"input form: {', '.join(form_names())}")
     many.add_argument("--to", metavar="FORM", help="output form, the same choices")
     many.add_argument("file", nargs="?", metavar="FILE", help="input file (default, or '-': stdin)")
     many.add_argument("-o", "--output", metavar="FILE", help="output file (default stdout)")
@@ -166,13 +166,13 @@ def main(argv=None):
             raise CLIError("--digits is for the text report: --json always carries every digit")
         if not 0 < args.tol < 1:  # also refuses nan
             raise CLIError(f"--tol must be a number between 0 and 1 (exclusive); got {args.tol!r}")
-        singles = [o for f, o in _SINGLE_OPTS.items() if getattr(args, f.replace("-", "_")) is not None]
+        singles = [o for f, o in SINGLE_OPTS.items() if getattr(args, f.replace("-", "_")) is not None]
         if args.from_ is not None:
             if singles:
                 raise CLIError(f"{singles[0]} gives one rotation; --from converts a file: use one or the other")
             if args.json or args.plot:
                 raise CLIError(f"{'--json' if args.json else '--plot'} is for one rotation, not with --from")
-            _convert_batch(args)
+            convert_batch(args)
         else:
             if args.to is not None or args.file is not None or args.output is not None or args.header:
                 raise CLIError("--to, FILE, -o and --header convert a file and need --from")
@@ -181,7 +181,7 @@ def main(argv=None):
             if not singles:
                 raise CLIError("give one rotation (--matrix, --quat-wxyz, --quat-xyzw, --axis-angle, --rotvec, "
                                "--euler) or a file with --from FORM --to FORM")
-            _convert_one(args)
+            convert_one(args)
     except CLIError as err:
         sys.stderr.write(f"{PROG}: error: {err}\n")
         return 2

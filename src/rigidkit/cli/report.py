@@ -21,8 +21,8 @@ from .. import (
     rotvec_from_matrix,
     rotvec_from_quat,
 )
-from .forms import FORMS, _SINGLE_OPTS, _check_seq, _interpret
-from .text import CLIError, _aligned, _fmt, _fmt_cmp, _fmt_pow2, _number, _pow2_value, _row
+from .forms import FORMS, SINGLE_OPTS, check_seq, interpret
+from .text import CLIError, fmt_aligned, fmt_cmp, fmt_number, fmt_pow2, fmt_row, pow2_value, read_number
 
 # Names of the angles of the two roll-pitch-yaw conventions (docs/conventions.md).
 _RPY_NAMES = {"ZYX": ("yaw", "pitch", "roll"), "xyz": ("roll", "pitch", "yaw")}
@@ -52,8 +52,8 @@ def _gimbal_note(seq, row0, sigma, degrees, digits):
     combo = f"{first} {'+' if sigma > 0 else '−'} {third}"
     unit = "°" if degrees else " rad"
     return (
-        f"gimbal lock in {seq} ({middle} = {_fmt(beta, digits)}{unit}): only {combo} is determined "
-        f"(= {_fmt(value, digits)}{unit}); every {first} and {third} with that "
+        f"gimbal lock in {seq} ({middle} = {fmt_number(beta, digits)}{unit}): only {combo} is determined "
+        f"(= {fmt_number(value, digits)}{unit}); every {first} and {third} with that "
         f"{'sum' if sigma > 0 else 'difference'} is the same rotation; shown: {third} = 0, and {first} = 0"
     )
 
@@ -77,23 +77,23 @@ def _axis_angle_note(status):
 
 
 def _single_input(args):
-    given = [(form, getattr(args, form.replace("-", "_"))) for form in _SINGLE_OPTS]
+    given = [(form, getattr(args, form.replace("-", "_"))) for form in SINGLE_OPTS]
     given = [(f, v) for f, v in given if v is not None]
     if len(given) > 1:
-        raise CLIError("give exactly one input rotation; got " + " and ".join(_SINGLE_OPTS[f] for f, _ in given))
+        raise CLIError("give exactly one input rotation; got " + " and ".join(SINGLE_OPTS[f] for f, _ in given))
     form, tokens = given[0]
-    opt = _SINGLE_OPTS[form]
+    opt = SINGLE_OPTS[form]
     seq = None
     if form == "euler":
         if not tokens:
             raise CLIError(f"{opt} needs SEQ A B C, e.g. {opt} ZYX 30 20 10 --degrees")
-        seq = _check_seq(tokens[0], opt)
+        seq = check_seq(tokens[0], opt)
         tokens = tokens[1:]
     pieces = [p for t in tokens for p in _SPLIT.split(t.strip()) if p]
     need, what = FORMS[form].count, FORMS[form].numbers
     if len(pieces) != need:
         raise CLIError(f"{opt} needs {need} numbers ({what}); got {len(pieces)}")
-    values = np.array([_number(p, opt) for p in pieces])
+    values = np.array([read_number(p, opt) for p in pieces])
     return form, seq, values
 
 
@@ -106,7 +106,7 @@ def _describe_input(form, seq, degrees):
 
 def _validity(form, rot):
     """(valid, note, measures) for the single input row.  Each number in the
-    note is the input's own (see :func:`_pow2_split`); a measure that float64
+    note is the input's own (see :func:`pow2_split`); a measure that float64
     cannot hold is null in ``measures`` and written in decimal in the note."""
     info = {k: (v[0] if isinstance(v, np.ndarray) else v) for k, v in rot.info.items()}
     tol, valid, fixed = info["tol"], bool(info.get("valid", True)), bool(rot.fixed[0])
@@ -116,44 +116,44 @@ def _validity(form, rot):
         dist_m, dist_e = info["distance_m"], info["distance_e"]
         measures = {
             "max_abs_RtR_minus_I": orth if math.isfinite(orth) else None,
-            "det": _pow2_value(det_m, det_e),
-            "frobenius_distance": _pow2_value(dist_m, dist_e),
+            "det": pow2_value(det_m, det_e),
+            "frobenius_distance": pow2_value(dist_m, dist_e),
         }
         if not fixed:
-            return True, f"max |RᵀR − I| = {orth:.3g}, det = {_fmt_pow2(det_m, det_e, lambda x: f'{x:.17g}')}", measures
+            return True, f"max |RᵀR − I| = {orth:.3g}, det = {fmt_pow2(det_m, det_e, lambda x: f'{x:.17g}')}", measures
         if not math.isfinite(orth):
             orth_text = "max |RᵀR − I| > 1.79e+308 (beyond float64's range)"
         else:
-            orth_text = f"max |RᵀR − I| = {_fmt_cmp(orth, '≤' if valid else '>', tol)}" + (" (--tol)" if valid else "")
+            orth_text = f"max |RᵀR − I| = {fmt_cmp(orth, '≤' if valid else '>', tol)}" + (" (--tol)" if valid else "")
         note = (
-            f"{orth_text}, det = {_fmt_pow2(det_m, det_e, lambda x: f'{x:.6g}')}: "
-            f"using the nearest rotation, at Frobenius distance {_fmt_pow2(dist_m, dist_e)}"
+            f"{orth_text}, det = {fmt_pow2(det_m, det_e, lambda x: f'{x:.6g}')}: "
+            f"using the nearest rotation, at Frobenius distance {fmt_pow2(dist_m, dist_e)}"
         )
         return valid, note, measures
     if form.startswith("quat"):
-        norm = _fmt_pow2(info["norm_m"], info["norm_e"])
-        measures = {"norm": _pow2_value(info["norm_m"], info["norm_e"])}
+        norm = fmt_pow2(info["norm_m"], info["norm_e"])
+        measures = {"norm": pow2_value(info["norm_m"], info["norm_e"])}
         if not fixed:
             return True, f"a unit quaternion, |q| = {norm}", measures
         if valid:
             note = f"a unit quaternion to within the tolerance {tol:.3g} (--tol), |q| = {norm}: normalised"
             return True, note, measures
         return False, f"not a unit quaternion, |q| = {norm}: normalised", measures
-    if form == "axis-angle" and _pow2_value(info["axis_norm_m"], info["axis_norm_e"]) not in (0.0, 1.0):
-        length = _fmt_pow2(info["axis_norm_m"], info["axis_norm_e"])
+    if form == "axis-angle" and pow2_value(info["axis_norm_m"], info["axis_norm_e"]) not in (0.0, 1.0):
+        length = fmt_pow2(info["axis_norm_m"], info["axis_norm_e"])
         note = f"all angles with a non-zero axis are; the axis was normalised, its length was {length}"
-        return True, note, {"axis_norm": _pow2_value(info["axis_norm_m"], info["axis_norm_e"])}
+        return True, note, {"axis_norm": pow2_value(info["axis_norm_m"], info["axis_norm_e"])}
     what = {"axis-angle": "angles with a non-zero axis", "rotvec": "rotation vectors", "euler": "Euler angles"}
     return True, f"all finite {what[form]} are", {}
 
 
-def _convert_one(args):
+def convert_one(args):
     form, seq, values = _single_input(args)
-    to_seq = _check_seq(args.to_euler, "--to-euler")
+    to_seq = check_seq(args.to_euler, "--to-euler")
     degrees, digits = args.degrees, args.digits
-    rot = _interpret(form, seq, values[None, :], degrees=degrees, strict=args.strict, tol=args.tol)
+    rot = interpret(form, seq, values[None, :], degrees=degrees, strict=args.strict, tol=args.tol)
     if rot.bad:
-        raise CLIError(f"{_SINGLE_OPTS[form]}: {rot.bad[0]}")
+        raise CLIError(f"{SINGLE_OPTS[form]}: {rot.bad[0]}")
     valid, validity_note, measures = _validity(form, rot)
     R = rot.matrix()[0]
     q = quat_from_matrix(R) if rot.kind == "matrix" else quat_canonical(rot.value[0])
@@ -163,7 +163,9 @@ def _convert_one(args):
     aa_status, eu_status = Status(int(aa.status)), Status(int(eu.status))
 
     note_digits = None if args.json else digits  # JSON carries every digit, in its notes too
-    eu_note = _gimbal_note(to_seq, eu.angles[0], int(eu.sigma), degrees, note_digits) if eu_status == Status.GIMBAL_LOCK else None
+    eu_note = None
+    if eu_status == Status.GIMBAL_LOCK:
+        eu_note = _gimbal_note(to_seq, eu.angles[0], int(eu.sigma), degrees, note_digits)
     result = {
         "input": {"form": form, **({"seq": seq} if seq else {}), "values": values.tolist(), "degrees": degrees},
         "valid_rotation": bool(valid),
@@ -201,22 +203,22 @@ def _text(r, digits):
     unit = "degrees" if r["degrees"] else "radians"
     inp = r["input"]
     lines = [f"input: {_describe_input(inp['form'], inp.get('seq'), r['degrees'])}: "
-             f"{_row(inp['values'], None)}"]
+             f"{fmt_row(inp['values'], None)}"]
     lines.append(f"valid rotation: {'yes' if r['valid_rotation'] else 'no'} ({r['input_check']['note']})")
     lines.append("matrix R (rows; its columns are the frame's axes in the reference frame):")
-    lines += _aligned(r["matrix"], digits, "  ")
-    lines.append(f"quaternion (w, x, y, z): {_row(r['quat_wxyz'], digits)}")
-    lines.append(f"quaternion (x, y, z, w): {_row(r['quat_xyzw'], digits)}")
+    lines += fmt_aligned(r["matrix"], digits, "  ")
+    lines.append(f"quaternion (w, x, y, z): {fmt_row(r['quat_wxyz'], digits)}")
+    lines.append(f"quaternion (x, y, z, w): {fmt_row(r['quat_xyzw'], digits)}")
     aa = r["axis_angle"]
     lines.append(f"axis-angle (angle, {unit} | axis), both solutions [{aa['status']}]:")
-    lines += _aligned([[s["angle"], *s["axis"]] for s in aa["solutions"]], digits, "  ")
+    lines += fmt_aligned([[s["angle"], *s["axis"]] for s in aa["solutions"]], digits, "  ")
     if aa["note"]:
         lines += _wrapped("note: " + aa["note"])
-    lines.append(f"rotation vector ({unit}): {_row(r['rotvec'], digits)}")
+    lines.append(f"rotation vector ({unit}): {fmt_row(r['rotvec'], digits)}")
     eu = r["euler"]
     names = " | ".join(_angle_names(eu["seq"]))
     lines.append(f"Euler {_seq_words(eu['seq'])} ({names}, {unit}), both branches [{eu['status']}]:")
-    lines += _aligned(eu["solutions"], digits, "  ")
+    lines += fmt_aligned(eu["solutions"], digits, "  ")
     if eu["note"]:
         lines += _wrapped("note: " + eu["note"])
     if "plot" in r:

@@ -36,7 +36,7 @@ def _float(token):
         return float(token.replace(_MINUS, "-"))
 
 
-def _parse_number(token):
+def parse_number(token):
     """(float, None) for a finite number, else (None, the reason in words).
     ``token`` is one field: ASCII or typographic (U+2212) minus."""
     try:
@@ -52,7 +52,7 @@ def _parse_number(token):
     return x, None
 
 
-def _looks_numeric(token):
+def looks_numeric(token):
     """Whether ``token`` is number text, finite or not (a header has none)."""
     try:
         _float(token)
@@ -61,8 +61,8 @@ def _looks_numeric(token):
     return True
 
 
-def _number(token, where):
-    x, reason = _parse_number(token)
+def read_number(token, where):
+    x, reason = parse_number(token)
     if reason:
         raise CLIError(f"{where}: {reason}")
     return x
@@ -73,7 +73,7 @@ def _number(token, where):
 # Numbers beyond float64's range, as a mantissa and a power of two
 
 
-def _pow2_split(a, axes):
+def pow2_split(a, axes):
     """``(m, e)`` with ``a = m · 2**e`` exactly, ``m`` of the largest magnitude
     over ``axes`` in [1/2, 1) (e = 0 for zeros).  The CLI needs the exponent
     itself: it reports measures of the input (|q|, det, distances) that
@@ -84,13 +84,13 @@ def _pow2_split(a, axes):
     return np.ldexp(a, -e), e.reshape(e.shape[: a.ndim - len(axes)])
 
 
-def _scaled_norm(a):
-    """|a| along the last axis as ``(m, e)``, |a| = m · 2**e (see :func:`_pow2_split`)."""
-    s, e = _pow2_split(a, (-1,))
+def scaled_norm(a):
+    """|a| along the last axis as ``(m, e)``, |a| = m · 2**e (see :func:`pow2_split`)."""
+    s, e = pow2_split(a, (-1,))
     return np.sqrt(np.sum(s * s, axis=-1)), e
 
 
-def _pow2_value(m, e):
+def pow2_value(m, e):
     """``m · 2**e`` as a float if float64 holds it to full precision (zero or
     a normal number), else None."""
     m = float(m)
@@ -101,11 +101,11 @@ def _pow2_value(m, e):
     return None
 
 
-def _fmt_pow2(m, e, fmt=repr, *, up=False):
+def fmt_pow2(m, e, fmt=repr, *, up=False):
     """``m · 2**e`` as text: ``fmt`` of the float where float64 holds it, else
     three significant digits in decimal ("4e+600", "8.56e-324"), rounded up
     (for a positive bound) with ``up``."""
-    x = _pow2_value(m, e)
+    x = pow2_value(m, e)
     if x is not None:
         return fmt(x)
     m = float(m)
@@ -119,7 +119,7 @@ def _fmt_pow2(m, e, fmt=repr, *, up=False):
     return f"{'-' if m < 0 else ''}{mant}e{d:+d}"
 
 
-def _fmt_cmp(a, op, b):
+def fmt_cmp(a, op, b):
     """``a op b`` (op ">" or "≤") as text, each number with the fewest
     significant digits (at least 3) at which the printed numbers themselves
     satisfy ``op``."""
@@ -135,19 +135,19 @@ def _fmt_cmp(a, op, b):
 # Number formatting
 
 
-def _fmt(x, digits):
+def fmt_number(x, digits):
     """Full precision (the shortest repr that reads back exactly) or ``digits`` significant digits."""
     x = float(x)
     return repr(x) if digits is None else f"{x:.{digits}g}"
 
 
-def _row(values, digits, sep=" "):
-    return sep.join(_fmt(v, digits) for v in np.ravel(values))
+def fmt_row(values, digits, sep=" "):
+    return sep.join(fmt_number(v, digits) for v in np.ravel(values))
 
 
-def _aligned(rows, digits, indent):
+def fmt_aligned(rows, digits, indent):
     """Rows of numbers as text, columns aligned on the left edge of each number."""
-    cells = [[_fmt(v, digits) for v in r] for r in rows]
+    cells = [[fmt_number(v, digits) for v in r] for r in rows]
     widths = [max(len(c) + (not c.startswith("-")) for c in col) for col in zip(*cells)]
     lines = []
     for r in cells:
@@ -157,7 +157,7 @@ def _aligned(rows, digits, indent):
 
 
 
-def _fmt_up(x):
+def fmt_up(x):
     """``x`` with the fewest significant digits (at least 3) that are not
     below it: the text of an "up to" bound."""
     for digits in range(3, 18):
@@ -167,7 +167,7 @@ def _fmt_up(x):
     return repr(x)
 
 
-def _largest_pow2(m, e):
+def largest_pow2(m, e):
     """Index of the largest of the positive numbers m · 2**e."""
     return int(np.argmax(e + np.log2(m)))
 
