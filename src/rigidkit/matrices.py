@@ -743,8 +743,10 @@ def orthonormality(R, /):
     # Beyond it (where the gufunc gives (inf, NaN)): R = s·Rs with Rs of unit
     # scale, RᵀR − I = s²·(RsᵀRs − I/s²) and det R = s³·det Rs.  The products
     # by s round as the unscaled ones would (a power of two), or overflow to
-    # ±inf exactly where the value is beyond the dtype's range; I/s² may
-    # underflow, where it is below half an ulp of (RsᵀRs)_ii ≥ 1/4.
+    # ±inf exactly where the value is beyond the dtype's range.  Where I/s²
+    # underflows it is below half an ulp of the diagonal entry of the column
+    # holding the largest |R_ij| (≥ 1/4 at unit scale), which is the maximum
+    # (≥ 2² − 1 = 3 unscaled; an entry that loses I/s² moves by at most 1).
     # (Computed for every matrix, kept where ``big``: elsewhere, e.g. for a
     # subnormal matrix, 1/s may overflow, silently.)
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
