@@ -230,8 +230,8 @@ def test_batch_stdin_csv_and_projection_notes():
 def test_gimbal_lock_combination_is_the_determined_one(seq):
     proper = seq[0].lower() == seq[2].lower()
     for beta in (0.0, np.pi) if proper else (np.pi / 2, -np.pi / 2):
-        sigma = cli._gimbal_lock_combination(seq, beta)
         R = rk.matrix_from_euler([0.4, beta, 0.1], seq)
+        sigma = int(rk.euler_solutions(R, seq).sigma)  # the σ the note quotes (EulerSolutions.sigma)
         # moving u1 by t and u3 by −σ t keeps u1 + σ u3, and the rotation: each
         # matrix is within 4 eps of the exact one (test_euler), so the same
         # rotation twice agrees to 8 eps (measured: 0.75), and the other sign
@@ -245,7 +245,7 @@ def test_gimbal_lock_combination_is_the_determined_one(seq):
         # the note quotes row 0's first angle: the determined combination, to
         # the 8 eps of R times the lock's condition number 1 (measured: exact)
         assert abs(sol.angles[0, 0] - (0.4 + sigma * 0.1)) <= 8 * eps
-    assert cli._gimbal_lock_combination("ZYX", np.pi / 2) == -1  # "only yaw − roll", as the docs say
+    assert int(rk.euler_solutions(rk.roty(np.pi / 2), "ZYX").sigma) == -1  # "only yaw − roll", as the docs say
 
 
 class _Terminal(io.StringIO):
@@ -255,9 +255,9 @@ class _Terminal(io.StringIO):
 
 def test_progress_only_on_a_terminal(monkeypatch):
     t = [0.0]
-    monkeypatch.setattr(cli.time, "monotonic", lambda: t[0])
-    quiet = cli._Progress(io.StringIO())
-    tty = cli._Progress(_Terminal())
+    monkeypatch.setattr(cli.batch.time, "monotonic", lambda: t[0])
+    quiet = cli.batch._Progress(io.StringIO())
+    tty = cli.batch._Progress(_Terminal())
     for p in (quiet, tty):
         p.update("reading", 10, 100)  # too soon: nothing yet
     assert tty.stream.getvalue() == ""
@@ -328,7 +328,7 @@ def test_extreme_inputs_never_crash(monkeypatch, capsys, form):
             assert (rc == 0) == (out != ""), (single, mode, err)
             if rc == 0:
                 assert "nan" not in out.lower(), (single, mode, out)
-    rows.append(list(cli._IDENTITY[name] if name != "euler" else (0.0, 0.0, 0.0)))  # one good row at least
+    rows.append(list(cli.forms.IDENTITY[name] if name != "euler" else (0.0, 0.0, 0.0)))  # one good row at least
     text = "".join(" ".join(map(str, r)) + "\n" for r in rows)
     for to in ("matrix", "quat-xyzw", "axis-angle", "rotvec", "euler:YXY"):
         for mode in (["--on-error", "skip"], ["--on-error", "nan"], ["--strict", "--on-error", "nan"], [],
@@ -480,7 +480,7 @@ def test_lines_are_bounded(monkeypatch, capsys):
     assert out.splitlines() == ["1.0 0.0 0.0 0.0", "nan nan nan nan", "1.0 0.0 0.0 0.0"]
     assert f"<stdin>:2: the line is longer than {cli.MAX_LINE} characters (the most a line may have)" in err
     # the rest of a long line is read in pieces and dropped: memory stays bounded (_lines never holds more)
-    pieces = list(cli._lines(io.StringIO("x" * (50 * cli.MAX_LINE) + "\n1 0 0 0\n")))
+    pieces = list(cli.batch._lines(io.StringIO("x" * (50 * cli.MAX_LINE) + "\n1 0 0 0\n")))
     assert [(n, t) for n, t, _ in pieces] == [(1, None), (2, "1 0 0 0\n")]
     assert max(len(start) for _, _, start in pieces) <= cli.MAX_LINE + 1
 
@@ -680,7 +680,7 @@ def check_gimbal_note(r, degrees):
     assert m, eu["note"]
     seq, middle, beta, unit, first, sign, third, value = m.group(1, 2, 3, 4, 5, 6, 7, 8)
     assert seq == eu["seq"] and unit == m[9] == ("°" if degrees else " rad")
-    assert (first, middle, third) == cli._angle_names(seq) and (m[10], m[11]) == (first, third)
+    assert (first, middle, third) == cli.report._angle_names(seq) and (m[10], m[11]) == (first, third)
     assert m[12] == ("sum" if sign == "+" else "difference") and (m[13], m[14]) == (third, first)
     row0, row1 = eu["solutions"]
     assert float(beta) == row0[1] == row1[1] and float(value) == row0[0]
@@ -720,7 +720,7 @@ def check_error(form, values, err, tol):
 
 @pytest.mark.parametrize("args", STATEMENT_INPUTS, ids=lambda a: " ".join(a)[:60])
 def test_every_statement_about_the_input_is_true(monkeypatch, capsys, args):
-    form = next(f for f in cli._SINGLE_OPTS if f"--{f}" == args[0])
+    form = next(f for f in cli.forms.SINGLE_OPTS if f"--{f}" == args[0])
     values = [float(x.replace("\u2212", "-")) for x in args[1:] if re.fullmatch(NUM, x)][: cli.FORMS[form][0]]
     degrees = "--degrees" in args
     tol = float(args[args.index("--tol") + 1]) if "--tol" in args else TOL
@@ -777,3 +777,47 @@ def test_batch_notes_are_true():
     rows = [[float(x) for x in line.split()] for line in out.splitlines()]
     assert rc == 0 and "2 rows at gimbal lock in ZYX (first at <stdin>:1)" in err
     assert "the row written has the third angle 0" in err and rows[0][2] == rows[2][2] == 0 and rows[1][2] != 0
+
+
+# issue 12, item 5: the measures of a matrix with entries beyond 2 are its own.  The CLI took them from
+# the rotation test's gufunc, which stops at the test's entry bound (2) with (inf, NaN), and printed
+# "max |RᵀR − I| > 1.79e+308" for 3·I, whose max |RᵀR − I| is 8: now rk.orthonormality gives them.
+@pytest.mark.parametrize("args", [mat(3 * np.eye(3)), mat(2.5 * rk.rotx(1.0)), mat(1e100 * rk.rotz(0.3)),
+                                  mat(np.diag([4.0, 1.0, 1.0])) + ["--strict"]], ids=lambda a: " ".join(a)[:60])
+def test_every_statement_about_a_matrix_beyond_the_entry_bound_is_true(monkeypatch, capsys, args):
+    test_every_statement_about_the_input_is_true(monkeypatch, capsys, args)
+
+
+def test_batch_reader_reads_as_the_per_row_reader():
+    """NumPy's text reader reads the blocks of good rows; each row, good or bad, is read to the numbers (or
+    the message) of the per-row reader, whatever the characters between and in the fields."""
+    from rigidkit.cli import batch
+
+    rng = np.random.default_rng(12)
+    pieces = ["1", "-0.5", "2e-3", "\u22121", "1_0", "nan", "inf", "1e400", "", "x", "0x1p3", "+.5", "5."]
+    seps = [" ", "  ", "\t", ",", " , ", "\xa0", "\x0c", "\x1c", "\u2003", ";"]
+    texts = []
+    for _ in range(3000):
+        k = int(rng.integers(2, 6))
+        fields = [pieces[i] for i in rng.integers(0, len(pieces), k)] if rng.random() < 0.3 else \
+            [repr(float(x)) for x in rng.normal(size=k)]
+        sep = seps[int(rng.integers(0, len(seps)))] if rng.random() < 0.3 else " "
+        texts.append(sep.join(fields).strip() or "0")
+    texts += ["1 0 0 0"] * 500
+    texts = [texts[i] for i in rng.permutation(len(texts))]
+    # long runs of good rows, read by NumPy's reader, with a bad row now and then (and one of 3 numbers)
+    run = [repr(float(x)) for x in rng.normal(size=4)]
+    texts += [" ".join(run)] * 9000 + [",".join(run)] * 9000
+    for i in (3600, 9100, 12000, 12001, 17990):
+        texts[i] = texts[i].replace(run[1], "oops" if i % 2 else "\u22121", 1)
+    texts[15000] = ",".join(run[:3])
+    for need in (3, 4):
+        data, bad = np.zeros((len(texts), need)), {}
+        comma = np.array(["," in t for t in texts])
+        batch._parse_block(texts, np.flatnonzero(comma), ",", need, data, bad)
+        batch._parse_block(texts, np.flatnonzero(~comma), None, need, data, bad)
+        for i, t in enumerate(texts):
+            values, reason = batch._parse_row(t, need)
+            assert bad.get(i) == reason, (t, bad.get(i), reason)
+            if reason is None:
+                assert data[i].tolist() == values, t
