@@ -242,6 +242,8 @@ BUDGET.update(
     {
         "matrix_from_euler": 4,  # absolute error of the entries
         "euler_middle_angle": 4,  # absolute error of β, radians, against the nearest rotation's
+        "quat_from_euler": 4,  # absolute error of a component
+        "euler_rebuild": 4,  # entries of the exact R(angles found) against the input's rotation
     }
 )
 
@@ -658,10 +660,10 @@ RATCHET = {
     ("matrix_from_quat", "kernel", "float64"): 1.62,
     ("matrix_from_quat", "xp", "float32"): 1.67,
     ("matrix_from_quat", "xp", "float64"): 1.62,
-    ("quat_apply", "kernel", "float32"): 0.50,
-    ("quat_apply", "kernel", "float64"): 4.31,  # over BUDGET: see test_oracle.py, test_qsweep_quat_apply_within_budget
-    ("quat_apply", "xp", "float32"): 3.88,
-    ("quat_apply", "xp", "float64"): 4.31,
+    ("quat_apply", "kernel", "float32"): 0.49,
+    ("quat_apply", "kernel", "float64"): 1.75,  # 4.31 (over BUDGET) until issue 11 rotated through the matrix
+    ("quat_apply", "xp", "float32"): 1.83,
+    ("quat_apply", "xp", "float64"): 1.75,
     ("quat_from_axis_angle", "kernel", "float32"): 0.25,
     ("quat_from_axis_angle", "kernel", "float64"): 1.49,
     ("quat_from_axis_angle", "xp", "float32"): 1.28,
@@ -725,3 +727,185 @@ def check(name, worst, dtype, path="kernel", where="", budget=True):
         f"{name} ({path}, {dt}, {where}): {worst:.3f} eps, worse than today's {RATCHET[key]} eps "
         f"+ {RATCHET_MARGIN} margin (oracle.RATCHET)"
     )
+
+
+# -- vectorised double-word sin, cos and atan2 (the sweeps of issue 11) --------
+#
+# The Euler, coordinate and pose sweeps need sines, cosines and arctangents of
+# thousands of inputs per regime: mpmath one element at a time would take
+# seconds per regime.  Here they are evaluated in double-word arithmetic (DD
+# above), vectorised: sin and cos by Cody–Waite reduction modulo π/2 against
+# a three-part π/2 (fl(π/2) + two corrections, 159 bits; the reduced
+# argument keeps about 2^-100 relative accuracy for |x| ≤ 2^20) and the
+# Taylor series to x^27 / 27! (< 2^-110 for |r| ≤ π/4); atan2 by one exact
+# correction of NumPy's arctan2: θ = a0 + atan(d), d = (y cos a0 − x sin a0)
+# / (x cos a0 + y sin a0) = tan(θ − a0), |d| ≲ 1e-16 so atan d = d to
+# 1e-48.  test_oracle.py checks both against mpmath at 50 digits on a sample.
+
+with mp.workdps(60):
+    _PIO2 = []
+    _rest = mp.pi / 2
+    for _ in range(3):
+        _PIO2.append(float(_rest))
+        _rest -= mp.mpf(_PIO2[-1])
+    _INV_FACT = []
+    for _n in range(30):
+        _f = 1 / mp.factorial(_n)
+        _INV_FACT.append((float(_f), float(_f - mp.mpf(float(_f)))))
+    _DEG = float(mp.pi / 180), float(mp.pi / 180 - mp.mpf(float(mp.pi / 180)))
+    _PI_DD = float(mp.pi), float(mp.pi - mp.mpf(float(mp.pi)))
+    del _rest, _n, _f
+
+
+def _dd(x):
+    return x if isinstance(x, DD) else DD(x)
+
+
+def dd_radians(a):
+    """Degrees (float64) → radians, double-word: a reduced modulo 360 first
+    (fmod is exact), then times π/180 to 106 bits."""
+    a = np.fmod(np.asarray(a, dtype=np.float64), 360.0)
+    return DD(a) * DD(np.full_like(a, _DEG[0]), np.full_like(a, _DEG[1]))
+
+
+def dd_sincos(x):
+    """(sin x, cos x) of double-word or float64 x, |x| ≤ 2^20, as DD arrays."""
+    x = _dd(x)
+    assert (np.abs(x.hi) <= 2.0**20).all(), "dd_sincos: argument beyond 2^20"
+    k = np.rint(x.hi / _PIO2[0])
+    r = x - DD(*_two_prod(k, np.full_like(k, _PIO2[0])))
+    r = r - DD(*_two_prod(k, np.full_like(k, _PIO2[1])))
+    r = r - DD(k * _PIO2[2])
+    r2 = r * r
+
+    # sin r = r Σ (−1)^m r^2m / (2m+1)!, cos r = Σ (−1)^m r^2m / (2m)!, by Horner in r².
+    def horner(first):
+        terms = list(range(first, 28, 2))
+        acc = DD(np.zeros_like(k))
+        for n in reversed(terms):
+            m = (n - first) // 2
+            c = _INV_FACT[n]
+            sgn = -1.0 if m % 2 else 1.0
+            acc = acc * r2 + DD(np.full_like(k, sgn * c[0]), np.full_like(k, sgn * c[1]))
+        return acc
+
+    s, c = r * horner(1), horner(0)
+    q = np.mod(k, 4)
+    sin = DD(np.select([q == 0, q == 1, q == 2], [s.hi, c.hi, -s.hi], -c.hi),
+             np.select([q == 0, q == 1, q == 2], [s.lo, c.lo, -s.lo], -c.lo))  # fmt: skip
+    cos = DD(np.select([q == 0, q == 1, q == 2], [c.hi, -s.hi, -c.hi], s.hi),
+             np.select([q == 0, q == 1, q == 2], [c.lo, -s.lo, -c.lo], s.lo))  # fmt: skip
+    return sin, cos
+
+
+def dd_atan2(y, x):
+    """atan2(y, x) ∈ [−π, π] of double-word or float64 arrays (0 at the origin), as DD."""
+    y, x = _dd(y), _dd(x)
+    a0 = np.arctan2(y.hi, x.hi)
+    s, c = dd_sincos(a0)
+    num, den = y * c - x * s, x * c + y * s
+    origin = (x.hi == 0) & (y.hi == 0)
+    d = num / DD(np.where(origin, 1.0, den.hi), np.where(origin, 0.0, den.lo))
+    return DD(a0) + d * (~origin)
+
+
+# -- broad sweeps of the Euler family ------------------------------------------
+
+
+def _dd_const(c, like):
+    return DD(np.full(np.shape(like.hi), float(c)))
+
+
+def _dd_elementary(axis, s, c):
+    """R_axis(θ) row-major, a list of 9 DD, from sin θ and cos θ."""
+    one, zero = _dd_const(1.0, s), _dd_const(0.0, s)
+    M = [one if k in (0, 4, 8) else zero for k in range(9)]
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    M[3 * i + i] = M[3 * j + j] = c
+    M[3 * i + j], M[3 * j + i] = -s, s
+    M[3 * axis + axis] = one
+    return M
+
+
+def _dd_matmul(A, B):
+    return [A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j] for i in range(3) for j in range(3)]
+
+
+def _euler_axes(seq):
+    """(axes in the order of the product, angle index of each factor)."""
+    ax = ["xyz".index(ch) for ch in seq.lower()]
+    return (ax, [0, 1, 2]) if seq.isupper() else (ax[::-1], [2, 1, 0])
+
+
+def euler_matrix_sweep(angles, seq, degrees=False):
+    """Exact R(angles) row-major (..., 9), DD (euler_sweep's matrix alone)."""
+    a = np.asarray(angles, dtype=np.float64)
+    ax, idx = _euler_axes(seq)
+    R = None
+    for axis, k in zip(ax, idx):
+        E = _dd_elementary(axis, *dd_sincos(dd_radians(a[..., k]) if degrees else DD(a[..., k])))
+        R = E if R is None else _dd_matmul(R, E)
+    return _dd_stack(R)
+
+
+def euler_sweep(angles, seq, degrees=False):
+    """Exact R(angles) row-major (..., 9) and the canonical quaternion of
+    the same rotation (..., 4), as DD arrays, for float angles (..., 3) read
+    exactly (scipy's reading of ``seq``, as matrix_from_euler above)."""
+    a = np.asarray(angles, dtype=np.float64)
+    ax, idx = _euler_axes(seq)
+    R = q = None
+    for axis, k in zip(ax, idx):
+        t = dd_radians(a[..., k]) if degrees else DD(a[..., k])
+        s, c = dd_sincos(t)
+        E = _dd_elementary(axis, s, c)
+        R = E if R is None else _dd_matmul(R, E)
+        sh, ch = dd_sincos(t * 0.5)
+        zero = _dd_const(0.0, sh)
+        f = [ch, zero, zero, zero]
+        f[1 + axis] = sh
+        q = f if q is None else _dd_hamilton(q, f)
+    return _dd_stack(R), _dd_canonical_sign(q)
+
+
+def _dd_canonical_sign(q):
+    """(..., 4) DD with w ≥ 0 (the sign at w = 0 is a cut: callers allow both)."""
+    sign = np.where(q[0].hi < 0, -1.0, 1.0)
+    return _dd_stack([c * sign for c in q])
+
+
+def dd_euler_middle(R, seq):
+    """The exact middle angle (DD) of the rotations R (DD, ..., 9), as
+    euler_middle_angle above: β ∈ [−π/2, π/2] (Tait–Bryan) or [0, π] (proper)."""
+    ax, _ = _euler_axes(seq)
+    i, j, k = ax
+    e = lambda r, c: R[..., 3 * r + c]  # noqa: E731
+    if i == k:
+        m = 3 - i - j
+        return dd_atan2((e(i, j) * e(i, j) + e(i, m) * e(i, m)).sqrt(), e(i, i))
+    sgn = 1.0 if (j - i) % 3 == 1 else -1.0
+    return dd_atan2(e(i, k) * sgn, (e(i, i) * e(i, i) + e(i, j) * e(i, j)).sqrt())
+
+
+def dd_matrix_of_quat(q):
+    """R(q/|q|) row-major (..., 9), DD, of float quaternions (..., 4)."""
+    qu, _ = _dd_unit(np.asarray(q, dtype=np.float64))
+    return _dd_quat_rotation(qu)
+
+
+def dd_nearest_rotation(R, q0):
+    """The rotation nearest to the float matrices R (..., 3, 3), rounded from
+    R(q0) (q0 a DD (..., 4) unit quaternion): its matrix (..., 9) and its
+    canonical quaternion, DD (_dd_nearest_quat)."""
+    R = np.asarray(R, dtype=np.float64).reshape(*np.shape(R)[:-2], 9)
+    qR = _dd_nearest_quat(R, [q0[..., i] for i in range(4)])
+    return _dd_quat_rotation([qR[..., i] for i in range(4)]), qR
+
+
+
+def sweep_dd_err_eps(got, ref, scale, dtype):
+    """sweep_err_eps for a double-word ``got`` (an exact function of a
+    result, e.g. the exact matrix of the Euler angles found)."""
+    d = np.abs((got - ref).hi)
+    scale = np.maximum(np.broadcast_to(np.asarray(scale, dtype=np.float64), d.shape), np.finfo(dtype).tiny)
+    return (d / scale).max(axis=-1) / np.finfo(dtype).eps

@@ -300,21 +300,14 @@ def test_qsweep_quat_apply(path, dtype, regime):
     out = _run(path, "quat_apply", p, v)
     assert out.dtype == dtype
     nv = np.linalg.norm(v.astype(np.float64), axis=-1, keepdims=True)
-    errs = oracle.sweep_err_eps(out, ref["Rv"], nv, dtype)
-    # float64 is over the budget (test_qsweep_quat_apply_within_budget): the
-    # ratchet still holds it to today's figure
-    held = "kernel" if path == "kernel" else "xp"
-    oracle.check("quat_apply", float(errs.max()), dtype, held, regime, budget=dtype != np.float64)
+    _qcheck("quat_apply", path, dtype, regime, oracle.sweep_err_eps(out, ref["Rv"], nv, dtype))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="quat_apply in float64 measures 4.02 eps (uniform) and 4.31 eps (θ = π − 1e-4) of |v|, "
-    "confirmed against the mpf oracle, over DESIGN's 4-eps budget (kernel and _xp alike); "
-    "the grid of 24 inputs per regime above never reached it.  "
-    "Left to the lead: no numerics change in issue 11's item 5.",
-)
 def test_qsweep_quat_apply_within_budget():
+    # v + η t + ε × t (t = (2/|q|²) ε × v), quat_apply's form until issue 11,
+    # measured 4.02 eps (uniform) and 4.31 eps (θ = π − 1e-4) of |v| in
+    # float64 here, over DESIGN's 4-eps budget (and the 24-input grid above
+    # never reached it); through the matrix it is 1.75.
     worst = 0.0
     for regime in QSWEEP_REGIMES:
         p, _, v, ref = _qsweep(np.float64, regime)
@@ -368,3 +361,177 @@ def test_qsweep_reference_agrees_with_the_mpf_oracle():
                         tol = 1e-6 * float(np.finfo(dtype).eps)
                     for k, w in enumerate(want):
                         assert abs(mp.mpf(got.hi[i, k]) + mp.mpf(got.lo[i, k]) - w) < tol, (dtype, regime, key, i, k)
+
+
+# -- broad sweeps of the Euler family, kernels and _xp, with the ratchet -------
+#
+# 2000 inputs per regime, per sequence (Tait–Bryan and proper, intrinsic and
+# extrinsic), against double-word references (oracle.euler_sweep: sines and
+# cosines by oracle.dd_sincos, vectorised).  What is measured:
+# - matrix_from_euler: the entries, absolute, against the exact R(angles);
+# - quat_from_euler: the components, absolute, against the exact canonical
+#   quaternion (at w ≈ 0 either sign);
+# - euler_from_matrix, euler_from_quat, and both rows of euler_solutions:
+#   the middle angle against the exact middle angle of the input's rotation
+#   (for a matrix, of the rotation nearest to it), and how well the angles
+#   rebuild that rotation: the entries of the exact R(result) against it
+#   ("euler_rebuild"; the first and third angles alone are ill conditioned
+#   near the lock, where only their combination is determined, and this is
+#   what the docstrings promise: "the angles rebuild R to within 4 eps").
+# The regimes: uniform; every angle near 0 (the identity); near ±π; exactly
+# 0, ±π/2 and ±fl(π) mixed with uniform angles; the middle angle at the lock
+# (±π/2 Tait–Bryan, 0 and π proper) and within 1e-17 .. 1e-4 of it; tiny
+# (1e-300 .. 1e-20) and large (1e2 .. 1e5) magnitudes.
+
+EULER_SEQS = ["ZYX", "xyz", "ZXZ", "yzy", "XZY", "zxz"]
+EULER_REGIMES = ["uniform", "near identity", "near pi", "exact pi", "gimbal lock", "tiny", "huge"]
+EULER_N = 2000
+
+
+def _seq_code(seq):
+    """The kernels' sequence code (_kernels/euler.hpp): 9·a0 + 3·a1 + a2 for
+    the axes as written, plus 27 if extrinsic."""
+    a = ["xyz".index(c) for c in seq.lower()]
+    return float(9 * a[0] + 3 * a[1] + a[2] + (0 if seq.isupper() else 27))
+
+
+def _euler_angles(rng, seq, regime, n):
+    proper = seq[0].lower() == seq[2].lower()
+    sign = lambda: rng.choice([-1.0, 1.0], n)  # noqa: E731
+    if regime == "uniform":
+        return rng.uniform(-math.pi, math.pi, (n, 3))
+    if regime == "near identity":
+        return rng.choice([-1.0, 1.0], (n, 3)) * 10.0 ** rng.uniform(-10, -1, (n, 3))
+    if regime == "near pi":
+        return rng.choice([-1.0, 1.0], (n, 3)) * (math.pi - 10.0 ** rng.uniform(-10, -1, (n, 3)))
+    if regime == "exact pi":
+        a = rng.uniform(-math.pi, math.pi, (n, 3))
+        special = rng.choice([0.0, math.pi / 2, -math.pi / 2, math.pi, -math.pi], (n, 3))
+        return np.where(rng.random((n, 3)) < 0.6, special, a)
+    if regime == "gimbal lock":
+        a = rng.uniform(-math.pi, math.pi, (n, 3))
+        lock = rng.choice([0.0, math.pi], n) if proper else math.pi / 2 * sign()
+        off = np.where(rng.random(n) < 0.25, 0.0, 10.0 ** rng.uniform(-17, -4, n) * sign())
+        a[:, 1] = lock + off
+        return a
+    if regime == "tiny":
+        return rng.choice([-1.0, 1.0], (n, 3)) * 10.0 ** rng.uniform(-300, -20, (n, 3))
+    if regime == "huge":
+        return rng.choice([-1.0, 1.0], (n, 3)) * 10.0 ** rng.uniform(2, 5, (n, 3))
+    raise AssertionError(regime)
+
+
+@functools.cache
+def _esweep(dtype, seq):
+    """Every regime of one sequence in one batch (the references are
+    vectorised: one batch amortises NumPy's per-call cost): (regime of each
+    row, angles, R(angles) rounded to dtype, q(angles) rounded and scaled by
+    10^U(-3, 3), references): "R" and "q" the exact matrix and canonical
+    quaternion of the angles, "Rn" the rotation nearest to the rounded
+    matrix, "Rq" the exact R(q/|q|) of the rounded quaternion."""
+    rng = np.random.default_rng([2612, EULER_SEQS.index(seq)])
+    a = np.concatenate([_euler_angles(rng, seq, r, EULER_N) for r in EULER_REGIMES]).astype(dtype)
+    regime = np.repeat(np.arange(len(EULER_REGIMES)), EULER_N)
+    R, q = oracle.euler_sweep(a, seq)
+    Rf = R.hi.astype(dtype).reshape(-1, 3, 3)
+    qf = (q.hi * 10.0 ** rng.uniform(-3, 3, (len(a), 1))).astype(dtype)
+    Rn, _ = oracle.dd_nearest_rotation(Rf, q)
+    return regime, a, Rf, qf, {"R": R, "q": q, "Rn": Rn, "Rq": oracle.dd_matrix_of_quat(qf)}
+
+
+def _echeck(name, errs, regime, dtype, path, seq, note=""):
+    """oracle.check of each regime's worst."""
+    for k, r in enumerate(EULER_REGIMES):
+        oracle.check(name, float(errs[regime == k].max()), dtype, path, f"{seq} {r}{note}")
+
+
+def _euler_run(path, name, seq, x):
+    code = _seq_code(seq)
+    if path == "kernel":
+        out = getattr(rk, name)(x, seq)
+        return (out.angles, out.status) if name == "euler_solutions" else out
+    fn = getattr(_xp.euler, name)
+    if name in ("euler_from_matrix", "euler_solutions"):
+        return fn(x, code, rk.rotation_tolerance(x.dtype))
+    return fn(x, code)
+
+
+def _rebuild_err(angles, seq, R_ref, dtype):
+    """Per row, the entries of the exact R(angles) against R_ref (DD), in eps."""
+    R = oracle.euler_matrix_sweep(angles, seq)
+    return oracle.sweep_dd_err_eps(R, R_ref, 1.0, dtype)
+
+
+def _middle_err(angles, seq, R_ref, dtype):
+    beta = oracle.dd_euler_middle(R_ref, seq)
+    return oracle.sweep_err_eps(angles[:, 1:2], oracle.DD(beta.hi[:, None], beta.lo[:, None]), 1.0, dtype)
+
+
+EPATHS = ["kernel", "xp"]
+
+
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", EULER_SEQS)
+def test_esweep_matrix_from_euler(path, dtype, seq):
+    regime, a, _, _, ref = _esweep(dtype, seq)
+    R = _euler_run(path, "matrix_from_euler", seq, a)
+    assert R.dtype == dtype
+    _echeck("matrix_from_euler", oracle.sweep_err_eps(R, ref["R"], 1.0, dtype), regime, dtype, path, seq)
+
+
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", EULER_SEQS)
+def test_esweep_quat_from_euler(path, dtype, seq):
+    regime, a, _, _, ref = _esweep(dtype, seq)
+    q = _euler_run(path, "quat_from_euler", seq, a)
+    assert q.dtype == dtype
+    err = oracle.sweep_err_eps(q, ref["q"], 1.0, dtype)
+    # w within rounding of 0 (a half turn): the canonical sign is set by
+    # rounding noise there, and q and −q are both right.
+    cut = np.abs(ref["q"].hi[:, 0]) <= 4 * np.finfo(dtype).eps
+    err = np.where(cut, np.minimum(err, oracle.sweep_err_eps(-q, ref["q"], 1.0, dtype)), err)
+    _echeck("quat_from_euler", err, regime, dtype, path, seq)
+
+
+def _check_inverse(angles, seq, R_ref, regime, dtype, path):
+    assert angles.dtype == dtype
+    a = angles.astype(np.float64)
+    _echeck("euler_middle_angle", _middle_err(a, seq, R_ref, dtype), regime, dtype, path, seq)
+    _echeck("euler_rebuild", _rebuild_err(a, seq, R_ref, dtype), regime, dtype, path, seq)
+
+
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", EULER_SEQS)
+def test_esweep_euler_from_matrix(path, dtype, seq):
+    # Input: the exact R(angles) rounded to the dtype; reference: the
+    # rotation nearest to the rounded matrix.
+    regime, _, Rf, _, ref = _esweep(dtype, seq)
+    _check_inverse(_euler_run(path, "euler_from_matrix", seq, Rf), seq, ref["Rn"], regime, dtype, path)
+
+
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", EULER_SEQS)
+def test_esweep_euler_from_quat(path, dtype, seq):
+    # Input: the canonical quaternion rounded and scaled; reference: its exact R(q/|q|).
+    regime, _, _, qf, ref = _esweep(dtype, seq)
+    _check_inverse(_euler_run(path, "euler_from_quat", seq, qf), seq, ref["Rq"], regime, dtype, path)
+
+
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", EULER_SEQS)
+def test_esweep_euler_solutions(path, dtype, seq):
+    # Both rows rebuild the rotation nearest to the input, regular or locked
+    # (row 1's middle angle is the other branch's, π − β or −β, not the
+    # canonical β); row 0 is euler_from_matrix's answer, bit for bit.
+    regime, _, Rf, _, ref = _esweep(dtype, seq)
+    angles, _ = _euler_run(path, "euler_solutions", seq, Rf)
+    angles = np.asarray(angles)
+    assert angles.dtype == dtype
+    assert angles[:, 0].tobytes() == np.asarray(_euler_run(path, "euler_from_matrix", seq, Rf)).tobytes()
+    err = np.maximum(*(_rebuild_err(angles[:, r].astype(np.float64), seq, ref["Rn"], dtype) for r in (0, 1)))
+    _echeck("euler_rebuild", err, regime, dtype, path, seq, " (both rows)")

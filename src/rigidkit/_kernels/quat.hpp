@@ -154,44 +154,24 @@ inline bool quat_canonical(const T q[4], T u[4]) noexcept {
   return true;
 }
 
-/// v' = R(q) v without forming R: with t = (2/|q|²)(ε × v),
-/// v' = v + η t + ε × t  (= v + 2η ε×v + 2 ε×(ε×v) for a unit q).
-/// q is at unit scale (scaled_norm2).  The image of v as given first: if it
-/// is finite in every lane (a branch per call), nothing overflowed (an
-/// overflow leaves inf or NaN) and it is the answer; for a tiny v the
-/// products that fall into the subnormals cost at most a few units of the
-/// smallest subnormal (4 measured).  Otherwise again on v brought to unit
-/// scale by a power of two (pow2_scale, exact; |t| ≤ 32 max|v| and the sums
-/// ≤ 400 max|v| there), rescaled once: |v| near the largest double gives its
-/// rotated image, not inf − inf, and inf only where the image overflows.
-template <class V>
-RK_INLINE void rotate_by_unit_scale_quat(const V q[4], V s, const V v[3], V out[3]) noexcept {
-  const V w = q[0], x = q[1], y = q[2], z = q[3];
-  const V t0 = s * (y * v[2] - z * v[1]);
-  const V t1 = s * (z * v[0] - x * v[2]);
-  const V t2 = s * (x * v[1] - y * v[0]);
-  out[0] = v[0] + (w * t0 + (y * t2 - z * t1));
-  out[1] = v[1] + (w * t1 + (z * t0 - x * t2));
-  out[2] = v[2] + (w * t2 + (x * t1 - y * t0));
-}
-
+/// v' = R(q) v through the matrix: R(q/|q|) as matrix_from_quat forms it
+/// (each entry's numerator divided once by |q|² or |q|²/2), then R v
+/// (mat_apply_scaled: the plain product, and where it overflowed the
+/// product of v brought to unit scale by a power of two, rescaled once, so
+/// that |v| near the largest double gives its image, not inf − inf, and
+/// inf only where the image overflows).  Against the double-word
+/// references of tests/test_oracle.py (4000 inputs per regime) the worst
+/// component is 1.75 eps of |v| (float64); the cheaper form without the
+/// matrix, v + η t + ε × t with t = (2/|q|²)(ε × v), rounds t and then
+/// adds terms of up to 2|t| to v, and measured 4.31 eps at θ = π − 1e-4
+/// (4.02 uniform), over the 4-eps budget; transforms3d's rotation through
+/// the matrix measures 1.7.  Nine divisions instead of one: the speed is
+/// that of the loop's memory traffic at N = 1e6 (benchmarks, commit log).
 template <class V>
 RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v_in[3], V out[3]) noexcept {
-  Mask<V> ok = mand(all_finite(q_in, 4), all_finite(v_in, 3));
-  V q[4], scale;
-  const V n2 = scaled_norm2(q_in, 4, q, scale);
-  ok = mand(ok, n2 > 0.0);
-  const V s = 2.0 / select(ok, n2, splat<V>(1.0));
-  rotate_by_unit_scale_quat(q, s, v_in, out);
-  if (all_finite_all_lanes(out, 3)) return ok;
-  // Scaled only in the lanes whose plain image overflowed: a lane keeps the
-  // bits it has alone, whatever its neighbours in the batch.
-  const Mask<V> fin = all_finite(out, 3);
-  V v[3], u[3], sv;
-  pow2_scale(v_in, 3, v, sv);
-  rotate_by_unit_scale_quat(q, s, v, u);
-  for (int i = 0; i < 3; ++i) out[i] = select(fin, out[i], u[i] * sv);
-  return mand(ok, all_finite(out, 3));  // false where the image overflows
+  V R[9];
+  const Mask<V> ok = mand(matrix_from_quat(q_in, R), all_finite(v_in, 3));
+  return mand(ok, mat_apply_scaled(R, v_in, out));  // false where the image overflows
 }
 
 /// Q = {cos θ/2, sin θ/2 r} for the unit axis r = axis/|axis|, canonical

@@ -135,23 +135,15 @@ def quat_canonical(q):
 
 
 def quat_apply(q, v):
+    """R(q/|q|) v through the matrix, as quat_apply in quat.hpp (1.75 eps of
+    |v| against 4.3 for v + η t + ε × t)."""
     xp, (q, v) = common(q, v)
-    okq, okv = all_finite(xp, q, 1), all_finite(xp, v, 1)
-    ok = okq & okv
+    okv = all_finite(xp, v, 1)
+    R = matrix_from_quat(q)  # NaN where q is invalid
     v = xp.where(okv[..., None], v, xp.zeros_like(v))
-    qs, n2, _ = scaled_norm2(xp, xp.where(okq[..., None], q, xp.ones_like(q)))
-    ok = ok & (n2 > 0)
-    s = 2.0 / xp.where(n2 > 0, n2, xp.ones_like(n2))
-    w, x, y, z = _components(qs)
     v0, v1, v2 = v[..., 0], v[..., 1], v[..., 2]
-    t0 = s * (y * v2 - z * v1)
-    t1 = s * (z * v0 - x * v2)
-    t2 = s * (x * v1 - y * v0)
-    out = xp.stack(
-        [v0 + (w * t0 + (y * t2 - z * t1)), v1 + (w * t1 + (z * t0 - x * t2)), v2 + (w * t2 + (x * t1 - y * t0))],
-        axis=-1,
-    )
-    return nan_where(xp, ok, out, 1)
+    out = xp.stack([R[..., i, 0] * v0 + R[..., i, 1] * v1 + R[..., i, 2] * v2 for i in range(3)], axis=-1)
+    return nan_where(xp, okv, out, 1)
 
 
 def quat_from_axis_angle(angle, axis):
