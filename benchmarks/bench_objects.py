@@ -18,37 +18,47 @@ repeat, with the repeats of the two libraries interleaved
     python benchmarks/bench_objects.py            # full run
     python benchmarks/bench_objects.py --quick    # smoke run
     python benchmarks/bench_objects.py --write-tables
+    python benchmarks/bench_objects.py --check-only --mutate "inverse"   # must exit 1
+
+Before timing, every row's two results are checked to be the same thing:
+rebuilt as rotation matrices (and translations, for poses) by one rule for
+both libraries, the angle between the rotations and the relative difference
+of the vectors are at most AGREE_EPS eps; a failure names the row and exits
+with status 1 (``--mutate ROW`` spoils one row on purpose to show it).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import sys
 
 import numpy as np
 from scipy.spatial.transform import RigidTransform, Rotation as SR
 
 import rigidkit as rk
-from bench_foundation import DOCS, fmt_time, header, mtime, run_info, time_stmts, write_section
+from bench_foundation import DOCS, MUTATE_EPS, _matrix_of_quat, fmt_time, header, mtime, run_info, time_stmts, write_section
 
-# (name, rigidkit statement, scipy statement, target ratio or None)
+# (name, rigidkit statement, scipy statement, target ratio or None, kind of
+# rigidkit's result, kind of scipy's): the kinds say how check_agreement
+# rebuilds each result (see rebuild).
 CASES = [
-    ("compose two rotations", "a @ b", "sa * sb", 4.0),
-    ("construct from a matrix", "Rotation.from_matrix(M)", "SR.from_matrix(M)", 4.0),
-    ("apply to one vector", "a @ v", "sa.apply(v)", 4.0),
-    ("read the quaternion (native order)", "a.as_quat_wxyz()", "sa.as_quat()", 4.0),
-    ("read the quaternion, xyzw", "a.as_quat_xyzw()", "sa.as_quat()", None),
-    ("read the quaternion, wxyz", "a.as_quat_wxyz()", "sa.as_quat(scalar_first=True)", None),
-    ("construct from a quaternion", "Rotation.from_quat_wxyz(q)", "SR.from_quat(q)", None),
-    ("inverse", "a.inv()", "sa.inv()", None),
-    ("read the matrix", "a.as_matrix()", "sa.as_matrix()", None),
-    ("compose, labelled frames", "a_AB @ b_BC", "sa * sb", None),
-    ("compose two poses", "T @ U", "sT * sU", None),
-    ("pose applied to one point", "T @ v", "sT.apply(v)", None),
-    ("pose from a 4x4 matrix", "Pose.from_matrix(H)", "RigidTransform.from_matrix(H)", None),
-    ("pose inverse", "T.inv()", "sT.inv()", None),
+    ("compose two rotations", "a @ b", "sa * sb", 4.0, "object", "object"),
+    ("construct from a matrix", "Rotation.from_matrix(M)", "SR.from_matrix(M)", 4.0, "object", "object"),
+    ("apply to one vector", "a @ v", "sa.apply(v)", 4.0, "vector", "vector"),
+    ("read the quaternion (native order)", "a.as_quat_wxyz()", "sa.as_quat()", 4.0, "quat_wxyz", "quat_xyzw"),
+    ("read the quaternion, xyzw", "a.as_quat_xyzw()", "sa.as_quat()", None, "quat_xyzw", "quat_xyzw"),
+    ("read the quaternion, wxyz", "a.as_quat_wxyz()", "sa.as_quat(scalar_first=True)", None, "quat_wxyz", "quat_wxyz"),
+    ("construct from a quaternion", "Rotation.from_quat_wxyz(q)", "SR.from_quat(q, scalar_first=True)", None, "object", "object"),
+    ("inverse", "a.inv()", "sa.inv()", None, "object", "object"),
+    ("read the matrix", "a.as_matrix()", "sa.as_matrix()", None, "matrix", "matrix"),
+    ("compose, labelled frames", "a_AB @ b_BC", "sa * sb", None, "object", "object"),
+    ("compose two poses", "T @ U", "sT * sU", None, "object", "object"),
+    ("pose applied to one point", "T @ v", "sT.apply(v)", None, "vector", "vector"),
+    ("pose from a 4x4 matrix", "Pose.from_matrix(H)", "RigidTransform.from_matrix(H)", None, "object", "object"),
+    ("pose inverse", "T.inv()", "sT.inv()", None, "object", "object"),
 ]
-
+ROWS = [c[0] for c in CASES]
 
 def make_namespace():
     a, b = rk.Rotation.random((), 1), rk.Rotation.random((), 2)
@@ -76,23 +86,104 @@ def make_namespace():
     return ns
 
 
-def check_agreement(ns):
-    """The two libraries compute the same things (else the timing is moot)."""
-    e = ns
-    tol = 1e-12
-    assert np.allclose((e["a"] @ e["b"]).as_matrix(), (e["sa"] * e["sb"]).as_matrix(), atol=tol)
-    assert np.allclose(e["a"] @ e["v"], e["sa"].apply(e["v"]), atol=tol)
-    assert np.allclose((e["T"] @ e["U"]).as_matrix(), (e["sT"] * e["sU"]).as_matrix(), atol=tol)
-    assert np.allclose(e["T"] @ e["v"], e["sT"].apply(e["v"]), atol=tol)
+# The agreement bound, in eps of float64.  Each row is one operation on
+# single objects made from unit quaternions (Rotation.random, Pose.random):
+# each library's result is within a few eps of the exact one (rigidkit's
+# budgets are 4 eps, docs/accuracy.md; scipy's of the same order), a pose
+# composition or inverse rounds the translation once more (R p + t: ≤ 3 eps
+# of |R p| + |t|), and rebuilding a quaternion or a scipy object as a matrix
+# rounds a few times more (≤ 3 eps for R(q)).  So two correct results differ
+# by at most about 2·(4 + 3) + 3 = 17 eps, as rotations or relative to the
+# vector; 32 (bench_foundation.py's bound) leaves room for scipy's worst
+# case.  A real defect (a transposed matrix, a wrong sign, a scalar-first
+# quaternion read as scalar-last, a formula off by 1e-12) is orders of
+# magnitude larger: --mutate spoils one row by 256 eps and must fail.
+AGREE_EPS = 32.0
+EPS = float(np.finfo(np.float64).eps)
+
+
+def rebuild(kind, out):
+    """(rotation matrix (3, 3), translation (3,) or None) that a statement's
+    result stands for, by one rule whichever library produced it, so the sign
+    of a quaternion or the order of its components cannot make two equal
+    rotations differ; for ``vector`` (a rotated or transformed vector)
+    (None, the vector).  ``object`` is a rotation or a pose of either library,
+    read through ``as_matrix()`` (3x3 or 4x4)."""
+    if kind == "object":
+        out = out.as_matrix()
+        kind = "matrix"
+    out = np.asarray(out, dtype=np.float64)
+    if kind == "vector":
+        return None, out
+    if kind == "matrix":
+        return (out[:3, :3], out[:3, 3]) if out.shape == (4, 4) else (out, None)
+    if kind == "quat_wxyz":
+        return _matrix_of_quat(out), None
+    if kind == "quat_xyzw":
+        return _matrix_of_quat(np.roll(out, 1)), None
+    raise AssertionError(kind)
+
+
+def discrepancy(a, b):
+    """The largest discrepancy between two rebuilt results, in eps: for the
+    rotations ‖A − B‖_F / √2 (the angle between them, to within θ³/24, as in
+    bench_foundation.discrepancy, and any departure of either from a
+    rotation); for the vectors or translations ‖u − v‖ / ‖v‖.  A missing
+    part on one side only (a rotation against a pose) is infinite."""
+    err = 0.0
+    for x, y, rotation in ((a[0], b[0], True), (a[1], b[1], False)):
+        if x is None and y is None:
+            continue
+        if x is None or y is None or x.shape != y.shape:
+            return float("inf")
+        if rotation:
+            err = max(err, float(np.linalg.norm(x - y)) / np.sqrt(2.0))
+        else:
+            err = max(err, float(np.linalg.norm(x - y) / np.linalg.norm(y)))
+    return err / EPS
+
+
+def mutated(part):
+    """A rebuilt part with every third entry scaled by 1 + MUTATE_EPS·eps
+    (a copy): the deliberate defect of ``--mutate ROW``."""
+    if part is None:
+        return None
+    spoilt = np.array(part, copy=True)
+    spoilt.reshape(-1)[::3] *= 1 + MUTATE_EPS * EPS
+    return spoilt
+
+
+def check_agreement(ns, mutate=None):
+    """Every CASES row: the two libraries' results, rebuilt by
+    :func:`rebuild`, differ by at most AGREE_EPS eps (NaN fails too).
+    ``mutate`` names a row whose rigidkit result is spoilt first.  Returns
+    {row: discrepancy in eps}; exits with status 1, naming each failing row,
+    if any fails.  Not a timing check."""
+    errs, failed = {}, []
+    for name, ours, theirs, _, rk_kind, sp_kind in CASES:
+        a = rebuild(rk_kind, eval(ours, ns))
+        if name == mutate:
+            a = tuple(mutated(part) for part in a)
+        errs[name] = err = discrepancy(a, rebuild(sp_kind, eval(theirs, ns)))
+        if not err <= AGREE_EPS:
+            failed.append(name)
+    for name in failed:
+        print(
+            f"FAILED: rigidkit and scipy disagree on {name!r}: {errs[name]:.3g} eps > {AGREE_EPS:g} eps "
+            "(as rotations, and relative for vectors and translations)",
+            file=sys.stderr,
+        )
+    if failed:
+        sys.exit(1)
+    return errs
 
 
 def run_objects(repeats, min_time):
     """Times of every CASES row; returns [(name, ours, theirs, target, t_ours, t_theirs)]."""
     ns = make_namespace()
-    check_agreement(ns)
     rows = []
     print(f"\n{'operation (one object)':38s} {'rigidkit':>10s} {'scipy':>10s} {'ratio':>7s} {'target':>7s}")
-    for name, ours, theirs, target in CASES:
+    for name, ours, theirs, target, *_ in CASES:
         t_ours, t_theirs = time_stmts([ours, theirs], ns, repeats, min_time)
         rows.append((name, ours, theirs, target, t_ours, t_theirs))
         ratio = t_theirs / t_ours
@@ -108,6 +199,29 @@ def random_tree(n, rng):
     poses = rk.Pose.random((n - 1,), rng)
     parents = [int(rng.integers(0, i)) for i in range(1, n)]
     return [(f"f{p}", f"f{i}", poses[i - 1]) for i, p in zip(range(1, n), parents)]
+
+
+def graph_agree_or_exit(edges, pairs, peer_get, graph):
+    """pytransform3d's and rigidkit's lookups are the same poses: for each
+    pair, the rotations within AGREE_EPS eps of each other and the
+    translations within AGREE_EPS eps relative, per transform on the path
+    (each composition along a path of L edges adds at most about one
+    composition's error, so the bound scales with L ≤ depth(a) + depth(b));
+    exits with status 1 naming the pair otherwise."""
+    parent = {child: par for par, child, _ in edges}
+
+    def depth(f):
+        d = 0
+        while f in parent:
+            f, d = parent[f], d + 1
+        return d
+
+    for a, b in pairs:
+        ours = rebuild("matrix", graph.get(a, b).as_matrix())
+        err = discrepancy(ours, rebuild("matrix", peer_get(a, b)))
+        bound = AGREE_EPS * max(1, depth(a) + depth(b))
+        if not err <= bound:
+            sys.exit(f"FAILED: FrameGraph.get({a!r}, {b!r}) and pytransform3d disagree: {err:.3g} eps > {bound:g} eps")
 
 
 def run_graph(n, lookups, repeats, min_time):
@@ -135,8 +249,7 @@ def run_graph(n, lookups, repeats, min_time):
             tm.add_transform(b, a, T.as_matrix())  # pytransform3d: add_transform(from, to, A2B) = T_to_from
         ns["tm"] = tm
         peer_stmt = "for a, b in pairs: tm.get_transform(b, a)"
-        for a, b in pairs[:20]:
-            assert np.allclose(tm.get_transform(b, a), ns["g"].get(a, b).as_matrix(), atol=1e-9)
+        graph_agree_or_exit(edges, pairs[:20], lambda a, b: tm.get_transform(b, a), ns["g"])
     except ImportError:
         pass
     for a, b in pairs:  # fill the cached graph's LRU
@@ -207,10 +320,22 @@ def main(argv=None):
         "--write-tables", action="store_true",
         help="regenerate the marked sections of benchmarks/README.md and docs/speed.md",
     )
+    parser.add_argument("--check-only", action="store_true", help="only the agreement check (prints every row)")
+    parser.add_argument(
+        "--mutate", metavar="ROW", choices=ROWS,
+        help="spoil rigidkit's result of one row before the agreement check (which must then fail)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     repeats = args.repeats or (3 if args.quick else 7)
     min_time = args.min_time or (0.02 if args.quick else 0.2)
     header(np.float64)
+    errs = check_agreement(make_namespace(), args.mutate)
+    if args.check_only or args.mutate:
+        for name, err in errs.items():
+            print(f"  agreement {name:<38} {err:8.2f} eps (bound {AGREE_EPS:g})")
+    print(f"agreement: every row within {AGREE_EPS:g} eps of scipy (as rotations; vectors relative)")
+    if args.check_only:
+        return
     rows = run_objects(repeats, min_time)
     lookups = 200
     graph = run_graph(args.frames, lookups, repeats, min_time)
