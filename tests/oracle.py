@@ -26,7 +26,9 @@ BUDGET = {
 
 
 def _mpf(x):
-    return mp.mpf(float(x))
+    # an mpf stays as it is (an exact intermediate, e.g. the nearest
+    # rotation's quaternion in transform_log, must not be rounded to float64)
+    return x if isinstance(x, mp.mpf) else mp.mpf(float(x))
 
 
 def quat_unit(q):
@@ -294,6 +296,10 @@ BUDGET.update(
         "transform_exp_p": 4,  # |Δp| / |v|
         "transform_log_omega": 4,  # |Δω| / θ: relative for small θ, absolute (over π) near π
         "transform_log_v": 4,  # |Δv| / |p|
+        "transform_mul_R": 4,  # entries of R_A R_B, absolute
+        "transform_mul_p": 4,  # |Δp| / (|p_A| + |p_B|)
+        "transform_apply": 4,  # |Δ(R x + p)| / (|x| + |p|)
+        "transform_inv_p": 4,  # |Δ(−Rᵀp)| / |p|
     }
 )
 
@@ -634,9 +640,11 @@ def quat_sweep(p, q, v, dtype):
 # on one machine; 0.3 eps covers another platform's libm building the inputs
 # (NumPy's sin/cos in the drivers), which moves maxima by a few hundredths to
 # tenths of an eps, and is about a tenth of the 1.2 → 3.8 regression it must
-# catch.  Measured on x86_64 Linux at issue 11 (tests/test_oracle.py sweeps,
-# 4000 inputs per regime; test_axis_angle.py's sweeps, 2000 per regime; the
-# grids of test_euler.py and test_coordinates.py as marked below).
+# catch.  Measured on x86_64 Linux at issue 11: tests/test_oracle.py's sweeps
+# (the quaternion family, 4000 inputs per regime; the Euler functions, the
+# coordinates and the poses, 2000 per regime and sequence or mode), those of
+# test_axis_angle.py (2000 per regime), and the grids of test_euler.py and
+# test_coordinates.py; each row is the max over every test that checks it.
 # Mutation check: benchmarks/README.md (a worse matrix_from_quat diagonal,
 # 2.4–2.6 eps, fails the ratchet and passes the budget).
 # To re-measure after a deliberate improvement:
@@ -646,28 +654,60 @@ def quat_sweep(p, q, v, dtype):
 RATCHET_MARGIN = 0.3
 
 # (function, path, dtype): worst eps measured, the max over every sweep that
-# checks it; "xp" rows only where _xp is swept.
+# checks it, rounded up to the hundredth.
 RATCHET = {
     ("axis_angle_apply", "kernel", "float32"): 0.48,
     ("axis_angle_apply", "kernel", "float64"): 2.67,
     ("axis_angle_apply", "xp", "float32"): 2.46,
     ("axis_angle_apply", "xp", "float64"): 2.44,
+    ("cartesian_from_cylindrical", "kernel", "float32"): 0.49,
+    ("cartesian_from_cylindrical", "kernel", "float64"): 0.76,
+    ("cartesian_from_cylindrical", "xp", "float32"): 0.79,
+    ("cartesian_from_cylindrical", "xp", "float64"): 0.76,
+    ("cartesian_from_spherical", "kernel", "float32"): 0.48,
+    ("cartesian_from_spherical", "kernel", "float64"): 1.15,
+    ("cartesian_from_spherical", "xp", "float32"): 1.10,
+    ("cartesian_from_spherical", "xp", "float64"): 1.15,
+    ("coordinates_angle", "kernel", "float32"): 1.12,
+    ("coordinates_angle", "kernel", "float64"): 1.85,
+    ("coordinates_angle", "xp", "float32"): 1.98,
+    ("coordinates_angle", "xp", "float64"): 1.85,
+    ("coordinates_radius", "kernel", "float32"): 0.50,
+    ("coordinates_radius", "kernel", "float64"): 1.05,
+    ("coordinates_radius", "xp", "float32"): 0.98,
+    ("coordinates_radius", "xp", "float64"): 1.05,
+    ("euler_middle_angle", "kernel", "float32"): 1.47,
+    ("euler_middle_angle", "kernel", "float64"): 1.44,
+    ("euler_middle_angle", "xp", "float32"): 2.13,
+    ("euler_middle_angle", "xp", "float64"): 1.44,
+    ("euler_rebuild", "kernel", "float32"): 1.79,
+    ("euler_rebuild", "kernel", "float64"): 2.44,
+    ("euler_rebuild", "xp", "float32"): 3.78,
+    ("euler_rebuild", "xp", "float64"): 2.44,
     ("matrix_from_axis_angle", "kernel", "float32"): 0.50,
     ("matrix_from_axis_angle", "kernel", "float64"): 2.48,
     ("matrix_from_axis_angle", "xp", "float32"): 2.23,
     ("matrix_from_axis_angle", "xp", "float64"): 2.48,
+    ("matrix_from_euler", "kernel", "float32"): 0.25,
+    ("matrix_from_euler", "kernel", "float64"): 1.24,
+    ("matrix_from_euler", "xp", "float32"): 1.21,
+    ("matrix_from_euler", "xp", "float64"): 1.15,
     ("matrix_from_quat", "kernel", "float32"): 0.25,
     ("matrix_from_quat", "kernel", "float64"): 1.62,
     ("matrix_from_quat", "xp", "float32"): 1.67,
     ("matrix_from_quat", "xp", "float64"): 1.62,
-    ("quat_apply", "kernel", "float32"): 0.49,
-    ("quat_apply", "kernel", "float64"): 1.75,  # 4.31 (over BUDGET) until issue 11 rotated through the matrix
+    ("quat_apply", "kernel", "float32"): 0.50,
+    ("quat_apply", "kernel", "float64"): 1.76,  # 4.31 (over BUDGET) until issue 11 rotated through the matrix
     ("quat_apply", "xp", "float32"): 1.83,
-    ("quat_apply", "xp", "float64"): 1.75,
+    ("quat_apply", "xp", "float64"): 1.76,
     ("quat_from_axis_angle", "kernel", "float32"): 0.25,
     ("quat_from_axis_angle", "kernel", "float64"): 1.49,
     ("quat_from_axis_angle", "xp", "float32"): 1.28,
     ("quat_from_axis_angle", "xp", "float64"): 1.49,
+    ("quat_from_euler", "kernel", "float32"): 0.25,
+    ("quat_from_euler", "kernel", "float64"): 1.22,
+    ("quat_from_euler", "xp", "float32"): 1.32,
+    ("quat_from_euler", "xp", "float64"): 1.22,
     ("quat_from_matrix", "kernel", "float32"): 0.37,
     ("quat_from_matrix", "kernel", "float64"): 1.18,
     ("quat_from_matrix", "xp", "float32"): 1.11,
@@ -684,28 +724,38 @@ RATCHET = {
     ("rotvec", "kernel", "float64"): 2.49,
     ("rotvec", "xp", "float32"): 2.68,
     ("rotvec", "xp", "float64"): 2.49,
-    ("transform_exp_R", "kernel", "float32"): 0.48,
-    ("transform_exp_R", "kernel", "float64"): 2.15,
+    ("transform_apply", "kernel", "float32"): 0.47,
+    ("transform_apply", "kernel", "float64"): 0.65,
+    ("transform_apply", "xp", "float32"): 0.73,
+    ("transform_apply", "xp", "float64"): 0.58,
+    ("transform_exp_R", "kernel", "float32"): 0.50,
+    ("transform_exp_R", "kernel", "float64"): 2.66,
+    ("transform_exp_R", "xp", "float32"): 2.53,
+    ("transform_exp_R", "xp", "float64"): 2.66,
     ("transform_exp_p", "kernel", "float32"): 0.47,
-    ("transform_exp_p", "kernel", "float64"): 1.87,
-    ("transform_log_omega", "kernel", "float32"): 0.68,
-    ("transform_log_omega", "kernel", "float64"): 1.88,
-    ("transform_log_v", "kernel", "float32"): 1.11,
-    ("transform_log_v", "kernel", "float64"): 3.70,
-    # From the smaller oracle grids of test_coordinates.py and test_euler.py
-    # (3 to 64 inputs per case, not broad sweeps): they guard those grids only.
-    ("cartesian_from_cylindrical", "kernel", "float32"): 0.47,
-    ("cartesian_from_cylindrical", "kernel", "float64"): 0.56,
-    ("cartesian_from_spherical", "kernel", "float32"): 0.47,
-    ("cartesian_from_spherical", "kernel", "float64"): 1.06,
-    ("coordinates_angle", "kernel", "float32"): 1.12,
-    ("coordinates_angle", "kernel", "float64"): 1.61,
-    ("coordinates_radius", "kernel", "float32"): 0.49,
-    ("coordinates_radius", "kernel", "float64"): 0.76,
-    ("euler_middle_angle", "kernel", "float32"): 1.47,
-    ("euler_middle_angle", "kernel", "float64"): 0.50,
-    ("matrix_from_euler", "kernel", "float32"): 0.25,
-    ("matrix_from_euler", "kernel", "float64"): 0.93,
+    ("transform_exp_p", "kernel", "float64"): 2.72,
+    ("transform_exp_p", "xp", "float32"): 2.56,
+    ("transform_exp_p", "xp", "float64"): 2.72,
+    ("transform_inv_p", "kernel", "float32"): 0.48,
+    ("transform_inv_p", "kernel", "float64"): 1.11,
+    ("transform_inv_p", "xp", "float32"): 1.09,
+    ("transform_inv_p", "xp", "float64"): 1.11,
+    ("transform_log_omega", "kernel", "float32"): 0.88,
+    ("transform_log_omega", "kernel", "float64"): 2.21,
+    ("transform_log_omega", "xp", "float32"): 2.59,
+    ("transform_log_omega", "xp", "float64"): 3.31,
+    ("transform_log_v", "kernel", "float32"): 1.49,
+    ("transform_log_v", "kernel", "float64"): 4.41,  # over BUDGET near π: test_oracle.py, test_psweep_transform_log_v_within_budget
+    ("transform_log_v", "xp", "float32"): 3.85,
+    ("transform_log_v", "xp", "float64"): 3.51,
+    ("transform_mul_R", "kernel", "float32"): 0.25,
+    ("transform_mul_R", "kernel", "float64"): 0.86,
+    ("transform_mul_R", "xp", "float32"): 0.73,
+    ("transform_mul_R", "xp", "float64"): 0.71,
+    ("transform_mul_p", "kernel", "float32"): 0.48,
+    ("transform_mul_p", "kernel", "float64"): 1.20,
+    ("transform_mul_p", "xp", "float32"): 1.20,
+    ("transform_mul_p", "xp", "float64"): 1.12,
 }
 
 
@@ -806,7 +856,7 @@ def dd_atan2(y, x):
     num, den = y * c - x * s, x * c + y * s
     origin = (x.hi == 0) & (y.hi == 0)
     d = num / DD(np.where(origin, 1.0, den.hi), np.where(origin, 0.0, den.lo))
-    return DD(a0) + d * (~origin)
+    return DD(np.where(origin, 0.0, a0)) + d * (~origin)
 
 
 # -- broad sweeps of the Euler family ------------------------------------------
@@ -909,3 +959,167 @@ def sweep_dd_err_eps(got, ref, scale, dtype):
     d = np.abs((got - ref).hi)
     scale = np.maximum(np.broadcast_to(np.asarray(scale, dtype=np.float64), d.shape), np.finfo(dtype).tiny)
     return (d / scale).max(axis=-1) / np.finfo(dtype).eps
+
+
+# -- broad sweeps of the position coordinates ----------------------------------
+
+
+def pow2_unit(a):
+    """(a · 2^-k, k) per row of a float64 array (..., n): the largest
+    component brought into [1/2, 1) by a power of two (exact, for rows whose
+    components are all within the normal range of the scaled row), so that
+    the DD references never overflow or underflow; k = 0 for a zero row."""
+    a = np.asarray(a, dtype=np.float64)
+    m = np.abs(a).max(axis=-1)
+    _, k = np.frexp(np.where(m > 0, m, 1.0))
+    return np.ldexp(a, -k[..., None]), k
+
+
+def _wrap_turn(d):
+    """A DD angle difference taken modulo 2π into [−π, π]."""
+    two_pi = DD(np.full_like(d.hi, 2 * _PI_DD[0]), np.full_like(d.hi, 2 * _PI_DD[1]))
+    return d - two_pi * np.where(d.hi > _PI_DD[0], 1.0, 0.0) + two_pi * np.where(d.hi < -_PI_DD[0], 1.0, 0.0)
+
+
+def coords_inverse_sweep(p):
+    """Exact cylindrical and spherical coordinates of float points (..., 3),
+    the radii at the points' scale 2^-k (pow2_unit): a dict of DD arrays
+    "r_cyl", "azimuth", "r_sph", "polar" and the scaling "k".  Angles in
+    radians, 0 where undefined (on the z axis) as rigidkit's convention."""
+    ps, k = pow2_unit(p)
+    x, y, z = (DD(ps[..., i]) for i in range(3))
+    rho = (x * x + y * y).sqrt()
+    return {"k": k, "r_cyl": rho, "azimuth": dd_atan2(y, x), "r_sph": (x * x + y * y + z * z).sqrt(),
+            "polar": dd_atan2(rho, z)}  # fmt: skip
+
+
+def radius_sweep_err_eps(got, ref, k, dtype):
+    """Per row |got − ref| / ref in eps, got brought to ref's scale 2^-k."""
+    g = np.ldexp(np.asarray(got, dtype=np.float64), -k)
+    d = np.abs(((DD(g) - ref)).hi)
+    return d / np.maximum(ref.hi, np.finfo(dtype).tiny) / np.finfo(dtype).eps
+
+
+def angle_sweep_err_eps(got, ref, dtype, degrees=False, modulo_turn=False):
+    """Per row |got − ref| in radians (got converted from degrees in DD), in
+    eps; modulo 2π with ``modulo_turn`` (an azimuth of π and one of −π + tiny
+    are one direction)."""
+    g = dd_radians(got) if degrees else DD(np.asarray(got, dtype=np.float64))
+    d = g - ref
+    if modulo_turn:
+        d = _wrap_turn(d)
+    return np.abs(d.hi) / np.finfo(dtype).eps
+
+
+def coords_direct_sweep(c, kind, degrees=False):
+    """Exact Cartesian points of float cylindrical (r, θ, h) or spherical
+    (r, θ, φ) coordinates (..., 3), at the radius' scale 2^-k: (DD (..., n)
+    with n = 2 for cylindrical (x, y; z = h exactly) and 3 for spherical,
+    the scaled radius rs, k)."""
+    c = np.asarray(c, dtype=np.float64)
+    rs, k = pow2_unit(c[..., :1])
+    rs, r = rs[..., 0], DD(rs[..., 0])
+    ang = (lambda a: dd_radians(a)) if degrees else DD
+    s1, c1 = dd_sincos(ang(c[..., 1]))
+    if kind == "cylindrical":
+        return _dd_stack([r * c1, r * s1]), rs, k
+    s2, c2 = dd_sincos(ang(c[..., 2]))
+    rho = r * s1
+    return _dd_stack([rho * c2, rho * s2, r * c1]), rs, k
+
+
+# -- broad sweeps of the pose functions ----------------------------------------
+
+
+def _dd_mat(R):
+    """Float matrices (..., 3, 3) as a list of 9 DD (row-major)."""
+    R = np.asarray(R, dtype=np.float64)
+    return [DD(R[..., i // 3, i % 3]) for i in range(9)]
+
+
+def _dd_matvec(M, v):
+    return [M[3 * i] * v[0] + M[3 * i + 1] * v[1] + M[3 * i + 2] * v[2] for i in range(3)]
+
+
+def pose_sweep(A, B, x):
+    """Exact results for float transforms A, B (..., 4, 4) and points x
+    (..., 3), the translations and points scaled by one power of two per row
+    (pow2_unit, exact) so that nothing overflows: R_A R_B ("R_mul", DD
+    (..., 9)), R_A p_B + p_A ("p_mul"), R_A x + p_A ("apply"), −R_Aᵀ p_A
+    ("p_inv"), all at the scale 2^-k ("k"), and the sizes the errors are
+    measured against: |p_A| + |p_B| ("s_mul"), |x| + |p_A| ("s_apply"), |p_A|
+    ("s_inv"), float64 at the same scale."""
+    A, B, x = (np.asarray(a, dtype=np.float64) for a in (A, B, x))
+    pA, pB = A[..., :3, 3], B[..., :3, 3]
+    s, k = pow2_unit(np.concatenate([pA, pB, x], axis=-1))
+    pA, pB, x = ([DD(s[..., 3 * j + i]) for i in range(3)] for j in range(3))
+    RA, RB = _dd_mat(A[..., :3, :3]), _dd_mat(B[..., :3, :3])
+    RtA = [RA[3 * (i % 3) + i // 3] for i in range(9)]
+    n = lambda v: np.linalg.norm(np.stack([c.hi for c in v], axis=-1), axis=-1)  # noqa: E731
+    return {
+        "k": k,
+        "R_mul": _dd_stack(_dd_matmul(RA, RB)),
+        "p_mul": _dd_stack([a + b for a, b in zip(_dd_matvec(RA, pB), pA)]),
+        "apply": _dd_stack([a + b for a, b in zip(_dd_matvec(RA, x), pA)]),
+        "p_inv": _dd_stack([-c for c in _dd_matvec(RtA, pA)]),
+        "s_mul": n(pA) + n(pB),
+        "s_apply": n(x) + n(pA),
+        "s_inv": n(pA),
+    }
+
+
+def twist_sweep(xi):
+    """Exact exp of float twists ξ = (ω, v) (..., 6), θ = |ω| > 0: R (DD
+    (..., 9)) and the size of each entry's terms (float64, as
+    matrix_from_axis_angle), p (DD (..., 3)), θ (float64), and the exact
+    quaternion of R (DD (..., 4), w = cos θ/2).  ω's norm and direction at
+    ω's own scale (pow2_unit: no underflow for θ = 1e-300); p = v +
+    (B θ) u×v + (C θ²) u×(u×v) with B θ = 2 sin²(θ/2)/θ and
+    C θ² = 1 − sin θ/θ, the cancellation in the latter costing at most
+    1e-32 of |v| (far below an eps)."""
+    xi = np.asarray(xi, dtype=np.float64)
+    ws, k = pow2_unit(xi[..., :3])
+    u, n = _dd_unit(ws)
+    theta = n * np.ldexp(1.0, k)
+    sh, ch = dd_sincos(theta * 0.5)
+    R, scale = _dd_rotation(sh, ch, u)
+    v = [DD(xi[..., 3 + i]) for i in range(3)]
+    b = sh * (sh / theta) * 2.0
+    c = 1.0 - sh * ch * 2.0 / theta
+    uv = _skew_apply(u, v)
+    uuv = _skew_apply(u, uv)
+    p = [v[i] + b * uv[i] + c * uuv[i] for i in range(3)]
+    q = _dd_stack([ch] + [sh * c_ for c_ in u])
+    return R, scale, _dd_stack(p), theta.hi, q
+
+
+def log_sweep(T, q0, sign=1.0):
+    """Exact log of float transforms T (..., 4, 4) whose block is R(q0)
+    rounded (q0 DD (..., 4), unit): (θ, ω, v) of the rotation nearest to the
+    block (θ ∈ [0, π], ω = ±θ r, ``sign`` choosing the other logarithm of a
+    half turn) and v = V(ω)⁻¹ p, with V⁻¹ p = p − (θ/2) r×p +
+    (1 − (θ/2) cot(θ/2)) r×(r×p).  θ ≥ 1e-8 (the first-order nearest
+    rotation, _dd_nearest_quat, is good to about eps² absolute, 1e-16 of
+    θ = 1e-16 relative)."""
+    T = np.asarray(T, dtype=np.float64)
+    R = T[..., :3, :3].reshape(*T.shape[:-2], 9)
+    q = _dd_nearest_quat(R, [q0[..., i] for i in range(4)])
+    w, e = q[..., 0], [q[..., i] * sign for i in range(1, 4)]
+    ne = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt()
+    half = dd_atan2(ne, w)
+    r = [c / ne for c in e]
+    theta = half * 2.0
+    p = [DD(T[..., i, 3]) for i in range(3)]
+    d = 1.0 - half * w / ne  # 1 − (θ/2) cot(θ/2), cot(θ/2) = w/|e|
+    rp = _skew_apply(r, p)
+    rrp = _skew_apply(r, rp)
+    v = [p[i] - half * rp[i] + d * rrp[i] for i in range(3)]
+    return theta.hi, _dd_stack([theta * c for c in r]), _dd_stack(v)
+
+
+def vec_sweep_err_eps(got, ref, scale, dtype):
+    """Per row |got − ref|₂ / scale in eps (scales below the normal range
+    count as the smallest normal number), ``ref`` DD."""
+    got = np.asarray(got, dtype=np.float64).reshape(ref.hi.shape)
+    d = np.linalg.norm((got - ref.hi) - ref.lo, axis=-1)
+    return d / np.maximum(np.asarray(scale, dtype=np.float64), np.finfo(dtype).tiny) / np.finfo(dtype).eps

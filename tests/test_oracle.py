@@ -1,8 +1,11 @@
 """rigidkit against mpmath at 50 digits, in every regime, for float64 and
-float32, with the budgets of oracle.BUDGET, and the broad sweeps of the
-quaternion family (kernels and rigidkit._xp) held to oracle.RATCHET, today's
-measured worst plus a margin (mutation check: the comment above the sweeps,
-and benchmarks/README.md)."""
+float32, with the budgets of oracle.BUDGET, and the broad sweeps (thousands
+of inputs per regime, vectorised double-word references checked against
+mpmath on a sample) of the quaternion family, the Euler functions, the
+position coordinates and the pose functions, on the kernels and on
+rigidkit._xp, held to oracle.RATCHET, today's measured worst plus a margin
+(mutation check: the comment above the quaternion sweeps, and
+benchmarks/README.md)."""
 
 from __future__ import annotations
 
@@ -535,3 +538,380 @@ def test_esweep_euler_solutions(path, dtype, seq):
     assert angles[:, 0].tobytes() == np.asarray(_euler_run(path, "euler_from_matrix", seq, Rf)).tobytes()
     err = np.maximum(*(_rebuild_err(angles[:, r].astype(np.float64), seq, ref["Rn"], dtype) for r in (0, 1)))
     _echeck("euler_rebuild", err, regime, dtype, path, seq, " (both rows)")
+
+
+# -- broad sweeps of the position coordinates, kernels and _xp, with the ratchet
+#
+# 2000 points (or coordinate triples) per regime, radians and degrees,
+# against double-word references at the inputs' own scale
+# (oracle.coords_inverse_sweep, coords_direct_sweep), held to the budgets
+# and ratchet rows of test_coordinates.py's grids: the radius relative, the
+# angles absolute in radians (azimuths modulo 2π), the Cartesian points
+# relative to r; the cylindrical h = z exactly.
+
+CSWEEP_N = 2000
+CSWEEP_INVERSE = ["uniform", "near z axis", "near xy plane", "near the cut", "on axes and planes", "tiny", "huge"]
+CSWEEP_DIRECT = ["uniform", "angles near 0", "angles near quarter turns", "exact quarter turns", "large angles", "tiny r", "huge r"]
+
+
+def _scale_exponents(dtype):
+    return (-300, -280, 280, 300) if dtype == np.float64 else (-35, -30, 30, 38)
+
+
+def _points(rng, regime, dtype, n):
+    d = random_axes(rng, n)
+    sign = lambda: rng.choice([-1.0, 1.0], n)  # noqa: E731
+    t0, t1, h0, h1 = _scale_exponents(dtype)
+    if regime == "uniform":
+        return d * 10.0 ** rng.uniform(-3, 3, (n, 1))
+    if regime == "near z axis":
+        xy = d[:, :2] / np.linalg.norm(d[:, :2], axis=-1, keepdims=True) * 10.0 ** rng.uniform(-17, -1, (n, 1))
+        return np.concatenate([xy, sign()[:, None]], axis=-1)
+    if regime == "near xy plane":
+        xy = d[:, :2] / np.linalg.norm(d[:, :2], axis=-1, keepdims=True)
+        return np.concatenate([xy, (sign() * 10.0 ** rng.uniform(-17, -1, n))[:, None]], axis=-1)
+    if regime == "near the cut":  # the negative x axis: y = ±0 and tiny
+        y = np.where(rng.random(n) < 0.2, 0.0, 10.0 ** rng.uniform(-300 if dtype == np.float64 else -40, -1, n)) * sign()
+        return np.stack([-(10.0 ** rng.uniform(-1, 1, n)), y, rng.standard_normal(n)], axis=-1)
+    if regime == "on axes and planes":
+        p = d * rng.choice([0.0, -0.0, 1.0], (n, 3), p=[0.3, 0.2, 0.5])
+        p[~np.any(p != 0, axis=-1)] = [-1.0, 0.0, 0.0]
+        return p
+    if regime == "tiny":
+        return d * 10.0 ** rng.uniform(t0, t1, (n, 1))
+    if regime == "huge":
+        return d * 10.0 ** rng.uniform(h0, h1, (n, 1))
+    raise AssertionError(regime)
+
+
+def _coord_triples(rng, regime, dtype, n, degrees):
+    half = 180.0 if degrees else math.pi
+    t0, t1, h0, h1 = _scale_exponents(dtype)
+    r = 10.0 ** rng.uniform(-3, 3, n)
+    a = rng.uniform(-half, half, (n, 2))
+    sign = rng.choice([-1.0, 1.0], (n, 2))
+    small = 10.0 ** rng.uniform(-17, -1, (n, 2)) * (half / math.pi)
+    if regime == "angles near 0":
+        a = sign * small
+    elif regime == "angles near quarter turns":
+        a = sign * (rng.choice([0.5, 1.0], (n, 2)) * half - small)
+    elif regime == "exact quarter turns":
+        a = np.where(rng.random((n, 2)) < 0.7, rng.choice([0.0, 0.5, -0.5, 1.0, -1.0, 1.5, 2.0], (n, 2)) * half, a)
+    elif regime == "large angles":
+        a = sign * 10.0 ** rng.uniform(2, 5, (n, 2)) * (half / math.pi)
+    elif regime == "tiny r":
+        r = 10.0 ** rng.uniform(t0, t1, n)
+    elif regime == "huge r":
+        r = 10.0 ** rng.uniform(h0, h1, n)
+    r[rng.random(n) < 0.01] = 0.0
+    return np.concatenate([r[:, None], a], axis=-1)
+
+
+_COORD_FNS = ["cylindrical_from_cartesian", "spherical_from_cartesian", "cartesian_from_cylindrical", "cartesian_from_spherical"]
+
+
+def _coord_run(path, name, x, degrees):
+    if path == "kernel":
+        return getattr(rk, name)(x, degrees=degrees)
+    out = getattr(_xp.coordinates, name + ("_deg" if degrees else ""))(x)
+    return out[0] if name.endswith("cartesian") else out
+
+
+@pytest.mark.parametrize("degrees", [False, True], ids=["rad", "deg"])
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_csweep_inverse(path, dtype, degrees):
+    for k, regime in enumerate(CSWEEP_INVERSE):
+        rng = np.random.default_rng([2613, k])
+        p = _points(rng, regime, dtype, CSWEEP_N).astype(dtype)
+        ref = oracle.coords_inverse_sweep(p.astype(np.float64))
+        cyl = np.asarray(_coord_run(path, "cylindrical_from_cartesian", p, degrees))
+        sph = np.asarray(_coord_run(path, "spherical_from_cartesian", p, degrees))
+        assert cyl.dtype == sph.dtype == dtype
+        assert cyl[:, 2].tobytes() == p[:, 2].tobytes()  # h = z, exactly
+        r_err = np.maximum(
+            oracle.radius_sweep_err_eps(cyl[:, 0], ref["r_cyl"], ref["k"], dtype),
+            oracle.radius_sweep_err_eps(sph[:, 0], ref["r_sph"], ref["k"], dtype),
+        )
+        a_err = np.maximum.reduce([
+            oracle.angle_sweep_err_eps(cyl[:, 1], ref["azimuth"], dtype, degrees, modulo_turn=True),
+            oracle.angle_sweep_err_eps(sph[:, 2], ref["azimuth"], dtype, degrees, modulo_turn=True),
+            oracle.angle_sweep_err_eps(sph[:, 1], ref["polar"], dtype, degrees),
+        ])  # fmt: skip
+        where = f"{regime} {'deg' if degrees else 'rad'}"
+        oracle.check("coordinates_radius", float(r_err.max()), dtype, path, where)
+        oracle.check("coordinates_angle", float(a_err.max()), dtype, path, where)
+
+
+@pytest.mark.parametrize("kind", ["cylindrical", "spherical"])
+@pytest.mark.parametrize("degrees", [False, True], ids=["rad", "deg"])
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_csweep_direct(path, dtype, degrees, kind):
+    for k, regime in enumerate(CSWEEP_DIRECT):
+        rng = np.random.default_rng([2614, k, kind == "spherical"])
+        c = _coord_triples(rng, regime, dtype, CSWEEP_N, degrees).astype(dtype)
+        if kind == "cylindrical":
+            c[:, 2] = (rng.standard_normal(CSWEEP_N) * 10.0 ** rng.uniform(-3, 3, CSWEEP_N)).astype(dtype)  # h: any value
+        ref, rs, e = oracle.coords_direct_sweep(c.astype(np.float64), kind, degrees)
+        p = np.asarray(_coord_run(path, f"cartesian_from_{kind}", c, degrees))
+        assert p.dtype == dtype
+        n = 2 if kind == "cylindrical" else 3
+        if kind == "cylindrical":
+            assert p[:, 2].tobytes() == c[:, 2].tobytes()  # z = h, exactly
+        got = np.ldexp(p[:, :n].astype(np.float64), -e[:, None])
+        err = oracle.sweep_err_eps(got, ref, rs[:, None], dtype)
+        oracle.check(f"cartesian_from_{kind}", float(err.max()), dtype, path, f"{regime} {'deg' if degrees else 'rad'}")
+
+
+# -- broad sweeps of the pose functions, kernels and _xp, with the ratchet ----
+#
+# transform_apply, transform_mul and transform_inv on 2000 transforms per
+# regime (blocks R(q) rounded to the dtype from the quaternion regimes of
+# the sweeps above, translations and points of norm 10^-3..10^3, tiny and
+# huge), against double-word references of the float inputs
+# (oracle.pose_sweep): R entries absolute, translations and points relative
+# to the size of their terms (|p_A| + |p_B|, |x| + |p_A|, |p_A|);
+# transform_inv's block is the exact transpose, bit for bit.  transform_exp
+# and transform_log on 2000 twists per regime (oracle.twist_sweep,
+# log_sweep), measured as the mpf tests above measure them.  (transform_interp
+# is T0 exp(t log(T0⁻¹ T1)) of these, within the budgets of its parts:
+# test_poses.py.)
+
+PSWEEP_N = 2000
+PSWEEP_REGIMES = ["uniform", "near identity", "near pi", "half turns", "tiny translations", "huge translations"]
+
+
+def _quats_of(rng, regime, n):
+    axes = random_axes(rng, n)
+    if regime in ("uniform", "tiny translations", "huge translations"):
+        return uniform_quats(rng, n)
+    if regime == "half turns":
+        return np.concatenate([np.zeros((n, 1)), axes], axis=-1)
+    theta = {"near identity": 1e-8, "near pi": math.pi - 1e-8}[regime] * rng.uniform(0.5, 1.0, n) ** (regime == "near identity")
+    return quats_from_angles(np.full(n, theta) if np.ndim(theta) == 0 else theta, axes)
+
+
+def _transforms(rng, regime, dtype, n):
+    q = _quats_of(rng, regime, n)
+    qu, _ = oracle._dd_unit(q)
+    R = oracle._dd_quat_rotation(qu).hi.reshape(n, 3, 3)
+    t0, t1, h0, h1 = _scale_exponents(dtype)
+    lo, hi = {"tiny translations": (t0, t1), "huge translations": (h0, h1)}.get(regime, (-3, 3))
+    T = np.zeros((n, 4, 4))
+    T[:, :3, :3], T[:, 3, 3] = R, 1.0
+    T[:, :3, 3] = random_axes(rng, n) * 10.0 ** rng.uniform(lo, hi, (n, 1))
+    return T.astype(dtype)
+
+
+@functools.cache
+def _psweep(dtype, regime):
+    rng = np.random.default_rng([2615, PSWEEP_REGIMES.index(regime)])
+    A, B = _transforms(rng, regime, dtype, PSWEEP_N), _transforms(rng, "uniform", dtype, PSWEEP_N)
+    if regime in ("tiny translations", "huge translations"):
+        B[:, :3, 3] = A[rng.permutation(PSWEEP_N), :3, 3]
+    size = np.abs(A[:, :3, 3].astype(np.float64)).max(axis=-1, keepdims=True)  # (no squares: 1e300)
+    x = (random_axes(rng, PSWEEP_N) * size * 10.0 ** rng.uniform(-2, 0, (PSWEEP_N, 1))).astype(dtype)
+    return A, B, x, oracle.pose_sweep(A, B, x)
+
+
+def _pose_run(path, name, *args):
+    if path == "kernel":
+        return getattr(rk, name)(*args)
+    fn = getattr(_xp.poses, name)
+    if name in ("transform_inv", "transform_log"):
+        return fn(*args, rk.rotation_tolerance(args[0].dtype))
+    return fn(*args)
+
+
+def _at_scale(a, k):
+    return np.ldexp(np.asarray(a, dtype=np.float64), -k[:, None])
+
+
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_psweep_transform_ops(path, dtype):
+    for regime in PSWEEP_REGIMES:
+        A, B, x, ref = _psweep(dtype, regime)
+        k = ref["k"]
+        C = np.asarray(_pose_run(path, "transform_mul", A, B))
+        y = np.asarray(_pose_run(path, "transform_apply", A, x))
+        Ti = np.asarray(_pose_run(path, "transform_inv", A))
+        assert C.dtype == y.dtype == Ti.dtype == dtype
+        assert (C[:, 3] == [0, 0, 0, 1]).all() and (Ti[:, 3] == [0, 0, 0, 1]).all()
+        assert Ti[:, :3, :3].tobytes() == np.ascontiguousarray(A[:, :3, :3].transpose(0, 2, 1)).tobytes()
+        checks = {
+            "transform_mul_R": oracle.sweep_err_eps(C[:, :3, :3].reshape(-1, 9), ref["R_mul"], 1.0, dtype),
+            "transform_mul_p": oracle.vec_sweep_err_eps(_at_scale(C[:, :3, 3], k), ref["p_mul"], ref["s_mul"], dtype),
+            "transform_apply": oracle.vec_sweep_err_eps(_at_scale(y, k), ref["apply"], ref["s_apply"], dtype),
+            "transform_inv_p": oracle.vec_sweep_err_eps(_at_scale(Ti[:, :3, 3], k), ref["p_inv"], ref["s_inv"], dtype),
+        }
+        for name, err in checks.items():
+            oracle.check(name, float(err.max()), dtype, path, regime)
+
+
+XSWEEP_REGIMES = ["uniform", "small angles", "near pi", "exact pi", "beyond pi"]
+
+
+@functools.cache
+def _xsweep(dtype, regime):
+    """Twists of one regime, rounded to dtype, and their exact exponentials."""
+    rng = np.random.default_rng([2616, XSWEEP_REGIMES.index(regime)])
+    n = 2 * PSWEEP_N if regime == "small angles" else PSWEEP_N  # half of them for the log (θ ≥ 1e-8)
+    axes = random_axes(rng, n)
+    axes[: n // 10] = COORD_AXES[rng.integers(0, len(COORD_AXES), n // 10)]
+    theta = {
+        "uniform": lambda: rng.uniform(0.0, math.pi, n),
+        "small angles": lambda: 10.0 ** np.concatenate([rng.uniform(-8, -1, n // 2), rng.uniform(-300, -8, n // 2)]),
+        "near pi": lambda: math.pi - 10.0 ** rng.uniform(-16, -1, n),
+        "exact pi": lambda: np.full(n, math.pi),
+        "beyond pi": lambda: rng.uniform(math.pi, 10.0, n),
+    }[regime]()
+    v = random_axes(rng, n) * 10.0 ** rng.uniform(-3, 3, (n, 1))
+    xi = np.concatenate([theta[:, None] * axes, v], axis=-1).astype(dtype)
+    xi = xi[np.any(xi[:, :3] != 0, axis=-1)]  # (θ below float32's range rounds to 0: the identity, tested apart)
+    return xi, oracle.twist_sweep(xi)
+
+
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_psweep_transform_exp(path, dtype):
+    for regime in XSWEEP_REGIMES:
+        xi, (R_ref, scale, p_ref, theta, _) = _xsweep(dtype, regime)
+        T = np.asarray(_pose_run(path, "transform_exp", xi))
+        assert T.dtype == dtype and (T[:, 3] == [0, 0, 0, 1]).all()
+        # R: for θ < 1 entry by entry relative to the size of its terms (the
+        # off-diagonals ≈ ±θ r_k keep full relative accuracy), else absolute,
+        # beyond π in ulp of θ/π (the rounding of θ = |ω| moves R by eps·θ).
+        rel = theta < 1
+        err_R = np.where(
+            rel,
+            oracle.sweep_err_eps(T[:, :3, :3].reshape(-1, 9), R_ref, np.maximum(scale, np.finfo(dtype).tiny), dtype),
+            oracle.sweep_err_eps(T[:, :3, :3].reshape(-1, 9), R_ref, 1.0, dtype) / np.maximum(1.0, theta / math.pi),
+        )
+        err_p = oracle.vec_sweep_err_eps(T[:, :3, 3], p_ref, np.linalg.norm(xi[:, 3:].astype(np.float64), axis=-1), dtype)
+        oracle.check("transform_exp_R", float(err_R.max()), dtype, path, regime)
+        oracle.check("transform_exp_p", float(err_p.max()), dtype, path, regime)
+
+
+@pytest.mark.parametrize("path", EPATHS)
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_psweep_transform_log(path, dtype):
+    # Input: the exact exp of the twists (θ ≤ π), rounded; reference: the log
+    # of the rotation nearest to the rounded block, and V⁻¹ p of the rounded
+    # p; at a half turn (ω, v) and (−ω, v') are both logarithms.
+    for regime in XSWEEP_REGIMES[:4]:
+        xi, (R_ref, _, p_ref, theta, q0) = _xsweep(np.float64, regime)
+        if regime == "small angles":
+            keep = theta >= 1e-8  # oracle.log_sweep's domain
+            R_ref, p_ref, q0 = R_ref[keep], p_ref[keep], q0[keep]
+        T = np.zeros((len(R_ref.hi), 4, 4))
+        T[:, :3, :3], T[:, :3, 3], T[:, 3, 3] = R_ref.hi.reshape(-1, 3, 3), p_ref.hi, 1.0
+        T = T.astype(dtype)
+        Tq = T.astype(np.float64)
+        out = np.asarray(_pose_run(path, "transform_log", T))
+        assert out.dtype == dtype
+        pnorm = np.linalg.norm(Tq[:, :3, 3], axis=-1)
+        errs = []
+        for sign in (1.0, -1.0):
+            th, w_ref, v_ref = oracle.log_sweep(Tq, q0, sign)
+            errs.append((oracle.vec_sweep_err_eps(out[:, :3], w_ref, th, dtype), oracle.vec_sweep_err_eps(out[:, 3:], v_ref, pnorm, dtype)))
+        half = np.cos(th / 2) < 8 * np.finfo(dtype).eps
+        first = np.maximum(*errs[0]) <= np.maximum(*errs[1])
+        pick = first | ~half
+        err_w = np.where(pick, errs[0][0], errs[1][0])
+        err_v = np.where(pick, errs[0][1], errs[1][1])
+        oracle.check("transform_log_omega", float(err_w.max()), dtype, path, regime)
+        # float64 is over the budget near π (test_psweep_transform_log_v_within_budget):
+        # the ratchet still holds it to today's figure
+        oracle.check("transform_log_v", float(err_v.max()), dtype, path, regime, budget=dtype != np.float64)
+
+
+def _log_v_worst(regime):
+    xi, (R_ref, _, p_ref, _, q0) = _xsweep(np.float64, regime)
+    T = np.zeros((len(R_ref.hi), 4, 4))
+    T[:, :3, :3], T[:, :3, 3], T[:, 3, 3] = R_ref.hi.reshape(-1, 3, 3), p_ref.hi, 1.0
+    out = rk.transform_log(T)
+    pnorm = np.linalg.norm(T[:, :3, 3], axis=-1)
+    th, w1, v1 = oracle.log_sweep(T, q0, 1.0)
+    _, w2, v2 = oracle.log_sweep(T, q0, -1.0)
+    e1 = np.maximum(oracle.vec_sweep_err_eps(out[:, :3], w1, th, np.float64), oracle.vec_sweep_err_eps(out[:, 3:], v1, pnorm, np.float64))
+    e2 = np.maximum(oracle.vec_sweep_err_eps(out[:, :3], w2, th, np.float64), oracle.vec_sweep_err_eps(out[:, 3:], v2, pnorm, np.float64))
+    ev = np.where((e1 <= e2) | (np.cos(th / 2) >= 8 * np.finfo(np.float64).eps),
+                  oracle.vec_sweep_err_eps(out[:, 3:], v1, pnorm, np.float64),
+                  oracle.vec_sweep_err_eps(out[:, 3:], v2, pnorm, np.float64))  # fmt: skip
+    return float(ev.max())
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="transform_log's v in float64 (kernel) measures 4.41 eps of |p| at θ = π − 1e-11 (4.48 against "
+    "the mpf oracle on that input), over DESIGN's 4-eps budget (_xp: 3.51); the grid of "
+    "test_transform_log_oracle reached 3.70.  Left to the owner of pose.hpp (found by issue 11's sweeps).",
+)
+def test_psweep_transform_log_v_within_budget():
+    assert _log_v_worst("near pi") <= BUDGET["transform_log_v"]
+
+
+def test_sweep_references_agree_with_the_mpf_oracle():
+    # The vectorised double-word references of the Euler, coordinate and
+    # pose sweeps (oracle.dd_sincos, dd_atan2 and what is built on them)
+    # against the 50-digit mpf oracle on a sample of every regime: to 1e-28
+    # absolute (unit-scale values) or relative (scaled ones), some 5e-13 of
+    # a float64 eps; the nearest rotation to its O(eps²) truncation.
+    import mpmath as mp
+
+    def close(dd, i, want, tol):
+        for k, w in enumerate(want):
+            got = mp.mpf(float(dd.hi[i, k])) + mp.mpf(float(dd.lo[i, k]))
+            assert abs(got - w) <= tol, (i, k, got, w)
+
+    x = np.concatenate([np.linspace(-20.0, 20.0, 41), [1e-300, 2.0**20, -1e5, math.pi, -math.pi / 2]])
+    s, c = oracle.dd_sincos(x)
+    y = np.concatenate([x[::-1], [-0.0]])[: len(x)]
+    a = oracle.dd_atan2(y, x)
+    for i in range(len(x)):
+        close(oracle._dd_stack([s, c, a]), i, [mp.sin(mp.mpf(x[i])), mp.cos(mp.mpf(x[i])), mp.atan2(mp.mpf(y[i]), mp.mpf(x[i]))], 1e-28)
+    for seq in EULER_SEQS:
+        regime, ang, Rf, qf, ref = _esweep(np.float64, seq)
+        for i in range(0, len(ang), 401):
+            close(ref["R"], i, [e for row in oracle.matrix_from_euler(ang[i], seq) for e in row], 1e-28)
+            close(ref["Rq"], i, [e for row in matrix_from_quat(qf[i]) for e in row], 1e-28)
+            nearest = quat_of_nearest_rotation(Rf[i].tolist())
+            close(ref["Rn"], i, [e for row in oracle.matrix_from_quat(nearest) for e in row], 1e-6 * np.finfo(np.float64).eps)
+            beta = oracle.dd_euler_middle(ref["Rn"][i : i + 1], seq)
+            assert abs(mp.mpf(beta.hi[0]) + mp.mpf(beta.lo[0]) - oracle.euler_middle_angle(nearest, seq)) <= 1e-6 * np.finfo(np.float64).eps
+    for k, regime in enumerate(CSWEEP_INVERSE):
+        p = _points(np.random.default_rng([2613, k]), regime, np.float64, 40)
+        ref = oracle.coords_inverse_sweep(p)
+        for i in range(len(p)):
+            cyl, sph = oracle.cylindrical_from_cartesian(p[i]), oracle.spherical_from_cartesian(p[i])
+            scale = mp.ldexp(1, -int(ref["k"][i]))
+            close(oracle._dd_stack([ref["r_cyl"], ref["r_sph"]]), i, [cyl[0] * scale, sph[0] * scale], 1e-28 * sph[0] * scale)
+            if p[i, 1] != 0 or p[i, 0] > 0:  # (mpf has no −0: the sign of an azimuth of ±π is IEEE's)
+                close(oracle._dd_stack([ref["azimuth"], ref["polar"]]), i, [cyl[1], sph[1]], 1e-28)
+    xi, (R_ref, _, p_ref, theta, q0) = _xsweep(np.float64, "uniform")
+    for i in range(0, len(xi), 397):
+        (R, _), p = oracle.transform_exp(xi[i])
+        close(R_ref, i, [e for row in R for e in row], 1e-28)
+        close(p_ref, i, p, 1e-28 * float(np.abs(xi[i, 3:]).max()))
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = R_ref.hi[i].reshape(3, 3), p_ref.hi[i]
+        th, w, v = oracle.log_sweep(T[None], q0[i : i + 1])
+        _, w_m, v_m = oracle.transform_log(T.tolist())
+        close(w, 0, w_m, 1e-6 * np.finfo(np.float64).eps)
+        close(v, 0, v_m, 1e-6 * np.finfo(np.float64).eps * float(np.abs(T[:3, 3]).max()))
+    A, B, x, ref = _psweep(np.float64, "uniform")
+    for i in range(0, PSWEEP_N, 397):
+        scale = mp.ldexp(1, -int(ref["k"][i]))
+        RA, RB = mp.matrix(A[i, :3, :3].tolist()), mp.matrix(B[i, :3, :3].tolist())
+        pA, pB, xx = (mp.matrix(a.tolist()) for a in (A[i, :3, 3], B[i, :3, 3], x[i]))
+        close(ref["R_mul"], i, list(RA * RB), 1e-28)
+        for key, want in (("p_mul", RA * pB + pA), ("apply", RA * xx + pA), ("p_inv", -(RA.T * pA))):
+            close(ref[key], i, [w * scale for w in want], 1e-28 * float(ref["s_mul"][i]))
+    for kind in ("cylindrical", "spherical"):
+        c = _coord_triples(np.random.default_rng(5), "uniform", np.float64, 30, True)
+        ref, _, e = oracle.coords_direct_sweep(c, kind, degrees=True)
+        for i in range(len(c)):
+            want = getattr(oracle, f"cartesian_from_{kind}")(c[i], degrees=True)[: 2 if kind == "cylindrical" else 3]
+            close(ref, i, [w * mp.ldexp(1, -int(e[i])) for w in want], 1e-28)
