@@ -37,7 +37,9 @@ import numpy as np
 from scipy.spatial.transform import RigidTransform, Rotation as SR
 
 import rigidkit as rk
-from bench_foundation import DOCS, MUTATE_EPS, _matrix_of_quat, fmt_time, header, mtime, run_info, time_stmts, write_section
+from bench_foundation import (
+    DOCS, MUTATE_EPS, _matrix_of_quat, fmt_time, header, mtime, run_info, time_stmts, write_section,
+)  # fmt: skip
 
 # (name, rigidkit statement, scipy statement, target ratio or None, kind of
 # rigidkit's result, kind of scipy's): the kinds say how check_agreement
@@ -49,7 +51,8 @@ CASES = [
     ("read the quaternion (native order)", "a.as_quat_wxyz()", "sa.as_quat()", 4.0, "quat_wxyz", "quat_xyzw"),
     ("read the quaternion, xyzw", "a.as_quat_xyzw()", "sa.as_quat()", None, "quat_xyzw", "quat_xyzw"),
     ("read the quaternion, wxyz", "a.as_quat_wxyz()", "sa.as_quat(scalar_first=True)", None, "quat_wxyz", "quat_wxyz"),
-    ("construct from a quaternion", "Rotation.from_quat_wxyz(q)", "SR.from_quat(q, scalar_first=True)", None, "object", "object"),
+    ("construct from a quaternion", "Rotation.from_quat_wxyz(q)", "SR.from_quat(q, scalar_first=True)", None,
+     "object", "object"),  # fmt: skip
     ("inverse", "a.inv()", "sa.inv()", None, "object", "object"),
     ("read the matrix", "a.as_matrix()", "sa.as_matrix()", None, "matrix", "matrix"),
     ("compose, labelled frames", "a_AB @ b_BC", "sa * sb", None, "object", "object"),

@@ -745,7 +745,7 @@ RATCHET = {
     ("transform_log_omega", "xp", "float32"): 2.59,
     ("transform_log_omega", "xp", "float64"): 3.31,
     ("transform_log_v", "kernel", "float32"): 1.49,
-    ("transform_log_v", "kernel", "float64"): 4.41,  # over BUDGET near π: test_oracle.py, test_psweep_transform_log_v_within_budget
+    ("transform_log_v", "kernel", "float64"): 4.41,  # over BUDGET near π: test_psweep_transform_log_v_within_budget
     ("transform_log_v", "xp", "float32"): 3.85,
     ("transform_log_v", "xp", "float64"): 3.51,
     ("transform_mul_R", "kernel", "float32"): 0.25,

@@ -551,7 +551,9 @@ def test_esweep_euler_solutions(path, dtype, seq):
 
 CSWEEP_N = 2000
 CSWEEP_INVERSE = ["uniform", "near z axis", "near xy plane", "near the cut", "on axes and planes", "tiny", "huge"]
-CSWEEP_DIRECT = ["uniform", "angles near 0", "angles near quarter turns", "exact quarter turns", "large angles", "tiny r", "huge r"]
+CSWEEP_DIRECT = [
+    "uniform", "angles near 0", "angles near quarter turns", "exact quarter turns", "large angles", "tiny r", "huge r"
+]
 
 
 def _scale_exponents(dtype):
@@ -571,7 +573,8 @@ def _points(rng, regime, dtype, n):
         xy = d[:, :2] / np.linalg.norm(d[:, :2], axis=-1, keepdims=True)
         return np.concatenate([xy, (sign() * 10.0 ** rng.uniform(-17, -1, n))[:, None]], axis=-1)
     if regime == "near the cut":  # the negative x axis: y = ±0 and tiny
-        y = np.where(rng.random(n) < 0.2, 0.0, 10.0 ** rng.uniform(-300 if dtype == np.float64 else -40, -1, n)) * sign()
+        lo = -300 if dtype == np.float64 else -40
+        y = np.where(rng.random(n) < 0.2, 0.0, 10.0 ** rng.uniform(lo, -1, n)) * sign()
         return np.stack([-(10.0 ** rng.uniform(-1, 1, n)), y, rng.standard_normal(n)], axis=-1)
     if regime == "on axes and planes":
         p = d * rng.choice([0.0, -0.0, 1.0], (n, 3), p=[0.3, 0.2, 0.5])
@@ -605,9 +608,6 @@ def _coord_triples(rng, regime, dtype, n, degrees):
         r = 10.0 ** rng.uniform(h0, h1, n)
     r[rng.random(n) < 0.01] = 0.0
     return np.concatenate([r[:, None], a], axis=-1)
-
-
-_COORD_FNS = ["cylindrical_from_cartesian", "spherical_from_cartesian", "cartesian_from_cylindrical", "cartesian_from_spherical"]
 
 
 def _coord_run(path, name, x, degrees):
@@ -652,7 +652,8 @@ def test_csweep_direct(path, dtype, degrees, kind):
         rng = np.random.default_rng([2614, k, kind == "spherical"])
         c = _coord_triples(rng, regime, dtype, CSWEEP_N, degrees).astype(dtype)
         if kind == "cylindrical":
-            c[:, 2] = (rng.standard_normal(CSWEEP_N) * 10.0 ** rng.uniform(-3, 3, CSWEEP_N)).astype(dtype)  # h: any value
+            h = rng.standard_normal(CSWEEP_N) * 10.0 ** rng.uniform(-3, 3, CSWEEP_N)
+            c[:, 2] = h.astype(dtype)  # h: any value
         ref, rs, e = oracle.coords_direct_sweep(c.astype(np.float64), kind, degrees)
         p = np.asarray(_coord_run(path, f"cartesian_from_{kind}", c, degrees))
         assert p.dtype == dtype
@@ -688,8 +689,8 @@ def _quats_of(rng, regime, n):
         return uniform_quats(rng, n)
     if regime == "half turns":
         return np.concatenate([np.zeros((n, 1)), axes], axis=-1)
-    theta = {"near identity": 1e-8, "near pi": math.pi - 1e-8}[regime] * rng.uniform(0.5, 1.0, n) ** (regime == "near identity")
-    return quats_from_angles(np.full(n, theta) if np.ndim(theta) == 0 else theta, axes)
+    u = rng.uniform(0.5, 1.0, n)
+    return quats_from_angles(1e-8 * u if regime == "near identity" else math.pi - 1e-8 * u, axes)
 
 
 def _transforms(rng, regime, dtype, n):
@@ -789,7 +790,8 @@ def test_psweep_transform_exp(path, dtype):
             oracle.sweep_err_eps(T[:, :3, :3].reshape(-1, 9), R_ref, np.maximum(scale, np.finfo(dtype).tiny), dtype),
             oracle.sweep_err_eps(T[:, :3, :3].reshape(-1, 9), R_ref, 1.0, dtype) / np.maximum(1.0, theta / math.pi),
         )
-        err_p = oracle.vec_sweep_err_eps(T[:, :3, 3], p_ref, np.linalg.norm(xi[:, 3:].astype(np.float64), axis=-1), dtype)
+        vnorm = np.linalg.norm(xi[:, 3:].astype(np.float64), axis=-1)
+        err_p = oracle.vec_sweep_err_eps(T[:, :3, 3], p_ref, vnorm, dtype)
         oracle.check("transform_exp_R", float(err_R.max()), dtype, path, regime)
         oracle.check("transform_exp_p", float(err_p.max()), dtype, path, regime)
 
@@ -815,7 +817,8 @@ def test_psweep_transform_log(path, dtype):
         errs = []
         for sign in (1.0, -1.0):
             th, w_ref, v_ref = oracle.log_sweep(Tq, q0, sign)
-            errs.append((oracle.vec_sweep_err_eps(out[:, :3], w_ref, th, dtype), oracle.vec_sweep_err_eps(out[:, 3:], v_ref, pnorm, dtype)))
+            ew = oracle.vec_sweep_err_eps(out[:, :3], w_ref, th, dtype)
+            errs.append((ew, oracle.vec_sweep_err_eps(out[:, 3:], v_ref, pnorm, dtype)))
         half = np.cos(th / 2) < 8 * np.finfo(dtype).eps
         first = np.maximum(*errs[0]) <= np.maximum(*errs[1])
         pick = first | ~half
@@ -828,19 +831,21 @@ def test_psweep_transform_log(path, dtype):
 
 
 def _log_v_worst(regime):
+    """The kernel's worst v error (float64) over one regime of the log sweep,
+    choosing at half turns the logarithm (±ω) the result is nearer to."""
     xi, (R_ref, _, p_ref, _, q0) = _xsweep(np.float64, regime)
     T = np.zeros((len(R_ref.hi), 4, 4))
     T[:, :3, :3], T[:, :3, 3], T[:, 3, 3] = R_ref.hi.reshape(-1, 3, 3), p_ref.hi, 1.0
     out = rk.transform_log(T)
     pnorm = np.linalg.norm(T[:, :3, 3], axis=-1)
-    th, w1, v1 = oracle.log_sweep(T, q0, 1.0)
-    _, w2, v2 = oracle.log_sweep(T, q0, -1.0)
-    e1 = np.maximum(oracle.vec_sweep_err_eps(out[:, :3], w1, th, np.float64), oracle.vec_sweep_err_eps(out[:, 3:], v1, pnorm, np.float64))
-    e2 = np.maximum(oracle.vec_sweep_err_eps(out[:, :3], w2, th, np.float64), oracle.vec_sweep_err_eps(out[:, 3:], v2, pnorm, np.float64))
-    ev = np.where((e1 <= e2) | (np.cos(th / 2) >= 8 * np.finfo(np.float64).eps),
-                  oracle.vec_sweep_err_eps(out[:, 3:], v1, pnorm, np.float64),
-                  oracle.vec_sweep_err_eps(out[:, 3:], v2, pnorm, np.float64))  # fmt: skip
-    return float(ev.max())
+    errs = []
+    for sign in (1.0, -1.0):
+        th, w, v = oracle.log_sweep(T, q0, sign)
+        ew = oracle.vec_sweep_err_eps(out[:, :3], w, th, np.float64)
+        errs.append((np.maximum(ew, oracle.vec_sweep_err_eps(out[:, 3:], v, pnorm, np.float64)),
+                     oracle.vec_sweep_err_eps(out[:, 3:], v, pnorm, np.float64)))  # fmt: skip
+    pick = (errs[0][0] <= errs[1][0]) | (np.cos(th / 2) >= 8 * np.finfo(np.float64).eps)
+    return float(np.where(pick, errs[0][1], errs[1][1]).max())
 
 
 @pytest.mark.xfail(
@@ -871,23 +876,26 @@ def test_sweep_references_agree_with_the_mpf_oracle():
     y = np.concatenate([x[::-1], [-0.0]])[: len(x)]
     a = oracle.dd_atan2(y, x)
     for i in range(len(x)):
-        close(oracle._dd_stack([s, c, a]), i, [mp.sin(mp.mpf(x[i])), mp.cos(mp.mpf(x[i])), mp.atan2(mp.mpf(y[i]), mp.mpf(x[i]))], 1e-28)
+        want = [mp.sin(mp.mpf(x[i])), mp.cos(mp.mpf(x[i])), mp.atan2(mp.mpf(y[i]), mp.mpf(x[i]))]
+        close(oracle._dd_stack([s, c, a]), i, want, 1e-28)
     for seq in EULER_SEQS:
         regime, ang, Rf, qf, ref = _esweep(np.float64, seq)
         for i in range(0, len(ang), 401):
             close(ref["R"], i, [e for row in oracle.matrix_from_euler(ang[i], seq) for e in row], 1e-28)
             close(ref["Rq"], i, [e for row in matrix_from_quat(qf[i]) for e in row], 1e-28)
             nearest = quat_of_nearest_rotation(Rf[i].tolist())
-            close(ref["Rn"], i, [e for row in oracle.matrix_from_quat(nearest) for e in row], 1e-6 * np.finfo(np.float64).eps)
+            tiny = 1e-6 * np.finfo(np.float64).eps
+            close(ref["Rn"], i, [e for row in oracle.matrix_from_quat(nearest) for e in row], tiny)
             beta = oracle.dd_euler_middle(ref["Rn"][i : i + 1], seq)
-            assert abs(mp.mpf(beta.hi[0]) + mp.mpf(beta.lo[0]) - oracle.euler_middle_angle(nearest, seq)) <= 1e-6 * np.finfo(np.float64).eps
+            assert abs(mp.mpf(beta.hi[0]) + mp.mpf(beta.lo[0]) - oracle.euler_middle_angle(nearest, seq)) <= tiny
     for k, regime in enumerate(CSWEEP_INVERSE):
         p = _points(np.random.default_rng([2613, k]), regime, np.float64, 40)
         ref = oracle.coords_inverse_sweep(p)
         for i in range(len(p)):
             cyl, sph = oracle.cylindrical_from_cartesian(p[i]), oracle.spherical_from_cartesian(p[i])
             scale = mp.ldexp(1, -int(ref["k"][i]))
-            close(oracle._dd_stack([ref["r_cyl"], ref["r_sph"]]), i, [cyl[0] * scale, sph[0] * scale], 1e-28 * sph[0] * scale)
+            radii = oracle._dd_stack([ref["r_cyl"], ref["r_sph"]])
+            close(radii, i, [cyl[0] * scale, sph[0] * scale], 1e-28 * sph[0] * scale)
             if p[i, 1] != 0 or p[i, 0] > 0:  # (mpf has no −0: the sign of an azimuth of ±π is IEEE's)
                 close(oracle._dd_stack([ref["azimuth"], ref["polar"]]), i, [cyl[1], sph[1]], 1e-28)
     xi, (R_ref, _, p_ref, theta, q0) = _xsweep(np.float64, "uniform")
