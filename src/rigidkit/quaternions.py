@@ -266,11 +266,12 @@ def quat_canonical(q, /):
 
 def quat_apply(q_AB, v_B, /):
     """Rotate vectors by ``q_AB``, or change their coordinates from B to A:
-    ``v_A = R(q_AB) v_B``, without forming the matrix.
+    ``v_A = R(q_AB) v_B``.
 
     Signature: (4),(3)->(3)
 
-    With t = (2/|q|²)(ε × v): v' = v + η t + ε × t.
+    Through the matrix R(q/|q|) of :func:`matrix_from_quat`, then R v: within
+    2 eps of |v| (v + η t + ε × t with t = (2/|q|²)(ε × v), cheaper, is 4.3).
 
     Parameters
     ----------
