@@ -26,7 +26,9 @@ BUDGET = {
 
 
 def _mpf(x):
-    return mp.mpf(float(x))
+    # an mpf stays as it is (an exact intermediate, e.g. the nearest
+    # rotation's quaternion in transform_log, must not be rounded to float64)
+    return x if isinstance(x, mp.mpf) else mp.mpf(float(x))
 
 
 def quat_unit(q):
@@ -242,6 +244,8 @@ BUDGET.update(
     {
         "matrix_from_euler": 4,  # absolute error of the entries
         "euler_middle_angle": 4,  # absolute error of β, radians, against the nearest rotation's
+        "quat_from_euler": 4,  # absolute error of a component
+        "euler_rebuild": 4,  # entries of the exact R(angles found) against the input's rotation
     }
 )
 
@@ -292,6 +296,10 @@ BUDGET.update(
         "transform_exp_p": 4,  # |Δp| / |v|
         "transform_log_omega": 4,  # |Δω| / θ: relative for small θ, absolute (over π) near π
         "transform_log_v": 4,  # |Δv| / |p|
+        "transform_mul_R": 4,  # entries of R_A R_B, absolute
+        "transform_mul_p": 4,  # |Δp| / (|p_A| + |p_B|)
+        "transform_apply": 4,  # |Δ(R x + p)| / (|x| + |p|)
+        "transform_inv_p": 4,  # |Δ(−Rᵀp)| / |p|
     }
 )
 
@@ -632,9 +640,11 @@ def quat_sweep(p, q, v, dtype):
 # on one machine; 0.3 eps covers another platform's libm building the inputs
 # (NumPy's sin/cos in the drivers), which moves maxima by a few hundredths to
 # tenths of an eps, and is about a tenth of the 1.2 → 3.8 regression it must
-# catch.  Measured on x86_64 Linux at issue 11 (tests/test_oracle.py sweeps,
-# 4000 inputs per regime; test_axis_angle.py's sweeps, 2000 per regime; the
-# grids of test_euler.py and test_coordinates.py as marked below).
+# catch.  Measured on x86_64 Linux at issue 11: tests/test_oracle.py's sweeps
+# (the quaternion family, 4000 inputs per regime; the Euler functions, the
+# coordinates and the poses, 2000 per regime and sequence or mode), those of
+# test_axis_angle.py (2000 per regime), and the grids of test_euler.py and
+# test_coordinates.py; each row is the max over every test that checks it.
 # Mutation check: benchmarks/README.md (a worse matrix_from_quat diagonal,
 # 2.4–2.6 eps, fails the ratchet and passes the budget).
 # To re-measure after a deliberate improvement:
@@ -644,28 +654,60 @@ def quat_sweep(p, q, v, dtype):
 RATCHET_MARGIN = 0.3
 
 # (function, path, dtype): worst eps measured, the max over every sweep that
-# checks it; "xp" rows only where _xp is swept.
+# checks it, rounded up to the hundredth.
 RATCHET = {
     ("axis_angle_apply", "kernel", "float32"): 0.48,
     ("axis_angle_apply", "kernel", "float64"): 2.67,
     ("axis_angle_apply", "xp", "float32"): 2.46,
     ("axis_angle_apply", "xp", "float64"): 2.44,
+    ("cartesian_from_cylindrical", "kernel", "float32"): 0.49,
+    ("cartesian_from_cylindrical", "kernel", "float64"): 0.76,
+    ("cartesian_from_cylindrical", "xp", "float32"): 0.79,
+    ("cartesian_from_cylindrical", "xp", "float64"): 0.76,
+    ("cartesian_from_spherical", "kernel", "float32"): 0.48,
+    ("cartesian_from_spherical", "kernel", "float64"): 1.15,
+    ("cartesian_from_spherical", "xp", "float32"): 1.10,
+    ("cartesian_from_spherical", "xp", "float64"): 1.15,
+    ("coordinates_angle", "kernel", "float32"): 1.12,
+    ("coordinates_angle", "kernel", "float64"): 1.85,
+    ("coordinates_angle", "xp", "float32"): 1.98,
+    ("coordinates_angle", "xp", "float64"): 1.85,
+    ("coordinates_radius", "kernel", "float32"): 0.50,
+    ("coordinates_radius", "kernel", "float64"): 1.05,
+    ("coordinates_radius", "xp", "float32"): 0.98,
+    ("coordinates_radius", "xp", "float64"): 1.05,
+    ("euler_middle_angle", "kernel", "float32"): 1.47,
+    ("euler_middle_angle", "kernel", "float64"): 1.44,
+    ("euler_middle_angle", "xp", "float32"): 2.13,
+    ("euler_middle_angle", "xp", "float64"): 1.44,
+    ("euler_rebuild", "kernel", "float32"): 1.79,
+    ("euler_rebuild", "kernel", "float64"): 2.44,
+    ("euler_rebuild", "xp", "float32"): 3.78,
+    ("euler_rebuild", "xp", "float64"): 2.44,
     ("matrix_from_axis_angle", "kernel", "float32"): 0.50,
     ("matrix_from_axis_angle", "kernel", "float64"): 2.48,
     ("matrix_from_axis_angle", "xp", "float32"): 2.23,
     ("matrix_from_axis_angle", "xp", "float64"): 2.48,
+    ("matrix_from_euler", "kernel", "float32"): 0.25,
+    ("matrix_from_euler", "kernel", "float64"): 1.24,
+    ("matrix_from_euler", "xp", "float32"): 1.21,
+    ("matrix_from_euler", "xp", "float64"): 1.15,
     ("matrix_from_quat", "kernel", "float32"): 0.25,
     ("matrix_from_quat", "kernel", "float64"): 1.62,
     ("matrix_from_quat", "xp", "float32"): 1.67,
     ("matrix_from_quat", "xp", "float64"): 1.62,
     ("quat_apply", "kernel", "float32"): 0.50,
-    ("quat_apply", "kernel", "float64"): 4.31,  # over BUDGET: see test_oracle.py, test_qsweep_quat_apply_within_budget
-    ("quat_apply", "xp", "float32"): 3.88,
-    ("quat_apply", "xp", "float64"): 4.31,
+    ("quat_apply", "kernel", "float64"): 1.76,  # 4.31 (over BUDGET) until issue 11 rotated through the matrix
+    ("quat_apply", "xp", "float32"): 1.83,
+    ("quat_apply", "xp", "float64"): 1.76,
     ("quat_from_axis_angle", "kernel", "float32"): 0.25,
     ("quat_from_axis_angle", "kernel", "float64"): 1.49,
     ("quat_from_axis_angle", "xp", "float32"): 1.28,
     ("quat_from_axis_angle", "xp", "float64"): 1.49,
+    ("quat_from_euler", "kernel", "float32"): 0.25,
+    ("quat_from_euler", "kernel", "float64"): 1.22,
+    ("quat_from_euler", "xp", "float32"): 1.32,
+    ("quat_from_euler", "xp", "float64"): 1.22,
     ("quat_from_matrix", "kernel", "float32"): 0.37,
     ("quat_from_matrix", "kernel", "float64"): 1.18,
     ("quat_from_matrix", "xp", "float32"): 1.11,
@@ -682,28 +724,38 @@ RATCHET = {
     ("rotvec", "kernel", "float64"): 2.49,
     ("rotvec", "xp", "float32"): 2.68,
     ("rotvec", "xp", "float64"): 2.49,
-    ("transform_exp_R", "kernel", "float32"): 0.48,
-    ("transform_exp_R", "kernel", "float64"): 2.15,
+    ("transform_apply", "kernel", "float32"): 0.47,
+    ("transform_apply", "kernel", "float64"): 0.65,
+    ("transform_apply", "xp", "float32"): 0.73,
+    ("transform_apply", "xp", "float64"): 0.58,
+    ("transform_exp_R", "kernel", "float32"): 0.50,
+    ("transform_exp_R", "kernel", "float64"): 2.66,
+    ("transform_exp_R", "xp", "float32"): 2.53,
+    ("transform_exp_R", "xp", "float64"): 2.66,
     ("transform_exp_p", "kernel", "float32"): 0.47,
-    ("transform_exp_p", "kernel", "float64"): 1.87,
-    ("transform_log_omega", "kernel", "float32"): 0.68,
-    ("transform_log_omega", "kernel", "float64"): 1.88,
-    ("transform_log_v", "kernel", "float32"): 1.11,
-    ("transform_log_v", "kernel", "float64"): 3.70,
-    # From the smaller oracle grids of test_coordinates.py and test_euler.py
-    # (3 to 64 inputs per case, not broad sweeps): they guard those grids only.
-    ("cartesian_from_cylindrical", "kernel", "float32"): 0.47,
-    ("cartesian_from_cylindrical", "kernel", "float64"): 0.56,
-    ("cartesian_from_spherical", "kernel", "float32"): 0.47,
-    ("cartesian_from_spherical", "kernel", "float64"): 1.06,
-    ("coordinates_angle", "kernel", "float32"): 1.12,
-    ("coordinates_angle", "kernel", "float64"): 1.61,
-    ("coordinates_radius", "kernel", "float32"): 0.49,
-    ("coordinates_radius", "kernel", "float64"): 0.76,
-    ("euler_middle_angle", "kernel", "float32"): 1.47,
-    ("euler_middle_angle", "kernel", "float64"): 0.50,
-    ("matrix_from_euler", "kernel", "float32"): 0.25,
-    ("matrix_from_euler", "kernel", "float64"): 0.93,
+    ("transform_exp_p", "kernel", "float64"): 2.72,
+    ("transform_exp_p", "xp", "float32"): 2.56,
+    ("transform_exp_p", "xp", "float64"): 2.72,
+    ("transform_inv_p", "kernel", "float32"): 0.48,
+    ("transform_inv_p", "kernel", "float64"): 1.11,
+    ("transform_inv_p", "xp", "float32"): 1.09,
+    ("transform_inv_p", "xp", "float64"): 1.11,
+    ("transform_log_omega", "kernel", "float32"): 0.88,
+    ("transform_log_omega", "kernel", "float64"): 2.21,
+    ("transform_log_omega", "xp", "float32"): 2.59,
+    ("transform_log_omega", "xp", "float64"): 3.31,
+    ("transform_log_v", "kernel", "float32"): 1.49,
+    ("transform_log_v", "kernel", "float64"): 4.41,  # over BUDGET near π: test_psweep_transform_log_v_within_budget
+    ("transform_log_v", "xp", "float32"): 3.85,
+    ("transform_log_v", "xp", "float64"): 3.51,
+    ("transform_mul_R", "kernel", "float32"): 0.25,
+    ("transform_mul_R", "kernel", "float64"): 0.86,
+    ("transform_mul_R", "xp", "float32"): 0.73,
+    ("transform_mul_R", "xp", "float64"): 0.71,
+    ("transform_mul_p", "kernel", "float32"): 0.48,
+    ("transform_mul_p", "kernel", "float64"): 1.20,
+    ("transform_mul_p", "xp", "float32"): 1.20,
+    ("transform_mul_p", "xp", "float64"): 1.12,
 }
 
 
@@ -725,3 +777,349 @@ def check(name, worst, dtype, path="kernel", where="", budget=True):
         f"{name} ({path}, {dt}, {where}): {worst:.3f} eps, worse than today's {RATCHET[key]} eps "
         f"+ {RATCHET_MARGIN} margin (oracle.RATCHET)"
     )
+
+
+# -- vectorised double-word sin, cos and atan2 (the sweeps of issue 11) --------
+#
+# The Euler, coordinate and pose sweeps need sines, cosines and arctangents of
+# thousands of inputs per regime: mpmath one element at a time would take
+# seconds per regime.  Here they are evaluated in double-word arithmetic (DD
+# above), vectorised: sin and cos by Cody–Waite reduction modulo π/2 against
+# a three-part π/2 (fl(π/2) + two corrections, 159 bits; the reduced
+# argument keeps about 2^-100 relative accuracy for |x| ≤ 2^20) and the
+# Taylor series to x^27 / 27! (< 2^-110 for |r| ≤ π/4); atan2 by one exact
+# correction of NumPy's arctan2: θ = a0 + atan(d), d = (y cos a0 − x sin a0)
+# / (x cos a0 + y sin a0) = tan(θ − a0), |d| ≲ 1e-16 so atan d = d to
+# 1e-48.  test_oracle.py checks both against mpmath at 50 digits on a sample.
+
+with mp.workdps(60):
+    _PIO2 = []
+    _rest = mp.pi / 2
+    for _ in range(3):
+        _PIO2.append(float(_rest))
+        _rest -= mp.mpf(_PIO2[-1])
+    _INV_FACT = []
+    for _n in range(30):
+        _f = 1 / mp.factorial(_n)
+        _INV_FACT.append((float(_f), float(_f - mp.mpf(float(_f)))))
+    _DEG = float(mp.pi / 180), float(mp.pi / 180 - mp.mpf(float(mp.pi / 180)))
+    _PI_DD = float(mp.pi), float(mp.pi - mp.mpf(float(mp.pi)))
+    del _rest, _n, _f
+
+
+def _dd(x):
+    return x if isinstance(x, DD) else DD(x)
+
+
+def dd_radians(a):
+    """Degrees (float64) → radians, double-word: a reduced modulo 360 first
+    (fmod is exact), then times π/180 to 106 bits."""
+    a = np.fmod(np.asarray(a, dtype=np.float64), 360.0)
+    return DD(a) * DD(np.full_like(a, _DEG[0]), np.full_like(a, _DEG[1]))
+
+
+def dd_sincos(x):
+    """(sin x, cos x) of double-word or float64 x, |x| ≤ 2^20, as DD arrays."""
+    x = _dd(x)
+    assert (np.abs(x.hi) <= 2.0**20).all(), "dd_sincos: argument beyond 2^20"
+    k = np.rint(x.hi / _PIO2[0])
+    r = x - DD(*_two_prod(k, np.full_like(k, _PIO2[0])))
+    r = r - DD(*_two_prod(k, np.full_like(k, _PIO2[1])))
+    r = r - DD(k * _PIO2[2])
+    r2 = r * r
+
+    # sin r = r Σ (−1)^m r^2m / (2m+1)!, cos r = Σ (−1)^m r^2m / (2m)!, by Horner in r².
+    def horner(first):
+        terms = list(range(first, 28, 2))
+        acc = DD(np.zeros_like(k))
+        for n in reversed(terms):
+            m = (n - first) // 2
+            c = _INV_FACT[n]
+            sgn = -1.0 if m % 2 else 1.0
+            acc = acc * r2 + DD(np.full_like(k, sgn * c[0]), np.full_like(k, sgn * c[1]))
+        return acc
+
+    s, c = r * horner(1), horner(0)
+    q = np.mod(k, 4)
+    sin = DD(np.select([q == 0, q == 1, q == 2], [s.hi, c.hi, -s.hi], -c.hi),
+             np.select([q == 0, q == 1, q == 2], [s.lo, c.lo, -s.lo], -c.lo))  # fmt: skip
+    cos = DD(np.select([q == 0, q == 1, q == 2], [c.hi, -s.hi, -c.hi], s.hi),
+             np.select([q == 0, q == 1, q == 2], [c.lo, -s.lo, -c.lo], s.lo))  # fmt: skip
+    return sin, cos
+
+
+def dd_atan2(y, x):
+    """atan2(y, x) ∈ [−π, π] of double-word or float64 arrays (0 at the origin), as DD."""
+    y, x = _dd(y), _dd(x)
+    a0 = np.arctan2(y.hi, x.hi)
+    s, c = dd_sincos(a0)
+    num, den = y * c - x * s, x * c + y * s
+    origin = (x.hi == 0) & (y.hi == 0)
+    d = num / DD(np.where(origin, 1.0, den.hi), np.where(origin, 0.0, den.lo))
+    return DD(np.where(origin, 0.0, a0)) + d * (~origin)
+
+
+# -- broad sweeps of the Euler family ------------------------------------------
+
+
+def _dd_const(c, like):
+    return DD(np.full(np.shape(like.hi), float(c)))
+
+
+def _dd_elementary(axis, s, c):
+    """R_axis(θ) row-major, a list of 9 DD, from sin θ and cos θ."""
+    one, zero = _dd_const(1.0, s), _dd_const(0.0, s)
+    M = [one if k in (0, 4, 8) else zero for k in range(9)]
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    M[3 * i + i] = M[3 * j + j] = c
+    M[3 * i + j], M[3 * j + i] = -s, s
+    M[3 * axis + axis] = one
+    return M
+
+
+def _dd_matmul(A, B):
+    return [A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j] for i in range(3) for j in range(3)]
+
+
+def _euler_axes(seq):
+    """(axes in the order of the product, angle index of each factor)."""
+    ax = ["xyz".index(ch) for ch in seq.lower()]
+    return (ax, [0, 1, 2]) if seq.isupper() else (ax[::-1], [2, 1, 0])
+
+
+def euler_matrix_sweep(angles, seq, degrees=False):
+    """Exact R(angles) row-major (..., 9), DD (euler_sweep's matrix alone)."""
+    a = np.asarray(angles, dtype=np.float64)
+    ax, idx = _euler_axes(seq)
+    R = None
+    for axis, k in zip(ax, idx):
+        E = _dd_elementary(axis, *dd_sincos(dd_radians(a[..., k]) if degrees else DD(a[..., k])))
+        R = E if R is None else _dd_matmul(R, E)
+    return _dd_stack(R)
+
+
+def euler_sweep(angles, seq, degrees=False):
+    """Exact R(angles) row-major (..., 9) and the canonical quaternion of
+    the same rotation (..., 4), as DD arrays, for float angles (..., 3) read
+    exactly (scipy's reading of ``seq``, as matrix_from_euler above)."""
+    a = np.asarray(angles, dtype=np.float64)
+    ax, idx = _euler_axes(seq)
+    R = q = None
+    for axis, k in zip(ax, idx):
+        t = dd_radians(a[..., k]) if degrees else DD(a[..., k])
+        s, c = dd_sincos(t)
+        E = _dd_elementary(axis, s, c)
+        R = E if R is None else _dd_matmul(R, E)
+        sh, ch = dd_sincos(t * 0.5)
+        zero = _dd_const(0.0, sh)
+        f = [ch, zero, zero, zero]
+        f[1 + axis] = sh
+        q = f if q is None else _dd_hamilton(q, f)
+    return _dd_stack(R), _dd_canonical_sign(q)
+
+
+def _dd_canonical_sign(q):
+    """(..., 4) DD with w ≥ 0 (the sign at w = 0 is a cut: callers allow both)."""
+    sign = np.where(q[0].hi < 0, -1.0, 1.0)
+    return _dd_stack([c * sign for c in q])
+
+
+def dd_euler_middle(R, seq):
+    """The exact middle angle (DD) of the rotations R (DD, ..., 9), as
+    euler_middle_angle above: β ∈ [−π/2, π/2] (Tait–Bryan) or [0, π] (proper)."""
+    ax, _ = _euler_axes(seq)
+    i, j, k = ax
+    e = lambda r, c: R[..., 3 * r + c]  # noqa: E731
+    if i == k:
+        m = 3 - i - j
+        return dd_atan2((e(i, j) * e(i, j) + e(i, m) * e(i, m)).sqrt(), e(i, i))
+    sgn = 1.0 if (j - i) % 3 == 1 else -1.0
+    return dd_atan2(e(i, k) * sgn, (e(i, i) * e(i, i) + e(i, j) * e(i, j)).sqrt())
+
+
+def dd_matrix_of_quat(q):
+    """R(q/|q|) row-major (..., 9), DD, of float quaternions (..., 4)."""
+    qu, _ = _dd_unit(np.asarray(q, dtype=np.float64))
+    return _dd_quat_rotation(qu)
+
+
+def dd_nearest_rotation(R, q0):
+    """The rotation nearest to the float matrices R (..., 3, 3), rounded from
+    R(q0) (q0 a DD (..., 4) unit quaternion): its matrix (..., 9) and its
+    canonical quaternion, DD (_dd_nearest_quat)."""
+    R = np.asarray(R, dtype=np.float64).reshape(*np.shape(R)[:-2], 9)
+    qR = _dd_nearest_quat(R, [q0[..., i] for i in range(4)])
+    return _dd_quat_rotation([qR[..., i] for i in range(4)]), qR
+
+
+
+def sweep_dd_err_eps(got, ref, scale, dtype):
+    """sweep_err_eps for a double-word ``got`` (an exact function of a
+    result, e.g. the exact matrix of the Euler angles found)."""
+    d = np.abs((got - ref).hi)
+    scale = np.maximum(np.broadcast_to(np.asarray(scale, dtype=np.float64), d.shape), np.finfo(dtype).tiny)
+    return (d / scale).max(axis=-1) / np.finfo(dtype).eps
+
+
+# -- broad sweeps of the position coordinates ----------------------------------
+
+
+def pow2_unit(a):
+    """(a · 2^-k, k) per row of a float64 array (..., n): the largest
+    component brought into [1/2, 1) by a power of two (exact, for rows whose
+    components are all within the normal range of the scaled row), so that
+    the DD references never overflow or underflow; k = 0 for a zero row."""
+    a = np.asarray(a, dtype=np.float64)
+    m = np.abs(a).max(axis=-1)
+    _, k = np.frexp(np.where(m > 0, m, 1.0))
+    return np.ldexp(a, -k[..., None]), k
+
+
+def _wrap_turn(d):
+    """A DD angle difference taken modulo 2π into [−π, π]."""
+    two_pi = DD(np.full_like(d.hi, 2 * _PI_DD[0]), np.full_like(d.hi, 2 * _PI_DD[1]))
+    return d - two_pi * np.where(d.hi > _PI_DD[0], 1.0, 0.0) + two_pi * np.where(d.hi < -_PI_DD[0], 1.0, 0.0)
+
+
+def coords_inverse_sweep(p):
+    """Exact cylindrical and spherical coordinates of float points (..., 3),
+    the radii at the points' scale 2^-k (pow2_unit): a dict of DD arrays
+    "r_cyl", "azimuth", "r_sph", "polar" and the scaling "k".  Angles in
+    radians, 0 where undefined (on the z axis) as rigidkit's convention."""
+    ps, k = pow2_unit(p)
+    x, y, z = (DD(ps[..., i]) for i in range(3))
+    rho = (x * x + y * y).sqrt()
+    return {"k": k, "r_cyl": rho, "azimuth": dd_atan2(y, x), "r_sph": (x * x + y * y + z * z).sqrt(),
+            "polar": dd_atan2(rho, z)}  # fmt: skip
+
+
+def radius_sweep_err_eps(got, ref, k, dtype):
+    """Per row |got − ref| / ref in eps, got brought to ref's scale 2^-k."""
+    g = np.ldexp(np.asarray(got, dtype=np.float64), -k)
+    d = np.abs(((DD(g) - ref)).hi)
+    return d / np.maximum(ref.hi, np.finfo(dtype).tiny) / np.finfo(dtype).eps
+
+
+def angle_sweep_err_eps(got, ref, dtype, degrees=False, modulo_turn=False):
+    """Per row |got − ref| in radians (got converted from degrees in DD), in
+    eps; modulo 2π with ``modulo_turn`` (an azimuth of π and one of −π + tiny
+    are one direction)."""
+    g = dd_radians(got) if degrees else DD(np.asarray(got, dtype=np.float64))
+    d = g - ref
+    if modulo_turn:
+        d = _wrap_turn(d)
+    return np.abs(d.hi) / np.finfo(dtype).eps
+
+
+def coords_direct_sweep(c, kind, degrees=False):
+    """Exact Cartesian points of float cylindrical (r, θ, h) or spherical
+    (r, θ, φ) coordinates (..., 3), at the radius' scale 2^-k: (DD (..., n)
+    with n = 2 for cylindrical (x, y; z = h exactly) and 3 for spherical,
+    the scaled radius rs, k)."""
+    c = np.asarray(c, dtype=np.float64)
+    rs, k = pow2_unit(c[..., :1])
+    rs, r = rs[..., 0], DD(rs[..., 0])
+    ang = (lambda a: dd_radians(a)) if degrees else DD
+    s1, c1 = dd_sincos(ang(c[..., 1]))
+    if kind == "cylindrical":
+        return _dd_stack([r * c1, r * s1]), rs, k
+    s2, c2 = dd_sincos(ang(c[..., 2]))
+    rho = r * s1
+    return _dd_stack([rho * c2, rho * s2, r * c1]), rs, k
+
+
+# -- broad sweeps of the pose functions ----------------------------------------
+
+
+def _dd_mat(R):
+    """Float matrices (..., 3, 3) as a list of 9 DD (row-major)."""
+    R = np.asarray(R, dtype=np.float64)
+    return [DD(R[..., i // 3, i % 3]) for i in range(9)]
+
+
+def _dd_matvec(M, v):
+    return [M[3 * i] * v[0] + M[3 * i + 1] * v[1] + M[3 * i + 2] * v[2] for i in range(3)]
+
+
+def pose_sweep(A, B, x):
+    """Exact results for float transforms A, B (..., 4, 4) and points x
+    (..., 3), the translations and points scaled by one power of two per row
+    (pow2_unit, exact) so that nothing overflows: R_A R_B ("R_mul", DD
+    (..., 9)), R_A p_B + p_A ("p_mul"), R_A x + p_A ("apply"), −R_Aᵀ p_A
+    ("p_inv"), all at the scale 2^-k ("k"), and the sizes the errors are
+    measured against: |p_A| + |p_B| ("s_mul"), |x| + |p_A| ("s_apply"), |p_A|
+    ("s_inv"), float64 at the same scale."""
+    A, B, x = (np.asarray(a, dtype=np.float64) for a in (A, B, x))
+    pA, pB = A[..., :3, 3], B[..., :3, 3]
+    s, k = pow2_unit(np.concatenate([pA, pB, x], axis=-1))
+    pA, pB, x = ([DD(s[..., 3 * j + i]) for i in range(3)] for j in range(3))
+    RA, RB = _dd_mat(A[..., :3, :3]), _dd_mat(B[..., :3, :3])
+    RtA = [RA[3 * (i % 3) + i // 3] for i in range(9)]
+    n = lambda v: np.linalg.norm(np.stack([c.hi for c in v], axis=-1), axis=-1)  # noqa: E731
+    return {
+        "k": k,
+        "R_mul": _dd_stack(_dd_matmul(RA, RB)),
+        "p_mul": _dd_stack([a + b for a, b in zip(_dd_matvec(RA, pB), pA)]),
+        "apply": _dd_stack([a + b for a, b in zip(_dd_matvec(RA, x), pA)]),
+        "p_inv": _dd_stack([-c for c in _dd_matvec(RtA, pA)]),
+        "s_mul": n(pA) + n(pB),
+        "s_apply": n(x) + n(pA),
+        "s_inv": n(pA),
+    }
+
+
+def twist_sweep(xi):
+    """Exact exp of float twists ξ = (ω, v) (..., 6), θ = |ω| > 0: R (DD
+    (..., 9)) and the size of each entry's terms (float64, as
+    matrix_from_axis_angle), p (DD (..., 3)), θ (float64), and the exact
+    quaternion of R (DD (..., 4), w = cos θ/2).  ω's norm and direction at
+    ω's own scale (pow2_unit: no underflow for θ = 1e-300); p = v +
+    (B θ) u×v + (C θ²) u×(u×v) with B θ = 2 sin²(θ/2)/θ and
+    C θ² = 1 − sin θ/θ, the cancellation in the latter costing at most
+    1e-32 of |v| (far below an eps)."""
+    xi = np.asarray(xi, dtype=np.float64)
+    ws, k = pow2_unit(xi[..., :3])
+    u, n = _dd_unit(ws)
+    theta = n * np.ldexp(1.0, k)
+    sh, ch = dd_sincos(theta * 0.5)
+    R, scale = _dd_rotation(sh, ch, u)
+    v = [DD(xi[..., 3 + i]) for i in range(3)]
+    b = sh * (sh / theta) * 2.0
+    c = 1.0 - sh * ch * 2.0 / theta
+    uv = _skew_apply(u, v)
+    uuv = _skew_apply(u, uv)
+    p = [v[i] + b * uv[i] + c * uuv[i] for i in range(3)]
+    q = _dd_stack([ch] + [sh * c_ for c_ in u])
+    return R, scale, _dd_stack(p), theta.hi, q
+
+
+def log_sweep(T, q0, sign=1.0):
+    """Exact log of float transforms T (..., 4, 4) whose block is R(q0)
+    rounded (q0 DD (..., 4), unit): (θ, ω, v) of the rotation nearest to the
+    block (θ ∈ [0, π], ω = ±θ r, ``sign`` choosing the other logarithm of a
+    half turn) and v = V(ω)⁻¹ p, with V⁻¹ p = p − (θ/2) r×p +
+    (1 − (θ/2) cot(θ/2)) r×(r×p).  θ ≥ 1e-8 (the first-order nearest
+    rotation, _dd_nearest_quat, is good to about eps² absolute, 1e-16 of
+    θ = 1e-16 relative)."""
+    T = np.asarray(T, dtype=np.float64)
+    R = T[..., :3, :3].reshape(*T.shape[:-2], 9)
+    q = _dd_nearest_quat(R, [q0[..., i] for i in range(4)])
+    w, e = q[..., 0], [q[..., i] * sign for i in range(1, 4)]
+    ne = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt()
+    half = dd_atan2(ne, w)
+    r = [c / ne for c in e]
+    theta = half * 2.0
+    p = [DD(T[..., i, 3]) for i in range(3)]
+    d = 1.0 - half * w / ne  # 1 − (θ/2) cot(θ/2), cot(θ/2) = w/|e|
+    rp = _skew_apply(r, p)
+    rrp = _skew_apply(r, rp)
+    v = [p[i] - half * rp[i] + d * rrp[i] for i in range(3)]
+    return theta.hi, _dd_stack([theta * c for c in r]), _dd_stack(v)
+
+
+def vec_sweep_err_eps(got, ref, scale, dtype):
+    """Per row |got − ref|₂ / scale in eps (scales below the normal range
+    count as the smallest normal number), ``ref`` DD."""
+    got = np.asarray(got, dtype=np.float64).reshape(ref.hi.shape)
+    d = np.linalg.norm((got - ref.hi) - ref.lo, axis=-1)
+    return d / np.maximum(np.asarray(scale, dtype=np.float64), np.finfo(dtype).tiny) / np.finfo(dtype).eps
