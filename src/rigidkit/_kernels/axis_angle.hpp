@@ -195,9 +195,10 @@ inline T norm3(const T v[3], T u[3]) noexcept {
 /// there (angle_axis_of_unit_quat), the rotation moves by up to the
 /// threshold's 2 eps of angle, and at 8 eps transform_log's v exceeded its
 /// 4 eps budget (tests/test_oracle.py, θ = π − 1e-15).
+inline constexpr double kHalfTurnEps = 1.0;  // exported as HALF_TURN_EPS
 template <class S>
 constexpr double half_turn_eta() noexcept {
-  return double(std::numeric_limits<S>::epsilon());
+  return eps_of<S>(kHalfTurnEps);
 }
 
 /// Angle and axis of a unit quaternion (w, x, y, z) taken with w ≥ 0:

@@ -50,11 +50,16 @@ struct EulerSeq {
   int parity;      // ε: e_i × e_j = ε e_m, m the axis other than i and j
 };
 
-/// Decode a sequence code (see the top of this file); false for anything else.
-template <class T>
-RK_INLINE bool decode_euler_seq(T code, EulerSeq& s) noexcept {
-  if (!(code >= T(0) && code < T(54)) || code != std::floor(code)) return false;
-  int c = static_cast<int>(code);
+/// The code of the sequence with axes a0 a1 a2 as written (0, 1, 2 for x,
+/// y, z; upper-case letters intrinsic): the one rule, exported with the
+/// sequence names as EULER_SEQUENCE_CODES (module.cpp) for the Python side.
+constexpr int euler_seq_code(int a0, int a1, int a2, bool extrinsic) noexcept {
+  return 9 * a0 + 3 * a1 + a2 + (extrinsic ? 27 : 0);
+}
+
+/// Decode an integer code (the inverse of euler_seq_code); false for anything else.
+constexpr bool decode_euler_code(int c, EulerSeq& s) noexcept {
+  if (c < 0 || c >= 54) return false;
   s.extrinsic = c >= 27;
   c %= 27;
   const int a0 = c / 9, a1 = (c / 3) % 3, a2 = c % 3;
@@ -65,6 +70,23 @@ RK_INLINE bool decode_euler_seq(T code, EulerSeq& s) noexcept {
   s.proper = s.i == s.k;
   s.parity = (s.j - s.i + 3) % 3 == 1 ? 1 : -1;  // (i, j, m) cyclic (x→y→z) or not
   return true;
+}
+
+/// Decode a sequence code as a kernel operand; false for anything else.
+template <class T>
+RK_INLINE bool decode_euler_seq(T code, EulerSeq& s) noexcept {
+  if (!(code >= T(0) && code < T(54)) || code != std::floor(code)) return false;
+  return decode_euler_code(static_cast<int>(code), s);
+}
+
+/// σ of the gimbal-lock family: at a lock only θ = α + σγ is determined
+/// (the caller's first and third angles u1 + σ u3, for an extrinsic sequence
+/// too, σ² being 1).  `upper` is the lock with β ≥ 0 (Tait–Bryan, β = π/2)
+/// or cos β ≥ 0 (proper, β = 0); the other is β = −π/2 or β = π.  Exported
+/// per sequence as EULER_LOCK_SIGMA (module.cpp).
+constexpr int lock_sigma(const EulerSeq& s, bool upper) noexcept {
+  const int base = s.proper ? 1 : s.parity;
+  return upper ? base : -base;
 }
 
 /// R_axis(θ) from (sin θ, cos θ) into M, for a run-time axis.
@@ -139,6 +161,11 @@ inline bool quat_from_euler(const T t[3], T code, T q[4]) noexcept {
 /// d = 1.7 eps where the middle angle must be clamped into its range; 1 eps
 /// leaves the locks as accurate as the regular cases.
 inline constexpr double kLockEps = 1.0;
+
+/// Where the third angle is taken from the block sum instead of its own pair
+/// (|sin β| or |cos β| above it, see euler_of_matrix); exported as
+/// EULER_NEAR_LOCK.
+inline constexpr double kNearLock = 0.5;
 
 /// x rounded to the storage type S and back (lane by lane for a Vec).
 template <class S>
@@ -215,7 +242,7 @@ RK_INLINE void euler_pairs(const V R[9], const EulerSeq& s, EulerPairs<V>& p) no
     const Mask<V> pos = Rii >= 0.0;  // β ≤ π/2: α + γ; else α − γ
     p.ty = select(pos, e * (Rmj - Rjm), e * (Rmj + Rjm));
     p.tx = select(pos, Rjj + Rmm, Rjj - Rmm);
-    p.sigma = select(pos, splat<V>(1.0), splat<V>(-1.0));
+    p.sigma = select(pos, splat<V>(lock_sigma(s, true)), splat<V>(lock_sigma(s, false)));
     p.frac = vabs(Rii);
   } else {
     p.h = vsqrt(Rii * Rii + Rij * Rij);
@@ -227,7 +254,7 @@ RK_INLINE void euler_pairs(const V R[9], const EulerSeq& s, EulerPairs<V>& p) no
     const Mask<V> pos = p.sb >= 0.0;  // β ≥ 0: α + εγ; else α − εγ
     p.ty = select(pos, Rji + e * Rmj, e * Rmj - Rji);
     p.tx = select(pos, Rjj - e * Rmi, Rjj + e * Rmi);
-    p.sigma = select(pos, splat<V>(e), splat<V>(0.0 - e));
+    p.sigma = select(pos, splat<V>(lock_sigma(s, true)), splat<V>(lock_sigma(s, false)));
     p.frac = vabs(p.sb);
   }
 }
@@ -235,7 +262,7 @@ RK_INLINE void euler_pairs(const V R[9], const EulerSeq& s, EulerPairs<V>& p) no
 /// The lock test: h ≤ kLockEps eps of S.
 template <class S, class V>
 RK_INLINE Mask<V> euler_locked(const EulerPairs<V>& p) noexcept {
-  return p.h <= kLockEps * double(std::numeric_limits<S>::epsilon());
+  return p.h <= eps_of<S>(kLockEps);
 }
 
 /// atan2 of the inverse problem: vatan2 (within 0.58 ulp, the same bits
@@ -254,7 +281,7 @@ template <class S, bool Degrees, class V>
 RK_INLINE void euler_regular(const EulerPairs<V>& p, V& alpha_t, V& alpha, V& beta, V& gamma,
                              Mask<V>& near) noexcept {
   beta = euler_atan2<Degrees>(p.sb, p.cb) + 0.0;
-  near = p.frac > 0.5;
+  near = p.frac > kNearLock;
   // α as it will be stored (S), so that near the lock γ absorbs its rounding.
   alpha_t = canonical_angle<S, Degrees>(euler_atan2<Degrees>(p.ya, p.xa));
   alpha = to_storage<S>(alpha_t);

@@ -376,7 +376,10 @@ void loop(char** args, npy_intp const* dims, npy_intp const* steps, void*) noexc
   if (any_invalid) std::feraiseexcept(FE_INVALID);
 }
 
-/// One row of a family's gufunc table.
+/// One row of a family's gufunc table.  `signature` is written out in the
+/// row for the reader; `core` is what the loop strides by.  module.cpp checks
+/// the two against each other when it registers the row (check_signature) and
+/// refuses to import on a mismatch, which would otherwise mis-stride memory.
 struct GufuncDef {
   const char* name;
   const char* signature;
@@ -384,12 +387,13 @@ struct GufuncDef {
   int nin, nout;
   PyUFuncGenericFunction loops[2];  // float32, float64
   char types[2 * kMaxArgs];
+  const Core* core;  // nin + nout entries: K::core
 };
 
 /// Table row for kernel K: float32 and float64 loops.
 template <class K>
 constexpr GufuncDef def(const char* name, const char* signature, const char* doc) {
-  GufuncDef d{name, signature, doc, K::nin, K::nout, {&loop<K, float>, &loop<K, double>}, {}};
+  GufuncDef d{name, signature, doc, K::nin, K::nout, {&loop<K, float>, &loop<K, double>}, {}, K::core};
   constexpr int nargs = K::nin + K::nout;
   for (int a = 0; a < nargs; ++a) {
     d.types[a] = K::core[a].status ? NPY_INT8 : NPY_FLOAT;

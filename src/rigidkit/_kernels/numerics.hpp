@@ -11,6 +11,20 @@
 
 namespace rigidkit {
 
+/// k eps of the storage type S, as a double: the one form of a threshold
+/// relative to the precision a result is stored in (the gimbal lock of
+/// euler.hpp, the half turn of axis_angle.hpp).  The kernels that use it are
+/// templates on S (def<template> in gufunc.hpp), since float32 data is
+/// computed in double.
+template <class S>
+constexpr double eps_of(double k) noexcept {
+  return k * double(std::numeric_limits<S>::epsilon());
+}
+
+/// The float32 overflow threshold of fits_storage: 2^128 − 2^103, exported
+/// as FLOAT32_OVERFLOW (doubles at or above it round to inf in float32).
+inline constexpr double kFloat32Overflow = 0x1.ffffffp+127;
+
 /// Whether x (computed in double) is finite once stored as S: |x| ≤ max(S)
 /// for double, which is false for inf and NaN too; for float, |x| below
 /// 2^128 − 2^103, the midpoint between float32's largest number and 2^128,
@@ -20,7 +34,7 @@ namespace rigidkit {
 template <class S, class V>
 RK_INLINE auto fits_storage(V x) noexcept {
   if constexpr (std::is_same_v<S, float>) {
-    return vabs(x) < 0x1.ffffffp+127;
+    return vabs(x) < kFloat32Overflow;
   } else {
     return vabs(x) <= std::numeric_limits<double>::max();
   }

@@ -146,6 +146,10 @@ RK_INLINE void cross3(const V a[3], const V b[3], V c[3]) noexcept {
 }
 
 namespace pose_detail {
+// The series below are used for θ < kSinSeriesBelow and h < kCotSeriesBelow
+// (exported, with the coefficients, for _xp/poses.py).
+inline constexpr double kSinSeriesBelow = 2.0;
+inline constexpr double kCotSeriesBelow = 1.0;
 // (θ − sin θ)/θ³ = Σ_{k≥0} (−1)^k θ^{2k}/(2k + 3)!, k = 0..11: on θ < 2 the
 // first omitted term is 4¹²/27! = 1.5e-21 (relative 1e-20 of the sum, which
 // is ≥ 0.136 there), and the alternating terms fall from the start, so
@@ -210,7 +214,7 @@ RK_INLINE Mask<V> transform_exp(const V xi_in[6], V T[16]) noexcept {
   const Mask<V> hpos = h > 0.0;
   const V sinc = select(hpos, sh / select(hpos, h, splat<V>(1.0)), splat<V>(1.0));
   const V b = sh * sinc;
-  const Mask<V> small = theta < 2.0;
+  const Mask<V> small = theta < pose_detail::kSinSeriesBelow;
   const V ts = select(small, theta, splat<V>(0.0));
   const V t2 = ts * ts;
   const V c_series = t2 * pose_detail::horner(pose_detail::kSinSeries, t2);
@@ -263,7 +267,7 @@ RK_INLINE Mask<V> transform_log(const V T[16], V tol, V xi[6]) noexcept {
   const V h = 0.5 * theta;
   V sh, ch;
   vsincos(h, sh, ch);
-  const Mask<V> small = h < 1.0;
+  const Mask<V> small = h < pose_detail::kCotSeriesBelow;
   const V hs = select(small, h, splat<V>(0.0));
   const Mask<V> hpos = h > 0.0;
   const V h_over_sin = select(hpos, h / select(hpos, sh, splat<V>(1.0)), splat<V>(1.0));

@@ -1,7 +1,8 @@
-// The per-element status codes, as rigidkit.Status (src/rigidkit/_status.py)
-// defines them; kernels write them as reals into an int8 status output
-// (Core::status).  The two lists must stay the same: tests compare the
-// statuses the kernels report with rigidkit.Status members.
+// The per-element status codes of the inverse problems; kernels write them as
+// reals into an int8 status output (Core::status).  This is their one
+// definition: the extension module exports kStatusNames as STATUS_CODES, from
+// which rigidkit.Status (src/rigidkit/_status.py) and the _xp backend take
+// their names and values.
 #pragma once
 
 namespace rigidkit {
@@ -20,5 +21,19 @@ template <class T>
 constexpr T status_code(Status s) noexcept {
   return T(static_cast<int>(s));
 }
+
+/// Every status with its Python name (rigidkit.Status member), in code order.
+struct StatusName {
+  const char* name;
+  Status code;
+};
+inline constexpr StatusName kStatusNames[] = {
+    {"REGULAR", Status::regular},
+    {"AXIS_UNDEFINED", Status::axis_undefined},
+    {"HALF_TURN", Status::half_turn},
+    {"GIMBAL_LOCK", Status::gimbal_lock},
+    {"AZIMUTH_UNDEFINED", Status::azimuth_undefined},
+    {"ORIGIN", Status::origin},
+};
 
 }  // namespace rigidkit
