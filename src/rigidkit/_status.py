@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import enum
 
+from ._kernels._gufuncs import STATUS_CODES as _CODES  # the kernels' codes (status.hpp)
+
 
 class Status(enum.IntEnum):
     """Singularity code of one element (stored as int8 in status arrays).
@@ -21,14 +23,14 @@ class Status(enum.IntEnum):
     """
 
     #: The regular case: the solution set is the generic one.
-    REGULAR = 0
+    REGULAR = _CODES["REGULAR"]
     #: θ = 0 (the identity): the rotation axis is undefined.
-    AXIS_UNDEFINED = 1
+    AXIS_UNDEFINED = _CODES["AXIS_UNDEFINED"]
     #: θ = π: the two solutions are (π, r) and (π, −r).
-    HALF_TURN = 2
+    HALF_TURN = _CODES["HALF_TURN"]
     #: Euler angles at gimbal lock: only a combination of the first and third angles is determined.
-    GIMBAL_LOCK = 3
+    GIMBAL_LOCK = _CODES["GIMBAL_LOCK"]
     #: x = y = 0: the azimuth (atan2(y, x)) is undefined.
-    AZIMUTH_UNDEFINED = 4
+    AZIMUTH_UNDEFINED = _CODES["AZIMUTH_UNDEFINED"]
     #: p = 0: every angle of the position is undefined.
-    ORIGIN = 5
+    ORIGIN = _CODES["ORIGIN"]

@@ -21,7 +21,6 @@ and third angles in (−π, π] (degrees: [−90, 90], [0, 180], (−180, 180]).
 
 from __future__ import annotations
 
-import itertools
 from typing import NamedTuple
 
 from . import _dispatch, _errors, _xp
@@ -41,16 +40,8 @@ _call = _dispatch.call
 _Invalid = _dispatch.InvalidInput
 _xe = _xp.euler
 
-# The code of each of the 24 sequences (see _kernels/euler.hpp):
-# 9·a0 + 3·a1 + a2 for the axes as written, plus 27 if extrinsic.
-_SEQ_CODES = {}
-for _axes in itertools.product(range(3), repeat=3):
-    if _axes[0] != _axes[1] and _axes[1] != _axes[2]:
-        _letters = "".join("xyz"[a] for a in _axes)
-        _code = 9 * _axes[0] + 3 * _axes[1] + _axes[2]
-        _SEQ_CODES[_letters.upper()] = float(_code)
-        _SEQ_CODES[_letters] = float(_code + 27)
-del _axes, _letters, _code
+# The code of each of the 24 sequences, as the kernels define it (euler_seq_code in _kernels/euler.hpp).
+_SEQ_CODES = {name: float(code) for name, code in _gu.EULER_SEQUENCE_CODES.items()}
 
 
 def _seq_code(func, seq, data, data_name):

@@ -129,16 +129,40 @@ def normalize(xp, a):
     return s * inv[..., None], ok
 
 
-def _two_square(xp, a, split):
+# Error-free transformations (numerics.hpp's two_sum, two_prod, two_square),
+# the one copy of the _xp backend, in the input's dtype: Veltkamp's split
+# constant is 2^⌈p/2⌉ + 1 for its precision p (split_constant).
+
+
+def split_constant(xp, dtype):
+    """Veltkamp's 2^⌈p/2⌉ + 1 of ``dtype``: 2^27 + 1 for float64, 2^12 + 1 for float32."""
+    return 4097.0 if dtype == xp.float32 else 134217729.0
+
+
+def _split(a, c):
+    """Veltkamp's split of a into (high, low) halves, c = split_constant."""
+    t = c * a
+    hi = t - (t - a)
+    return hi, a - hi
+
+
+def two_square(a, c):
     """a² = hi + lo exactly (Dekker, Veltkamp's split), as two_square in numerics.hpp."""
-    c = split * a
-    ah = c - (c - a)
-    al = a - ah
+    ah, al = _split(a, c)
     hi = a * a
     return hi, ((ah * ah - hi) + 2.0 * ah * al) + al * al
 
 
-def _two_sum(a, b):
+def two_prod(a, b, c):
+    """a·b = p + e exactly (Dekker's product), as two_prod in numerics.hpp."""
+    p = a * b
+    ah, al = _split(a, c)
+    bh, bl = _split(b, c)
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def two_sum(a, b):
+    """a + b = s + e exactly (Knuth's TwoSum), as two_sum in numerics.hpp."""
     s = a + b
     bb = s - a
     return s, (a - (s - bb)) + (b - bb)
@@ -147,13 +171,13 @@ def _two_sum(a, b):
 def accurate_norm3(xp, a):
     """|a| along the last axis, correctly rounded to within a few units of the
     dtype's doubled precision: accurate_norm3 in numerics.hpp."""
-    split = 4097.0 if a.dtype == xp.float32 else 134217729.0  # 2^⌈p/2⌉ + 1
-    (h0, l0), (h1, l1), (h2, l2) = (_two_square(xp, a[..., i], split) for i in range(3))
-    s1, e1 = _two_sum(h0, h1)
-    s2, e2 = _two_sum(s1, h2)
+    split = split_constant(xp, a.dtype)
+    (h0, l0), (h1, l1), (h2, l2) = (two_square(a[..., i], split) for i in range(3))
+    s1, e1 = two_sum(h0, h1)
+    s2, e2 = two_sum(s1, h2)
     lo = ((l0 + l1) + (l2 + e1)) + e2
     r = xp.sqrt(s2)
-    rh, rl = _two_square(xp, r, split)
+    rh, rl = two_square(r, split)
     nonzero = r > 0
     corr = (((s2 - rh) - rl) + lo) / xp.where(nonzero, 2.0 * r, xp.ones_like(r))
     return r + xp.where(nonzero, corr, xp.zeros_like(r))

@@ -7,12 +7,13 @@ from __future__ import annotations
 
 import math
 
+from .._kernels._gufuncs import HALF_TURN_EPS, STATUS_CODES
 from ._common import all_finite, common, nan_where, normalize, normalize3_accurate, scaled_norm2
 from .coordinates import _atan2_deg
 from .matrices import sincos_deg
 from .quaternions import canonicalize, half_sincos, quat_canonical, quat_from_matrix
 
-_REGULAR, _AXIS_UNDEFINED, _HALF_TURN = 0, 1, 2
+_REGULAR, _AXIS_UNDEFINED, _HALF_TURN = (STATUS_CODES[n] for n in ("REGULAR", "AXIS_UNDEFINED", "HALF_TURN"))
 
 
 def _unit_axis(xp, angle, axis):
@@ -141,7 +142,7 @@ def _angle_axis_of_unit_quat(xp, q, degrees=False, half_eta=None):
     the eps of q's dtype: the HALF_TURN status) θ is π (180) and r the one of
     ±r whose first non-zero component is positive."""
     if half_eta is None:
-        half_eta = float(xp.finfo(q.dtype).eps)
+        half_eta = HALF_TURN_EPS * float(xp.finfo(q.dtype).eps)
     e, n2, scale = scaled_norm2(xp, q[..., 1:])
     nonzero = n2 > 0
     n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))

@@ -12,8 +12,10 @@ import math
 from ._common import all_finite, common, nan_where, scaled_norm2
 from .matrices import sincos_deg
 
-# Codes of rigidkit.Status (the package's _status imports nothing from here).
-_REGULAR, _AZIMUTH_UNDEFINED, _ORIGIN = 0, 4, 5
+from .._kernels._gufuncs import STATUS_CODES
+
+# Codes of rigidkit.Status, as the kernels define them (status.hpp).
+_REGULAR, _AZIMUTH_UNDEFINED, _ORIGIN = (STATUS_CODES[n] for n in ("REGULAR", "AZIMUTH_UNDEFINED", "ORIGIN"))
 
 
 def _norm(xp, a):

@@ -11,28 +11,22 @@ from __future__ import annotations
 
 import math
 
-from ._common import all_finite, common, nan_where, scaled_norm2
+from .._kernels._gufuncs import EULER_DECODED, EULER_LOCK_SIGMA, EULER_NEAR_LOCK, EULER_SEQUENCE_CODES, LOCK_EPS, STATUS_CODES
+from ._common import all_finite, common, nan_where, scaled_norm2, split_constant, two_prod, two_sum
 from .coordinates import _atan2_deg
 from .matrices import _stack_matrix, is_rotation, sincos_deg
 from .quaternions import canonicalize, hamilton
 
-_REGULAR, _GIMBAL_LOCK = 0, 3
-_LOCK_EPS = 1.0  # as kLockEps in euler.hpp
+_REGULAR, _GIMBAL_LOCK = STATUS_CODES["REGULAR"], STATUS_CODES["GIMBAL_LOCK"]
+# σ of the lock family per code (the kernels' lock_sigma): (at β = π/2 or 0, at β = −π/2 or π).
+_LOCK_SIGMA = {EULER_DECODED[EULER_SEQUENCE_CODES[name]]: sigma for name, sigma in EULER_LOCK_SIGMA.items()}
 _TWO_PI_LO = 2.4492935982947064e-16  # 2π − fl(2π)
 
 
 def _decode(code):
-    """(i, j, k, proper, extrinsic, parity) of the intrinsic product, or None."""
-    c = float(code)
-    if not (0 <= c < 54) or c != math.floor(c):
-        return None
-    c = int(c)
-    extrinsic, c = c >= 27, c % 27
-    a0, a1, a2 = c // 9, (c // 3) % 3, c % 3
-    if a0 == a1 or a1 == a2:
-        return None
-    i, k = (a2, a0) if extrinsic else (a0, a2)
-    return i, a1, k, i == k, extrinsic, 1 if (a1 - i) % 3 == 1 else -1
+    """(i, j, k, proper, extrinsic, parity) of the intrinsic product, or None
+    (the kernels' decoding, decode_euler_code in euler.hpp, exported)."""
+    return EULER_DECODED.get(float(code))
 
 
 def _sincos(xp, a, degrees):
@@ -97,15 +91,9 @@ def _add_half_turn(xp, x, degrees=False):
     return xp.where(x > 0, (x - hi) - lo, (x + hi) + lo)
 
 
-def _two_sum(a, b):
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
-
-
 def _wrapped_difference(xp, t, a, degrees, tl=0.0):
     """(t + tl) − a wrapped into [−π, π], rounded once (wrapped_difference in euler.hpp)."""
-    s, err = _two_sum(t, 0.0 - a)
+    s, err = two_sum(t, 0.0 - a)
     err = err + tl
     half = 180.0 if degrees else math.pi
     hi, lo = (360.0, 0.0) if degrees else (2 * math.pi, _TWO_PI_LO)
@@ -116,7 +104,8 @@ def _wrapped_difference(xp, t, a, degrees, tl=0.0):
 def _euler_of_matrix(xp, R, seq, degrees):
     """(first branch (..., 3), second branch (..., 3), locked (...)), as
     euler_of_matrix in euler.hpp."""
-    i, j, _, proper, extrinsic, e = seq
+    i, j, k, proper, extrinsic, e = seq
+    s_upper, s_lower = _LOCK_SIGMA[seq]
     m = 3 - i - j
     eps = float(xp.finfo(R.dtype).eps)
 
@@ -132,7 +121,7 @@ def _euler_of_matrix(xp, R, seq, degrees):
         pos = Rii >= 0
         ty = xp.where(pos, e * (Rmj - Rjm), e * (Rmj + Rjm))
         tx = xp.where(pos, Rjj + Rmm, Rjj - Rmm)
-        sigma = xp.where(pos, 1.0 + zero, -1.0 + zero)
+        sigma = xp.where(pos, s_upper + zero, s_lower + zero)
         frac = xp.abs(Rii)
         beta_row = _atan2(xp, xp.maximum(e * Rim, zero), Rii, degrees)
         beta_col = _atan2(xp, xp.maximum(0.0 - e * Rmi, zero), Rii, degrees)
@@ -143,13 +132,13 @@ def _euler_of_matrix(xp, R, seq, degrees):
         pos = sb >= 0
         ty = xp.where(pos, Rji + e * Rmj, e * Rmj - Rji)
         tx = xp.where(pos, Rjj - e * Rmi, Rjj + e * Rmi)
-        sigma = xp.where(pos, e + zero, -e + zero)
+        sigma = xp.where(pos, s_upper + zero, s_lower + zero)
         frac = xp.abs(sb)
         beta_row = _atan2(xp, sb, xp.maximum(Rii, zero), degrees)
         beta_col = _atan2(xp, sb, xp.maximum(Rmm, zero), degrees)
     beta = _atan2(xp, sb, cb, degrees) + 0.0
-    locked = h <= _LOCK_EPS * eps
-    near = frac > 0.5
+    locked = h <= LOCK_EPS * eps
+    near = frac > EULER_NEAR_LOCK
     th = _atan2(xp, ty, tx, degrees)
     alpha = _canonical_angle(xp, _atan2(xp, ya, xa, degrees), degrees)
     gamma = xp.where(near, sigma * _wrapped_difference(xp, th, alpha, degrees), gsign * _atan2(xp, yg, xg, degrees))
@@ -162,7 +151,7 @@ def _euler_of_matrix(xp, R, seq, degrees):
     u1, u3 = (gamma, alpha) if extrinsic else (alpha, gamma)
     first = xp.stack([xp.where(locked, cu, u1), xp.where(locked, b_first, beta), xp.where(locked, zero, u3)], axis=-1)
     alpha2_near = _canonical_angle(xp, _add_half_turn(xp, alpha, degrees), degrees)
-    ch, cl = _two_sum(alpha, sigma * gamma)
+    ch, cl = two_sum(alpha, sigma * gamma)
     gamma2_near = sigma * _wrapped_difference(xp, ch, alpha2_near, degrees, cl)
     alpha2 = xp.where(near, alpha2_near, _canonical_angle(xp, _atan2(xp, 0.0 - ya, 0.0 - xa, degrees), degrees))
     gamma2 = _canonical_angle(xp, xp.where(near, gamma2_near, gsign * _atan2(xp, 0.0 - yg, 0.0 - xg, degrees)), degrees)
@@ -172,22 +161,8 @@ def _euler_of_matrix(xp, R, seq, degrees):
     return first, second, locked
 
 
-def _split(xp, a, c):
-    """Veltkamp's split of a into (high, low) halves, c = 2^⌈p/2⌉ + 1."""
-    t = c * a
-    hi = t - (t - a)
-    return hi, a - hi
-
-
-def _two_prod(xp, a, b, c):
-    p = a * b
-    ah, al = _split(xp, a, c)
-    bh, bl = _split(xp, b, c)
-    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
-
-
 def _dd_add(a, b):
-    s, e = _two_sum(a[0], b[0])
+    s, e = two_sum(a[0], b[0])
     lo = e + (a[1] + b[1])
     hi = s + lo
     return hi, lo - (hi - s)
@@ -201,22 +176,22 @@ def _matrix_from_quat_exact(xp, q):
     """R(q/|q|) in double-double (matrix_from_quat_exact in euler.hpp), for
     finite non-zero q (others give garbage, masked by the caller)."""
     qs, _, _ = scaled_norm2(xp, q)
-    c = 134217729.0 if q.dtype == xp.float64 else 4097.0  # 2^27 + 1, 2^12 + 1
+    c = split_constant(xp, q.dtype)
     w, x, y, z = qs[..., 0], qs[..., 1], qs[..., 2], qs[..., 3]
-    ww, xx, yy, zz = (_two_prod(xp, v, v, c) for v in (w, x, y, z))
+    ww, xx, yy, zz = (two_prod(v, v, c) for v in (w, x, y, z))
     wpx, wmx, ypz, ymz = _dd_add(ww, xx), _dd_sub(ww, xx), _dd_add(yy, zz), _dd_sub(yy, zz)
     n = _dd_add(wpx, ypz)
     n_hi = xp.where(n[0] > 0, n[0], xp.ones_like(n[0]))
     r = 1.0 / n_hi
-    p, pe = _two_prod(xp, n_hi, r, c)
+    p, pe = two_prod(n_hi, r, c)
     e = ((1.0 - p) - pe) - n[1] * r  # 1 − n r
 
     def entry(num, f):
-        ph, pl = _two_prod(xp, num[0], r, c)
+        ph, pl = two_prod(num[0], r, c)
         return f * ph + f * (pl + (num[1] * r + ph * e))
 
-    wx, wy, wz = _two_prod(xp, w, x, c), _two_prod(xp, w, y, c), _two_prod(xp, w, z, c)
-    xy, xz, yz = _two_prod(xp, x, y, c), _two_prod(xp, x, z, c), _two_prod(xp, y, z, c)
+    wx, wy, wz = two_prod(w, x, c), two_prod(w, y, c), two_prod(w, z, c)
+    xy, xz, yz = two_prod(x, y, c), two_prod(x, z, c), two_prod(y, z, c)
     rows = [
         entry(_dd_sub(wpx, ypz), 1.0), entry(_dd_sub(xy, wz), 2.0), entry(_dd_add(xz, wy), 2.0),
         entry(_dd_add(xy, wz), 2.0), entry(_dd_add(wmx, ymz), 1.0), entry(_dd_sub(yz, wx), 2.0),

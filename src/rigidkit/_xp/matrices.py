@@ -6,11 +6,8 @@ from __future__ import annotations
 
 import math
 
+from .._kernels._gufuncs import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij| (matrix.hpp)
 from ._common import all_finite, common, nan_where, namespace
-
-
-# The rotation test's bound on |R_ij|: kRotationEntryBound in matrix.hpp.
-ROTATION_ENTRY_BOUND = 2.0
 
 
 def _stack_matrix(xp, rows):

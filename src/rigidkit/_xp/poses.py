@@ -4,22 +4,14 @@ Shepperd's quaternion, as rotvec_from_matrix)."""
 
 from __future__ import annotations
 
+from .._kernels._gufuncs import POSE_COT_SERIES, POSE_COT_SERIES_BELOW, POSE_SIN_SERIES, POSE_SIN_SERIES_BELOW
 from ._common import accurate_norm3, all_finite, common, nan_where, scaled_norm2
 from .axis_angle import axis_angle_from_matrix, rotation_of_unit_axis
 from .matrices import is_rotation, orthonormality
 
 # Series of (θ − sin θ)/θ³ on θ < 2 and of (sin h − h cos h)/h³ on h < 1: the
-# coefficients, thresholds and error bounds of pose.hpp (pose_detail).
-_SIN_SERIES = (
-    0.16666666666666666, -0.008333333333333333, 0.0001984126984126984, -2.7557319223985893e-06,
-    2.505210838544172e-08, -1.6059043836821613e-10, 7.647163731819816e-13, -2.8114572543455206e-15,
-    8.22063524662433e-18, -1.9572941063391263e-20, 3.868170170630684e-23, -6.446950284384474e-26,
-)  # fmt: skip
-_COT_SERIES = (
-    0.3333333333333333, -0.03333333333333333, 0.0011904761904761906, -2.2045855379188714e-05,
-    2.505210838544172e-07, -1.9270852604185937e-09, 1.0706029224547743e-11, -4.498331606952833e-14,
-    1.4797143443923793e-16, -3.9145882126782523e-19,
-)  # fmt: skip
+# coefficients and thresholds of pose.hpp (pose_detail), exported by the kernels.
+_SIN_SERIES, _COT_SERIES = POSE_SIN_SERIES, POSE_COT_SERIES
 
 
 def _horner(coeffs, x):
@@ -134,7 +126,7 @@ def transform_exp(xi):
     hpos = h > 0
     sinc = xp.where(hpos, sh / xp.where(hpos, h, xp.ones_like(h)), xp.ones_like(h))
     b = sh * sinc
-    small = theta < 2.0
+    small = theta < POSE_SIN_SERIES_BELOW
     ts = xp.where(small, theta, xp.zeros_like(theta))
     t2 = ts * ts
     c_series = t2 * _horner(_SIN_SERIES, t2)
@@ -157,7 +149,7 @@ def transform_log(T, tol):
     p = _finite_or_zero(xp, T0[..., :3, 3], ok, 1)
     h = 0.5 * theta
     sh, ch = xp.sin(h), xp.cos(h)
-    small = h < 1.0
+    small = h < POSE_COT_SERIES_BELOW
     hs = xp.where(small, h, xp.zeros_like(h))
     hpos = h > 0
     h_over_sin = xp.where(hpos, h / xp.where(hpos, sh, xp.ones_like(sh)), xp.ones_like(h))
