@@ -1,4 +1,6 @@
 // gufuncs of the unit-quaternion family.
+#include <type_traits>
+
 #include "gufunc.hpp"
 #include "quat.hpp"
 
@@ -38,14 +40,16 @@ struct QuatApply {
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_apply(in[0], in[1], out[0]); }
 };
 
-template <bool (*F)(const float*, float*), bool (*D)(const double*, double*)>
+/// A quaternion in, a quaternion out: F computes in double, as every kernel
+/// does (Compute in gufunc.hpp: float32 data too).
+template <bool (*F)(const double*, double*)>
 struct Unary4 {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{4}, {4}};
   template <class T>
   static bool run(const T* const* in, T* const* out) noexcept {
-    if constexpr (sizeof(T) == sizeof(float)) return F(in[0], out[0]);
-    else return D(in[0], out[0]);
+    static_assert(std::is_same_v<T, double>, "kernels compute in double");
+    return F(in[0], out[0]);
   }
 };
 
@@ -69,10 +73,10 @@ const GufuncDef rows[] = {
     def<QuatFromMatrix>("quat_from_matrix", "(3,3),()->(4)", "Canonical unit quaternion (w, x, y, z) of a rotation matrix."),
     def<QuatMul>("quat_mul", "(4),(4)->(4)", "Normalised Hamilton product p (x) q."),
     def<QuatApply>("quat_apply", "(4),(3)->(3)", "Rotate v by the quaternion q/|q|."),
-    def<Unary4<quat_conj<float>, quat_conj<double>>>("quat_conj", "(4)->(4)", "Conjugate (w, -x, -y, -z)."),
-    def<Unary4<quat_inv<float>, quat_inv<double>>>("quat_inv", "(4)->(4)", "Inverse q*/|q|^2."),
-    def<Unary4<quat_normalize<float>, quat_normalize<double>>>("quat_normalize", "(4)->(4)", "q/|q|, sign kept."),
-    def<Unary4<quat_canonical<float>, quat_canonical<double>>>("quat_canonical", "(4)->(4)", "q/|q| with the canonical sign."),
+    def<Unary4<quat_conj<double>>>("quat_conj", "(4)->(4)", "Conjugate (w, -x, -y, -z)."),
+    def<Unary4<quat_inv<double>>>("quat_inv", "(4)->(4)", "Inverse q*/|q|^2."),
+    def<Unary4<quat_normalize<double>>>("quat_normalize", "(4)->(4)", "q/|q|, sign kept."),
+    def<Unary4<quat_canonical<double>>>("quat_canonical", "(4)->(4)", "q/|q| with the canonical sign."),
     def<QuatFromAxisAngle<false>>("quat_from_axis_angle", "(),(3)->(4)", "Canonical quaternion of the rotation by theta about axis."),
     def<QuatFromAxisAngle<true>>("quat_from_axis_angle_deg", "(),(3)->(4)", "The same with theta in degrees (w = 0 exactly at 180)."),
     def<QuatSlerp>("slerp", "(4),(4),()->(4)", "Spherical linear interpolation from p to q at t (shorter arc)."),

@@ -146,6 +146,37 @@ RK_INLINE Mask<V> outputs_fit(V (*buf)[kMaxCore], Mask<V> valid) noexcept {
 /// The loop body over n elements, with every operand copied through locals:
 /// the maths stays free of strides, and in-place calls (out aliasing an
 /// input) are safe because all inputs are read before any output is written.
+/// The invalid rule (see the top of this file) for one element (V = double,
+/// masks bool) or kLanes elements (V = Vec): `valid` narrowed by outputs_fit,
+/// then every output of an invalid element replaced, values by NaN and
+/// statuses by REGULAR (0).  True if any element is invalid.  The outputs of
+/// a single element that `run` rejected are never read (they may never have
+/// been written); lane kernels write every output of every lane.
+template <class K, class T, class V>
+RK_INLINE bool apply_invalid_rule(V (*buf)[kMaxCore], Mask<V> valid) noexcept {
+  constexpr int nargs = K::nin + K::nout;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if constexpr (std::is_same_v<V, double>) {
+    if (valid && outputs_fit<K, T>(buf, true)) return false;
+    for (int a = K::nin; a < nargs; ++a)
+      for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = K::core[a].status ? 0.0 : nan;
+    return true;
+  } else {
+    valid = outputs_fit<K, T>(buf, valid);
+    if (all_of(valid)) return false;
+    for (int a = K::nin; a < nargs; ++a)
+      for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = select(valid, buf[a][k], splat<V>(nan));
+    return true;
+  }
+}
+
+/// kLanes elements' component k of one operand as a Vec, lane l from p[l].
+template <class T, std::size_t... L>
+RK_INLINE Vec lanes_of(const T* const (&p)[kLanes], int k, std::index_sequence<L...>) noexcept {
+  static_assert(sizeof...(L) * sizeof(double) == sizeof(Vec), "one lane per element");
+  return Vec{double(p[L][k])...};
+}
+
 template <class K, class T, bool Contig, std::size_t... A>
 RK_INLINE bool run_loop(char** args, npy_intp n, npy_intp const* steps, const npy_intp* const* core_steps,
                      std::index_sequence<A...>) noexcept {
@@ -163,15 +194,7 @@ RK_INLINE bool run_loop(char** args, npy_intp n, npy_intp const* steps, const np
           ? gather<T, K::core[A].d0, K::core[A].d1, Contig>(args[A] + i * steps[A], core_steps[A], buf[A])
           : void()),
      ...);
-    bool valid = K::template run<C>(in, out);
-    // (Only valid results are read: a rejected element's outputs may never
-    // have been written.)
-    if (valid) valid = outputs_fit<K, T>(buf, true);
-    if (!valid) {
-      any_invalid = true;
-      for (int a = K::nin; a < nargs; ++a)  // an invalid element's status is REGULAR (0), its values NaN
-        for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = K::core[a].status ? C(0) : std::numeric_limits<C>::quiet_NaN();
-    }
+    any_invalid |= apply_invalid_rule<K, T>(buf, K::template run<C>(in, out));
     ((A >= std::size_t(K::nin)
           ? (K::core[A].status
                  ? scatter_status<K::core[A].d0, Contig>(buf[A], core_steps[A], args[A] + i * steps[A])
@@ -209,16 +232,9 @@ RK_INLINE bool run_lanes(char** args, npy_intp n, npy_intp const* steps, const n
       for (int l = 0; l < kLanes; ++l) p[l] = reinterpret_cast<const T*>(args[a] + (i + l) * steps[a]);
       // Whole vectors built in registers: lane-by-lane stores into memory that
       // is then read as a vector would stall store forwarding.
-      for (int k = 0; k < K::core[a].size(); ++k)
-        buf[a][k] = Vec{double(p[0][k]), double(p[1][k]), double(p[2][k]), double(p[3][k])};
+      for (int k = 0; k < K::core[a].size(); ++k) buf[a][k] = lanes_of(p, k, std::make_index_sequence<kLanes>{});
     }
-    VecMask valid = outputs_fit<K, T>(buf, K::template run<Vec>(in, out));  // lane kernels write every output
-    if (!all_of(valid)) {
-      any_invalid = true;
-      for (int a = K::nin; a < nargs; ++a)
-        for (int k = 0; k < K::core[a].size(); ++k)
-          buf[a][k] = select(valid, buf[a][k], splat<Vec>(std::numeric_limits<double>::quiet_NaN()));
-    }
+    any_invalid |= apply_invalid_rule<K, T>(buf, K::template run<Vec>(in, out));
     for (int a = K::nin; a < nargs; ++a)
       for (int l = 0; l < kLanes; ++l) {
         T* p = reinterpret_cast<T*>(args[a] + (i + l) * steps[a]);
