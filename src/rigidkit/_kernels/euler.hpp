@@ -16,7 +16,7 @@
 // (R_k(t2) R_j(t1) R_i(t0) read both ways), which is how it is decoded.
 //
 // The inverse problem is one method for all sequences, read off the matrix
-// entries (euler_of_matrix; a quaternion goes through its matrix): the matrix
+// entries (the inverse problem section below; a quaternion goes through its matrix): the matrix
 // form of Shuster & Markley, "General formula for extracting the Euler
 // angles", J. Guidance, Control, and Dynamics 29(1), 215–221, 2006, with
 // atan2 for every angle, and near gimbal lock the determined combination of
@@ -152,7 +152,7 @@ inline bool quat_from_euler(const T t[3], T code, T q[4]) noexcept {
 /// The lock threshold, in eps of the storage type S: a lock is declared when
 /// sin d ≤ eps, d the distance of the middle angle from the lock (sin d is
 /// the size h of the first and third angles' own pairs of entries, see
-/// euler_of_matrix), i.e. when the middle angle is within about an eps of it.
+/// euler_entries), i.e. when the middle angle is within about an eps of it.
 /// There the first/third split is not determined to working precision (those
 /// pairs are all rounding), and the representative (third angle 0, the
 /// middle angle fitted to that member) leaves a residual of at most about
@@ -163,7 +163,7 @@ inline bool quat_from_euler(const T t[3], T code, T q[4]) noexcept {
 inline constexpr double kLockEps = 1.0;
 
 /// Where the third angle is taken from the block sum instead of its own pair
-/// (|sin β| or |cos β| above it, see euler_of_matrix); exported as
+/// (|sin β| or |cos β| above it, see the inverse problem below); exported as
 /// EULER_NEAR_LOCK.
 inline constexpr double kNearLock = 0.5;
 
@@ -217,51 +217,101 @@ RK_INLINE T wrapped_difference(T t, T a, T tl = T{}) noexcept {
   return select(r > half, splat<T>(half), r);  // (π, π + ulp]: −π to rounding, returned as π
 }
 
-/// The entries' pairs of euler_of_matrix (see there), for a double or a Vec.
+// -- the inverse problem ------------------------------------------------------
+//
+// Every Euler-angle answer of a rotation matrix is read off its entries: the
+// matrix form of the inverse problem (Shuster & Markley 2006, atan2 for every
+// angle; the half-angle pairs of Bernardes & Viollet 2022 become the 2×2
+// block sums below).
+//
+// In the frame (e_i, e_j, ε e_m), right-handed, the product is
+// R_x(α) R_y(β) R_x(γ) (proper) or R_x(α) R_y(β) R_z(εγ) (Tait–Bryan), an
+// entry R_ab picking up a factor ε for each index equal to m.  Then, writing
+// g = γ (proper) or εγ (Tait–Bryan):
+//   proper:  cos β = R_ii,  sin β (sin g, cos g) = (R_ij, ε R_im),
+//            sin β (sin α, −cos α) = (R_ji, ε R_mi),
+//            (1 ± cos β) (sin, cos)(α ± g) = (ε (R_mj ∓ R_jm), R_jj ± R_mm);
+//   T–B:     sin β = ε R_im,  cos β (sin g, cos g) = (−R_ij, R_ii),
+//            cos β (sin α, cos α) = (−ε R_jm, R_mm),
+//            (1 + sin β) (sin, cos)(α + g) = (R_ji + ε R_mj, R_jj − ε R_mi),
+//            (1 − sin β) (sin, cos)(g − α) = (R_ji − ε R_mj, R_jj + ε R_mi).
+// The middle angle is one atan2 of (sin β, cos β) with the one of size
+// sin β (proper) or cos β (Tait–Bryan) the norm h of two entries: accurate
+// to about an eps everywhere, the lock included.  The first and third angles
+// come each from its own pair of size h (α from a column, γ from a row):
+// away from the lock each is then a single rounding of the matrix entries
+// it is read from, which for a matrix rounded entry by entry (the small
+// entries small in absolute error) gives angles within about an ulp.  Near
+// the lock (|sin β| > kNearLock for Tait–Bryan, |cos β| > kNearLock for
+// proper; there ρ = 1 ± sin β or 1 ± cos β, the size of the block sum, is
+// ≥ 3/2) the pairs of size h are as noisy as any error in the entries divided
+// by h, but R depends on their noise only through the combination
+// θ = α + σγ, which the block sum of size ρ gives to an eps: the third angle
+// is taken as σ(θ − α) from the first one as it is stored (float32
+// included), so that whatever the split, α + σγ is θ to one rounding
+// (absorb, don't zero), and the rounding of α itself is absorbed into γ.
+// (Away from the lock the direct γ is better: absorbing there moves R by the
+// first angle's error times |e_i − σ e_k''| > 1.)
+//
+// Three paths, each a function below: the regular one (euler_regular: the
+// canonical solution, the same source for a double and for the lanes of
+// EulerFromMatrix in gu_euler.cpp, so a batch gives the bits of single
+// calls), the lock (euler_at_lock: h ≤ kLockEps eps of S, both rows members
+// of the one-parameter family) and the second branch (euler_second_branch).
+// The lock and the second branch use libm.
+
+/// What the inverse problem reads off R (the pairs above), for a double or a Vec.
 template <class V>
-struct EulerPairs {
-  V h, sb, cb, ya, xa, yg, xg, ty, tx, sigma, gsign, frac;
+struct EulerEntries {
+  V h;                   // the size of the pairs of α and g: sin β (proper), cos β (Tait–Bryan)
+  V sin_beta, cos_beta;  // (sin β, cos β) unnormalised: one of them is h
+  V alpha_y, alpha_x;    // h (sin α, cos α)
+  V third_y, third_x;    // h (sin g, cos g)
+  V third_sign;          // γ = third_sign · g: 1 (proper) or ε (Tait–Bryan)
+  V sum_y, sum_x;        // the block sum ρ (sin θ, cos θ) of θ = α + σγ
+  V sigma;               // σ at this element's lock (lock_sigma)
+  V lock_nearness;       // |cos β| (proper) or |sin β| (Tait–Bryan): near the lock above kNearLock
 };
 
 template <class V>
-RK_INLINE void euler_pairs(const V R[9], const EulerSeq& s, EulerPairs<V>& p) noexcept {
+RK_INLINE EulerEntries<V> euler_entries(const V R[9], const EulerSeq& s) noexcept {
   const int i = s.i, j = s.j, m = 3 - s.i - s.j;
   const double e = double(s.parity);
   const V Rii = R[4 * i], Rij = R[3 * i + j], Rim = R[3 * i + m];
   const V Rji = R[3 * j + i], Rjj = R[4 * j], Rjm = R[3 * j + m];
   const V Rmi = R[3 * m + i], Rmj = R[3 * m + j], Rmm = R[4 * m];
-  // (y, x) of α and of g = γ (proper) or εγ (Tait–Bryan), both of size h;
-  // (sin β, cos β) unnormalised; the block sum (ty, tx) of α + σγ.
+  EulerEntries<V> p;
   if (s.proper) {
     p.h = vsqrt(Rij * Rij + Rim * Rim);
-    p.sb = p.h;
-    p.cb = Rii;
-    p.ya = Rji; p.xa = 0.0 - e * Rmi;
-    p.yg = Rij; p.xg = e * Rim;
-    p.gsign = splat<V>(1.0);
-    const Mask<V> pos = Rii >= 0.0;  // β ≤ π/2: α + γ; else α − γ
-    p.ty = select(pos, e * (Rmj - Rjm), e * (Rmj + Rjm));
-    p.tx = select(pos, Rjj + Rmm, Rjj - Rmm);
-    p.sigma = select(pos, splat<V>(lock_sigma(s, true)), splat<V>(lock_sigma(s, false)));
-    p.frac = vabs(Rii);
+    p.sin_beta = p.h;
+    p.cos_beta = Rii;
+    p.alpha_y = Rji; p.alpha_x = 0.0 - e * Rmi;
+    p.third_y = Rij; p.third_x = e * Rim;
+    p.third_sign = splat<V>(1.0);
+    const Mask<V> upper = Rii >= 0.0;  // β ≤ π/2: α + γ; else α − γ
+    p.sum_y = select(upper, e * (Rmj - Rjm), e * (Rmj + Rjm));
+    p.sum_x = select(upper, Rjj + Rmm, Rjj - Rmm);
+    p.sigma = select(upper, splat<V>(lock_sigma(s, true)), splat<V>(lock_sigma(s, false)));
+    p.lock_nearness = vabs(Rii);
   } else {
     p.h = vsqrt(Rii * Rii + Rij * Rij);
-    p.sb = e * Rim;
-    p.cb = p.h;
-    p.ya = 0.0 - e * Rjm; p.xa = Rmm;
-    p.yg = 0.0 - Rij; p.xg = Rii;
-    p.gsign = splat<V>(e);
-    const Mask<V> pos = p.sb >= 0.0;  // β ≥ 0: α + εγ; else α − εγ
-    p.ty = select(pos, Rji + e * Rmj, e * Rmj - Rji);
-    p.tx = select(pos, Rjj - e * Rmi, Rjj + e * Rmi);
-    p.sigma = select(pos, splat<V>(lock_sigma(s, true)), splat<V>(lock_sigma(s, false)));
-    p.frac = vabs(p.sb);
+    p.sin_beta = e * Rim;
+    p.cos_beta = p.h;
+    p.alpha_y = 0.0 - e * Rjm; p.alpha_x = Rmm;
+    p.third_y = 0.0 - Rij; p.third_x = Rii;
+    p.third_sign = splat<V>(e);
+    const Mask<V> upper = p.sin_beta >= 0.0;  // β ≥ 0: α + εγ; else α − εγ
+    p.sum_y = select(upper, Rji + e * Rmj, e * Rmj - Rji);
+    p.sum_x = select(upper, Rjj - e * Rmi, Rjj + e * Rmi);
+    p.sigma = select(upper, splat<V>(lock_sigma(s, true)), splat<V>(lock_sigma(s, false)));
+    p.lock_nearness = vabs(p.sin_beta);
   }
+  return p;
 }
 
 /// The lock test: h ≤ kLockEps eps of S.
 template <class S, class V>
-RK_INLINE Mask<V> euler_locked(const EulerPairs<V>& p) noexcept {
+RK_INLINE Mask<V> euler_locked(const EulerEntries<V>& p) noexcept {
   return p.h <= eps_of<S>(kLockEps);
 }
 
@@ -273,152 +323,142 @@ RK_INLINE V euler_atan2(V y, V x) noexcept {
   else return vatan2(y, x);
 }
 
-/// The canonical solution away from the lock (the first branch of
-/// euler_of_matrix): α as stored (alpha, and alpha_t before the rounding to
-/// S), β and γ (as stored).  One atan2 for γ: of its own pair, or of the
-/// block sum near the lock.
+/// The canonical solution away from the lock, as the intrinsic (α, β, γ).
+template <class V>
+struct EulerRegular {
+  V alpha_t;      // α before its rounding to S
+  V alpha;        // α as stored in S
+  V beta, gamma;  // as stored in S
+  Mask<V> near;   // near the lock (kNearLock): γ absorbed α's rounding
+};
+
+/// The regular path: one atan2 for γ, of its own pair, or of the block sum
+/// near the lock.
 template <class S, bool Degrees, class V>
-RK_INLINE void euler_regular(const EulerPairs<V>& p, V& alpha_t, V& alpha, V& beta, V& gamma,
-                             Mask<V>& near) noexcept {
-  beta = euler_atan2<Degrees>(p.sb, p.cb) + 0.0;
-  near = p.frac > kNearLock;
+RK_INLINE EulerRegular<V> euler_regular(const EulerEntries<V>& p) noexcept {
+  EulerRegular<V> r;
+  r.beta = euler_atan2<Degrees>(p.sin_beta, p.cos_beta) + 0.0;
+  r.near = p.lock_nearness > kNearLock;
   // α as it will be stored (S), so that near the lock γ absorbs its rounding.
-  alpha_t = canonical_angle<S, Degrees>(euler_atan2<Degrees>(p.ya, p.xa));
-  alpha = to_storage<S>(alpha_t);
-  const V a = euler_atan2<Degrees>(select(near, p.ty, p.yg), select(near, p.tx, p.xg));
-  const V g = select(near, p.sigma * wrapped_difference<Degrees>(a, alpha), p.gsign * a);
-  gamma = to_storage<S>(canonical_angle<S, Degrees>(g));
+  r.alpha_t = canonical_angle<S, Degrees>(euler_atan2<Degrees>(p.alpha_y, p.alpha_x));
+  r.alpha = to_storage<S>(r.alpha_t);
+  const V a = euler_atan2<Degrees>(select(r.near, p.sum_y, p.third_y), select(r.near, p.sum_x, p.third_x));
+  const V g = select(r.near, p.sigma * wrapped_difference<Degrees>(a, r.alpha), p.third_sign * a);
+  r.gamma = to_storage<S>(canonical_angle<S, Degrees>(g));
+  return r;
 }
 
-/// Every Euler-angle answer of a rotation matrix, read off its entries (the
-/// matrix form of the inverse problem, Shuster & Markley, "General formula
-/// for extracting the Euler angles", J. Guidance, Control, and Dynamics
-/// 29(1), 2006, with atan2 for every angle; the half-angle pairs of
-/// Bernardes & Viollet 2022 become the 2×2 block sums below).  ang[0..2] is
-/// the canonical solution, ang[3..5] the second branch (when Both; radians),
-/// in the caller's order; locked tells whether the middle angle is at a lock
-/// (kLockEps), where both rows are members of the one-parameter family (row
-/// 0: the caller's third angle 0; row 1: the first angle 0).
-///
-/// In the frame (e_i, e_j, ε e_m), right-handed, the product is
-/// R_x(α) R_y(β) R_x(γ) (proper) or R_x(α) R_y(β) R_z(εγ) (Tait–Bryan), an
-/// entry R_ab picking up a factor ε for each index equal to m.  Then, writing
-/// g = γ (proper) or εγ (Tait–Bryan):
-///   proper:  cos β = R_ii,  sin β (sin g, cos g) = (R_ij, ε R_im),
-///            sin β (sin α, −cos α) = (R_ji, ε R_mi),
-///            (1 ± cos β) (sin, cos)(α ± g) = (ε (R_mj ∓ R_jm), R_jj ± R_mm);
-///   T–B:     sin β = ε R_im,  cos β (sin g, cos g) = (−R_ij, R_ii),
-///            cos β (sin α, cos α) = (−ε R_jm, R_mm),
-///            (1 + sin β) (sin, cos)(α + g) = (R_ji + ε R_mj, R_jj − ε R_mi),
-///            (1 − sin β) (sin, cos)(g − α) = (R_ji − ε R_mj, R_jj + ε R_mi).
-/// The middle angle is one atan2 of (sin β, cos β) with the one of size
-/// sin β (proper) or cos β (Tait–Bryan) the norm h of two entries: accurate
-/// to about an eps everywhere, the lock included.  The first and third angles
-/// come each from its own pair of size h (α from a column, γ from a row):
-/// away from the lock each is then a single rounding of the matrix entries
-/// it is read from, which for a matrix rounded entry by entry (the small
-/// entries small in absolute error) gives angles within about an ulp.  Near
-/// the lock (|sin β| > 1/2 for Tait–Bryan, |cos β| > 1/2 for proper; there
-/// ρ = 1 ± sin β or 1 ± cos β, the size of the block sum, is ≥ 3/2) the pairs of
-/// size h are as noisy as any error in the entries divided by h, but R depends
-/// on their noise only through the combination θ = α + σγ, which the block
-/// sum of size ρ gives to an eps: the third angle is taken as σ(θ − α) from
-/// the first one as it is stored (float32 included), so that whatever the
-/// split, α + σγ is θ to one rounding (absorb, don't zero), and the rounding
-/// of α itself is absorbed into γ.  (Away from the lock the direct γ is
-/// better: absorbing there moves R by the first angle's error times
-/// |e_i − σ e_k''| > 1.  The switch at 1/2 measured best among 0.5 to 0.97,
-/// both for rounded exact rotations and for matrices with eps-sized noise.)
-///
-/// Away from the lock the first branch is euler_pairs + euler_regular, the
-/// same source as the lanes of EulerFromMatrix (gu_euler.cpp), so a batch
-/// gives the bits of single calls.  The lock and the second branch use libm.
-template <class S, bool Degrees, bool Both, class T>
-RK_INLINE void euler_of_matrix(const T R[9], const EulerSeq& s, T ang[6], bool& locked) noexcept {
-  EulerPairs<T> p;
-  euler_pairs(R, s, p);
-  locked = euler_locked<S>(p);
-  if (locked) {
-    // Only θ = α + σγ is determined.  Row 0: the member with the caller's
-    // third angle 0, row 1: with the first angle 0 (intrinsic γ = 0 is the
-    // caller's third for an intrinsic sequence, the first for an extrinsic one).
-    // (sin β, cos β) of the β that best fits R for the member with γ = 0 (from
-    // row i: R_i(α) R_j(β) has row i of R_j(β)) and for the one with α = 0
-    // (from column i), kept in range.
-    const int i = s.i, m = 3 - s.i - s.j;
-    const T e = T(s.parity);
-    T row_y, row_x, col_y, col_x;
-    if (s.proper) {
-      row_y = std::fmax(e * R[3 * i + m], T(0)); row_x = R[4 * i];
-      col_y = std::fmax(T(0) - e * R[3 * m + i], T(0)); col_x = R[4 * i];
-    } else {
-      row_y = p.sb; row_x = std::fmax(R[4 * i], T(0));  // (row i, column m)
-      col_y = p.sb; col_x = std::fmax(R[4 * m], T(0));
-    }
-    const T th = atan2_in<Degrees>(p.ty, p.tx);
-    const T cu = s.extrinsic ? p.sigma * th : th;
-    const T beta_row = atan2_in<Degrees>(row_y, row_x), beta_col = atan2_in<Degrees>(col_y, col_x);
-    ang[0] = canonical_angle<S, Degrees>(cu);
-    ang[1] = canonical_angle<S, Degrees>(s.extrinsic ? beta_col : beta_row);
-    ang[2] = T(0);
-    ang[3] = T(0);
-    ang[4] = canonical_angle<S, Degrees>(s.extrinsic ? beta_row : beta_col);
-    ang[5] = canonical_angle<S, Degrees>(p.sigma * cu);
-    return;
-  }
-  T alpha_t, alpha, beta, gamma;
-  bool near;
-  euler_regular<S, Degrees>(p, alpha_t, alpha, beta, gamma, near);
-  ang[0] = s.extrinsic ? gamma : alpha;
-  ang[1] = beta;
-  ang[2] = s.extrinsic ? alpha : gamma;
-  if constexpr (Both) {
-    const T sigma = p.sigma;
-    // The second branch (α + π, −β, γ + π) (proper) or (α + π, π − β, γ + π),
-    // wrapped into (−π, π].  Near the lock γ + π absorbs the rounding of
-    // α + π: α2 + σγ2 = α + σγ exactly (mod 2π) before γ2 is rounded.
-    T alpha2, gamma2;
-    if (near) {
-      alpha2 = static_cast<S>(canonical_angle<S, Degrees>(add_half_turn<Degrees>(alpha_t)));  // one rounding to S
-      const T sg = sigma * gamma, ch = alpha + sg, bb = ch - alpha;
-      const T cl = (alpha - (ch - bb)) + (sg - bb);  // α + σγ = ch + cl exactly
-      gamma2 = sigma * wrapped_difference<Degrees>(ch, alpha2, cl);
-    } else {
-      // Away from the lock each angle of the second branch is read off its
-      // pair negated, a single rounding as in the first branch.
-      alpha2 = canonical_angle<S, Degrees>(atan2_in<Degrees>(T(0) - p.ya, T(0) - p.xa));
-      gamma2 = p.gsign * atan2_in<Degrees>(T(0) - p.yg, T(0) - p.xg);
-    }
-    ang[3 + (s.extrinsic ? 2 : 0)] = alpha2;
-    ang[3 + (s.extrinsic ? 0 : 2)] = canonical_angle<S, Degrees>(gamma2);
-    ang[4] = s.proper ? T(0) - beta : canonical_angle<S, Degrees>(atan2_in<Degrees>(p.sb, T(0) - p.cb));
+/// The regular solution in the caller's order (an extrinsic sequence's
+/// angles are (γ, β, α)).
+template <class V>
+RK_INLINE void euler_caller_order(const EulerRegular<V>& r, const EulerSeq& s, V out[3]) noexcept {
+  out[0] = s.extrinsic ? r.gamma : r.alpha;
+  out[1] = r.beta;
+  out[2] = s.extrinsic ? r.alpha : r.gamma;
+}
+
+/// At the lock only θ = α + σγ is determined.  ang[0..2]: the member with
+/// the caller's third angle 0, ang[3..5]: with the first angle 0 (intrinsic
+/// γ = 0 is the caller's third for an intrinsic sequence, the first for an
+/// extrinsic one), each with the β that best fits R for that member: from
+/// row i for γ = 0 (R_i(α) R_j(β) has row i of R_j(β)), from column i for
+/// α = 0, kept in range.
+template <class S, bool Degrees, class T>
+RK_INLINE void euler_at_lock(const T R[9], const EulerSeq& s, const EulerEntries<T>& p, T ang[6]) noexcept {
+  const int i = s.i, m = 3 - s.i - s.j;
+  const T e = T(s.parity);
+  T row_y, row_x, col_y, col_x;
+  if (s.proper) {
+    row_y = std::fmax(e * R[3 * i + m], T(0)); row_x = R[4 * i];
+    col_y = std::fmax(T(0) - e * R[3 * m + i], T(0)); col_x = R[4 * i];
   } else {
-    ang[3] = ang[4] = ang[5] = T(0);
+    row_y = p.sin_beta; row_x = std::fmax(R[4 * i], T(0));  // (row i, column m)
+    col_y = p.sin_beta; col_x = std::fmax(R[4 * m], T(0));
   }
+  const T th = atan2_in<Degrees>(p.sum_y, p.sum_x);
+  const T cu = s.extrinsic ? p.sigma * th : th;
+  const T beta_row = atan2_in<Degrees>(row_y, row_x), beta_col = atan2_in<Degrees>(col_y, col_x);
+  ang[0] = canonical_angle<S, Degrees>(cu);
+  ang[1] = canonical_angle<S, Degrees>(s.extrinsic ? beta_col : beta_row);
+  ang[2] = T(0);
+  ang[3] = T(0);
+  ang[4] = canonical_angle<S, Degrees>(s.extrinsic ? beta_row : beta_col);
+  ang[5] = canonical_angle<S, Degrees>(p.sigma * cu);
+}
+
+/// The second branch (α + π, −β, γ + π) (proper) or (α + π, π − β, γ + π),
+/// wrapped into (−π, π], in the caller's order.  Near the lock γ + π absorbs
+/// the rounding of α + π: α2 + σγ2 = α + σγ exactly (mod 2π) before γ2 is
+/// rounded.  Away from the lock each angle is read off its pair negated, a
+/// single rounding as in the first branch.
+template <class S, bool Degrees, class T>
+RK_INLINE void euler_second_branch(const EulerEntries<T>& p, const EulerRegular<T>& r, const EulerSeq& s,
+                                   T out[3]) noexcept {
+  T alpha2, gamma2;
+  if (r.near) {
+    alpha2 = static_cast<S>(canonical_angle<S, Degrees>(add_half_turn<Degrees>(r.alpha_t)));  // one rounding to S
+    T ch, cl;
+    two_sum(r.alpha, p.sigma * r.gamma, ch, cl);  // α + σγ = ch + cl exactly
+    gamma2 = p.sigma * wrapped_difference<Degrees>(ch, alpha2, cl);
+  } else {
+    alpha2 = canonical_angle<S, Degrees>(atan2_in<Degrees>(T(0) - p.alpha_y, T(0) - p.alpha_x));
+    gamma2 = p.third_sign * atan2_in<Degrees>(T(0) - p.third_y, T(0) - p.third_x);
+  }
+  out[s.extrinsic ? 2 : 0] = alpha2;
+  out[s.extrinsic ? 0 : 2] = canonical_angle<S, Degrees>(gamma2);
+  out[1] = s.proper ? T(0) - r.beta
+                    : canonical_angle<S, Degrees>(atan2_in<Degrees>(p.sin_beta, T(0) - p.cos_beta));
+}
+
+/// The canonical Euler angles of R in the caller's order (at a lock, the
+/// member with the third angle 0); true at a lock.
+template <class S, bool Degrees, class T>
+RK_INLINE bool euler_canonical(const T R[9], const EulerSeq& s, T out[3]) noexcept {
+  const EulerEntries<T> p = euler_entries(R, s);
+  if (euler_locked<S>(p)) {
+    T ang[6];
+    euler_at_lock<S, Degrees>(R, s, p, ang);
+    for (int n = 0; n < 3; ++n) out[n] = ang[n];
+    return true;
+  }
+  euler_caller_order(euler_regular<S, Degrees>(p), s, out);
+  return false;
+}
+
+/// Both branches of R, ang[0..2] and ang[3..5] in the caller's order (at a
+/// lock, the two members of euler_at_lock); true at a lock.
+template <class S, bool Degrees, class T>
+RK_INLINE bool euler_both(const T R[9], const EulerSeq& s, T ang[6]) noexcept {
+  const EulerEntries<T> p = euler_entries(R, s);
+  if (euler_locked<S>(p)) {
+    euler_at_lock<S, Degrees>(R, s, p, ang);
+    return true;
+  }
+  const EulerRegular<T> r = euler_regular<S, Degrees>(p);
+  euler_caller_order(r, s, ang);
+  euler_second_branch<S, Degrees>(p, r, s, ang + 3);
+  return false;
 }
 
 namespace euler_detail {
 
-// Error-free transformations in double, FMA-free (the build contracts
-// nothing): Knuth's TwoSum, and Dekker's product with Veltkamp's split
-// (T. J. Dekker, "A floating-point technique for extending the available
-// precision", Numer. Math. 18, 224–242, 1971), for operands of unit scale.
+// Double-double sums of numerics.hpp's error-free transformations (two_sum,
+// two_prod; FMA-free, the build contracts nothing), for operands of unit scale.
 struct DD {
   double hi, lo;
 };
-inline DD two_sum(double a, double b) noexcept {
-  const double s = a + b, bb = s - a;
-  return {s, (a - (s - bb)) + (b - bb)};
+inline DD exact_sum(double a, double b) noexcept {
+  DD r;
+  two_sum(a, b, r.hi, r.lo);
+  return r;
 }
-inline DD two_prod(double a, double b) noexcept {
-  constexpr double split = 134217729.0;  // 2^27 + 1
-  const double p = a * b;
-  const double ta = split * a, ah = ta - (ta - a), al = a - ah;
-  const double tb = split * b, bh = tb - (tb - b), bl = b - bh;
-  return {p, ((ah * bh - p) + ah * bl + al * bh) + al * bl};
+inline DD exact_prod(double a, double b) noexcept {
+  DD r;
+  two_prod(a, b, r.hi, r.lo);
+  return r;
 }
 inline DD dd_add(DD a, DD b) noexcept {
-  const DD s = two_sum(a.hi, b.hi);
+  const DD s = exact_sum(a.hi, b.hi);
   const double lo = s.lo + (a.lo + b.lo), hi = s.hi + lo;
   return {hi, lo - (hi - s.hi)};
 }
@@ -441,19 +481,19 @@ inline bool matrix_from_quat_exact(const double q_in[4], double R[9]) noexcept {
   double q[4], scale;
   if (!(scaled_norm2(q_in, 4, q, scale) > 0.0)) return false;
   const double w = q[0], x = q[1], y = q[2], z = q[3];
-  const DD ww = two_prod(w, w), xx = two_prod(x, x), yy = two_prod(y, y), zz = two_prod(z, z);
+  const DD ww = exact_prod(w, w), xx = exact_prod(x, x), yy = exact_prod(y, y), zz = exact_prod(z, z);
   const DD wpx = dd_add(ww, xx), wmx = dd_sub(ww, xx), ypz = dd_add(yy, zz), ymz = dd_sub(yy, zz);
   const DD n = dd_add(wpx, ypz);
   const double r = 1.0 / n.hi;
-  const DD nr = two_prod(n.hi, r);
+  const DD nr = exact_prod(n.hi, r);
   const double e = ((1.0 - nr.hi) - nr.lo) - n.lo * r;  // 1 − n r (1 − nr.hi exact: Sterbenz)
   // f N / n rounded once, for N a double-double and f ∈ {1, 2}.
   const auto entry = [r, e](DD num, double f) {
-    const DD p = two_prod(num.hi, r);
+    const DD p = exact_prod(num.hi, r);
     return f * p.hi + f * (p.lo + (num.lo * r + p.hi * e));
   };
-  const DD wx = two_prod(w, x), wy = two_prod(w, y), wz = two_prod(w, z);
-  const DD xy = two_prod(x, y), xz = two_prod(x, z), yz = two_prod(y, z);
+  const DD wx = exact_prod(w, x), wy = exact_prod(w, y), wz = exact_prod(w, z);
+  const DD xy = exact_prod(x, y), xz = exact_prod(x, z), yz = exact_prod(y, z);
   R[0] = entry(dd_sub(wpx, ypz), 1.0);
   R[4] = entry(dd_add(wmx, ymz), 1.0);
   R[8] = entry(dd_sub(wmx, ymz), 1.0);
@@ -478,10 +518,7 @@ inline bool euler_from_quat(const T q[4], T code, T out[3]) noexcept {
   // For float32 data the plain double matrix (within about 3 double eps) is
   // already exact to the float32 result.
   if (!(sizeof(S) < sizeof(T) ? bool(matrix_from_quat(q, R)) : matrix_from_quat_exact(q, R))) return false;
-  T ang[6];
-  bool locked;
-  euler_of_matrix<S, Degrees, false>(R, s, ang, locked);
-  for (int n = 0; n < 3; ++n) out[n] = ang[n];
+  euler_canonical<S, Degrees>(R, s, out);
   return true;
 }
 
@@ -490,10 +527,7 @@ template <class S, bool Degrees, class T>
 RK_INLINE bool euler_from_matrix(const T R[9], T code, T tol, T out[3]) noexcept {
   EulerSeq s;
   if (!decode_euler_seq(code, s) || !is_rotation(R, tol)) return false;
-  T ang[6];
-  bool locked;
-  euler_of_matrix<S, Degrees, false>(R, s, ang, locked);
-  for (int n = 0; n < 3; ++n) out[n] = ang[n];
+  euler_canonical<S, Degrees>(R, s, out);
   return true;
 }
 
@@ -503,8 +537,7 @@ template <class S, bool Degrees = false, class T>
 inline bool euler_solutions(const T R[9], T code, T tol, T ang[6], T& status) noexcept {
   EulerSeq s;
   if (!decode_euler_seq(code, s) || !is_rotation(R, tol)) return false;
-  bool locked;
-  euler_of_matrix<S, Degrees, true>(R, s, ang, locked);
+  const bool locked = euler_both<S, Degrees>(R, s, ang);
   status = status_code<T>(locked ? Status::gimbal_lock : Status::regular);
   return true;
 }

@@ -38,7 +38,7 @@ struct EulerFromMatrix {
 };
 
 /// Radians, in lanes: a block of kLanes elements with one sequence and no
-/// element at a lock takes euler_pairs + euler_regular on Vec operands, the
+/// element at a lock takes euler_entries + euler_regular on Vec operands, the
 /// source euler_from_matrix runs on one double (so the bits are the same);
 /// any other block takes euler_from_matrix element by element.
 template <class S>
@@ -53,16 +53,12 @@ struct EulerFromMatrixLanes {
     } else {
       const V code = in[1][0];
       EulerSeq s;
-      if (code[0] == code[1] && code[0] == code[2] && code[0] == code[3] && decode_euler_seq(code[0], s)) {
-        EulerPairs<V> p;
-        euler_pairs(in[0], s, p);
+      bool one_sequence = true;
+      for (int l = 1; l < kLanes; ++l) one_sequence = one_sequence && code[l] == code[0];
+      if (one_sequence && decode_euler_seq(code[0], s)) {
+        const EulerEntries<V> p = euler_entries(in[0], s);
         if (all_of(mnot(euler_locked<S>(p)))) {
-          V alpha_t, alpha, beta, gamma;
-          Mask<V> near;
-          euler_regular<S, false>(p, alpha_t, alpha, beta, gamma, near);
-          out[0][0] = s.extrinsic ? gamma : alpha;
-          out[0][1] = beta;
-          out[0][2] = s.extrinsic ? alpha : gamma;
+          euler_caller_order(euler_regular<S, false>(p), s, out[0]);
           return is_rotation(in[0], in[2][0]);
         }
       }
