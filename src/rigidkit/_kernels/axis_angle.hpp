@@ -55,10 +55,9 @@ RK_INLINE void half_angle_terms(V theta, V& C, V& c, V& s) noexcept {
 /// normalising a first saves the square root's and the reciprocal's
 /// roundings, and the rounding of |a|² itself moves R_ii by that relative
 /// amount once (through r = a/|a| it counts twice, on r_i² and on P_i).
-/// With the textbook diagonal, C = 2 sin²(θ/2) and a normalised axis the
-/// worst entry was 6.6 eps over 20000 random axes near π; this way 2.5
-/// (3.2 for axes of norm 1e-3..1e3), against long double
-/// (benchmarks/measure_axis_angle.py; tests/test_axis_angle.py's sweeps
+/// The worst entry is 2.5 eps near π (3.2 for axes of norm 1e-3..1e3),
+/// against long double (benchmarks/measure_axis_angle.py, and the textbook
+/// form's figure in benchmarks/README.md; tests/test_axis_angle.py's sweeps
 /// hold it to 4).  Rounding model and Sterbenz' lemma: Higham, "Accuracy
 /// and Stability of Numerical Algorithms" (2nd ed., SIAM 2002), §2.2, §2.4.  Near θ = 0 the diagonal is within
 /// about 2 eps (absolute, as the budget: it is ≈ 1).  With ExactAtZero it is
@@ -190,11 +189,10 @@ inline T norm3(const T v[3], T u[3]) noexcept {
 /// A matrix rounded from an exact half turn has |η| ≲ eps/2 (η comes from
 /// the skew part R₂₁ − R₁₂, each entry off by ≤ eps/2, divided by
 /// 4|q_k| ≥ 2), so every rounded half turn is caught with a factor of two
-/// to spare.  The threshold was 4 eps (θ ≥ π − 8 eps) while only
-/// axis_angle_solutions read it; since the canonical answers take θ = π
-/// there (angle_axis_of_unit_quat), the rotation moves by up to the
-/// threshold's 2 eps of angle, and at 8 eps transform_log's v exceeded its
-/// 4 eps budget (tests/test_oracle.py, θ = π − 1e-15).
+/// to spare.  No larger: the canonical answers take θ = π there
+/// (angle_axis_of_unit_quat), so the rotation moves by up to the
+/// threshold's 2 eps of angle, which transform_log's v budget must absorb
+/// (benchmarks/README.md, "Kernel design measurements").
 inline constexpr double kHalfTurnEps = 1.0;  // exported as HALF_TURN_EPS
 template <class S>
 constexpr double half_turn_eta() noexcept {
@@ -307,8 +305,7 @@ RK_INLINE Mask<V> axis_angle_from_quat(const V q_in[4], V& theta, V r[3]) noexce
 /// ulp, which near θ = π moves an entry by |dR/dθ| δθ ≈ |r_k| δθ; a
 /// double-word θ (accurate_norm3) would take 0.3 eps off the worst entry
 /// (2.9 → 2.6 eps over 20000 random axes near π, against long double) for
-/// a third more time.  With normalize's u = v·(1/|v|) and the former
-/// formulas of R(θ, u) the worst entry was 6.5 eps.
+/// a third more time.
 /// In degrees (a double only) |v| is θ in degrees, and the matrix exact at
 /// multiples of 90° along a coordinate axis (matrix_from_axis_terms).
 template <bool Degrees = false, class V>

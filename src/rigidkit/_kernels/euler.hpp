@@ -23,11 +23,9 @@
 // the first and third angles from the 2×2 block sums that correspond to the
 // half-angle pairs of Bernardes & Viollet, "Quaternion to Euler angles
 // conversion: A direct, general and computationally efficient method", PLoS
-// ONE 17(11) e0276302, 2022.  (An earlier version applied Bernardes &
-// Viollet to Shepperd's quaternion of R: the quaternion's own rounding and
-// the sums of its reduction of Tait–Bryan sequences, w − q_j etc., cost up to
-// 5 eps in the round trip matrix → angles → matrix; this form stays within
-// 3, see benchmarks/euler_round_trip_error.py.)
+// ONE 17(11) e0276302, 2022.  Reading the entries directly, not a quaternion
+// of R, keeps the round trip matrix → angles → matrix within 3 eps
+// (benchmarks/README.md, "Kernel design measurements").
 #pragma once
 
 #include <cmath>
@@ -156,15 +154,15 @@ inline bool quat_from_euler(const T t[3], T code, T q[4]) noexcept {
 /// There the first/third split is not determined to working precision (those
 /// pairs are all rounding), and the representative (third angle 0, the
 /// middle angle fitted to that member) leaves a residual of at most about
-/// d |sin γ| ≤ eps.  Measured over the lock sweep of tests/test_euler.py: a
-/// threshold of 2 eps (d up to 2 eps locked) gives round trips of 2.55 eps at
-/// d = 1.7 eps where the middle angle must be clamped into its range; 1 eps
-/// leaves the locks as accurate as the regular cases.
+/// d |sin γ| ≤ eps.  A larger threshold costs accuracy where the middle
+/// angle must be clamped into its range; 1 eps leaves the locks as accurate
+/// as the regular cases (the measurement: benchmarks/README.md, "Kernel
+/// design measurements").
 inline constexpr double kLockEps = 1.0;
 
 /// Where the third angle is taken from the block sum instead of its own pair
-/// (|sin β| or |cos β| above it, see the inverse problem below); exported as
-/// EULER_NEAR_LOCK.
+/// (|sin β| or |cos β| above it, see the inverse problem below): the best
+/// switch measured (benchmarks/README.md); exported as EULER_NEAR_LOCK.
 inline constexpr double kNearLock = 0.5;
 
 /// x rounded to the storage type S and back (lane by lane for a Vec).

@@ -273,9 +273,9 @@ inline bool cpu_has_avx2() noexcept {
 /// back on destruction: whatever the arithmetic in between raised is dropped.
 /// On x86-64 the kernels' arithmetic is SSE2 (doubles never go through the
 /// x87 unit there, and libm's sin, cos, atan2 are SSE2 too), so saving and
-/// restoring MXCSR, a few nanoseconds, is enough; feholdexcept/fesetenv,
-/// which also store and reload the x87 environment, cost about 150 ns, a
-/// seventh of a single-rotation call.  Elsewhere the portable pair.
+/// restoring MXCSR is enough, and much cheaper than feholdexcept/fesetenv,
+/// which also store and reload the x87 environment (benchmarks/README.md).
+/// Elsewhere the portable pair.
 class HeldFlags {
  public:
 #if defined(__x86_64__) || defined(_M_X64)

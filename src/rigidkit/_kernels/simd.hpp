@@ -46,10 +46,10 @@ RK_INLINE bool all_of(VecMask m) noexcept {
 /// Whether every a[0..n) is finite, in every lane, as one branch condition
 /// for a short vector (n ≤ 4): x − x is 0 for finite x and NaN for inf and
 /// NaN, so the sum of those over the components and lanes is 0 exactly when
-/// all are finite; two additions per component and one comparison, where a
-/// mask per component and the reduction of the mask cost the three-component
-/// kernels (quat_apply) about 5% more.  (For 9 or 12 components the chain of
-/// dependent additions is slower than the masks: all_of(all_finite(...)).)
+/// all are finite; two additions per component and one comparison, cheaper
+/// than a mask per component and its reduction for short vectors.  (For 9 or
+/// 12 components the chain of dependent additions is slower than the masks:
+/// all_of(all_finite(...)); benchmarks/README.md.)
 RK_INLINE bool all_finite_all_lanes(const double* a, int n) noexcept {
   double acc = a[0] - a[0];
   for (int i = 1; i < n; ++i) acc += a[i] - a[i];
