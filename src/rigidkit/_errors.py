@@ -35,7 +35,7 @@ import numpy as np
 
 from . import _dispatch
 from ._kernels import _gufuncs as _gu
-from ._kernels._gufuncs import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij|: kRotationEntryBound in matrix.hpp
+from ._kernels._gufuncs import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij| (matrix.hpp)
 
 # --------------------------------------------------------------------------
 # Options.

@@ -175,7 +175,7 @@ RK_INLINE Vec to_storage(Vec x) noexcept {
   if constexpr (sizeof(S) == sizeof(double)) {
     return x;
   } else {
-    typedef float F4 __attribute__((vector_size(16)));
+    typedef float F4 __attribute__((vector_size(kLanes * sizeof(float))));  // kLanes floats
     return __builtin_convertvector(__builtin_convertvector(x, F4), Vec);
   }
 }

@@ -11,7 +11,14 @@ from __future__ import annotations
 
 import math
 
-from .._kernels._gufuncs import EULER_DECODED, EULER_LOCK_SIGMA, EULER_NEAR_LOCK, EULER_SEQUENCE_CODES, LOCK_EPS, STATUS_CODES
+from .._kernels._gufuncs import (
+    EULER_DECODED,
+    EULER_LOCK_SIGMA,
+    EULER_NEAR_LOCK,
+    EULER_SEQUENCE_CODES,
+    LOCK_EPS,
+    STATUS_CODES,
+)
 from ._common import all_finite, common, nan_where, scaled_norm2, split_constant, two_prod, two_sum
 from .coordinates import _atan2_deg
 from .matrices import _stack_matrix, is_rotation, sincos_deg
