@@ -20,8 +20,8 @@ from .._kernels._gufuncs import (
     STATUS_CODES,
 )
 from ._common import all_finite, common, nan_where, scaled_norm2, split_constant, two_prod, two_sum
-from .coordinates import _atan2_deg
-from .matrices import _stack_matrix, is_rotation, sincos_deg
+from .coordinates import atan2_deg
+from .matrices import is_rotation, sincos_deg, stack_matrix
 from .quaternions import canonicalize, hamilton
 
 _REGULAR, _GIMBAL_LOCK = STATUS_CODES["REGULAR"], STATUS_CODES["GIMBAL_LOCK"]
@@ -41,7 +41,7 @@ def _sincos(xp, a, degrees):
 
 
 def _atan2(xp, y, x, degrees):
-    return _atan2_deg(xp, y, x) if degrees else xp.atan2(y, x)
+    return atan2_deg(xp, y, x) if degrees else xp.atan2(y, x)
 
 
 def _elementary(xp, axis, s, c):
@@ -52,7 +52,7 @@ def _elementary(xp, axis, s, c):
         rows = [c, zero, s, zero, one, zero, -s, zero, c]
     else:
         rows = [c, -s, zero, s, c, zero, zero, zero, one]
-    return _stack_matrix(xp, rows)
+    return stack_matrix(xp, rows)
 
 
 def _inputs(t, code):
@@ -204,7 +204,7 @@ def _matrix_from_quat_exact(xp, q):
         entry(_dd_add(xy, wz), 2.0), entry(_dd_add(wmx, ymz), 1.0), entry(_dd_sub(yz, wx), 2.0),
         entry(_dd_sub(xz, wy), 2.0), entry(_dd_add(yz, wx), 2.0), entry(_dd_sub(wmx, ymz), 1.0),
     ]  # fmt: skip
-    return _stack_matrix(xp, rows)
+    return stack_matrix(xp, rows)
 
 
 _SEQ0 = (0, 1, 2, False, False, 1)

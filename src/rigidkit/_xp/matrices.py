@@ -10,7 +10,7 @@ from .._kernels._gufuncs import ROTATION_ENTRY_BOUND  # the rotation test's boun
 from ._common import all_finite, common, nan_where, namespace
 
 
-def _stack_matrix(xp, rows):
+def stack_matrix(xp, rows):
     """A (..., 3, 3) array from nine (...) arrays, row-major."""
     return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
 
@@ -39,7 +39,7 @@ def elementary(angle, axis, degrees=False):
         rows = [c, zero, s, zero, one, zero, -s, zero, c]
     else:
         rows = [c, -s, zero, s, c, zero, zero, zero, one]
-    return nan_where(xp, ok, _stack_matrix(xp, rows), 2)
+    return nan_where(xp, ok, stack_matrix(xp, rows), 2)
 
 
 def sincos_deg(xp, x):
@@ -87,7 +87,7 @@ def skew(v):
     xp, (v,) = common(v)
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
     zero = xp.zeros_like(x)
-    S = _stack_matrix(xp, [zero, -z, y, z, zero, -x, -y, x, zero])
+    S = stack_matrix(xp, [zero, -z, y, z, zero, -x, -y, x, zero])
     return nan_where(xp, all_finite(xp, v, 1), S, 2)
 
 
