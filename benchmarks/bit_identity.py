@@ -180,8 +180,6 @@ def _take(pool, n, shift):
 def scalar_role(name, k):
     if name.startswith(("matrix_from_euler", "quat_from_euler", "euler_from")) or name.startswith("euler_solutions"):
         return "code" if k == 1 else "tol"
-    if name.startswith("axis_angle_solutions"):
-        return "tol" if k == 1 else "eps"
     if name == "slerp":
         return "t"
     if k == 0:
@@ -201,8 +199,6 @@ def make_inputs(name, uf, pools, n, dtype):
                 args.append(None)
             elif role == "tol":
                 args.append(np.float64(64 * np.finfo(dtype).eps))
-            elif role == "eps":
-                args.append(np.float64(np.finfo(dtype).eps))
             elif role == "t":
                 args.append(_take(pools["t"], n, 0))
             else:

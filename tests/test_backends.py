@@ -416,8 +416,8 @@ INPUTS = {
     "axis_angle_apply_deg": _axis_angle_deg_vec,
     "axis_angle_from_matrix": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
     "axis_angle_from_matrix_deg": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
-    "axis_angle_solutions": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
-    "axis_angle_solutions_deg": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d), float(np.finfo(d).eps)),
+    "axis_angle_solutions": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
+    "axis_angle_solutions_deg": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
     "axis_angle_from_quat": lambda r, d: (quats(r, d),),
     "axis_angle_from_quat_deg": lambda r, d: (quats(r, d),),
     "matrix_from_rotvec": lambda r, d: (rotvecs(r, d),),
@@ -460,7 +460,7 @@ _KIND_INPUTS = {
     "vec": lambda r, d: vectors(r, d, 300), "axis": lambda r, d: vectors(r, d, 300),
     "cyl": cylindricals, "sph": sphericals, "twist": twists,
 }  # fmt: skip
-_FILLED_INPUTS = {"tol": lambda d: rk.rotation_tolerance(d), "eps": lambda d: float(np.finfo(d).eps)}
+_FILLED_INPUTS = {"tol": lambda d: rk.rotation_tolerance(d)}
 
 
 def _kind_inputs(row, degrees):

@@ -227,3 +227,32 @@ def test_source_scan_catches_copies():
 @pytest.mark.parametrize("path", _sources(), ids=lambda p: str(p.relative_to(SRC)))
 def test_no_literal_copy_in_python_sources(path):
     assert copies_in(path.read_text(encoding="utf-8"), str(path.relative_to(SRC))) == []
+
+
+# -- thresholds in eps of the stored dtype: one mechanism ------------------------------
+
+
+def test_no_gufunc_takes_an_eps_operand():
+    # A threshold in eps of the stored dtype is the kernel's (eps_of<S> in
+    # numerics.hpp, on def<template> kernels), never an operand the Python
+    # side fills in: axis_angle_solutions took the half-turn eps as one.
+    assert gu.axis_angle_solutions.nin == 2 and gu.axis_angle_solutions_deg.nin == 2
+    from rigidkit import _registry
+
+    assert "eps" not in _registry.FILLED
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_half_turn_status_is_the_canonical_answers_threshold(dtype):
+    # Near θ = π, element by element: HALF_TURN exactly where the canonical
+    # answer takes θ = π (the one threshold, half_turn_eta of the dtype), on
+    # both sides of it (w from 0 to 4 eps in steps of eps/4).
+    eps = float(np.finfo(dtype).eps)
+    w = np.arange(17) * (eps / 4)
+    q = np.stack([w, np.sqrt(1 - w * w), np.zeros_like(w), np.zeros_like(w)], axis=-1)
+    R = rk.matrix_from_quat(q).astype(dtype)
+    sol = rk.axis_angle_solutions(R)
+    canonical = rk.axis_angle_from_matrix(R).angle
+    half = sol.status == rk.Status.HALF_TURN
+    assert half.any() and not half.all()
+    assert np.array_equal(half, canonical == np.asarray(math.pi, dtype))

@@ -259,7 +259,7 @@ def test_every_half_turn_element_follows_the_rule_in_batch_single_and_xp(dtype):
     q = rk.quat_from_matrix(R)
     w = np.abs(q[:, 0].astype(np.float64)) / np.linalg.norm(q.astype(np.float64), axis=-1)
     half_q = half & (w <= 0.9 * EPS[dtype])
-    half_xp = _xp.axis_angle.axis_angle_solutions(R, tol, EPS[dtype])[2] == Status.HALF_TURN
+    half_xp = _xp.axis_angle.axis_angle_solutions(R, tol)[2] == Status.HALF_TURN
     assert half_q.sum() > 50 and (half_xp & half_q).sum() > 50
     answers = {
         "axis_angle_from_matrix": (rk.axis_angle_from_matrix(R), half),

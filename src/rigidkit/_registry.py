@@ -69,7 +69,7 @@ KIND_CORE = {
 }
 
 # The scalar inputs a function fills in after its operands.
-FILLED = ("seq", "tol", "eps")
+FILLED = ("seq", "tol")
 
 
 def core_shapes(signature):
@@ -259,7 +259,7 @@ _ROWS = [
         options=_DEG, reasons=[_linear(2, 1)], deg=(_gu.axis_angle_apply_deg, _xa.axis_angle_apply_deg)),
     Row("axis_angle_from_matrix", _gu.axis_angle_from_matrix, _xa.axis_angle_from_matrix, [("R_AB", "rot")], filled=_TOL,
         options=("degrees", "tol"), deg=(_gu.axis_angle_from_matrix_deg, _xa.axis_angle_from_matrix_deg)),
-    Row("axis_angle_solutions", _gu.axis_angle_solutions, _xa.axis_angle_solutions, [("R_AB", "rot")], filled=("tol", "eps"),
+    Row("axis_angle_solutions", _gu.axis_angle_solutions, _xa.axis_angle_solutions, [("R_AB", "rot")], filled=_TOL,
         options=("degrees", "tol"), deg=(_gu.axis_angle_solutions_deg, _xa.axis_angle_solutions_deg)),
     Row("axis_angle_from_quat", _gu.axis_angle_from_quat, _xa.axis_angle_from_quat, [("q_AB", "quat")],
         options=_DEG, deg=(_gu.axis_angle_from_quat_deg, _xa.axis_angle_from_quat_deg)),

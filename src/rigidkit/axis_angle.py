@@ -25,8 +25,6 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import numpy as np
-
 from . import _dispatch, _errors, _policy, _registry
 
 __all__ = [
@@ -47,7 +45,6 @@ _call = _dispatch.call
 _Invalid = _dispatch.InvalidInput
 _ROWS = _registry.ROWS
 _tol = _policy.tolerance
-_EPS = {"d": float(np.finfo(np.float64).eps), "f": float(np.finfo(np.float32).eps)}
 
 
 class AxisAngle(NamedTuple):
@@ -81,11 +78,6 @@ class AxisAngleSolutions(NamedTuple):
     angle: object
     axis: object
     status: object
-
-
-def _eps(R):
-    """eps of the dtype R is computed in: the half-turn threshold's unit."""
-    return _EPS[_policy.compute_char(R)]
 
 
 @_registry.checked
@@ -226,7 +218,7 @@ def axis_angle_from_matrix(R_AB, /, *, degrees=False, tol=None):
 def axis_angle_solutions(R_AB, /, *, degrees=False, tol=None):
     """The whole solution set of the inverse problem, with a status per element.
 
-    Signature: (3,3),(),()->(2),(2,3),()
+    Signature: (3,3),()->(2),(2,3),()
 
     As the lecture derives it:
 
@@ -274,7 +266,7 @@ def axis_angle_solutions(R_AB, /, *, degrees=False, tol=None):
     r = _ROWS["axis_angle_solutions"]
     uf, xf = (r.uf_deg, r.xp_deg) if degrees else (r.uf, r.xp)
     try:
-        return AxisAngleSolutions(*_call(uf, xf, R_AB, tol, _eps(R_AB)))
+        return AxisAngleSolutions(*_call(uf, xf, R_AB, tol))
     except _Invalid:
         r.invalid(uf, (R_AB,), tol)
 

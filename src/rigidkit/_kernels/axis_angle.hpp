@@ -259,14 +259,14 @@ RK_INLINE Mask<V> axis_angle_from_matrix(const V R[9], V tol, V& theta, V r[3]) 
 /// angle_axis_of_unit_quat (r's first non-zero component positive); at
 /// θ = 0 no solution for r (both axes 0, status AXIS_UNDEFINED).  The
 /// identity is exact: any rotation with a non-zero skew part, however
-/// small, has its axis to full relative accuracy.  `eps` is the eps of the
-/// storage dtype, half_turn_eta's threshold.
-template <bool Degrees = false, class T>
-inline bool axis_angle_solutions(const T R[9], T tol, T eps, T angle[2], T axis[6], T& status) noexcept {
+/// small, has its axis to full relative accuracy.  The half-turn threshold
+/// is half_turn_eta of the storage type S, as for the canonical answers.
+template <class S, bool Degrees = false, class T>
+inline bool axis_angle_solutions(const T R[9], T tol, T angle[2], T axis[6], T& status) noexcept {
   T q[4];
   if (!quat_from_matrix(R, tol, q)) return false;
   T theta, r[3];
-  const T half_eta = eps;
+  const T half_eta = half_turn_eta<S>();
   angle_axis_of_unit_quat<Degrees>(q, theta, r, double(half_eta));
   if (theta == T(0)) {
     angle[0] = angle[1] = T(0);

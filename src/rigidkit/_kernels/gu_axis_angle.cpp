@@ -42,15 +42,17 @@ struct AxisAngleFromMatrixT {
   }
 };
 
-template <bool Degrees>
-struct AxisAngleSolutions {
-  static constexpr int nin = 3, nout = 3;
-  static constexpr Core core[6] = {{3, 3}, {}, {}, {2}, {2, 3}, {0, 0, true}};
+template <class S, bool Degrees>
+struct AxisAngleSolutionsT {
+  static constexpr int nin = 2, nout = 3;
+  static constexpr Core core[5] = {{3, 3}, {}, {2}, {2, 3}, {0, 0, true}};
   template <class T>
   static bool run(const T* const* in, T* const* out) noexcept {
-    return axis_angle_solutions<Degrees>(in[0], in[1][0], in[2][0], out[0], out[1], out[2][0]);
+    return axis_angle_solutions<S, Degrees>(in[0], in[1][0], out[0], out[1], out[2][0]);
   }
 };
+template <class S> using AxisAngleSolutions = AxisAngleSolutionsT<S, false>;
+template <class S> using AxisAngleSolutionsDeg = AxisAngleSolutionsT<S, true>;
 
 template <class S, bool Degrees>
 struct AxisAngleFromQuatT {
@@ -120,8 +122,8 @@ const GufuncDef rows[] = {
     def<AxisAngleFromMatrix>("axis_angle_from_matrix", "(3,3),()->(),(3)", "Canonical (theta in [0, pi], axis) of a rotation matrix."),
     def<AxisAngleFromMatrixDeg>("axis_angle_from_matrix_deg", "(3,3),()->(),(3)",
                                 "Canonical (theta in [0, 180] degrees, axis) of a rotation matrix."),
-    def<AxisAngleSolutions<false>>("axis_angle_solutions", "(3,3),(),()->(2),(2,3),()", "Both (theta, axis) solutions and the status."),
-    def<AxisAngleSolutions<true>>("axis_angle_solutions_deg", "(3,3),(),()->(2),(2,3),()",
+    def<AxisAngleSolutions>("axis_angle_solutions", "(3,3),()->(2),(2,3),()", "Both (theta, axis) solutions and the status."),
+    def<AxisAngleSolutionsDeg>("axis_angle_solutions_deg", "(3,3),()->(2),(2,3),()",
                                   "Both (theta in degrees, axis) solutions and the status."),
     def<AxisAngleFromQuat>("axis_angle_from_quat", "(4)->(),(3)", "Canonical (theta in [0, pi], axis) of a quaternion."),
     def<AxisAngleFromQuatDeg>("axis_angle_from_quat_deg", "(4)->(),(3)", "Canonical (theta in [0, 180] degrees, axis) of a quaternion."),

@@ -174,16 +174,17 @@ def _axis_angle_from_matrix(R, tol, degrees):
     return nan_where(xp, ok, theta, 0), nan_where(xp, ok, r, 1)
 
 
-def axis_angle_solutions(R, tol, eps):
-    return _axis_angle_solutions(R, tol, eps, False)
+def axis_angle_solutions(R, tol):
+    return _axis_angle_solutions(R, tol, False)
 
 
-def axis_angle_solutions_deg(R, tol, eps):
-    return _axis_angle_solutions(R, tol, eps, True)
+def axis_angle_solutions_deg(R, tol):
+    return _axis_angle_solutions(R, tol, True)
 
 
-def _axis_angle_solutions(R, tol, eps, degrees):
+def _axis_angle_solutions(R, tol, degrees):
     xp, (R,) = common(R)
+    eps = HALF_TURN_EPS * float(xp.finfo(R.dtype).eps)  # the kernels' half_turn_eta of the dtype
     q = quat_from_matrix(R, tol)
     ok = xp.isfinite(q[..., 0])
     q = xp.where(ok[..., None], q, xp.zeros_like(q) + 1.0)
