@@ -21,13 +21,13 @@ and third angles in (−π, π] (degrees: [−90, 90], [0, 180], (−180, 180]).
 
 from __future__ import annotations
 
-import itertools
 import math
 from typing import NamedTuple
 
 import numpy as np
 
 from . import _dispatch, _errors, _policy, _registry
+from ._kernels._gufuncs import EULER_LOCK_SIGMA, EULER_SEQUENCE_CODES
 from ._status import Status
 
 __all__ = [
@@ -44,16 +44,8 @@ _Invalid = _dispatch.InvalidInput
 _ROWS = _registry.ROWS
 _tol = _policy.tolerance
 
-# The code of each of the 24 sequences (see _kernels/euler.hpp):
-# 9·a0 + 3·a1 + a2 for the axes as written, plus 27 if extrinsic.
-_SEQ_CODES = {}
-for _axes in itertools.product(range(3), repeat=3):
-    if _axes[0] != _axes[1] and _axes[1] != _axes[2]:
-        _letters = "".join("xyz"[a] for a in _axes)
-        _code = 9 * _axes[0] + 3 * _axes[1] + _axes[2]
-        _SEQ_CODES[_letters.upper()] = float(_code)
-        _SEQ_CODES[_letters] = float(_code + 27)
-del _axes, _letters, _code
+# The code of each of the 24 sequences, as the kernels define it (euler_seq_code in _kernels/euler.hpp).
+_SEQ_CODES = {name: float(code) for name, code in EULER_SEQUENCE_CODES.items()}
 
 
 def _seq_code(func, seq, data, data_name):
@@ -104,27 +96,14 @@ class EulerSolutions(NamedTuple):
     sigma: object
 
 
-def _lock_sigmas(seq):
-    """(σ at the lock with sin β > 0 (Tait–Bryan, β = +π/2) or cos β > 0
-    (proper, β = 0), σ at the other lock) of ``seq``: the rule stated in
-    :func:`euler_solutions` (and docs/conventions.md)."""
-    letters = seq.lower()
-    if letters[0] == letters[2]:  # proper: the sum at β = 0, the difference at β = π
-        return 1, -1
-    p = 1 if letters in ("xyz", "yzx", "zxy") else -1  # cyclic or not
-    return (p, -p) if seq.isupper() else (-p, p)
-
-
-# The σ of each of the 24 sequences at its two locks.
-_LOCK_SIGMA = {seq: _lock_sigmas(seq) for seq in _SEQ_CODES}
-
-
 def _sigma(seq, angles, status, degrees):
-    """σ per element (int8): ``_LOCK_SIGMA[seq]`` by the lock of row 0's
-    middle angle at GIMBAL_LOCK, 0 elsewhere."""
+    """σ per element (int8) at GIMBAL_LOCK, 0 elsewhere: the kernel's
+    ``EULER_LOCK_SIGMA[seq]`` = (σ at the lock with sin β > 0 (Tait–Bryan,
+    β = +π/2) or cos β > 0 (proper, β = 0), σ at the other lock), picked by
+    row 0's middle angle."""
     xp = _policy.namespace(angles)
     beta = angles[..., 0, 1]
-    first, other = _LOCK_SIGMA[seq]
+    first, other = EULER_LOCK_SIGMA[seq]
     quarter = 90.0 if degrees else math.pi / 2
     # At the lock β is within an eps of ±π/2 (Tait–Bryan) or of 0 or π (proper).
     positive = (beta < quarter) if seq[0].lower() == seq[2].lower() else (beta > 0)
