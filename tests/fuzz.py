@@ -30,7 +30,7 @@ from test_shapes import CASES, CORE, TAKES_TOL  # noqa: F401  (CASES is the tabl
 GENERIC = "a kernel rejected an element"
 # Names of internal gufuncs that once leaked into messages (item 19): a
 # message names the public function, never the kernel behind it.
-INTERNAL_NAMES = re.compile(r"\b(matrix_transpose|orthonormality|transform_deviation|\w+_deg):")
+INTERNAL_NAMES = re.compile(r"\b(matrix_transpose|rotation_deviation|transform_deviation|\w+_deg):")
 _INDEX = re.compile(r" at batch index \([0-9, ]*\)")
 
 

@@ -187,7 +187,7 @@ def _stretch(R, delta):
 
 
 def near_rotations(rng, dtype):
-    """Valid and invalid matrices for quat_from_matrix and orthonormality,
+    """Valid and invalid matrices for quat_from_matrix and rotation_deviation,
     none within a factor 2 of the tolerance (where the two implementations'
     different rounding of max |RᵀR − I| could decide differently)."""
     tol = rk.rotation_tolerance(dtype)
@@ -390,7 +390,7 @@ INPUTS = {
     "matrix_inv": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
     "skew": lambda r, d: (vectors(r, d, 100),),
     "vee": lambda r, d: (np.concatenate([rotations(r, d), r.normal(size=(50, 3, 3)).astype(d)]),),
-    "orthonormality": lambda r, d: (near_rotations(r, d),),
+    "rotation_deviation": lambda r, d: (near_rotations(r, d),),
     "matrix_from_quat": lambda r, d: (quats(r, d),),
     "quat_from_matrix": lambda r, d: (near_rotations(r, d), rk.rotation_tolerance(d)),
     "quat_mul": _quat_pair,

@@ -158,7 +158,7 @@ def test_rotation_entry_bound_is_the_kernels():
     above[0, 0] = np.nextafter(b, np.inf)
     at = np.eye(3)
     at[0, 0] = b
-    assert np.isinf(gu.orthonormality(above)[0]) and np.isfinite(gu.orthonormality(at)[0])
+    assert np.isinf(gu.rotation_deviation(above)[0]) and np.isfinite(gu.rotation_deviation(at)[0])
 
 
 # -- no second copy in the Python sources ----------------------------------------------

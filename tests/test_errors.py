@@ -733,7 +733,7 @@ def test_non_real_dtype_same_message_on_every_backend(case, i, backend):
 
 INTERNAL_NAMES = {
     "matrix_inv": (rk.matrix_inv, (np.ones(3),)),  # was "matrix_transpose:"
-    "is_rotation": (rk.is_rotation, (np.ones(3),)),  # was "orthonormality:"
+    "is_rotation": (rk.is_rotation, (np.ones(3),)),  # was "orthonormality:" (the gufunc now named rotation_deviation)
     "is_transform": (rk.is_transform, (np.ones(3),)),  # was "transform_deviation:"
     "transform_interp": (rk.transform_interp, (np.eye(4), np.ones(3), 0.5)),  # was "transform_deviation:"
     "euler_from_matrix": (functools.partial(rk.euler_from_matrix, degrees=True), (np.ones(3), "ZYX")),  # was "euler_from_matrix_deg:"

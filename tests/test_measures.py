@@ -78,7 +78,7 @@ def test_orthonormality_within_the_entry_bound_is_the_rotation_test_bit_for_bit(
     for dtype in FLOATS:
         M = (rk.matrix_from_quat(rng.normal(size=(500, 4))) + 1e-3 * rng.normal(size=(500, 3, 3))).astype(dtype)
         M = np.clip(M, -2, 2)
-        out, dev = rk.orthonormality(M), gu.orthonormality(M)
+        out, dev = rk.orthonormality(M), gu.rotation_deviation(M)
         assert out.error.dtype == out.det.dtype == dtype
         np.testing.assert_array_equal(out.error, dev[..., 0])
         np.testing.assert_array_equal(out.det, dev[..., 1])

@@ -129,10 +129,10 @@ def test_two_functions_behind_one_gufunc_keep_their_names(monkeypatch):
     from rigidkit import _dispatch
     from rigidkit._xp import matrices as xpm
 
-    xpf = functools.partial(xpm.orthonormality)
-    other = _registry.Row("orthonormality", gu.orthonormality, xpf, [("M", "mat")])
-    monkeypatch.setitem(_registry._BY_CALL, (gu.orthonormality, xpf), other)
+    xpf = functools.partial(xpm.rotation_deviation)
+    other = _registry.Row("orthonormality", gu.rotation_deviation, xpf, [("M", "mat")])
+    monkeypatch.setitem(_registry._BY_CALL, (gu.rotation_deviation, xpf), other)
     with pytest.raises(ValueError, match=r"^orthonormality: M must have shape \(\.\.\., 3, 3\); got \(2, 2\)$"):
-        _dispatch.call(gu.orthonormality, xpf, np.eye(2))
+        _dispatch.call(gu.rotation_deviation, xpf, np.eye(2))
     with pytest.raises(ValueError, match=r"^is_rotation: R must have shape \(\.\.\., 3, 3\); got \(2, 2\)$"):
         rk.is_rotation(np.eye(2))

@@ -273,7 +273,7 @@ def check_rotation(func, name, R, tol):
         return err
     R = np.asarray(R)
     with np.errstate(all="ignore"):  # RᵀR of a huge matrix overflows: no warning for that
-        dev = _gu.orthonormality(R.astype(_policy.float_dtype_for(R.dtype), copy=False))
+        dev = _gu.rotation_deviation(R.astype(_policy.float_dtype_for(R.dtype), copy=False))
     orth, det = dev[..., 0], dev[..., 1]
     index = _first(~(orth <= tol))
     if index is not None and np.isinf(orth[index]):  # the deviation gufunc's mark for entries beyond the bound

@@ -226,7 +226,7 @@ _ROWS = [
         reasons=[_product(lambda R, v: R, lambda R, v: v)]),
     Row("skew", _gu.skew, _xm.skew, [("v", "vec")]),
     Row("vee", _gu.vee, _xm.vee, [("S", "mat")]),
-    Row("is_rotation", _gu.orthonormality, _xm.orthonormality, [("R", "rot")], options=_TOL, predicate=True),
+    Row("is_rotation", _gu.rotation_deviation, _xm.rotation_deviation, [("R", "rot")], options=_TOL, predicate=True),
     # quaternions
     Row("matrix_from_quat", _gu.matrix_from_quat, _xq.matrix_from_quat, [("q_AB", "quat")]),
     Row("quat_from_matrix", _gu.quat_from_matrix, _xq.quat_from_matrix, [("R_AB", "rot")], filled=_TOL, options=_TOL),

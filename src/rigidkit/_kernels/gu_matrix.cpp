@@ -86,7 +86,7 @@ struct Vee {
 // Never invalid: a non-finite matrix gives (NaN, NaN), quietly, so that
 // is_rotation can answer False for it (the kernels' own check, is_rotation in
 // matrix.hpp, needs no such care: it only rejects).
-struct Orthonormality {
+struct RotationDeviation {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{3, 3}, {2}};
   static constexpr bool nonfinite_outputs = true;  // (inf, NaN) and (NaN, NaN) are answers here
@@ -124,7 +124,8 @@ const GufuncDef rows[] = {
     def<MatInv>("matrix_inv", "(3,3),()->(3,3)", "R.T for a rotation R (within tol)."),
     def<Skew>("skew", "(3)->(3,3)", "S(v), the skew-symmetric matrix with S(v) w = v x w."),
     def<Vee>("vee", "(3,3)->(3)", "vee of the skew part (S - S.T)/2."),
-    def<Orthonormality>("orthonormality", "(3,3)->(2)", "(max |R.T R - I|, det R); NaN for non-finite R."),
+    def<RotationDeviation>("rotation_deviation", "(3,3)->(2)",
+                           "(max |R.T R - I|, det R) as the rotation test sees it: (inf, NaN) beyond its entry bound."),
 };
 
 }  // namespace

@@ -28,7 +28,7 @@ struct TransformParts {
 };
 
 // Never invalid: a non-finite T gives (NaN, NaN, NaN), quietly, so that
-// is_transform can answer False for it (as the orthonormality gufunc does).
+// is_transform can answer False for it (as the rotation_deviation gufunc does).
 struct TransformDeviation {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{4, 4}, {3}};
@@ -43,7 +43,7 @@ struct TransformDeviation {
     out[0][0] = last_row_deviation(M);
     T R[9], p[3];
     transform_split(M, R, p);
-    // Beyond the rotation test's bound: (inf, NaN), as the orthonormality
+    // Beyond the rotation test's bound: (inf, NaN), as the rotation_deviation
     // gufunc (gu_matrix.cpp), so that is_transform answers as the kernels.
     if (max_abs(R, 9) > kRotationEntryBound) {
       out[0][1] = std::numeric_limits<T>::infinity();

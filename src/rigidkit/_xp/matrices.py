@@ -102,8 +102,9 @@ def vee(S):
     return nan_where(xp, ok, v, 1)
 
 
-def orthonormality(R):
-    """(max |RᵀR − I|, det R) per matrix; NaN for non-finite R."""
+def rotation_deviation(R):
+    """(max |RᵀR − I|, det R) per matrix as the rotation test sees it: (inf,
+    NaN) beyond its entry bound; NaN for non-finite R."""
     xp, (R,) = common(R)
     ok = all_finite(xp, R, 2)
     R = _finite_or_zero(xp, R, ok, 2)
@@ -131,7 +132,7 @@ def _det3(R):
 
 
 def is_rotation(R, tol):
-    dev = orthonormality(R)
+    dev = rotation_deviation(R)
     return (dev[..., 0] <= tol) & (dev[..., 1] > 0)
 
 

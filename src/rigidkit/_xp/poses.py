@@ -7,7 +7,7 @@ from __future__ import annotations
 from .._kernels._gufuncs import POSE_COT_SERIES, POSE_COT_SERIES_BELOW, POSE_SIN_SERIES, POSE_SIN_SERIES_BELOW
 from ._common import accurate_norm3, all_finite, common, nan_where, scaled_norm2
 from .axis_angle import axis_angle_from_matrix, rotation_of_unit_axis
-from .matrices import is_rotation, orthonormality
+from .matrices import is_rotation, rotation_deviation
 
 # Series of (θ − sin θ)/θ³ on θ < 2 and of (sin h − h cos h)/h³ on h < 1: the
 # coefficients and thresholds of pose.hpp (pose_detail), exported by the kernels.
@@ -77,7 +77,7 @@ def transform_deviation(T):
     xp, (T,) = common(T)
     ok = all_finite(xp, T, 2)
     T0 = _finite_or_zero(xp, T, ok, 2)
-    dev = orthonormality(T0[..., :3, :3])  # (inf, NaN) beyond the rotation test's entry bound, as the kernel
+    dev = rotation_deviation(T0[..., :3, :3])  # (inf, NaN) beyond the rotation test's entry bound, as the kernel
     out = xp.stack([_last_row_deviation(xp, T0), dev[..., 0], dev[..., 1]], axis=-1)
     return nan_where(xp, ok, out, 1)
 
