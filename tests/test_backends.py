@@ -715,6 +715,10 @@ def _publics(row):
         if row.predicate:
             yield Public(name, func, kinds, 0, is_bool=True)
             continue
+        if row.fields:  # a named tuple of the entries of the output's last axis
+            for k, field in enumerate(row.fields):
+                yield Public(f"{name}.{field}", _field(func, k), kinds, len(row.outputs[0]) - 1)
+            continue
         outs = row.outputs[:1] if "return_status" in row.options else row.outputs
         if len(outs) == 1:
             yield Public(name, func, kinds, len(outs[0]))

@@ -22,6 +22,8 @@ a finite result or a ValueError with a named reason, never the old generic
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -409,6 +411,12 @@ def _outputs(out):
     return [np.asarray(out)]
 
 
+# A measure whose documented value beyond the dtype's range is ±inf (it is
+# never refused for finite input), where every other function refuses an
+# overflowing result by name.
+INF_IS_THE_ANSWER = {"orthonormality"}
+
+
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("case", SWEEP, ids=str)
 def test_no_generic_error_on_finite_input(case, dtype):
@@ -432,6 +440,8 @@ def test_no_generic_error_on_finite_input(case, dtype):
                     continue
                 for o in _outputs(out):
                     if o.dtype.kind == "f":
+                        if case.name in INF_IS_THE_ANSWER and m > math.cbrt(float(np.finfo(dtype).max) / 6):
+                            continue  # |det| ≤ (√3 m)³ < 6m³ and error ≤ 3m²: below this both are finite
                         assert np.isfinite(o).all(), (case.name, i, m)
 
 

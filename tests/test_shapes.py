@@ -161,6 +161,21 @@ def _joined(func, ranks, **kw):
     return joined
 
 
+def _stacked(func, fields):
+    """A function returning a named tuple (``fields``, one per entry of the
+    gufunc's last core axis) as the one array of the gufunc (keeps the
+    docstring)."""
+
+    def stacked(*args, **kwargs):
+        out = func(*args, **kwargs)
+        assert out._fields == fields
+        return np.stack([np.asarray(o) for o in out], axis=-1)
+
+    stacked.__doc__ = func.__doc__
+    stacked.__name__ = func.__name__
+    return stacked
+
+
 def _seq(func, seq, **kw):
     """A public Euler function with its sequence fixed (keeps the docstring)."""
 
@@ -209,6 +224,8 @@ def _cases(row):
         for seq in seqs:
             func = base if seq is None else _seq(base, seq)
             name = row.name + ("_deg" if degrees else "") + ("" if len(seqs) == 1 else f"_{seq}")
+            if row.fields:
+                func = _stacked(func, row.fields)
             if len(outs) > 1:
                 func = _joined(func, [len(c) for c in outs], **kw)
             elif kw:

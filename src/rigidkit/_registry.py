@@ -94,10 +94,13 @@ class Row:
     """One public gufunc-backed function (see the module docstring)."""
 
     __slots__ = (
-        "name", "uf", "xp", "uf_deg", "xp_deg", "operands", "filled", "options", "reasons", "predicate", "outputs",
+        "name", "uf", "xp", "uf_deg", "xp_deg", "operands", "filled", "options", "reasons", "predicate", "fields",
+        "outputs",
     )  # fmt: skip
 
-    def __init__(self, name, uf, xp, operands, *, filled=(), options=(), reasons=(), deg=None, predicate=False):
+    def __init__(
+        self, name, uf, xp, operands, *, filled=(), options=(), reasons=(), deg=None, predicate=False, fields=()
+    ):
         self.name = name
         self.uf, self.xp = uf, xp
         self.uf_deg, self.xp_deg = deg if deg is not None else (None, None)
@@ -105,6 +108,9 @@ class Row:
         self.options = tuple(options)
         self.reasons = tuple(reasons)
         self.predicate = predicate  # is_rotation, is_transform: a test of the gufunc's deviation, never raises
+        # The names of a named tuple the function returns, one per entry of
+        # the last axis of the gufunc's one output (orthonormality: error, det).
+        self.fields = tuple(fields)
         ins, outs = core_shapes(uf.signature)
         if len(ins) != len(operands) + len(self.filled):
             raise ImportError(f"rigidkit registry: {name}: {uf.__name__}{uf.signature} has {len(ins)} inputs")
@@ -117,6 +123,8 @@ class Row:
         if self.uf_deg is not None and self.uf_deg.signature != uf.signature:
             raise ImportError(f"rigidkit registry: {name}: the degree variant's signature differs")
         self.outputs = tuple(outs)
+        if self.fields and (len(outs) != 1 or outs[0][-1:] != (len(self.fields),)):
+            raise ImportError(f"rigidkit registry: {name}: {len(self.fields)} fields need one output of last core size so")
 
     def variants(self):
         """``[(gufunc, _xp function, degrees)]``: the radian one, and the degree one if any."""
@@ -227,6 +235,7 @@ _ROWS = [
     Row("skew", _gu.skew, _xm.skew, [("v", "vec")]),
     Row("vee", _gu.vee, _xm.vee, [("S", "mat")]),
     Row("is_rotation", _gu.rotation_deviation, _xm.rotation_deviation, [("R", "rot")], options=_TOL, predicate=True),
+    Row("orthonormality", _gu.orthonormality, _xm.orthonormality, [("R", "mat")], fields=("error", "det")),
     # quaternions
     Row("matrix_from_quat", _gu.matrix_from_quat, _xq.matrix_from_quat, [("q_AB", "quat")]),
     Row("quat_from_matrix", _gu.quat_from_matrix, _xq.quat_from_matrix, [("R_AB", "rot")], filled=_TOL, options=_TOL),

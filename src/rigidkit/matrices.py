@@ -664,9 +664,12 @@ def _det3(xp, M):
     )
 
 
+@_registry.checked
 def orthonormality(R, /):
     """How far each matrix is from a rotation: max |RᵀR − I| and det R, the
     two numbers of the rotation test (:func:`is_rotation`).
+
+    Signature: (3,3)->(2)
 
     Both are the matrix's own for every finite matrix, however large or
     small its entries: within the entry bound of :func:`is_rotation` (|R_ij|
@@ -704,38 +707,15 @@ def orthonormality(R, /):
     >>> rk.orthonormality(1e200 * np.eye(3))                   # (1e200)² and (1e200)³: beyond float64
     Orthonormality(error=np.float64(inf), det=np.float64(inf))
     """
-    f = "orthonormality"
-    R = _errors.as_array(f, "R", R)
-    _errors.require_operands(f, ("R", R, (3, 3)))
-    xp = _xp.namespace(R)
-    if xp is np and not np.isfinite(R).all():
-        _errors.raise_invalid(f, _errors.check_finite(f, "R", R, 2))
-    # Within the entry bound: the rotation test's own numbers (the gufunc).
-    r = _ROWS["is_rotation"]
-    dev = _call(r.uf, r.xp, R)
+    r = _ROWS["orthonormality"]
+    try:
+        dev = _call(r.uf, r.xp, R)
+    except _Invalid:
+        r.invalid(r.uf, (R,))
     error, det = dev[..., 0], dev[..., 1]
-    big = xp.max(xp.reshape(xp.abs(R), (*R.shape[:-2], 9)), axis=-1) > 2.0
-    if xp is np and not big.any():
-        return Orthonormality(error[()], det[()])  # [()]: a scalar for one matrix, as the gufuncs give
-    # Beyond it (where the gufunc gives (inf, NaN)): R = s·Rs with Rs of unit
-    # scale, RᵀR − I = s²·(RsᵀRs − I/s²) and det R = s³·det Rs.  The products
-    # by s round as the unscaled ones would (a power of two), or overflow to
-    # ±inf exactly where the value is beyond the dtype's range.  Where I/s²
-    # underflows it is below half an ulp of the diagonal entry of the column
-    # holding the largest |R_ij| (≥ 1/4 at unit scale), which is the maximum
-    # (≥ 2² − 1 = 3 unscaled; an entry that loses I/s² moves by at most 1).
-    # (Computed for every matrix, kept where ``big``: elsewhere, e.g. for a
-    # subnormal matrix, 1/s may overflow, silently.)
-    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
-        Rs, s = _pow2_scaled(xp, R)
-        G = xp.matmul(xp.matrix_transpose(Rs), Rs)
-        inv = (1.0 / s) / s
-        D = G - inv[..., None, None] * xp.eye(3, dtype=R.dtype)
-        big_error = xp.max(xp.reshape(xp.abs(D), (*D.shape[:-2], 9)), axis=-1)
-        big_error = (big_error * s) * s
-        big_det = ((_det3(xp, Rs) * s) * s) * s
-    error, det = xp.where(big, big_error, error), xp.where(big, big_det, det)
-    return Orthonormality(error[()], det[()]) if xp is np else Orthonormality(error, det)
+    if isinstance(dev, np.ndarray):  # NumPy scalars for one matrix, as the gufuncs give
+        error, det = error[()], det[()]
+    return Orthonormality(error, det)
 
 
 def numerical_rank(M, /):

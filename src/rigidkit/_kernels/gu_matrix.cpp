@@ -112,6 +112,20 @@ struct RotationDeviation {
   }
 };
 
+// The public orthonormality: the matrix's own (max |RᵀR − I|, det R) for
+// any finite R; invalid (NaN, a named ValueError) only for NaN or inf input.
+struct Orthonormality {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{3, 3}, {2}};
+  static constexpr bool lanes = true;
+  static constexpr bool nonfinite_outputs = true;  // ±inf is the answer beyond the dtype's range
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    orthonormality_of_any(in[0], out[0][0], out[0][1]);
+    return all_finite(in[0], 9);
+  }
+};
+
 const GufuncDef rows[] = {
     def<Elementary<0, false>>("rotx", "()->(3,3)", "R_x(theta), theta in radians."),
     def<Elementary<1, false>>("roty", "()->(3,3)", "R_y(theta), theta in radians."),
@@ -124,6 +138,8 @@ const GufuncDef rows[] = {
     def<MatInv>("matrix_inv", "(3,3),()->(3,3)", "R.T for a rotation R (within tol)."),
     def<Skew>("skew", "(3)->(3,3)", "S(v), the skew-symmetric matrix with S(v) w = v x w."),
     def<Vee>("vee", "(3,3)->(3)", "vee of the skew part (S - S.T)/2."),
+    def<Orthonormality>("orthonormality", "(3,3)->(2)",
+                        "(max |R.T R - I|, det R) of any finite R; +-inf only beyond the dtype's range."),
     def<RotationDeviation>("rotation_deviation", "(3,3)->(2)",
                            "(max |R.T R - I|, det R) as the rotation test sees it: (inf, NaN) beyond its entry bound."),
 };

@@ -112,18 +112,25 @@ inline void vee(const T S[9], T v[3]) noexcept {
 
 /// How far R is from a rotation: e = max_ij |(RᵀR − I)_ij| (columns orthonormal
 /// to within e) and det R = c0 · (c1 × c2).
+/// With `one` in place of 1 on the diagonal of I (orthonormality_of_any's
+/// scaled form).
 template <class V>
-RK_INLINE void orthonormality(const V R[9], V& err, V& det) noexcept {
+RK_INLINE void deviation_from(const V R[9], V one, V& err, V& det) noexcept {
   const V c[3][3] = {{R[0], R[3], R[6]}, {R[1], R[4], R[7]}, {R[2], R[5], R[8]}};
   err = splat<V>(0.0);
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j) {
       const V d = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2];
-      err = vmax(err, vabs(i == j ? d - 1.0 : d));
+      err = vmax(err, vabs(i == j ? d - one : d));
     }
   det = c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) +
         c[0][1] * (c[1][2] * c[2][0] - c[1][0] * c[2][2]) +
         c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]);
+}
+
+template <class V>
+RK_INLINE void orthonormality(const V R[9], V& err, V& det) noexcept {
+  deviation_from(R, splat<V>(1.0), err, det);
 }
 
 /// The bound on the entries of the rotation test: a rotation's entries are
@@ -145,6 +152,35 @@ RK_INLINE Mask<V> is_rotation(const V R[9], V tol) noexcept {
   V err, det;
   orthonormality(R, err, det);
   return mand(ok, mand(err <= tol, det > 0.0));
+}
+
+/// (max |RᵀR − I|, det R) of any finite matrix, each the matrix's own value
+/// (the public orthonormality): within the rotation test's entry bound
+/// orthonormality() itself, bit for bit; beyond it from R = p·Rs with
+/// p = 2^⌊log2 max|R_ij|⌋ (exact), RᵀR − I = p²(RsᵀRs − I/p²) and
+/// det R = p³ det Rs, multiplied back without a spurious overflow
+/// (mul_pow2), so that a value beyond the range is ±inf and every other one
+/// is rounded as the unscaled computation would round it (power-of-two
+/// factors commute with rounding; only scaled terms below the normal range,
+/// negligible at the result's scale, can differ).  Where p² overflows,
+/// I/p² is 0: it is then below 2^-1000, far under half an ulp of the
+/// largest diagonal entry of RsᵀRs (≥ 1, the column holding max |Rs_ij|),
+/// which is the maximum.  Below the bound nothing overflows (entries ≤ 2),
+/// and for tiny entries det rounds in the subnormal range, as it must.
+template <class V>
+RK_INLINE void orthonormality_of_any(const V R[9], V& err, V& det) noexcept {
+  orthonormality(R, err, det);
+  const V m = max_abs(R, 9);
+  const Mask<V> within = m <= kRotationEntryBound;
+  if (all_of(within)) return;  // every lane on the common path: one branch per call
+  const V one = splat<V>(1.0);
+  const V p = select(within, one, pow2_floor(m));
+  V Rs[9];
+  for (int i = 0; i < 9; ++i) Rs[i] = R[i] / p;
+  V es, ds;
+  deviation_from(Rs, one / (p * p), es, ds);
+  err = select(within, err, mul_pow2(es, p, p));
+  det = select(within, det, mul_pow2(mul_pow2(ds, p, p), p, one));
 }
 
 }  // namespace rigidkit

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .._kernels._gufuncs import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij| (matrix.hpp)
 from ._common import all_finite, common, nan_where, namespace
 
@@ -120,6 +122,51 @@ def rotation_deviation(R):
     err = xp.where(big, xp.asarray(float("inf"), dtype=R.dtype), err)
     det = xp.where(big, xp.asarray(float("nan"), dtype=R.dtype), det)
     out = xp.stack([err, det], axis=-1)
+    return nan_where(xp, ok, out, 1)
+
+
+def _deviation_from(xp, R, one):
+    """(max |RᵀR − I|, det R) with ``one`` in place of 1 on I's diagonal, in
+    the kernel's order (deviation_from in matrix.hpp)."""
+    c = [[R[..., k, i] for k in range(3)] for i in range(3)]  # c[i]: column i
+    err = None
+    for i in range(3):
+        for j in range(i, 3):
+            d = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2]
+            d = xp.abs(d - one if i == j else d)
+            err = d if err is None else xp.maximum(err, d)
+    det = (
+        c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
+        + c[0][1] * (c[1][2] * c[2][0] - c[1][0] * c[2][2])
+        + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
+    )
+    return err, det
+
+
+def orthonormality(R):
+    """(max |RᵀR − I|, det R) of any finite R, the matrix's own values, as
+    orthonormality_of_any in matrix.hpp: beyond the rotation test's entry
+    bound from R = p·Rs (p a power of two, exact), RᵀR − I = p²(RsᵀRs − I/p²)
+    and det R = p³ det Rs, so that only a value beyond the dtype's range is
+    ±inf (p ≥ 2: each partial product is smaller than the result, so none
+    overflows before it does); NaN for non-finite R."""
+    xp, (R,) = common(R)
+    ok = all_finite(xp, R, 2)
+    R = _finite_or_zero(xp, R, ok, 2)
+    m = xp.max(xp.reshape(xp.abs(R), (*R.shape[:-2], 9)), axis=-1)
+    within = m <= ROTATION_ENTRY_BOUND
+    one = xp.ones_like(m)
+    # 2^⌊log2 m⌋, capped at the largest power of two (log2 of the largest
+    # finite number rounds up to the exponent past it); log2 rounding up to
+    # the next power only puts max |Rs_ij| in [1/2, 1) instead of [1, 2).
+    emax = float(math.frexp(float(xp.finfo(R.dtype).max))[1] - 1)
+    e = xp.minimum(xp.floor(xp.log2(xp.where(within, one, m))), xp.asarray(emax, dtype=R.dtype))
+    p = xp.where(within, one, xp.pow(xp.asarray(2.0, dtype=R.dtype), e))
+    # (NumPy's error state: an inf here is the answer, not an accident; it
+    # also governs array_api_strict, which computes with NumPy.)
+    with np.errstate(over="ignore", under="ignore"):
+        err, det = _deviation_from(xp, R / p[..., None, None], (one / p) / p)
+        out = xp.stack([(err * p) * p, ((det * p) * p) * p], axis=-1)
     return nan_where(xp, ok, out, 1)
 
 
