@@ -372,7 +372,8 @@ def twists(rng, dtype, n=300):
     return np.concatenate([w, v], axis=-1).astype(dtype)
 
 
-_ZYX, _xyz, _ZXZ, _yzy = 9 * 2 + 3 * 1 + 0.0, 0 + 3 * 1 + 2 + 27.0, 9 * 2 + 0 + 2.0, 9 + 3 * 2 + 1 + 27.0
+# The kernels' sequence codes (one source: the compiled module's table).
+_ZYX, _xyz, _ZXZ, _yzy = (float(gu.EULER_SEQUENCE_CODES[s]) for s in ("ZYX", "xyz", "ZXZ", "yzy"))
 
 
 # Test data: the inputs of each gufunc's parity test, inputs(rng, dtype) ->

@@ -392,10 +392,10 @@ EULER_N = 2000
 
 
 def _seq_code(seq):
-    """The kernels' sequence code (_kernels/euler.hpp): 9·a0 + 3·a1 + a2 for
-    the axes as written, plus 27 if extrinsic."""
-    a = ["xyz".index(c) for c in seq.lower()]
-    return float(9 * a[0] + 3 * a[1] + a[2] + (0 if seq.isupper() else 27))
+    """The kernels' sequence code, from the compiled module's table (its one source)."""
+    from rigidkit._kernels._gufuncs import EULER_SEQUENCE_CODES  # noqa: PLC0415
+
+    return float(EULER_SEQUENCE_CODES[seq])
 
 
 def _euler_angles(rng, seq, regime, n):

@@ -159,14 +159,10 @@ inline bool quat_canonical(const T q[4], T u[4]) noexcept {
 /// (mat_apply_scaled: the plain product, and where it overflowed the
 /// product of v brought to unit scale by a power of two, rescaled once, so
 /// that |v| near the largest double gives its image, not inf − inf, and
-/// inf only where the image overflows).  Against the double-word
-/// references of tests/test_oracle.py (4000 inputs per regime) the worst
-/// component is 1.75 eps of |v| (float64); the cheaper form without the
-/// matrix, v + η t + ε × t with t = (2/|q|²)(ε × v), rounds t and then
-/// adds terms of up to 2|t| to v, and measured 4.31 eps at θ = π − 1e-4
-/// (4.02 uniform), over the 4-eps budget; transforms3d's rotation through
-/// the matrix measures 1.7.  Nine divisions instead of one: the speed is
-/// that of the loop's memory traffic at N = 1e6 (benchmarks, commit log).
+/// inf only where the image overflows).  Through the matrix because the
+/// form without it, v + η t + ε × t with t = (2/|q|²)(ε × v), rounds t and
+/// then adds terms up to 2|t| to v, over the 4-eps budget near π
+/// (benchmarks/README.md, "Kernel design measurements").
 template <class V>
 RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v_in[3], V out[3]) noexcept {
   V R[9];
