@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -140,3 +141,72 @@ def normalize3_accurate(xp, a):
     ok = n2 > 0
     n = xp.where(ok, accurate_norm3(xp, s), xp.ones_like(n2))
     return s / n[..., None], n, scale, ok
+
+
+# -- series for the small-angle branches (gradients) ---------------------------
+#
+# Autodiff differentiates the formula that computed a value.  The regular
+# formulas divide by |v| (or θ) and lose their derivative to cancellation as
+# θ → 0: relative error about eps/θ, and NaN at θ = 0, where sqrt(|v|²) has an
+# infinite derivative (a ``where`` that discards that branch still multiplies
+# its derivative by 0, and 0 · inf = NaN).  Below SERIES_BELOW the functions
+# take a power series in x = θ² = v·v instead, which is smooth at 0 and whose
+# value and first derivative are both accurate to the dtype, and the regular
+# branch is given a safe substitute input there (the "double where"), so that
+# neither branch's backward pass produces NaN.
+#
+# θ₀ = 1/4: above it the regular formulas' derivatives are within about
+# 4/θ₀ = 16 eps relative (eps/θ); below it each series is cut where the first
+# omitted term at x₀ = θ₀² is below 2⁻⁶⁰ of the leading one (so value and
+# derivative are within eps of the dtype's rounding for float64 and float32).
+SERIES_BELOW = 0.25
+_X0 = SERIES_BELOW * SERIES_BELOW
+
+
+def _cut(coeffs):
+    """The leading terms of ``coeffs`` (exact rationals, a generator), up to
+    the first whose size at x₀ is below 2⁻⁶⁰ of the leading one, as floats."""
+    out = []
+    for c in coeffs:
+        if out and abs(c) * _X0 ** len(out) < abs(out[0]) * 2.0**-60:
+            break
+        out.append(c)
+    return tuple(float(c) for c in out)
+
+
+def _terms(f):
+    k = 0
+    while True:
+        yield f(k)
+        k += 1
+
+
+def _bernoulli_abs(n):
+    """|B_n| (exact) for even n ≥ 2, by the recurrence Σ_{j<m} C(m+1, j) B_j = −(m+1) B_m."""
+    B = [Fraction(1)]
+    for m in range(1, n + 1):
+        B.append(-sum(math.comb(m + 1, j) * B[j] for j in range(m)) / (m + 1))
+    return abs(B[n])
+
+
+_F = math.factorial
+# sin θ/θ, (1 − cos θ)/θ², (θ − sin θ)/θ³ in x = θ².
+SINC = _cut(_terms(lambda k: Fraction((-1) ** k, _F(2 * k + 1))))
+COSC = _cut(_terms(lambda k: Fraction((-1) ** k, _F(2 * k + 2))))
+SINC3 = _cut(_terms(lambda k: Fraction((-1) ** k, _F(2 * k + 3))))
+# cos(θ/2) and sin(θ/2)/θ in x = θ².
+HALF_COS = _cut(_terms(lambda k: Fraction((-1) ** k, _F(2 * k) * 4**k)))
+HALF_SINC = _cut(_terms(lambda k: Fraction((-1) ** k, 2 * _F(2 * k + 1) * 4**k)))
+# atan(t)/t in t² (t = tan(θ/2) ≤ tan(θ₀/2) < θ₀ for the rotation vector of a quaternion).
+ATANC = _cut(_terms(lambda k: Fraction((-1) ** k, 2 * k + 1)))
+# (1 − h cot h)/θ² with h = θ/2, in x = θ²: from 1 − h cot h = Σ_{k≥1} 2^{2k}
+# |B_{2k}| h^{2k}/(2k)!, the coefficient of xᵏ is |B_{2k+2}|/(2k+2)!.
+LOGC = _cut(_terms(lambda k: _bernoulli_abs(2 * k + 2) / _F(2 * k + 2)))
+
+
+def horner(coeffs, x):
+    """Σ coeffs[k] xᵏ (Horner), in x's dtype."""
+    s = coeffs[-1] + 0.0 * x
+    for c in reversed(coeffs[:-1]):
+        s = s * x + c
+    return s

@@ -8,7 +8,21 @@ from __future__ import annotations
 import math
 
 from .._kernels._gufuncs import HALF_TURN_EPS, STATUS_CODES
-from ._common import all_finite, common, nan_where, normalize, normalize3_accurate, scaled_norm2
+from ._common import (
+    ATANC,
+    COSC,
+    HALF_COS,
+    HALF_SINC,
+    SERIES_BELOW,
+    SINC,
+    all_finite,
+    common,
+    horner,
+    nan_where,
+    normalize,
+    normalize3_accurate,
+    scaled_norm2,
+)
 from .coordinates import atan2_deg
 from .matrices import sincos_deg
 from .quaternions import canonicalize, half_sincos, quat_canonical, quat_from_matrix
@@ -236,26 +250,93 @@ def matrix_from_rotvec_deg(v):
 def _matrix_from_rotvec(v, degrees):
     xp, (v,) = common(v)
     finite = all_finite(xp, v, 1)
-    b, n2, scale = scaled_norm2(xp, xp.where(finite[..., None], v, xp.zeros_like(v)))
-    nonzero = n2 > 0
+    v = xp.where(finite[..., None], v, xp.zeros_like(v))
+    b, n2, scale = scaled_norm2(xp, v)
     theta = xp.sqrt(n2) * scale
     ok = finite & xp.isfinite(theta)
-    theta = xp.where(ok, theta, xp.zeros_like(theta))
-    n = xp.sqrt(xp.where(nonzero, n2, xp.ones_like(n2)))
-    d2 = xp.where(nonzero, n2, xp.ones_like(n2))
-    i2 = 1.0 / d2
-    b = _zero_to_ex(xp, b, nonzero)
-    return nan_where(xp, ok, _rotation_terms(xp, theta, b, i2, n * i2, False, degrees, d2, n), 2)
+    small, w, x = _small_rotvec(xp, v, theta, degrees)
+    # The regular formula on a safe substitute where the series is taken,
+    # v = e_x (b = e_x, |b|² = 1, scale 1): the double where, so that
+    # neither branch's backward pass produces NaN.
+    one = xp.ones_like(n2)
+    b = _zero_to_ex(xp, b, ~small)
+    n2, scale = xp.where(small, one, n2), xp.where(small, one, scale)
+    theta = xp.where(ok, xp.sqrt(n2) * scale, xp.zeros_like(theta))
+    n = xp.sqrt(n2)
+    i2 = 1.0 / n2
+    regular = _rotation_terms(xp, theta, b, i2, n * i2, False, degrees, n2, n)
+    return nan_where(xp, ok, xp.where(small[..., None, None], matrix_series(xp, w, x), regular), 2)
+
+
+def _small_rotvec(xp, v, theta, degrees):
+    """(small, w, x) for the series branch of a rotation vector v of norm
+    θ: small where θ < SERIES_BELOW radians, w = v in radians there (0
+    elsewhere), x = w·w."""
+    below = SERIES_BELOW * (180.0 / math.pi) if degrees else SERIES_BELOW
+    small = theta < below
+    w = xp.where(small[..., None], v, xp.zeros_like(v))
+    if degrees:
+        w = w * (math.pi / 180.0)
+    return small, w, xp.sum(w * w, axis=-1)
+
+
+def matrix_series(xp, w, x):
+    """R = I + A [w]× + B [w]×² with A = sin θ/θ, B = (1 − cos θ)/θ² as
+    series in x = θ² = w·w (θ < SERIES_BELOW): smooth at w = 0, where R = I
+    exactly and the derivative is the skew matrix."""
+    A, B = horner(SINC, x), horner(COSC, x)
+    a, b, c = w[..., 0], w[..., 1], w[..., 2]
+    ab, ac, bc = (a * b) * B, (a * c) * B, (b * c) * B
+    aA, bA, cA = a * A, b * A, c * A
+    aa, bb, cc = a * a, b * b, c * c
+    rows = [
+        1.0 - (bb + cc) * B, ab - cA, ac + bA,
+        ab + cA, 1.0 - (aa + cc) * B, bc - aA,
+        ac - bA, bc + aA, 1.0 - (aa + bb) * B,
+    ]  # fmt: skip
+    return xp.stack([xp.stack(rows[3 * i : 3 * i + 3], axis=-1) for i in range(3)], axis=-2)
 
 
 def rotvec_from_matrix(R, tol):
-    theta, r = axis_angle_from_matrix(R, tol)
-    return theta[..., None] * r
+    return rotvec_parts_from_matrix(R, tol)[0]
 
 
 def rotvec_from_matrix_deg(R, tol):
-    theta, r = axis_angle_from_matrix_deg(R, tol)
-    return theta[..., None] * r
+    return rotvec_parts_from_matrix(R, tol, True)[0]
+
+
+def rotvec_parts_from_matrix(R, tol, degrees=False):
+    """(θ r, θ, r, ok) of R through Shepperd's quaternion, as the kernels
+    (θ r with the series branch of rotvec_of_unit_quat; NaN where not ok)."""
+    xp, (R,) = common(R)
+    q = quat_from_matrix(R, tol)
+    ok = xp.isfinite(q[..., 0])
+    q = xp.where(ok[..., None], q, xp.zeros_like(q) + 1.0)
+    theta, r = _angle_axis_of_unit_quat(xp, q, degrees)
+    v = rotvec_of_unit_quat(xp, q, degrees, (theta, r))
+    return nan_where(xp, ok, v, 1), nan_where(xp, ok, theta, 0), nan_where(xp, ok, r, 1), ok
+
+
+_SAFE_QUAT = [0.5, 0.5, 0.5, 0.5]  # unit, θ = 120°: far from the identity and from the half turn
+
+
+def rotvec_of_unit_quat(xp, u, degrees=False, angle_axis=None):
+    """θ r of a unit u with w ≥ 0 (θ, r as _angle_axis_of_unit_quat, or
+    ``angle_axis`` where the caller has them).  Where t = |e|/w = tan(θ/2)
+    is below SERIES_BELOW/2, 2 e/w · atan(t)/t as a series in t² instead:
+    smooth at the identity, where θ r has derivative 2 de/w (and θ and r
+    have none); the regular branch is given a safe quaternion there (the
+    double where)."""
+    e, w = u[..., 1:], u[..., 0]
+    small = xp.sum(e * e, axis=-1) < (0.25 * SERIES_BELOW * SERIES_BELOW) * (w * w)
+    ws = xp.where(small, w, xp.ones_like(w))
+    es = xp.where(small[..., None], e, xp.zeros_like(e))
+    f = (360.0 / math.pi if degrees else 2.0) / ws * horner(ATANC, xp.sum(es * es, axis=-1) / (ws * ws))
+    if angle_axis is None:
+        safe = xp.where(small[..., None], xp.zeros_like(u) + xp.asarray(_SAFE_QUAT, dtype=u.dtype), u)
+        angle_axis = _angle_axis_of_unit_quat(xp, safe, degrees)
+    theta, r = angle_axis
+    return xp.where(small[..., None], f[..., None] * es, theta[..., None] * r)
 
 
 def quat_from_rotvec(v):
@@ -269,21 +350,28 @@ def quat_from_rotvec_deg(v):
 def _quat_from_rotvec(v, degrees):
     xp, (v,) = common(v)
     v, theta, ok = _rotvec_norm(xp, v)
+    small, w, x = _small_rotvec(xp, v, theta, degrees)
+    series = xp.concat([horner(HALF_COS, x)[..., None], horner(HALF_SINC, x)[..., None] * w], axis=-1)
+    v = _zero_to_ex(xp, v, ~small)  # the double where: e_x (1 rad or 1°) where the series is taken
+    _, theta, _ = _rotvec_norm(xp, v)
     theta = xp.where(ok, theta, xp.zeros_like(theta))
-    r, nonzero = normalize(xp, v)
+    r, _ = normalize(xp, v)
     s, c = half_sincos(xp, theta, degrees)
-    q = xp.concat([c[..., None], s[..., None] * r], axis=-1)
-    q = canonicalize(xp, q)
-    identity = xp.zeros_like(q) + xp.asarray([1.0, 0.0, 0.0, 0.0], dtype=q.dtype)
-    q = xp.where(nonzero[..., None], q, identity)
-    return nan_where(xp, ok, q, 1)
+    q = canonicalize(xp, xp.concat([c[..., None], s[..., None] * r], axis=-1))
+    return nan_where(xp, ok, xp.where(small[..., None], series, q), 1)
 
 
 def rotvec_from_quat(q):
-    theta, r = axis_angle_from_quat(q)
-    return theta[..., None] * r
+    return _rotvec_from_quat(q, False)
 
 
 def rotvec_from_quat_deg(q):
-    theta, r = axis_angle_from_quat_deg(q)
-    return theta[..., None] * r
+    return _rotvec_from_quat(q, True)
+
+
+def _rotvec_from_quat(q, degrees):
+    xp, (q,) = common(q)
+    u = quat_canonical(q)
+    ok = xp.isfinite(u[..., 0])
+    u = xp.where(ok[..., None], u, xp.zeros_like(u) + 1.0)
+    return nan_where(xp, ok, rotvec_of_unit_quat(xp, u, degrees), 1)

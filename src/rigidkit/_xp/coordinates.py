@@ -24,7 +24,11 @@ def _norm(xp, a):
     scale, with an exact power of two), and False where the norm itself is too
     large for the dtype (its value is then finite garbage)."""
     u, n2, scale = scaled_norm2(xp, a)
-    unit = xp.sqrt(n2)  # < 4: the largest scaled component is below 2
+    # < 4: the largest scaled component is below 2.  √ has no derivative at
+    # 0 (the axis, the origin): there the gradient of the radius is 0, by a
+    # where on both sides (0 · inf would be NaN).
+    pos = n2 > 0
+    unit = xp.where(pos, xp.sqrt(xp.where(pos, n2, xp.ones_like(n2))), xp.zeros_like(n2))
     big = xp.finfo(unit.dtype).max
     large = scale > 1.0
     over = large & (unit > big / xp.where(large, scale, xp.ones_like(scale)))
@@ -54,6 +58,13 @@ def _azimuth(xp, y, x, degrees):
     return xp.where(a == -half, half, a + 0.0)
 
 
+def _off_axis(xp, at, y, x):
+    """(y, x), with (0, 1) where ``at``: the angle there is set to 0 by the
+    caller, and atan2's derivative at (0, 0) would be NaN (the double where;
+    the angle's gradient there is 0)."""
+    return xp.where(at, xp.zeros_like(y), y), xp.where(at, xp.ones_like(x), x)
+
+
 def _status(xp, ok, like, *cases):
     """int8 status codes: the first of ``cases`` (mask, code) that holds, else
     REGULAR; REGULAR for invalid elements (``ok`` False)."""
@@ -75,7 +86,7 @@ def _cylindrical_from_cartesian(p, degrees):
     r, fits, *_ = _norm(xp, p[..., :2])
     ok = ok & fits
     on_axis = (x == 0) & (y == 0)
-    theta = xp.where(on_axis, xp.zeros_like(x), _azimuth(xp, y, x, degrees))
+    theta = xp.where(on_axis, xp.zeros_like(x), _azimuth(xp, *_off_axis(xp, on_axis, y, x), degrees))
     c = nan_where(xp, ok, xp.stack([r, theta, z], axis=-1), 1)
     return c, _status(xp, ok, x, (on_axis, _AZIMUTH_UNDEFINED))
 
@@ -95,8 +106,8 @@ def _spherical_from_cartesian(p, degrees):
     on_axis = (x == 0) & (y == 0)
     origin = on_axis & (z == 0)
     zero = xp.zeros_like(x)
-    theta = xp.where(origin, zero, _angle(xp, rho, u[..., 2], degrees))
-    phi = xp.where(on_axis, zero, _azimuth(xp, y, x, degrees))
+    theta = xp.where(origin, zero, _angle(xp, *_off_axis(xp, origin, rho, u[..., 2]), degrees))
+    phi = xp.where(on_axis, zero, _azimuth(xp, *_off_axis(xp, on_axis, y, x), degrees))
     s = nan_where(xp, ok, xp.stack([r, theta, phi], axis=-1), 1)
     return s, _status(xp, ok, x, (origin, _ORIGIN), (on_axis, _AZIMUTH_UNDEFINED))
 

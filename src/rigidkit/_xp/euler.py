@@ -122,7 +122,7 @@ def _euler_of_matrix(xp, R, seq, degrees):
     Rii, Rij, Rim, Rji, Rjj, Rjm, Rmi, Rmj, Rmm = (E(i, i), E(i, j), E(i, m), E(j, i), E(j, j), E(j, m), E(m, i), E(m, j), E(m, m))  # fmt: skip
     zero = xp.zeros_like(Rii)
     if proper:
-        h = xp.sqrt(Rij * Rij + Rim * Rim)
+        h = _sqrt0(xp, Rij * Rij + Rim * Rim)
         sb, cb = h, Rii
         ya, xa, yg, xg, gsign = Rji, 0.0 - e * Rmi, Rij, e * Rim, 1.0
         pos = Rii >= 0
@@ -133,7 +133,7 @@ def _euler_of_matrix(xp, R, seq, degrees):
         beta_row = _atan2(xp, xp.maximum(e * Rim, zero), Rii, degrees)
         beta_col = _atan2(xp, xp.maximum(0.0 - e * Rmi, zero), Rii, degrees)
     else:
-        h = xp.sqrt(Rii * Rii + Rij * Rij)
+        h = _sqrt0(xp, Rii * Rii + Rij * Rij)
         sb, cb = e * Rim, h
         ya, xa, yg, xg, gsign = 0.0 - e * Rjm, Rmm, 0.0 - Rij, Rii, e
         pos = sb >= 0
@@ -143,8 +143,15 @@ def _euler_of_matrix(xp, R, seq, degrees):
         frac = xp.abs(sb)
         beta_row = _atan2(xp, sb, xp.maximum(Rii, zero), degrees)
         beta_col = _atan2(xp, sb, xp.maximum(Rmm, zero), degrees)
-    beta = _atan2(xp, sb, cb, degrees) + 0.0
     locked = h <= LOCK_EPS * eps
+    # At the lock the first and third angles are not differentiable (only
+    # their combination is): the values there are the locked member's, and so
+    # is the gradient, the derivative of (combination, β, 0).  The separate
+    # angles' atan2 arguments (both 0 at β = 0) are given (0, 1) there (the
+    # double where), so that their backward pass produces no NaN.
+    ya, yg = xp.where(locked, zero, ya), xp.where(locked, zero, yg)
+    xa, xg = xp.where(locked, zero + 1.0, xa), xp.where(locked, zero + 1.0, xg)
+    beta = _atan2(xp, sb, cb, degrees) + 0.0
     near = frac > EULER_NEAR_LOCK
     th = _atan2(xp, ty, tx, degrees)
     alpha = _canonical_angle(xp, _atan2(xp, ya, xa, degrees), degrees)
@@ -166,6 +173,13 @@ def _euler_of_matrix(xp, R, seq, degrees):
     v1, v3 = (gamma2, alpha2) if extrinsic else (alpha2, gamma2)
     second = xp.stack([xp.where(locked, zero, v1), xp.where(locked, b_second, beta2), xp.where(locked, cu3, v3)], axis=-1)
     return first, second, locked
+
+
+def _sqrt0(xp, x):
+    """√x for x ≥ 0 whose derivative at x = 0 is 0, not inf (a backward pass
+    through √ at 0 gives 0 · inf = NaN even where the value is discarded)."""
+    pos = x > 0
+    return xp.where(pos, xp.sqrt(xp.where(pos, x, xp.ones_like(x))), xp.zeros_like(x))
 
 
 def _dd_add(a, b):

@@ -5,8 +5,8 @@ Shepperd's quaternion, as rotvec_from_matrix)."""
 from __future__ import annotations
 
 from .._kernels._gufuncs import POSE_COT_SERIES, POSE_COT_SERIES_BELOW, POSE_SIN_SERIES, POSE_SIN_SERIES_BELOW
-from ._common import accurate_norm3, all_finite, common, nan_where, scaled_norm2
-from .axis_angle import axis_angle_from_matrix, rotation_of_unit_axis
+from ._common import COSC, LOGC, SERIES_BELOW, SINC3, accurate_norm3, all_finite, common, horner, nan_where, scaled_norm2
+from .axis_angle import matrix_series, rotation_of_unit_axis, rotvec_parts_from_matrix
 from .matrices import is_rotation, orthonormality
 
 # Series of (θ − sin θ)/θ³ on θ < 2 and of (sin h − h cos h)/h³ on h < 1: the
@@ -114,27 +114,40 @@ def transform_exp(xi):
     xi = _finite_or_zero(xp, xi, ok, 1)
     w, v = xi[..., :3], xi[..., 3:]
     u, n2, scale = scaled_norm2(xp, w)
-    nonzero = n2 > 0
-    n = xp.where(nonzero, accurate_norm3(xp, u), xp.ones_like(n2))
-    theta = xp.where(nonzero, n * scale, xp.zeros_like(n2))
+    theta = xp.sqrt(n2) * scale
     ok = ok & xp.isfinite(theta)
-    theta = xp.where(ok, theta, xp.zeros_like(theta))
+    # Below SERIES_BELOW the series branch (as matrix_from_rotvec's): R of
+    # the rotation vector, p = v + B ω×v + D ω×(ω×v) with B = (1 − cos θ)/θ²,
+    # D = (θ − sin θ)/θ³ in x = θ²; the regular branch is given ω = e_x there
+    # (the double where: no NaN from the backward pass of |ω| at ω = 0).
+    small = theta < SERIES_BELOW  # also the invalid elements (zeroed), not an overflowing |ω|
+    ws = xp.where(small[..., None], w, xp.zeros_like(w))
+    x = xp.sum(ws * ws, axis=-1)
+    wv = _cross(xp, ws, v)
+    p_series = v + (horner(COSC, x)[..., None] * wv + horner(SINC3, x)[..., None] * _cross(xp, ws, wv))
+    ex = xp.zeros_like(u) + xp.asarray([1.0, 0.0, 0.0], dtype=u.dtype)
+    u = xp.where(small[..., None], ex, u)
+    one = xp.ones_like(n2)
+    n2, scale = xp.where(small, one, n2), xp.where(small, one, scale)
+    n = accurate_norm3(xp, u)
+    theta = xp.where(ok, n * scale, xp.zeros_like(n2))
     u = u / n[..., None]  # by division, as the kernel (see there)
-    R = rotation_of_unit_axis(xp, theta, u)
+    R = xp.where(small[..., None, None], matrix_series(xp, ws, x), rotation_of_unit_axis(xp, theta, u))
     h = 0.5 * theta
     sh, ch = xp.sin(h), xp.cos(h)
     hpos = h > 0
     sinc = xp.where(hpos, sh / xp.where(hpos, h, xp.ones_like(h)), xp.ones_like(h))
     b = sh * sinc
-    small = theta < POSE_SIN_SERIES_BELOW
-    ts = xp.where(small, theta, xp.zeros_like(theta))
+    below = theta < POSE_SIN_SERIES_BELOW
+    ts = xp.where(below, theta, xp.zeros_like(theta))
     t2 = ts * ts
     c_series = t2 * _horner(_SIN_SERIES, t2)
-    c_direct = 1.0 - (2.0 * sh * ch) / xp.where(small, xp.full_like(theta, 2.0), theta)
-    c = xp.where(small, c_series, c_direct)
+    c_direct = 1.0 - (2.0 * sh * ch) / xp.where(below, xp.full_like(theta, 2.0), theta)
+    c = xp.where(below, c_series, c_direct)
     uv = _cross(xp, u, v)
     uuv = _cross(xp, u, uv)
     p = v + (b[..., None] * uv + c[..., None] * uuv)
+    p = xp.where(small[..., None], p_series, p)
     return nan_where(xp, ok, _join(xp, R, p), 2)
 
 
@@ -142,22 +155,31 @@ def transform_log(T, tol):
     xp, (T,) = common(T)
     finite = all_finite(xp, T, 2)
     T0 = _finite_or_zero(xp, T, finite, 2)
-    theta, r = axis_angle_from_matrix(T0[..., :3, :3], tol)
-    ok = finite & (_last_row_deviation(xp, T0) <= tol) & xp.isfinite(theta)
+    omega, theta, r, okR = rotvec_parts_from_matrix(T0[..., :3, :3], tol)
+    ok = finite & (_last_row_deviation(xp, T0) <= tol) & okR
     theta = xp.where(ok, theta, xp.zeros_like(theta))
     r = _finite_or_zero(xp, r, ok, 1)
+    omega = _finite_or_zero(xp, omega, ok, 1)
     p = _finite_or_zero(xp, T0[..., :3, 3], ok, 1)
     h = 0.5 * theta
     sh, ch = xp.sin(h), xp.cos(h)
-    small = h < POSE_COT_SERIES_BELOW
-    hs = xp.where(small, h, xp.zeros_like(h))
+    below = h < POSE_COT_SERIES_BELOW
+    hs = xp.where(below, h, xp.zeros_like(h))
     hpos = h > 0
     h_over_sin = xp.where(hpos, h / xp.where(hpos, sh, xp.ones_like(sh)), xp.ones_like(h))
     d_series = (hs * hs) * _horner(_COT_SERIES, hs * hs) * h_over_sin
-    d_direct = 1.0 - (h * ch) / xp.where(small, xp.ones_like(sh), sh)
-    d = xp.where(small, d_series, d_direct)
+    d_direct = 1.0 - (h * ch) / xp.where(below, xp.ones_like(sh), sh)
+    d = xp.where(below, d_series, d_direct)
     rp = _cross(xp, r, p)
     rrp = _cross(xp, r, rp)
     v = p + (d[..., None] * rrp - h[..., None] * rp)
-    xi = xp.concat([theta[..., None] * r, v], axis=-1)
+    # Below SERIES_BELOW, in ω itself: v = p − ω×p/2 + E ω×(ω×p), E = (1 −
+    # h cot h)/θ² a series in θ² (smooth at the identity, where θ and r have
+    # no derivative; the regular branch is NaN-free there, its where guards).
+    small = theta < SERIES_BELOW
+    ws = xp.where(small[..., None], omega, xp.zeros_like(omega))
+    wp = _cross(xp, ws, p)
+    v_series = p + (horner(LOGC, xp.sum(ws * ws, axis=-1))[..., None] * _cross(xp, ws, wp) - 0.5 * wp)
+    v = xp.where(small[..., None], v_series, v)
+    xi = xp.concat([omega, v], axis=-1)
     return nan_where(xp, ok, xi, 1)
