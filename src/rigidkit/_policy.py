@@ -102,7 +102,9 @@ def asarray_float(a, xp=None, where="rigidkit", name=None):
         if arr.dtype.char not in "fd":
             arr = cast_float(arr, where, name)
         return arr
-    arr = xp.asarray(a)
+    # A torch tensor that requires grad is kept as it is: torch.asarray
+    # would warn about its requires_grad (and copies nothing either way).
+    arr = a if getattr(a, "requires_grad", False) else xp.asarray(a)
     if not xp.isdtype(arr.dtype, "real floating"):
         if xp.isdtype(arr.dtype, ("integral", "bool")):
             arr = xp.astype(arr, xp.float64)
