@@ -5,7 +5,16 @@
   dtype; integers and booleans become float64, float16 becomes float32.
 - Dask arrays go to the same gufuncs: Dask's ``__array_ufunc__`` applies a
   gufunc chunk by chunk, lazily (the core dimensions must be one chunk each).
-- Any other Array API array (torch, JAX, CuPy, array_api_strict) goes to the
+- torch CPU tensors that need no gradient and concrete JAX CPU arrays go to
+  the same gufuncs too, without a copy: the gufunc reads a NumPy view of
+  their memory (``Tensor.numpy()``, JAX's ``__array__``: both zero-copy)
+  and its outputs are handed back the same way (``torch.from_numpy``,
+  ``jax.dlpack.from_dlpack`` of a 64-byte aligned buffer), so they come back
+  as the caller's type, dtype and device, with the bits NumPy gives and the
+  same ``ValueError`` for an invalid element (:class:`_Bridge`).
+- Any other Array API array (torch tensors that require grad, or on a GPU,
+  or under ``torch.compile``/``torch.func``; JAX tracers and GPU arrays;
+  CuPy, array_api_strict; dtypes other than float32 and float64) goes to the
   :mod:`rigidkit._xp` implementation and comes back as the same array type.
 
 The kernels mark an invalid element by writing NaN and raising the IEEE
@@ -99,7 +108,7 @@ _FAST_SCALARS = (float, int, np.float64, np.float32)
 
 
 def _as_numpy(a):
-    if isinstance(a, np.ndarray | np.generic):
+    if isinstance(a, (np.ndarray, np.generic)):
         arr = a
     else:
         arr = np.asarray(a)
@@ -136,19 +145,33 @@ def _shape_error(uf, xpf, args, err):
     return _errors.shape_error(_registry.describe(uf, xpf), args, err)
 
 
+# (gufunc, _xp function) -> _registry.describe's answer, which is fixed.
+_DESCRIBED = {}
+
+
+def _described(uf, xpf):
+    d = _DESCRIBED.get((uf, xpf))
+    if d is None:
+        d = _DESCRIBED[(uf, xpf)] = _registry.describe(uf, xpf)
+    return d
+
+
 def _check_before(uf, xpf, args):
     """For Dask and Array API input, which would fail with their own words
     or not at all: the shapes are checked before the call."""
-    err = _errors.before_call_error(_registry.describe(uf, xpf), args)
+    err = _errors.before_call_error(_described(uf, xpf), args)
     if err is not None:
         raise err
 
 
 def _call_slow(uf, xpf, args):
+    out = _bridge_call(uf, xpf, args)  # torch and JAX CPU arrays: the gufunc, no copies
+    if out is not NotImplemented:
+        return out
     foreign = None
     dask = False
     for a in args:
-        if isinstance(a, np.ndarray | np.generic | list | tuple) or type(a) in _PY_NUMBERS:
+        if isinstance(a, (np.ndarray, np.generic, list, tuple)) or type(a) in _PY_NUMBERS:
             continue
         if _policy.is_dask(a):
             dask = True
@@ -188,13 +211,13 @@ def _dask_call(uf, args):
         if _policy.is_dask(a):
             if a.dtype.char not in "fd":
                 a = a.astype(_policy.float_dtype_for(a.dtype))
-        elif not isinstance(a, float | int):
+        elif not isinstance(a, (float, int)):
             a = _as_numpy(a)
         fixed.append(a)
     dtype = np.result_type(*fixed)
     # Dask turns Python numbers into 0-d float64 arrays, which would select
     # the float64 loop for float32 data: give them the data's dtype.
-    fixed = [np.asarray(a, dtype=dtype) if isinstance(a, float | int) else a for a in fixed]
+    fixed = [np.asarray(a, dtype=dtype) if isinstance(a, (float, int)) else a for a in fixed]
     signature, sizes = _named_signature(uf.signature)
     fixed = _align_chunks(da, uf.signature, fixed)
     return da.apply_gufunc(uf, signature, *fixed, output_dtypes=_output_dtypes(uf, dtype), output_sizes=sizes)
@@ -218,7 +241,7 @@ def _align_chunks(da, signature, args):
     arrays, indices, letters = [], [], iter("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ")
     shared = {}
     for a, nc in zip(args, core_ndims):
-        if isinstance(a, float | int) or np.ndim(a) == 0:
+        if isinstance(a, (float, int)) or np.ndim(a) == 0:
             arrays.append(None)
             continue
         a = da.asarray(a)
@@ -252,3 +275,178 @@ def _named_signature(signature):
         return "_" + m.group(0)
 
     return re.sub(r"\d+", name, signature), sizes
+
+
+# --------------------------------------------------------------------------
+# CPU tensors through the gufuncs (torch, JAX), without copies.
+# --------------------------------------------------------------------------
+
+
+class _Bridge:
+    """How the arrays of one type reach the gufuncs and come back.
+
+    ``to_numpy(a)`` is a NumPy array on ``a``'s memory, or None where ``a``
+    must take the ``_xp`` path (it needs a gradient, lives on another
+    device, is traced, or is not float32/float64); ``back(out, like)`` turns
+    a gufunc output into ``like``'s type on ``like``'s device.  ``aligned``:
+    the outputs must be allocated 64-byte aligned for ``back`` to share
+    them (XLA copies a buffer that is not)."""
+
+    aligned = False
+
+    def to_numpy(self, a):  # pragma: no cover - overridden
+        raise NotImplementedError
+
+    def back(self, out, like):  # pragma: no cover - overridden
+        raise NotImplementedError
+
+
+class _TorchBridge(_Bridge):
+    def __init__(self, torch):
+        self.torch = torch
+        self.dtypes = (torch.float32, torch.float64)
+        self.is_compiling = torch.compiler.is_compiling
+        self.wrapped = torch._C._functorch.is_functorch_wrapped_tensor
+
+    def to_numpy(self, a):
+        # requires_grad: the result must join the autograd graph; not is_cpu:
+        # the kernels run on the host; compiling: dynamo traces the _xp code.
+        if a.requires_grad or not a.is_cpu or a.dtype not in self.dtypes or self.is_compiling():
+            return None
+        try:
+            return a.numpy()  # a view: any strides, no copy
+        except (RuntimeError, TypeError):
+            # torch.func's wrappers (vmap, grad) have no storage of their own:
+            # the _xp path.  A tensor with its negative bit set (a lazy
+            # negation) has one DLPack cannot express: resolved, a copy.
+            if self.wrapped(a):
+                return None
+            try:
+                return a.resolve_neg().resolve_conj().numpy()
+            except (RuntimeError, TypeError):
+                return None
+
+    def back(self, out, like):
+        return self.torch.from_numpy(out if type(out) is _ndarray else np.asarray(out))
+
+
+class _JaxBridge(_Bridge):
+    aligned = True
+
+    def __init__(self, jax):
+        self.from_dlpack = jax.dlpack.from_dlpack
+
+    def to_numpy(self, a):
+        # Only concrete arrays reach here (a tracer is another type), on one
+        # CPU device.
+        if a.dtype.char not in "fd":
+            return None
+        devices = a.devices()
+        if len(devices) != 1:
+            return None
+        (device,) = devices
+        if device.platform != "cpu":
+            return None
+        try:
+            return np.asarray(a)  # read-only view of the buffer, no copy
+        except (RuntimeError, TypeError, ValueError):  # a deleted (donated) array: let _xp report it
+            return None
+
+    def back(self, out, like):
+        if type(out) is not _ndarray:
+            out = np.asarray(out)
+        (device,) = like.devices()
+        return self.from_dlpack(out, device=device)
+
+
+# type -> its _Bridge; _NUMPY for the types NumPy reads itself; None for a
+# type that has no bridge (Dask, CuPy, array_api_strict, JAX tracers, ...).
+_NUMPY = object()
+_BRIDGES = {t: _NUMPY for t in (np.ndarray, float, int, list, tuple)}
+
+
+def _bridge_for(t):
+    b = None
+    top = t.__module__.partition(".")[0]
+    if issubclass(t, (np.ndarray, np.generic, list, tuple, float, int)):
+        b = _NUMPY
+    elif top == "torch":
+        import torch
+
+        # Exactly torch's own tensor types: a subclass (with its own
+        # __torch_function__) must keep its type, through _xp.
+        if t is torch.Tensor or t is torch.nn.Parameter:
+            b = _TorchBridge(torch)
+    elif top in ("jax", "jaxlib") and t.__name__ == "ArrayImpl":
+        import jax
+
+        b = _JaxBridge(jax)
+    _BRIDGES[t] = b
+    return b
+
+
+def _bridge_call(uf, xpf, args):
+    """``uf`` on ``args`` through NumPy views of their CPU memory, the outputs
+    returned as the (one) foreign array type of the call; NotImplemented
+    where there is no such array or one must take the ``_xp`` path.  Raises
+    :class:`InvalidInput` as the NumPy path does."""
+    bridge = like = None
+    arrays = []
+    for a in args:
+        t = type(a)
+        b = _BRIDGES.get(t, False)
+        if b is False:
+            b = _bridge_for(t)
+        if b is _NUMPY:
+            arrays.append(a if t in _PY_NUMBERS or (t is _ndarray and a.dtype.char in "fd") else _as_numpy(a))
+            continue
+        if b is None or (bridge is not None and b is not bridge):
+            return NotImplemented
+        view = b.to_numpy(a)
+        if view is None or (like is not None and like.device != a.device):  # two devices: _xp's error
+            return NotImplemented
+        bridge, like = b, a
+        arrays.append(view)
+    if bridge is None:
+        return NotImplemented
+    try:
+        out = _aligned_call(uf, arrays) if bridge.aligned else gufunc_call(uf, *arrays)
+    except ValueError as err:
+        raise _shape_error(uf, xpf, arrays, err) from None
+    if type(out) is tuple:
+        return tuple(bridge.back(o, like) for o in out)
+    return bridge.back(out, like)
+
+
+# (gufunc, input dtypes) -> (input cores, output cores, output dtypes)
+_LAYOUTS = {}
+
+
+def _aligned_call(uf, arrays):
+    """``uf(*arrays)`` into outputs allocated on a 64-byte boundary (the
+    dtypes NumPy's own loop selection gives, Python numbers being weak)."""
+    key = (uf, *(type(a) if type(a) in _PY_NUMBERS else a.dtype for a in arrays))
+    layout = _LAYOUTS.get(key)
+    if layout is None:
+        ins, outs = _registry.core_shapes(uf.signature)
+        dtypes = uf.resolve_dtypes(key[1:] + (None,) * uf.nout)[uf.nin :]
+        layout = _LAYOUTS[key] = (ins, outs, dtypes)
+    ins, outs, dtypes = layout
+    batch = np.broadcast_shapes(
+        *(np.shape(a)[: np.ndim(a) - len(core)] for a, core in zip(arrays, ins) if type(a) not in _PY_NUMBERS)
+    )
+    buffers = tuple(_aligned_empty((*batch, *core), dt) for core, dt in zip(outs, dtypes))
+    token = _set_err(_EXTOBJ)
+    try:
+        uf(*arrays, out=buffers)
+    finally:
+        _reset_err(token)
+    return buffers if uf.nout > 1 else buffers[0]
+
+
+def _aligned_empty(shape, dtype):
+    dtype = np.dtype(dtype)
+    n = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+    raw = np.empty(n + 64, np.uint8)
+    start = (-raw.ctypes.data) % 64
+    return raw[start : start + n].view(dtype).reshape(shape)

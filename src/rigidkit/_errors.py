@@ -161,10 +161,14 @@ def _real_dtype(a):
     dtype = getattr(a, "dtype", None)
     if dtype is None:
         return not isinstance(a, complex)
+    if isinstance(dtype, np.dtype):  # NumPy, Dask, JAX
+        return dtype.kind in "fbiu"
+    if _policy.is_foreign(a):  # an Array API dtype (torch, array_api_strict): ask its namespace
+        return _policy.namespace(a).isdtype(dtype, ("real floating", "integral", "bool"))
     try:
         return np.dtype(dtype).kind in "fbiu"
-    except TypeError:  # an Array API dtype (torch, array_api_strict): ask its namespace
-        return _policy.namespace(a).isdtype(dtype, ("real floating", "integral", "bool"))
+    except TypeError:
+        return False
 
 
 def _dtype_error(func, name, dtype):

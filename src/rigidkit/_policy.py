@@ -102,7 +102,9 @@ def asarray_float(a, xp=None, where="rigidkit", name=None):
         if arr.dtype.char not in "fd":
             arr = cast_float(arr, where, name)
         return arr
-    arr = xp.asarray(a)
+    # An array of xp already is one (and torch.asarray of a tensor that
+    # requires grad warns about its default): only other input is converted.
+    arr = a if _NAMESPACES.get(type(a)) is xp else xp.asarray(a)
     if not xp.isdtype(arr.dtype, "real floating"):
         if xp.isdtype(arr.dtype, ("integral", "bool")):
             arr = xp.astype(arr, xp.float64)
@@ -175,42 +177,76 @@ def is_dask(a):
     return type(a).__module__.partition(".")[0] == "dask"
 
 
+# The namespace of an array is a property of its type: it is looked up once
+# per type (array-api-compat's lookup costs tens of microseconds a call, and
+# cannot run inside torch.compile), then read from this dict.  None marks a
+# type that is no Array API array (NumPy's own types are never stored: they
+# are recognised before the lookup).
+_NAMESPACES = {}
+_NOT_ARRAY = object()
+
+
+def _lookup_namespace(t, a):
+    ns = getattr(a, "__array_namespace__", None)
+    if ns is not None:
+        found = ns()
+    else:
+        try:
+            import array_api_compat
+        except ImportError:
+            found = None
+        else:
+            try:
+                found = array_api_compat.array_namespace(a)
+            except TypeError:
+                found = None
+    _NAMESPACES[t] = _NOT_ARRAY if found is None else found
+    return found
+
+
 def compat_namespace(a):
-    """The array-api-compat namespace of ``a`` (torch tensors need it), or None."""
-    try:
-        import array_api_compat
-    except ImportError:
-        return None
-    try:
-        return array_api_compat.array_namespace(a)
-    except TypeError:
-        return None
+    """The Array API namespace of ``a``'s type (through array-api-compat for
+    torch tensors, which have no ``__array_namespace__``), or None; cached
+    per type."""
+    t = type(a)
+    found = _NAMESPACES.get(t)
+    if found is None:
+        return _lookup_namespace(t, a)
+    return None if found is _NOT_ARRAY else found
 
 
 def is_foreign(a):
     """Whether ``a`` is an array of another Array API library (torch, JAX,
     CuPy, array_api_strict, ...): neither NumPy, nor what NumPy converts,
     nor Dask."""
-    if isinstance(a, np.ndarray | np.generic | list | tuple | numbers.Number | str | bytes) or is_dask(a):
+    if isinstance(a, (np.ndarray, np.generic, list, tuple, numbers.Number, str, bytes)) or is_dask(a):
         return False
-    return hasattr(a, "__array_namespace__") or compat_namespace(a) is not None
+    return compat_namespace(a) is not None
 
 
 def namespace(*arrays):
-    """The Array API namespace of ``arrays`` (NumPy for NumPy input)."""
+    """The Array API namespace of ``arrays`` (NumPy for NumPy input): that of
+    the first array that is not NumPy's, looked up once per type."""
     for a in arrays:
-        if isinstance(a, np.ndarray | np.generic | int | float | list | tuple):
+        if isinstance(a, (np.ndarray, np.generic, int, float, list, tuple)):
             continue
-        ns = getattr(a, "__array_namespace__", None)
+        found = _NAMESPACES.get(type(a))
+        if found is not None and found is not _NOT_ARRAY:
+            return found
+        ns = compat_namespace(a)
         if ns is not None:
-            return ns()
-        try:
-            import array_api_compat
-        except ImportError:  # pragma: no cover - depends on what is installed
-            raise TypeError(
-                f"rigidkit: arrays of type {type(a).__name__} need the array-api-compat "
-                "package (pip install 'rigidkit[array-api]')"
-            ) from None
+            return ns
+        if not hasattr(a, "__array_namespace__"):
+            try:
+                import array_api_compat  # noqa: F401
+            except ImportError:  # pragma: no cover - depends on what is installed
+                raise TypeError(
+                    f"rigidkit: arrays of type {type(a).__name__} need the array-api-compat "
+                    "package (pip install 'rigidkit[array-api]')"
+                ) from None
+        # Not an array at all: array-api-compat's own error names the type.
+        import array_api_compat
+
         return array_api_compat.array_namespace(a)
     return np
 

@@ -14,7 +14,7 @@ def common(*arrays):
     """Namespace, and the arrays as floats broadcast to one batch shape-free
     dtype (the result type of the inputs)."""
     xp = namespace(*arrays)
-    scalar = [isinstance(a, int | float) and not isinstance(a, bool) for a in arrays]
+    scalar = [isinstance(a, (int, float)) and not isinstance(a, bool) for a in arrays]
     arrs = [None if s else asarray_float(a, xp) for a, s in zip(arrays, scalar)]
     present = [a for a in arrs if a is not None]
     dtype = xp.float64 if not present else present[0].dtype if len(present) == 1 else xp.result_type(*present)
