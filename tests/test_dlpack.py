@@ -258,3 +258,9 @@ def test_torch_compile_fullgraph(name, shapes, extra):
     assert torch.max(torch.abs(out - expected)) <= 4 * torch.finfo(torch.float64).eps
     out.sum().backward()
     assert all(torch.isfinite(a.grad).all() for a in args)
+
+
+def test_numpy_operand_not_real_is_named_beside_a_tensor():
+    q = torch.tensor([0.9, 0.1, -0.2, 0.3], dtype=torch.float64)
+    with pytest.raises(TypeError, match="quat_apply: v_B must be real numbers"):
+        rk.quat_apply(q, np.zeros(3, complex))

@@ -398,7 +398,7 @@ def _bridge_call(uf, xpf, args):
         if b is False:
             b = _bridge_for(t)
         if b is _NUMPY:
-            arrays.append(a if t in _PY_NUMBERS or (t is _ndarray and a.dtype.char in "fd") else _as_numpy(a))
+            arrays.append(a)  # converted below, once the call is known to be bridged
             continue
         if b is None or (bridge is not None and b is not bridge):
             return NotImplemented
@@ -409,6 +409,13 @@ def _bridge_call(uf, xpf, args):
         arrays.append(view)
     if bridge is None:
         return NotImplemented
+    try:
+        arrays = [a if type(a) in _PY_NUMBERS or (type(a) is _ndarray and a.dtype.char in "fd") else _as_numpy(a) for a in arrays]
+    except (TypeError, ValueError):  # not real numbers, or not an array: name the argument
+        err = _errors.conversion_error(_described(uf, xpf), args)
+        if err is None:
+            raise
+        raise err from None
     try:
         out = _aligned_call(uf, arrays) if bridge.aligned else gufunc_call(uf, *arrays)
     except ValueError as err:
