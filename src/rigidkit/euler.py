@@ -96,11 +96,18 @@ class EulerSolutions(NamedTuple):
     sigma: object
 
 
+_GIMBAL_LOCK = int(Status.GIMBAL_LOCK)
+
+
 def _sigma(seq, angles, status, degrees):
     """σ per element (int8) at GIMBAL_LOCK, 0 elsewhere: the kernel's
     ``EULER_LOCK_SIGMA[seq]`` = (σ at the lock with sin β > 0 (Tait–Bryan,
     β = +π/2) or cos β > 0 (proper, β = 0), σ at the other lock), picked by
     row 0's middle angle."""
+    if isinstance(status, (np.ndarray, np.generic)):
+        locked = status == _GIMBAL_LOCK
+        if not locked.any():  # the common case, on the path of every call: no lock, σ = 0
+            return np.zeros_like(status)[()]
     xp = _policy.namespace(angles)
     beta = angles[..., 0, 1]
     first, other = EULER_LOCK_SIGMA[seq]
@@ -109,7 +116,7 @@ def _sigma(seq, angles, status, degrees):
     positive = (beta < quarter) if seq[0].lower() == seq[2].lower() else (beta > 0)
     one = xp.ones_like(status)
     sigma = xp.where(positive, first * one, other * one)
-    sigma = xp.where(status == int(Status.GIMBAL_LOCK), sigma, 0 * one)
+    sigma = xp.where(status == _GIMBAL_LOCK, sigma, 0 * one)
     return sigma[()] if xp is np else sigma
 
 
