@@ -26,9 +26,11 @@ Vector and Point are in :mod:`rigidkit.vectors`, FrameGraph in
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from ._policy import concat_arrays, copy_array
+from ._policy import concat_arrays, copy_array, is_dask, is_foreign, is_traced, namespace
 
 
 class FrameMismatchError(ValueError):
@@ -110,11 +112,48 @@ def apply_frame(frames, frame, kind, what):
     return frames[0]
 
 
-def param_array(t, dtype, where, name="t"):
-    """An interpolation parameter (or times) as a NumPy array of ``dtype``
-    (the objects' dtype, so float32 stays float32): real, and a ValueError
-    for a finite value beyond the dtype's range (t = 1e300 for float32)
-    instead of an inf and a RuntimeWarning from the cast."""
+def xp_of(a):
+    """The namespace of an object's stored array: NumPy for NumPy (and what
+    NumPy converts), else the array's own (array-api-compat's for torch)."""
+    return np if isinstance(a, np.ndarray | np.generic) else namespace(a)
+
+
+def result_dtype(a, b):
+    """The dtype two objects' arrays promote to, in their library."""
+    if isinstance(a, np.ndarray) and isinstance(b, np.ndarray):
+        return np.result_type(a.dtype, b.dtype)
+    return xp_of(a).result_type(a, b)
+
+
+def all_true(a, where):
+    """``all(a)`` as a Python bool, for a boolean array of any library; a
+    TypeError naming ``where`` for a JAX tracer, which has no Python value."""
+    if is_traced(a):
+        raise TypeError(
+            f"{where} returns a Python bool, which a value traced by JAX (jit, vmap, grad) cannot give; "
+            "use isclose(...).all() inside the traced function"
+        )
+    xp = xp_of(a)
+    return bool(np.all(a)) if xp is np else bool(xp.all(a))
+
+
+def param_array(t, dtype, where, name="t", like=None):
+    """An interpolation parameter (or times) as an array of ``dtype``
+    (the objects' dtype, so float32 stays float32), in the library of
+    ``like`` (the objects' array; NumPy when None): real, and, for NumPy, a
+    ValueError for a finite value beyond the dtype's range (t = 1e300 for
+    float32) instead of an inf and a RuntimeWarning from the cast."""
+    if like is not None and not isinstance(like, np.ndarray) and not is_dask(like):
+        xp = namespace(like)
+        if is_foreign(t):
+            if not (xp.isdtype(t.dtype, "real floating") or xp.isdtype(t.dtype, "integral")):
+                raise TypeError(f"{where}: {name} must be real numbers; got dtype {t.dtype}")
+            return t if t.dtype == dtype else xp.astype(t, dtype)
+        a = np.asarray(t)
+        if a.dtype.kind not in "biuf":
+            raise TypeError(f"{where}: {name} must be real numbers; got dtype {a.dtype}")
+        kw = {"device": like.device} if hasattr(like, "device") else {}
+        return xp.asarray(a, dtype=dtype, **kw)
     a = np.asarray(t)
     if a.dtype.kind not in "biuf":
         raise TypeError(f"{where}: {name} must be real numbers; got dtype {a.dtype}")
@@ -125,7 +164,6 @@ def param_array(t, dtype, where, name="t"):
     if a.dtype.kind == "f" and not (np.isfinite(out) | ~np.isfinite(a)).all():
         raise ValueError(f"{where}: {name} has values beyond the range of {np.dtype(dtype)} (the dtype of the objects)")
     return out
-
 
 
 def index_batch(data, core_ndim, key, shape):
@@ -173,7 +211,7 @@ class FramedBatch:
 
     @property
     def size(self):
-        return int(np.prod(self.shape))
+        return math.prod(self.shape)
 
     @property
     def dtype(self):
@@ -202,8 +240,11 @@ class FramedBatch:
     def reshape(self, *shape):
         """The same elements with batch shape ``shape``."""
         shape = shape[0] if len(shape) == 1 and not isinstance(shape[0], int) else shape
-        core = self._data.shape[self._data.ndim - self._CORE :]
-        return self._new(self._data.reshape(*shape, *core), self._frames)
+        core = tuple(self._data.shape[self._data.ndim - self._CORE :])
+        data = self._data
+        if isinstance(data, np.ndarray) or is_dask(data):
+            return self._new(data.reshape(*shape, *core), self._frames)
+        return self._new(namespace(data).reshape(data, (*shape, *core)), self._frames)
 
     @classmethod
     def concatenate(cls, items, axis=0):

@@ -48,6 +48,10 @@ __all__ = [
     "namespace",
     "copy_array",
     "concat_arrays",
+    "dtype_namespace",
+    "is_foreign_dtype",
+    "is_traced",
+    "concrete_all",
 ]
 
 # --------------------------------------------------------------------------
@@ -123,6 +127,9 @@ def asarray_float(a, xp=None, where="rigidkit", name=None):
 def rotation_tolerance(dtype=np.float64):
     """sqrt(eps) of ``dtype`` (float64 for a dtype that is not floating point):
     the rule behind :func:`rigidkit.rotation_tolerance`."""
+    if is_foreign_dtype(dtype):  # torch, array_api_strict, ...: by name, as compute_char
+        name = str(dtype)
+        return _DEFAULT_TOL["f" if name.endswith(("float32", "float16")) else "d"]
     dtype = np.dtype(dtype)
     if dtype.kind != "f":
         dtype = np.dtype(np.float64)
@@ -130,7 +137,7 @@ def rotation_tolerance(dtype=np.float64):
 
 
 # By the dtype computed in (float16 input is computed in float32).
-_DEFAULT_TOL = {"d": rotation_tolerance(np.float64), "f": rotation_tolerance(np.float32)}
+_DEFAULT_TOL = {"d": math.sqrt(float(np.finfo(np.float64).eps)), "f": math.sqrt(float(np.finfo(np.float32).eps))}
 
 
 def default_tolerance(a):
@@ -257,6 +264,10 @@ def copy_array(a):
     """A copy of ``a``, for NumPy, Dask and any Array API array."""
     if isinstance(a, np.ndarray):
         return a.copy()
+    if type(a).__module__.partition(".")[0] == "torch":
+        # clone keeps the autograd graph; asarray(copy=True) warns on
+        # requires_grad in torch 2.13
+        return a.clone()
     if hasattr(a, "__array_namespace__"):
         return a.__array_namespace__().asarray(a, copy=True)
     if hasattr(a, "copy"):  # Dask (which needs no array-api-compat for this)
@@ -274,3 +285,74 @@ def concat_arrays(arrays, axis):
 
         return da.concatenate(arrays, axis=axis)
     return namespace(a).concat(arrays, axis=axis)
+
+
+def is_foreign_dtype(dtype):
+    """Whether ``dtype`` is a dtype object of another array library (a
+    ``torch.dtype``, an array_api_strict dtype), one NumPy cannot read."""
+    if isinstance(dtype, np.dtype | type) or dtype is None:  # NumPy's, Python's, JAX's scalar types
+        return False
+    try:
+        np.dtype(dtype)
+    except TypeError:
+        return True
+    return False
+
+
+def dtype_namespace(dtype=None, like=None, where="rigidkit", default=np.float64):
+    """``(xp, dtype)`` for a function that makes an array from nothing
+    (``quat_identity``, ``Rotation.identity``, ``random``): the namespace of
+    ``like`` when given (and its dtype when ``dtype`` is None), else the
+    library ``dtype`` belongs to: NumPy for NumPy dtypes (and what NumPy reads,
+    JAX's ``jnp.float32`` included), ``array_api_compat.torch`` for a
+    ``torch.dtype``, the library's own namespace for other Array API dtypes
+    (array_api_strict's).  A dtype nobody reads is a TypeError naming ``where``."""
+    if like is not None:
+        xp = namespace(like) if is_foreign(like) or is_dask(like) else np
+        return xp, (like.dtype if dtype is None else dtype)
+    if dtype is None:
+        dtype = default
+    if not is_foreign_dtype(dtype):
+        if type(dtype).__module__.partition(".")[0] == "jax":
+            import jax.numpy as jnp  # a JAX scalar type: JAX arrays
+
+            return jnp, dtype
+        try:
+            return np, np.dtype(dtype)
+        except TypeError:
+            raise TypeError(f"{where}: dtype must be a dtype (NumPy's or an array library's); got {dtype!r}") from None
+    mod = type(dtype).__module__.partition(".")[0]
+    if mod == "torch":
+        try:
+            import array_api_compat.torch as xp
+        except ImportError:  # pragma: no cover - depends on what is installed
+            raise TypeError(
+                f"{where}: torch dtypes need the array-api-compat package (pip install 'rigidkit[array-api]')"
+            ) from None
+        return xp, dtype
+    import sys
+
+    xp = sys.modules.get(mod)
+    if xp is None or not hasattr(xp, "__array_api_version__"):
+        raise TypeError(f"{where}: dtype {dtype!r} belongs to no Array API library rigidkit knows; pass like=an_array")
+    return xp, dtype
+
+
+def is_traced(a):
+    """Whether ``a`` is a JAX tracer (inside jit, vmap or grad), whose values
+    cannot be read (without importing JAX)."""
+    import sys
+
+    jax = sys.modules.get("jax")
+    return jax is not None and isinstance(a, jax.core.Tracer)
+
+
+def concrete_all(xp, cond):
+    """``all(cond)`` as a Python bool, or True where ``cond`` is traced (its
+    values are unknown while JAX traces; the traced computation then yields
+    NaN where the check would have failed, JAX's own policy)."""
+    if xp is np:
+        return bool(np.all(cond))
+    if is_traced(cond):
+        return True
+    return bool(xp.all(cond))

@@ -22,7 +22,8 @@ from ._frames import (
     renamed,
     same_frames,
 )
-from ._policy import concat_arrays, copy_array
+from ._frames import all_true, result_dtype
+from ._policy import concat_arrays, copy_array, default_tolerance, dtype_namespace, is_dask, is_foreign
 from .quaternions import matrix_from_quat, quat_from_matrix
 from .rotation import Rotation
 from .vectors import Point, Vector
@@ -103,7 +104,12 @@ class Pose(FramedBatch):
                 frames = same_frames(check_frames(frames, "Pose"), rotation.frames, "Pose(rotation, translation)")
             R = rotation.as_matrix()
             p = translation._coords if type(translation) is Vector else translation
-            if isinstance(R, np.ndarray) and R.dtype == np.float32 and np.result_type(np.asarray(p), np.float32) == np.float64:
+            if (
+                isinstance(R, np.ndarray)
+                and R.dtype == np.float32
+                and not is_foreign(p)
+                and np.result_type(np.asarray(p), np.float32) == np.float64
+            ):
                 # A float32 Rotation in a float64 pose: its matrix rounded to
                 # float32 is no rotation to float64's tolerance, the float64
                 # matrix of its quaternion is (and is what it stands for).
@@ -130,7 +136,7 @@ class Pose(FramedBatch):
         within ``tol`` (default :func:`rigidkit.rotation_tolerance`)."""
         frames = check_frames(frames, "Pose.from_matrix")
         T = T_AB
-        if not (isinstance(T, np.ndarray) or hasattr(T, "__array_namespace__") or hasattr(T, "compute")):
+        if not (isinstance(T, np.ndarray) or is_foreign(T) or is_dask(T)):
             T = np.asarray(T)
         if isinstance(T, np.ndarray) and T.ndim >= 2 and T.shape[-2:] == (4, 4):
             # One validating pass, at ``tol``: transform_from checks the
@@ -151,22 +157,36 @@ class Pose(FramedBatch):
         return cls._new(_rigid(_join(R, p), tol), frames)
 
     @classmethod
-    def identity(cls, shape=(), *, dtype=np.float64, frames=None):
-        """The identity pose, in a batch of ``shape``."""
+    def identity(cls, shape=(), *, dtype=None, like=None, frames=None):
+        """The identity pose, in a batch of ``shape``.  ``dtype`` is NumPy's
+        (default float64) or another array library's, ``like`` an array
+        whose library (and dtype) to take (see :func:`rigidkit.quat_identity`)."""
+        xp, dtype = dtype_namespace(dtype, like, "Pose.identity")
+        frames = check_frames(frames, "Pose.identity")
         shape = (shape,) if isinstance(shape, int) else tuple(shape)
-        T = np.zeros((*shape, 4, 4), dtype=dtype)
-        T[..., [0, 1, 2, 3], [0, 1, 2, 3]] = 1
-        return cls._new(T, check_frames(frames, "Pose.identity"))
+        if xp is np:
+            T = np.zeros((*shape, 4, 4), dtype=dtype)
+            T[..., [0, 1, 2, 3], [0, 1, 2, 3]] = 1
+            return cls._new(T, frames)
+        kw = {"device": like.device} if like is not None and hasattr(like, "device") else {}
+        return cls._new(xp.zeros((*shape, 4, 4), dtype=dtype, **kw) + xp.eye(4, dtype=dtype, **kw), frames)
 
     @classmethod
-    def random(cls, shape=(), rng=None, *, scale=1.0, dtype=np.float64, frames=None):
+    def random(cls, shape=(), rng=None, *, scale=1.0, dtype=None, like=None, frames=None):
         """Poses with uniformly random rotations (see
         :meth:`Rotation.random`) and translations whose components are
-        normal with standard deviation ``scale``."""
+        normal with standard deviation ``scale``; ``dtype`` and ``like`` as
+        for :meth:`Rotation.random`."""
+        xp, dtype = dtype_namespace(dtype, like, "Pose.random")
         gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
         shape = (shape,) if isinstance(shape, int) else tuple(shape)
-        R = Rotation.random(shape, gen, dtype=dtype).as_matrix()
-        p = (scale * gen.standard_normal((*shape, 3))).astype(dtype, copy=False)
+        R = Rotation.random(shape, gen, dtype=dtype, like=like).as_matrix()
+        p = (scale * gen.standard_normal((*shape, 3)))
+        if xp is np:
+            p = p.astype(dtype, copy=False)
+        else:
+            kw = {"device": like.device} if like is not None and hasattr(like, "device") else {}
+            p = xp.astype(xp.asarray(p, **kw), dtype)
         return cls._new(_ps.transform_from(R, p), check_frames(frames, "Pose.random"))
 
     @classmethod
@@ -249,7 +269,9 @@ class Pose(FramedBatch):
         if type(other) is not Pose:
             raise TypeError("Pose.interp takes a Pose")
         frames = same_frames(self._frames, other._frames, "Pose.interp")
-        t = param_array(t, np.result_type(self.dtype, other.dtype, np.float32), "Pose.interp")
+        a, b = self._data, other._data
+        dtype = np.result_type(a.dtype, b.dtype, np.float32) if isinstance(a, np.ndarray) else result_dtype(a, b)
+        t = param_array(t, dtype, "Pose.interp", like=a)
         return self._new(_ps.transform_interp(self._data, other._data, t), frames)
 
     def difference(self, other, *, degrees=False):
@@ -284,19 +306,99 @@ class Pose(FramedBatch):
         ``atol`` with your translations' magnitude).  Origins too far apart
         for their distance to be a finite number are not close."""
         angle, dist = self._difference(other, "Pose.isclose")
-        if atol is None:
-            atol = _mx.rotation_tolerance(np.result_type(self.dtype, other.dtype))
+        if atol is None:  # that of the dtype the two promote to: the smaller
+            atol = min(default_tolerance(self._data), default_tolerance(other._data))
         return (angle <= atol) & (dist <= atol)
 
     def allclose(self, other, *, atol=None):
         """Whether every element is close (see :meth:`isclose`)."""
-        return bool(np.all(self.isclose(other, atol=atol)))
+        return all_true(self.isclose(other, atol=atol), "Pose.allclose")
 
     def __repr__(self):
         frames = "" if self._frames == (None, None) else f", frames={self._frames!r}"
         if self.shape:
             return f"Pose(shape={self.shape}{frames}, dtype={self.dtype})"
-        body = np.array2string(
-            np.asarray(self._data), precision=4, suppress_small=True, separator=", ", prefix="Pose(matrix="
-        )
+        try:
+            M = np.asarray(self._data)
+        except Exception:  # a traced, lazy or gradient-carrying array: not converted for a repr
+            return f"Pose(matrix={self._data!r}{frames})"
+        body = np.array2string(M, precision=4, suppress_small=True, separator=", ", prefix="Pose(matrix=")
         return f"Pose(matrix={body}{frames})"
+
+
+# -- JAX pytrees ---------------------------------------------------------------
+#
+# Rotation, Pose, Vector and Point are JAX pytrees: the stored array is the one
+# leaf, the frame labels are static auxiliary data (compared by jit's cache, so
+# a change of labels retraces, and never traced), as jaxlie's groups are.  Then
+# jax.jit, vmap and grad take and return the objects themselves.
+#
+# rigidkit does not import JAX (NumPy is its only dependency, and importing JAX
+# costs a second): the classes are registered when rigidkit is imported if JAX
+# already is, else right after JAX's own import finishes, by a one-shot finder
+# on sys.meta_path that wraps the loader of the module "jax" and removes
+# itself.  Registering from the constructors instead would put a check on the
+# NumPy hot path and miss objects built before JAX was imported.
+
+
+def _flatten(obj):
+    return (obj._data,), obj._frames
+
+
+def _flatten_located(obj):
+    return (obj._coords,), obj._frame
+
+
+def register_pytrees(jax):
+    """Register the four classes with ``jax.tree_util`` (once)."""
+    tu = jax.tree_util
+    for cls in (Rotation, Pose):
+        try:
+            tu.register_pytree_node(cls, _flatten, lambda frames, leaves, cls=cls: cls._new(leaves[0], frames))
+        except ValueError:  # already registered (a reload of rigidkit)
+            pass
+    for cls in (Vector, Point):
+        try:
+            tu.register_pytree_node(
+                cls, _flatten_located, lambda frame, leaves, cls=cls: cls._new(leaves[0], frame)
+            )
+        except ValueError:
+            pass
+
+
+class _JaxImportHook:
+    """A sys.meta_path finder that registers the pytrees once ``jax`` has been
+    imported (its loader's exec_module wrapped), then leaves sys.meta_path."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name != "jax":
+            return None
+        import importlib.util
+        import sys
+
+        sys.meta_path.remove(self)  # one shot; the other finders find jax
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.loader is None or not hasattr(spec.loader, "exec_module"):
+            return spec
+        loader = spec.loader
+        exec_module = loader.exec_module
+
+        def exec_and_register(module):
+            exec_module(module)
+            register_pytrees(module)
+
+        loader.exec_module = exec_and_register
+        return spec
+
+
+def _install_pytrees():
+    import sys
+
+    jax = sys.modules.get("jax")
+    if jax is not None and hasattr(jax, "tree_util"):
+        register_pytrees(jax)
+    elif not any(isinstance(f, _JaxImportHook) for f in sys.meta_path):
+        sys.meta_path.insert(0, _JaxImportHook())
+
+
+_install_pytrees()

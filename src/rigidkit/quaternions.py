@@ -30,6 +30,8 @@ __all__ = [
     "quat_identity",
     "quat_from_axis_angle",
     "slerp",
+    "quat_mean",
+    "quat_interpolate",
 ]
 
 _call = _dispatch.call
@@ -305,8 +307,19 @@ def quat_apply(q_AB, v_B, /):
         r.invalid(r.uf, (q_AB, v_B))
 
 
-def quat_identity(shape=(), dtype=np.float64):
+def quat_identity(shape=(), dtype=None, *, like=None):
     """The identity rotation Q = {1, 0}, as an array of shape ``(*shape, 4)``.
+
+    Parameters
+    ----------
+    shape : int or tuple of int
+        The batch shape.
+    dtype : dtype, optional
+        NumPy's (default float64) or another array library's (``torch.float32``,
+        array_api_strict's): the result is an array of that library.
+    like : array, optional
+        An array whose library (and, without ``dtype``, dtype) the result takes
+        (JAX, whose dtypes are NumPy's, needs it).
 
     Examples
     --------
@@ -315,10 +328,15 @@ def quat_identity(shape=(), dtype=np.float64):
     array([[1., 0., 0., 0.],
            [1., 0., 0., 0.]])
     """
+    xp, dtype = _policy.dtype_namespace(dtype, like, "quat_identity")
     shape = (shape,) if isinstance(shape, int) else tuple(shape)
-    q = np.zeros((*shape, 4), dtype=dtype)
-    q[..., 0] = 1
-    return q
+    if xp is np:
+        q = np.zeros((*shape, 4), dtype=dtype)
+        q[..., 0] = 1
+        return q
+    kw = {} if like is None or not hasattr(like, "device") else {"device": like.device}
+    one = xp.ones((*shape, 1), dtype=dtype, **kw)
+    return xp.concat([one, xp.zeros((*shape, 3), dtype=dtype, **kw)], axis=-1)
 
 
 @_registry.checked
@@ -449,3 +467,229 @@ def quat_norm(q, /):
         return n[()]  # a scalar for one quaternion, as the gufuncs give
     ok = _xp.all_finite(xp, q, 1)
     return _xp.nan_where(xp, ok, xp.where(ok, n, xp.zeros_like(n)), 0)
+
+
+def _flat_batch(xp, a, core):
+    """``a`` with its batch axes flattened into one (Array API reshape)."""
+    return xp.reshape(a, (-1, *a.shape[a.ndim - core :]))
+
+
+def quat_mean(q, /, weights=None):
+    """The chordal L2 mean of a batch of rotations, as one canonical quaternion.
+
+    The rotation R minimising Σ wᵢ ‖R − Rᵢ‖²_F, which is the rotation nearest
+    to Σ wᵢ Rᵢ (Hartley, Trumpf, Dai & Li, "Rotation averaging", IJCV 2013,
+    §5.3), computed with :func:`project_to_rotation`.  The whole batch is
+    averaged (every axis but the last).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        (w, x, y, z), any finite non-zero norm; NumPy or any Array API array
+        (the result has its library, dtype and device).
+    weights : array_like, shape (...), optional
+        Finite, non-negative, not all zero (equal weights when omitted); the
+        mean does not change when every weight is scaled.
+
+    Returns
+    -------
+    ndarray, shape (4,)
+        The canonical unit quaternion (w ≥ 0) of the mean.
+
+    Raises
+    ------
+    ValueError
+        For an empty batch, bad weights, or when the mean is not unique (the
+        weighted sum of matrices has a degenerate nearest rotation, e.g. two
+        rotations half a turn apart with equal weights).  Under ``jax.jit``
+        the values cannot be checked: a non-unique mean is then NaN.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> q = rk.quat_from_axis_angle([0.2, 0.4], [0.0, 0.0, 1.0])
+    >>> bool(np.allclose(rk.quat_mean(q), rk.quat_from_axis_angle(0.3, [0.0, 0.0, 1.0])))
+    True
+    >>> bool(np.allclose(rk.quat_mean(q, [1.0, 0.0]), q[0]))
+    True
+    """
+    from . import matrices as _mx
+
+    xp = _policy.namespace(q)
+    R = matrix_from_quat(q)
+    if xp is np:
+        return _quat_mean_numpy(R, weights, np.shape(q)[:-1])
+    R = _flat_batch(xp, R, 2)
+    if R.shape[0] == 0:
+        raise ValueError("quat_mean: the batch is empty")
+    if weights is None:
+        M = xp.sum(R, axis=0)
+        total = float(R.shape[0])
+    else:
+        if _policy.is_foreign(weights):
+            w = weights
+        else:
+            kw = {"device": q.device} if hasattr(q, "device") else {}
+            w = xp.asarray(np.asarray(weights), **kw)
+        if not (xp.isdtype(w.dtype, "real floating") or xp.isdtype(w.dtype, ("integral", "bool"))) or xp.isdtype(w.dtype, "bool"):
+            raise TypeError(f"quat_mean: weights must be real numbers; got dtype {w.dtype}")
+        if tuple(w.shape) != tuple(q.shape[:-1]):
+            raise ValueError(f"quat_mean: weights must have the batch shape {tuple(q.shape[:-1])}; got {tuple(w.shape)}")
+        w = xp.astype(xp.reshape(w, (-1,)), R.dtype)
+        if not _policy.concrete_all(xp, xp.isfinite(w) & (w >= 0)) or not (
+            _policy.is_traced(w) or bool(xp.any(w > 0))
+        ):
+            raise ValueError("quat_mean: weights must be finite, non-negative and not all zero")
+        # Scale invariance: a power of two bringing the largest weight near 1
+        # keeps Σ wᵢ Rᵢ from overflowing or underflowing (exact scaling).
+        big = xp.max(w)
+        e = xp.floor(xp.log2(xp.where(big > 0, big, xp.ones_like(big))))
+        w = w * xp.pow(xp.asarray(2.0, dtype=R.dtype), -e - 1)
+        M = xp.sum(w[:, None, None] * R, axis=0)
+        total = xp.sum(w)
+    # Procrustes is unique iff σ₂ + sign(det M)·σ₃ > 0 (as the NumPy path).
+    s = xp.linalg.svdvals(M)
+    gap = xp.where(s[2] > 0, s[1] + xp.sign(xp.linalg.det(M)) * s[2], s[1])
+    ok = gap > 64 * xp.finfo(M.dtype).eps * total
+    if not _policy.concrete_all(xp, ok):
+        raise ValueError("quat_mean: the mean is not unique (the rotations are spread too widely)")
+    out = quat_from_matrix(_mx.project_to_rotation(M))
+    return xp.where(ok, out, xp.full_like(out, float("nan"))) if _policy.is_traced(ok) else out
+
+
+def _quat_mean_numpy(R, weights, batch):
+    R = R.reshape(-1, 3, 3)
+    from . import matrices as _mx
+
+    if R.shape[0] == 0:
+        raise ValueError("quat_mean: the batch is empty")
+    if weights is None:
+        M = R.sum(axis=0)
+        total = R.shape[0]
+    else:
+        w = np.asarray(weights)
+        if w.dtype.kind not in "biuf":
+            raise TypeError(f"quat_mean: weights must be real numbers; got dtype {w.dtype}")
+        if w.shape != batch:
+            raise ValueError(f"quat_mean: weights must have the batch shape {batch}; got {w.shape}")
+        w = w.reshape(-1)
+        if w.dtype.kind == "f" and not np.isfinite(w).all() or (w < 0).any() or not (w > 0).any():
+            raise ValueError("quat_mean: weights must be finite, non-negative and not all zero")
+        # The mean does not change when every weight is scaled: by a
+        # power of two (exact) that brings the largest to [1/2, 1), so
+        # that neither the weights' sum nor Σ wᵢRᵢ can overflow (weights
+        # of 1e308) or lose precision to underflow (weights of 1e-320).
+        _, e = np.frexp(w.max())
+        with np.errstate(under="ignore"):  # weights below 2^-1074 of the largest: negligible
+            w = np.ldexp(w if w.dtype.kind == "f" else w.astype(np.float64), -int(e)).astype(R.dtype)
+        M = np.einsum("n,nij->ij", w, R)
+        total = w.sum()
+    # Procrustes is unique iff σ₂ + sign(det M)·σ₃ > 0 (the flipped
+    # direction, if any, must be strictly the weakest).  M is known to
+    # within a few eps of Σ|wᵢ| (each ‖Rᵢ‖₂ = 1), not of σ₁: a sum that
+    # cancels to rounding noise (I + Rx(π) + Ry(π) + Rz(π) = 0) has no
+    # mean, however its noise looks.
+    s = np.linalg.svd(M, compute_uv=False)
+    # (det of a singular M is not needed, and LAPACK may warn on it.)
+    gap = s[1] + np.sign(np.linalg.det(M)) * s[2] if s[2] > 0 else s[1]
+    if not gap > 64 * np.finfo(M.dtype).eps * total:
+        raise ValueError("quat_mean: the mean is not unique (the rotations are spread too widely)")
+    return quat_from_matrix(_mx.project_to_rotation(M))
+
+
+def _param(xp, t, where, name, like):
+    """An interpolation parameter as an array of ``like``'s library: real
+    numbers (integers to float64 or the library's default float)."""
+    if xp is np or not _policy.is_foreign(t):
+        a = np.asarray(t)
+        if a.dtype.kind not in "biuf":
+            raise TypeError(f"{where}: {name} must be real numbers; got dtype {a.dtype}")
+        if xp is np:  # float64 (times near the largest float32 are fine)
+            if a.dtype == np.float64:
+                return a
+            with np.errstate(over="ignore"):
+                out = a.astype(np.float64)
+            if a.dtype.kind == "f" and not (np.isfinite(out) | ~np.isfinite(a)).all():
+                raise ValueError(f"{where}: {name} has values beyond the range of float64")
+            return out
+        # Python numbers and NumPy arrays join the keys' library in the keys'
+        # dtype (JAX without x64 has no float64).
+        kw = {"device": like.device} if hasattr(like, "device") else {}
+        return xp.asarray(a, dtype=like.dtype, **kw)
+    if not (xp.isdtype(t.dtype, "real floating") or xp.isdtype(t.dtype, "integral")):
+        raise TypeError(f"{where}: {name} must be real numbers; got dtype {t.dtype}")
+    return t if xp.isdtype(t.dtype, "real floating") else xp.astype(t, like.dtype)
+
+
+def quat_interpolate(times, q, t, /):
+    """Piecewise slerp through key rotations ``q`` at strictly increasing
+    ``times``, evaluated at ``t``: the canonical quaternions of the path.
+
+    Between keys i and i + 1 the path is :func:`slerp` with parameter
+    u = (t − tᵢ)/(tᵢ₊₁ − tᵢ), at constant angular speed; at a key it is that
+    key (the later segment is taken at an inner key).
+
+    Parameters
+    ----------
+    times : array_like, shape (n,)
+        n ≥ 2 finite, strictly increasing times.
+    q : array_like, shape (n, 4)
+        The key rotations (w, x, y, z), any finite non-zero norm.
+    t : array_like, any shape
+        Within [times[0], times[-1]] (no extrapolation).
+
+    Returns
+    -------
+    ndarray, shape (*t.shape, 4)
+        Canonical unit quaternions (w ≥ 0), in ``q``'s library and dtype.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> keys = rk.quat_from_axis_angle([0.0, 1.0, 3.0], [0.0, 0.0, 1.0])
+    >>> out = rk.quat_interpolate([0.0, 1.0, 2.0], keys, [0.5, 1.5])
+    >>> bool(np.allclose(out, rk.quat_from_axis_angle([0.5, 2.0], [0.0, 0.0, 1.0])))
+    True
+    """
+    where = "quat_interpolate"
+    foreign = [a for a in (q, times, t) if _policy.is_foreign(a)]
+    xp = _policy.namespace(foreign[0]) if foreign else np
+    if xp is np:
+        q = np.asarray(q)
+    elif not _policy.is_foreign(q):  # NumPy keys, times or t of another library: the keys join it
+        kw = {"device": foreign[0].device} if hasattr(foreign[0], "device") else {}
+        q = xp.asarray(np.asarray(q), **kw)
+    if q.ndim != 2 or q.shape[0] < 2 or q.shape[1] != 4:
+        raise ValueError(f"{where}: the key rotations must have shape (n, 4) with n >= 2; got {tuple(q.shape)}")
+    times = _param(xp, times, where, "times", q)
+    t = _param(xp, t, where, "t", q)
+    if tuple(times.shape) != (q.shape[0],):
+        raise ValueError(f"{where}: times must have shape {(q.shape[0],)}; got {tuple(times.shape)}")
+    if not _policy.concrete_all(xp, xp.isfinite(times)) or not _policy.concrete_all(xp, times[1:] > times[:-1]):
+        raise ValueError(f"{where}: times must be finite and strictly increasing")
+    inside = xp.isfinite(t) & (t >= times[0]) & (t <= times[-1])
+    if not _policy.concrete_all(xp, inside):
+        lo, hi = (times[0], times[-1]) if xp is np else (float(times[0]), float(times[-1]))
+        raise ValueError(f"{where}: t must lie within [{lo!r}, {hi!r}] (no extrapolation)")
+    n = q.shape[0]
+    if xp is np:
+        i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, n - 2)
+        t0, t1, q0, q1 = times[i], times[i + 1], q[i], q[i + 1]
+        big = np.finfo(times.dtype).max / 4
+    else:
+        shape = tuple(t.shape)
+        tf = xp.reshape(t, (-1,))
+        i = xp.clip(xp.searchsorted(times, xp.astype(tf, times.dtype), side="right") - 1, min=0, max=n - 2)
+        t0, t1 = xp.take(times, i, axis=0), xp.take(times, i + 1, axis=0)
+        q0, q1 = xp.take(q, i, axis=0), xp.take(q, i + 1, axis=0)
+        t = tf
+        big = xp.finfo(times.dtype).max / 4
+    # With both ends within a quarter of the largest number no difference
+    # can overflow; beyond, the differences are formed from halves (exact
+    # at such magnitudes), which leaves the ratio u as it is.
+    half, one = (0.5, 1.0) if xp is np else (xp.asarray(0.5, dtype=t0.dtype), xp.asarray(1.0, dtype=t0.dtype))
+    h = xp.where(xp.maximum(xp.abs(t0), xp.abs(t1)) > big, half, one)
+    u = (t * h - t0 * h) / (t1 * h - t0 * h)
+    u = u.astype(q.dtype, copy=False) if xp is np else xp.astype(u, q.dtype)
+    out = quat_canonical(slerp(q0, q1, u))
+    return out if xp is np else xp.reshape(out, (*shape, 4))

@@ -14,10 +14,19 @@ import numpy as np
 
 from . import axis_angle as _aa
 from . import euler as _eu
-from . import matrices as _mx
 from . import quaternions as _qt
-from ._frames import FramedBatch, apply_frame, check_frames, compose_frames, param_array, renamed, same_frames
-from ._policy import concat_arrays, copy_array
+from ._frames import (
+    FramedBatch,
+    all_true,
+    apply_frame,
+    check_frames,
+    compose_frames,
+    param_array,
+    renamed,
+    result_dtype,
+    same_frames,
+)
+from ._policy import concat_arrays, copy_array, default_tolerance, dtype_namespace, is_dask, is_foreign
 from .vectors import Point, Vector
 
 __all__ = ["Rotation"]
@@ -94,7 +103,9 @@ class Rotation(FramedBatch):
         """From quaternions in scalar-last order (x, y, z, w), shape (..., 4),
         the order of scipy, ROS and Eigen's coefficient storage."""
         frames = check_frames(frames, "Rotation.from_quat_xyzw")
-        q = q_AB if isinstance(q_AB, np.ndarray) or hasattr(q_AB, "__array_namespace__") else np.asarray(q_AB)
+        # Arrays of other libraries (torch tensors too, which have no
+        # __array_namespace__) are kept as they are; the rest is read by NumPy.
+        q = q_AB if isinstance(q_AB, np.ndarray) or is_foreign(q_AB) or is_dask(q_AB) else np.asarray(q_AB)
         if q.ndim < 1 or q.shape[-1] != 4:
             raise ValueError(f"Rotation.from_quat_xyzw: q_AB must have shape (..., 4); got {q.shape}")
         try:
@@ -148,13 +159,16 @@ class Rotation(FramedBatch):
             raise renamed("Rotation.from_euler", err) from None
 
     @classmethod
-    def identity(cls, shape=(), *, dtype=np.float64, frames=None):
+    def identity(cls, shape=(), *, dtype=None, like=None, frames=None):
         """The identity, in a batch of ``shape``.  With frames ("A", "A") it
-        is ᴬR_A."""
-        return cls._new(_qt.quat_identity(shape, dtype), check_frames(frames, "Rotation.identity"))
+        is ᴬR_A.  ``dtype`` is NumPy's (default float64) or another array
+        library's (``torch.float32``), ``like`` an array whose library (and
+        dtype) to take: see :func:`rigidkit.quat_identity`."""
+        frames = check_frames(frames, "Rotation.identity")
+        return cls._new(_qt.quat_identity(shape, dtype, like=like), frames)
 
     @classmethod
-    def random(cls, shape=(), rng=None, *, dtype=np.float64, frames=None):
+    def random(cls, shape=(), rng=None, *, dtype=None, like=None, frames=None):
         """Rotations drawn uniformly (Haar measure) on SO(3).
 
         A quaternion with four independent standard normal components has a
@@ -168,7 +182,12 @@ class Rotation(FramedBatch):
             The batch shape.
         rng : numpy.random.Generator or int, optional
             A generator, or a seed for ``numpy.random.default_rng``.
+        dtype, like : optional
+            The dtype (NumPy's, default float64, or another library's) and an
+            array whose library to take, as :func:`rigidkit.quat_identity`;
+            the draws are NumPy's, the same for every library.
         """
+        xp, dtype = dtype_namespace(dtype, like, "Rotation.random")
         gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
         shape = (shape,) if isinstance(shape, int) else tuple(shape)
         while True:
@@ -177,7 +196,11 @@ class Rotation(FramedBatch):
             # rather than ever hand a zero quaternion to the normaliser.
             if (np.einsum("...i,...i", g, g) > 1e-300).all():
                 break
-        return cls._new(_qt.quat_canonical(g.astype(dtype, copy=False)), check_frames(frames, "Rotation.random"))
+        frames = check_frames(frames, "Rotation.random")
+        if xp is np:
+            return cls._new(_qt.quat_canonical(g.astype(dtype, copy=False)), frames)
+        kw = {"device": like.device} if like is not None and hasattr(like, "device") else {}
+        return cls._new(_qt.quat_canonical(xp.astype(xp.asarray(g, **kw), dtype)), frames)
 
     # -- readers --------------------------------------------------------------
 
@@ -276,14 +299,16 @@ class Rotation(FramedBatch):
         (broadcast), as a bool array.  Default ``atol``:
         :func:`rigidkit.rotation_tolerance` of the dtype (√eps), the library's
         one tolerance for "is a rotation"."""
-        if atol is None:
-            atol = _mx.rotation_tolerance(np.result_type(self.dtype, other.dtype))
+        if type(other) is not Rotation:
+            raise TypeError("Rotation.isclose takes a Rotation")
+        if atol is None:  # that of the dtype the two promote to: the smaller
+            atol = min(default_tolerance(self._data), default_tolerance(other._data))
         return self.angle_between(other) <= atol
 
     def allclose(self, other, *, atol=None):
         """Whether every element is within the angle ``atol`` of ``other``'s
         and the frames agree (see :meth:`isclose`)."""
-        return bool(np.all(self.isclose(other, atol=atol)))
+        return all_true(self.isclose(other, atol=atol), "Rotation.allclose")
 
     # -- statistics and interpolation -----------------------------------------
 
@@ -296,41 +321,10 @@ class Rotation(FramedBatch):
         Raises ValueError when the mean is not unique (the weighted sum of
         matrices has a degenerate nearest rotation, e.g. two rotations half a
         turn apart with equal weights)."""
-        R = self.as_matrix().reshape(-1, 3, 3)
-        if R.shape[0] == 0:
-            raise ValueError("Rotation.mean: the batch is empty")
-        if weights is None:
-            M = R.sum(axis=0)
-            total = R.shape[0]
-        else:
-            w = np.asarray(weights)
-            if w.dtype.kind not in "biuf":
-                raise TypeError(f"Rotation.mean: weights must be real numbers; got dtype {w.dtype}")
-            if w.shape != self.shape:
-                raise ValueError(f"Rotation.mean: weights must have the batch shape {self.shape}; got {w.shape}")
-            w = w.reshape(-1)
-            if w.dtype.kind == "f" and not np.isfinite(w).all() or (w < 0).any() or not (w > 0).any():
-                raise ValueError("Rotation.mean: weights must be finite, non-negative and not all zero")
-            # The mean does not change when every weight is scaled: by a
-            # power of two (exact) that brings the largest to [1/2, 1), so
-            # that neither the weights' sum nor Σ wᵢRᵢ can overflow (weights
-            # of 1e308) or lose precision to underflow (weights of 1e-320).
-            _, e = np.frexp(w.max())
-            with np.errstate(under="ignore"):  # weights below 2^-1074 of the largest: negligible
-                w = np.ldexp(w if w.dtype.kind == "f" else w.astype(np.float64), -int(e)).astype(R.dtype)
-            M = np.einsum("n,nij->ij", w, R)
-            total = w.sum()
-        # Procrustes is unique iff σ₂ + sign(det M)·σ₃ > 0 (the flipped
-        # direction, if any, must be strictly the weakest).  M is known to
-        # within a few eps of Σ|wᵢ| (each ‖Rᵢ‖₂ = 1), not of σ₁: a sum that
-        # cancels to rounding noise (I + Rx(π) + Ry(π) + Rz(π) = 0) has no
-        # mean, however its noise looks.
-        s = np.linalg.svd(M, compute_uv=False)
-        # (det of a singular M is not needed, and LAPACK may warn on it.)
-        gap = s[1] + np.sign(np.linalg.det(M)) * s[2] if s[2] > 0 else s[1]
-        if not gap > 64 * np.finfo(M.dtype).eps * total:
-            raise ValueError("Rotation.mean: the mean is not unique (the rotations are spread too widely)")
-        return self.from_matrix(_mx.project_to_rotation(M), frames=self._frames)
+        try:
+            return self._new(_qt.quat_mean(self._data, weights), self._frames)
+        except (ValueError, TypeError) as err:
+            raise type(err)(str(renamed("Rotation.mean", err))) from None
 
     def slerp(self, other, t):
         """Spherical linear interpolation from ``self`` (t = 0) to ``other``
@@ -340,7 +334,9 @@ class Rotation(FramedBatch):
         if type(other) is not Rotation:
             raise TypeError("Rotation.slerp takes a Rotation")
         frames = same_frames(self._frames, other._frames, "Rotation.slerp")
-        t = param_array(t, np.result_type(self.dtype, other.dtype, np.float32), "Rotation.slerp")
+        a, b = self._data, other._data
+        dtype = np.result_type(a.dtype, b.dtype, np.float32) if isinstance(a, np.ndarray) else result_dtype(a, b)
+        t = param_array(t, dtype, "Rotation.slerp", like=a)
         return self._new(_qt.quat_canonical(_qt.slerp(self._data, other._data, t)), frames)
 
     def interpolate(self, times, t):
@@ -349,27 +345,10 @@ class Rotation(FramedBatch):
         [times[0], times[-1]]).  Returns a Rotation of shape ``t.shape``."""
         if self.ndim != 1 or len(self) < 2:
             raise ValueError("Rotation.interpolate: the key rotations must be a 1-D batch of at least 2")
-        times = param_array(times, np.float64, "Rotation.interpolate", "times")
-        t = param_array(t, np.float64, "Rotation.interpolate")
-        if times.shape != self.shape:
-            raise ValueError(f"Rotation.interpolate: times must have shape {self.shape}; got {times.shape}")
-        if not (np.isfinite(times).all() and (times[1:] > times[:-1]).all()):
-            raise ValueError("Rotation.interpolate: times must be finite and strictly increasing")
-        if not np.isfinite(t).all() or (t < times[0]).any() or (t > times[-1]).any():
-            raise ValueError(
-                f"Rotation.interpolate: t must lie within [{times[0]!r}, {times[-1]!r}] (no extrapolation)"
-            )
-        i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
-        t0, t1 = times[i], times[i + 1]
-        # With both ends within a quarter of the largest number no
-        # difference can overflow; beyond, the differences are formed from
-        # halves (exact at such magnitudes), which leaves the ratio u as it is.
-        h = np.where(np.maximum(np.abs(t0), np.abs(t1)) > np.finfo(np.float64).max / 4, 0.5, 1.0)
-        u = (t * h - t0 * h) / (t1 * h - t0 * h)
-        q = self._data
-        return self._new(
-            _qt.quat_canonical(_qt.slerp(q[i], q[i + 1], u.astype(q.dtype, copy=False))), self._frames
-        )
+        try:
+            return self._new(_qt.quat_interpolate(times, self._data, t), self._frames)
+        except (ValueError, TypeError) as err:
+            raise type(err)(str(renamed("Rotation.interpolate", err))) from None
 
     # -- display --------------------------------------------------------------
 

@@ -12,13 +12,13 @@ from __future__ import annotations
 import numpy as np
 
 from ._frames import check_label, index_batch, numpy_norm, same_frames
-from ._policy import cast_float, copy_array
+from ._policy import cast_float, copy_array, is_foreign, namespace
 
 __all__ = ["Vector", "Point"]
 
 
 def _as_coords(coords, where):
-    if not isinstance(coords, np.ndarray) and hasattr(coords, "__array_namespace__"):
+    if not isinstance(coords, np.ndarray) and is_foreign(coords):
         # another Array API backend (torch, JAX, ...): kept as it is, checked when used
         if coords.ndim < 1 or coords.shape[-1] != 3:
             raise ValueError(f"{where}: coordinates must have shape (..., 3); got {tuple(coords.shape)}")
@@ -45,8 +45,21 @@ def _checked(coords, where):
     return coords
 
 
-def _scalar(s, where, nonzero=False):
-    """A scale factor: real, finite (and non-zero for a division), as an array."""
+def _scalar(s, where, nonzero=False, like=None):
+    """A scale factor: real, finite (and non-zero for a division), as an
+    array with a trailing axis (to scale (..., 3) coordinates).  With
+    coordinates of another library (``like``) a Python number stays one (a
+    "weak" scalar: float32 stays float32) and an array joins that library;
+    an array of that library is taken as it is (its own policy for values)."""
+    if like is not None and not isinstance(like, np.ndarray) and is_foreign(like):
+        if is_foreign(s):
+            return s[..., None]
+        if isinstance(s, int | float) and not isinstance(s, bool):
+            _scalar(s, where, nonzero)  # the same checks as for NumPy
+            return s
+        a = _scalar(s, where, nonzero)[..., 0]
+        kw = {"device": like.device} if hasattr(like, "device") else {}
+        return namespace(like).asarray(a, **kw)[..., None]
     a = np.asarray(s)
     if a.dtype.kind not in "biuf":
         raise TypeError(f"{where}: the scale factor must be a real number or array; got dtype {a.dtype}")
@@ -54,7 +67,7 @@ def _scalar(s, where, nonzero=False):
         raise ValueError(f"{where}: the scale factor must be finite; got {s!r}")
     if nonzero and (a == 0).any():
         raise ValueError(f"{where}: division by zero")
-    return a
+    return a[..., None]
 
 
 class _Located:
@@ -132,7 +145,10 @@ class _Located:
         return same_frames((self._frame,), (other._frame,), f"{type(self).__name__} {op} {type(other).__name__}")[0]
 
     def __repr__(self):
-        body = np.array2string(self._coords, precision=6, separator=", ", threshold=12)
+        try:
+            body = np.array2string(np.asarray(self._coords), precision=6, separator=", ", threshold=12)
+        except Exception:  # a traced, lazy or gradient-carrying array: not converted for a repr
+            body = repr(self._coords)
         return f"{type(self).__name__}({body}, frame={self._frame!r})"
 
     def __reduce__(self):
@@ -188,9 +204,9 @@ class Vector(_Located):
     def __mul__(self, s):
         if isinstance(s, _Located) or hasattr(s, "frames"):
             return NotImplemented
-        s = _scalar(s, "Vector * s")
+        s = _scalar(s, "Vector * s", like=self._coords)
         with np.errstate(over="ignore"):
-            c = self._coords * s[..., None]
+            c = self._coords * s
         return Vector._new(_checked(c, "Vector * s"), self._frame)
 
     __rmul__ = __mul__
@@ -198,9 +214,9 @@ class Vector(_Located):
     def __truediv__(self, s):
         if isinstance(s, _Located) or hasattr(s, "frames"):
             return NotImplemented
-        s = _scalar(s, "Vector / s", nonzero=True)
+        s = _scalar(s, "Vector / s", nonzero=True, like=self._coords)
         with np.errstate(over="ignore", under="ignore"):
-            c = self._coords / s[..., None]
+            c = self._coords / s
         return Vector._new(_checked(c, "Vector / s"), self._frame)
 
     def norm(self):

@@ -59,7 +59,9 @@ def sincos_deg(xp, x):
     # sin 45° = cos 45° = fl(√½), as in numerics.hpp (sin fl(π/4) rounds below).
     ca = xp.cos(a)
     sa = xp.where(xp.abs(y) == 45.0, xp.where(y < 0, 0.0 - ca, ca), xp.sin(a))
-    k = xp.astype(q, xp.int64) % 4
+    # The quadrant as a float (0, 1, 2, 3 exactly, |q| <= 2): an int64 cast
+    # warns on JAX without x64 and truncates there.
+    k = xp.remainder(q, 4.0)
     msa, mca = 0.0 - sa, 0.0 - ca  # +0, not −0, for exact zeros
     s = xp.where(k == 0, sa, xp.where(k == 1, ca, xp.where(k == 2, msa, mca)))
     c = xp.where(k == 0, ca, xp.where(k == 1, msa, xp.where(k == 2, mca, sa)))
