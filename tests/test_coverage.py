@@ -13,9 +13,9 @@ and ``test_committed_table_is_measured`` fails when the committed status
 columns differ from what this run measures (the errors are shown, not
 compared: they may move by an eps between machines).
 
-What fails today is listed in ``XFAIL`` below (strict: a fix makes the case
-pass, the xfail then fails and must be removed from the table).  Nothing else
-may fail.
+A case that cannot pass on a backend would be listed in ``XFAIL`` below
+with its reason (strict: a fix makes the case pass, the xfail then fails and
+must be removed).  The table is empty: every case passes on every backend.
 """
 
 from __future__ import annotations
@@ -100,6 +100,19 @@ def _quats(name, n=7):
     return _rng(name).normal(size=(n, 4))
 
 
+def _clustered_quats(name, n=7):
+    """Rotations within 0.6 rad of one another, for the means.  The mean is
+    the polar factor of M = Σ wᵢRᵢ, whose perturbation is bounded by
+    2‖δM‖/(σ₂ + sign(det M)·σ₃) (R.-C. Li, "New perturbation bounds for the
+    unitary polar factor", SIAM J. Matrix Anal. Appl. 16, 1995): a spread
+    sample (random quaternions: Σwᵢ/(σ₂ ± σ₃) = 3.5 to 14) multiplies the
+    parity budget by that condition number; a clustered one (about 1.1)
+    keeps the budget of a well-conditioned function."""
+    r = _rng(name)
+    base = rk.quat_from_rotvec(r.normal(size=3))
+    return rk.quat_mul(base, rk.quat_from_rotvec(r.uniform(-0.2, 0.2, (n, 3))))
+
+
 # The public functions that are not rows of the registry (test_backends' PUBLIC
 # has the registry's, and PUBLIC_OTHER's five).
 def _extra_functions():
@@ -108,6 +121,7 @@ def _extra_functions():
     T0 = rk.transform_from(rk.matrix_from_quat(r.normal(size=(7, 4))), r.normal(size=(7, 3)))
     T1 = rk.transform_from(rk.matrix_from_quat(r.normal(size=(7, 4))), r.normal(size=(7, 3)))
     q = r.normal(size=(7, 4))
+    qc = _clustered_quats("extra-mean")
     R = rk.matrix_from_quat(q)
     t = r.uniform(0, 1, 7)
     times = np.arange(7.0)
@@ -115,7 +129,7 @@ def _extra_functions():
         Case("rk.numerical_rank", lambda w, dt: rk.numerical_rank(w(M)), 0),
         Case("rk.orthonormality", lambda w, dt: rk.orthonormality(w(R)), 0),
         Case("rk.quat_norm", lambda w, dt: rk.quat_norm(w(q)), 0),
-        Case("rk.quat_mean", lambda w, dt: rk.quat_mean(w(q)), 1),
+        Case("rk.quat_mean", lambda w, dt: rk.quat_mean(w(qc)), 1),
         Case("rk.quat_interpolate", lambda w, dt: rk.quat_interpolate(w(times), w(q), w(6 * t)), 1),
         Case("rk.quat_identity(dtype=)", lambda w, dt: rk.quat_identity((7,), dt), 1),
         Case("rk.transform_interp", lambda w, dt: rk.transform_interp(w(T0), w(T1), w(t)), 2),
@@ -131,6 +145,7 @@ NOT_ARRAY_FUNCTIONS = {
 
 def _object_cases():
     q, q2 = _quats("q"), _quats("q2")
+    qc = _clustered_quats("mean")
     r = _rng("obj")
     R = rk.matrix_from_quat(r.normal(size=(7, 4)))
     ang, ax = r.uniform(-3, 3, 7), r.normal(size=(7, 3))
@@ -192,8 +207,8 @@ def _object_cases():
         Case("Rotation.angle_between(degrees=True)", lambda w, dt: ROT(w).angle_between(ROT(w, "q2"), degrees=True), 0),
         Case("Rotation.isclose", lambda w, dt: ROT(w).isclose(ROT(w, "q2")), 0),
         Case("Rotation.allclose", lambda w, dt: ROT(w).allclose(ROT(w))),
-        Case("Rotation.mean", lambda w, dt: ROT(w).mean()),
-        Case("Rotation.mean(weights)", lambda w, dt: ROT(w).mean(w(wts))),
+        Case("Rotation.mean", lambda w, dt: Rotation.from_quat_wxyz(w(qc)).mean()),
+        Case("Rotation.mean(weights)", lambda w, dt: Rotation.from_quat_wxyz(w(qc)).mean(w(wts))),
         Case("Rotation.slerp", lambda w, dt: ROT(w).slerp(ROT(w, "q2"), w(t))),
         Case("Rotation.interpolate", lambda w, dt: Rotation.from_quat_wxyz(w(key_q)).interpolate(w(times), w(t * 3))),
         # Rotation: batch behaviour
@@ -256,41 +271,10 @@ BACKEND_NAMES = [b.name for b in CPU_BACKENDS]
 # What fails today: (case, backend) -> reason.  Strict xfails.
 # --------------------------------------------------------------------------
 
-_OBJECTS = "issue 13 item 1, helper objects"
-_DASK = "issue 13 item 5, next round"
-DTYPE_ARG = f"dtype= takes only NumPy dtypes: TypeError \"Cannot interpret ... as a data type\" ({_OBJECTS})"
-ASARRAY = f"np.asarray on a torch tensor (no __array_namespace__): a NumPy array comes back ({_OBJECTS})"
-RESULT_TYPE = f"np.result_type(self.dtype, ...) on a foreign dtype: TypeError \"Cannot interpret\" ({_OBJECTS})"
-RESHAPE = f".reshape is not in the Array API: AttributeError on array_api_strict ({_OBJECTS})"
-LINALG = f"np.linalg on the quaternions of a torch tensor: ValueError \"not inexact\" ({_OBJECTS})"
-INDEX = f"interpolate indexes the keys with a NumPy array: IndexError on array_api_strict ({_OBJECTS})"
-SCALAR = f"the scale factor becomes a NumPy array: TypeError on array_api_strict ({_OBJECTS})"
-NP_ON_DATA = f"weights through NumPy: a NumPy array comes back ({_OBJECTS})"
-NP_PROMOTE = (
-    "the NumPy reference is wrong: a float32 Vector times or over a Python float is float64 "
-    f"(the factor becomes a 0-d float64 array), JAX keeps float32 ({_OBJECTS})"
-)
-DASK_EAGER = f"computed eagerly: a NumPy array comes back ({_DASK})"
-DASK_SVD = f"svd(full_matrices=True) is not supported by dask ({_DASK})"
-DASK_SVD_UV = f"dask's svd takes no compute_uv= ({_DASK})"
-DASK_CHUNKS = f"ValueError \"Dimension with different chunksize present\" ({_DASK})"
-
-_STRICT_TORCH = ["array_api_strict", "torch f32", "torch f64"]
-_TORCH = ["torch f32", "torch f64"]
-_VECTOR_POINT = [
-    "Vector(array)", "Vector.coords", "Vector + Vector", "Vector - Vector", "-Vector", "Vector * scalar",
-    "Vector * array", "Vector / scalar", "Vector.norm", "Vector[index]",
-    "Point(array)", "Point + Vector", "Point - Point", "Point - Vector",
-]  # fmt: skip
-_DTYPE_CASES = ["rk.quat_identity(dtype=)", "Rotation.identity(dtype=)", "Rotation.random(dtype=)", "Pose.identity(dtype=)", "Pose.random(dtype=)"]
-
-# (reason, backends, cases): every entry of the table is a strict xfail.
-_XFAIL_ROWS = [
-    (DASK_EAGER, ["dask"], ["Rotation.from_quat_xyzw", *_VECTOR_POINT]),
-    (DASK_SVD, ["dask"], ["rk.project_to_rotation", "rk.numerical_rank"]),
-    (DASK_SVD_UV, ["dask"], ["Rotation.mean", "Rotation.mean(weights)"]),
-    (DASK_CHUNKS, ["dask"], ["rk.matrix_from_axes"]),
-]  # fmt: skip
+# (reason, backends, cases): a case that cannot pass on a backend, as a
+# strict xfail with its reason (which the generated table lists).  None
+# today: every case passes on every backend.
+_XFAIL_ROWS: list[tuple[str, list[str], list[str]]] = []
 
 XFAIL = {}
 for _reason, _backends, _cases in _XFAIL_ROWS:
@@ -437,6 +421,34 @@ def test_coverage(case, xp, request):
     assert res.status == "ok", res.why
 
 
+# The Dask cases whose answer is a Python value, which only a computation
+# can give; every other case builds a graph and computes nothing.
+DASK_COMPUTES = {
+    "Rotation.allclose": "a Python bool",
+    "Pose.allclose": "a Python bool",
+}
+
+
+@pytest.mark.parametrize("case", [c.name for c in CASES])
+def test_dask_case_computes_nothing(case):
+    """Issue 13 item 5: on Dask every function and method stays lazy (the
+    coverage cell checks the result's type; this checks that no graph ran
+    on the way, which a result rewrapped after an eager step would show)."""
+    backend = BY_NAME["dask"]
+    if not backend.available():
+        pytest.skip("Dask is not installed")
+    from dask.callbacks import Callback
+
+    runs = []
+    c = BY_CASE[case]
+    with Callback(start=lambda dsk: runs.append(len(dsk))):
+        c.run(backend.asarray, backend.dtype())
+    if case in DASK_COMPUTES:
+        assert runs, f"{case} returns {DASK_COMPUTES[case]} and computed nothing: take it out of DASK_COMPUTES"
+    else:
+        assert not runs, f"{case} computed {len(runs)} graph(s) of Dask input before returning"
+
+
 def test_xp_fixture_round_trips(xp):
     """The fixture's three parts: an array of each dtype kind made on the
     backend passes its own check and comes back to NumPy unchanged; a NumPy
@@ -479,10 +491,9 @@ def render_table():
             cells.append(_cell(res, xfail_reason(case.name, b.name)))
         lines.append(f"| `{case.name}` | " + " | ".join(cells) + " |")
     reasons = sorted({r for r in XFAIL.values()})
-    lines.append("")
-    lines.append("xfail reasons (the test's `XFAIL` table):")
-    lines.append("")
-    lines += [f"- {r}" for r in reasons]
+    if reasons:
+        lines += ["", "xfail reasons (the test's `XFAIL` table):", ""]
+        lines += [f"- {r}" for r in reasons]
     return "\n".join(lines)
 
 

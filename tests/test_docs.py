@@ -16,11 +16,13 @@ The blocks of one page run in order in one namespace, like a session.
 
 from __future__ import annotations
 
+import contextlib
 import doctest
 import importlib
 import pathlib
 import pkgutil
 import re
+import sys
 
 import pytest
 
@@ -182,13 +184,17 @@ def test_docs_examples(path):
     runner = doctest.DocTestRunner(optionflags=FLAGS)
     globs = {"__name__": f"docs_{path.stem}"}
     skipped = []
-    for line, reqs, code in blocks:
-        if gone := missing(reqs):
-            skipped.append(f"line {line} needs {', '.join(gone)}")
-            continue
-        test = parser.get_doctest(code, globs, f"{path.name}:{line}", str(path), line - 1)
-        runner.run(test, clear_globs=False)
-        globs = test.globs  # DocTest copies its globals: carry them to the next block
+    # The pages are written for JAX's default configuration (float32), which
+    # the float64 backends of other tests switch (tests/backends.py).
+    jax = sys.modules.get("jax")
+    with jax.enable_x64(False) if jax is not None else contextlib.nullcontext():
+        for line, reqs, code in blocks:
+            if gone := missing(reqs):
+                skipped.append(f"line {line} needs {', '.join(gone)}")
+                continue
+            test = parser.get_doctest(code, globs, f"{path.name}:{line}", str(path), line - 1)
+            runner.run(test, clear_globs=False)
+            globs = test.globs  # DocTest copies its globals: carry them to the next block
     assert runner.failures == 0
     if blocks and runner.tries == 0:
         pytest.skip(f"{path.name}: no examples ran ({'; '.join(skipped) or 'none written'})")

@@ -644,6 +644,23 @@ def test_vector_scale_factor_is_checked():
     with pytest.raises(TypeError, match=r"Vector \* s: the scale factor must be a real number"):
         v * 1j
     np.testing.assert_array_equal((v * [2, 3]).coords, [[2.0, 0.0, 0.0], [3.0, 0.0, 0.0]])
+    with pytest.raises(ValueError, match=r"Vector / s: the scale factor is beyond the range of float64"):
+        v / 10**400
+
+
+def test_float32_vector_times_a_python_number():
+    """A Python number is a weak scalar (float32 stays float32), and the
+    product is rounded once to float32: not after rounding the number to
+    float32 first (1e-50 would become 0, 1e40 inf)."""
+    v = Vector(np.array([1e30, -3.0, 0.5], np.float32), "A")
+    c = v.coords.astype(np.float64)  # exact
+    for out, exact in [(v * 1e-50, c * 1e-50), (v / 1e40, c / 1e40), (2 * v, c * 2), (v / 3, c / 3)]:
+        assert out.dtype == np.float32 and out.frame == "A"
+        np.testing.assert_array_equal(out.coords, exact.astype(np.float32))
+    with pytest.raises(ValueError, match=r"Vector \* s: the result overflows float32"):
+        v * 1e10
+    # An array factor is NumPy's promotion: float64 with float32.
+    assert (v * np.array([2.0])).dtype == np.float64
 
 
 def test_longdouble_beyond_float64_is_named():

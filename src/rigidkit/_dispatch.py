@@ -235,8 +235,10 @@ def _output_dtypes(uf, dtype):
 
 def _align_chunks(da, signature, args):
     """Give every batch dimension of the same (non-1) length the same chunks
-    in all operands: apply_gufunc requires it, and NumPy operands (one chunk)
-    or differently chunked Dask arrays would not have it."""
+    in all operands, and every core dimension one chunk: apply_gufunc
+    requires both, and NumPy operands (one chunk), differently chunked Dask
+    arrays, or a core axis split by an earlier operation (a stack of
+    columns) would not have them."""
     core_ndims = [0 if not c else c.count(",") + 1 for c in re.findall(r"\(([^)]*)\)", signature.split("->")[0])]
     arrays, indices, letters = [], [], iter("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ")
     shared = {}
@@ -244,7 +246,7 @@ def _align_chunks(da, signature, args):
         if isinstance(a, (float, int)) or np.ndim(a) == 0:
             arrays.append(None)
             continue
-        a = da.asarray(a)
+        a = _policy.whole_core(da.asarray(a), nc)
         nloop = a.ndim - nc
         index = ""
         for j in range(a.ndim):
@@ -258,7 +260,7 @@ def _align_chunks(da, signature, args):
         arrays.append(a)
         indices.append((a, index))
     if len(indices) < 2:
-        return args
+        return [a if arr is None else arr for a, arr in zip(args, arrays)]
     pairs = [x for a, index in indices for x in (a, index)]
     _, unified = da.core.unify_chunks(*pairs)
     it = iter(unified)

@@ -154,6 +154,10 @@ def param_array(t, dtype, where, name="t", like=None):
             raise TypeError(f"{where}: {name} must be real numbers; got dtype {a.dtype}")
         kw = {"device": like.device} if hasattr(like, "device") else {}
         return xp.asarray(a, dtype=dtype, **kw)
+    if is_dask(t):  # lazily: a value beyond the dtype's range becomes inf, then a NaN result
+        if t.dtype.kind not in "biuf":
+            raise TypeError(f"{where}: {name} must be real numbers; got dtype {t.dtype}")
+        return t if t.dtype == dtype else t.astype(dtype)
     a = np.asarray(t)
     if a.dtype.kind not in "biuf":
         raise TypeError(f"{where}: {name} must be real numbers; got dtype {a.dtype}")

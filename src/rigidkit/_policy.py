@@ -43,6 +43,9 @@ __all__ = [
     "check_tolerance",
     "default_tolerance",
     "is_dask",
+    "is_dask_namespace",
+    "whole_core",
+    "dask_blocks",
     "compat_namespace",
     "is_foreign",
     "namespace",
@@ -184,6 +187,41 @@ def check_tolerance(func, tol):
 def is_dask(a):
     """Whether ``a`` is a Dask array (without importing Dask)."""
     return type(a).__module__.partition(".")[0] == "dask"
+
+
+def is_dask_namespace(xp):
+    """Whether ``xp`` is Dask's Array API namespace (array-api-compat's)."""
+    return getattr(xp, "__name__", "").startswith(("dask.", "array_api_compat.dask"))
+
+
+def whole_core(a, core_ndim):
+    """The Dask array ``a`` with its last ``core_ndim`` axes in one chunk
+    each.  A core axis of rigidkit is at most 6 long (a twist), so this
+    costs at most a factor 6 in a chunk's size, and an operation that
+    splits one (a stack of columns, a reordering of a quaternion) does not
+    make the next call fail."""
+    if core_ndim == 0:
+        return a
+    axes = range(a.ndim - core_ndim, a.ndim)
+    if all(len(a.chunks[i]) == 1 for i in axes):
+        return a
+    return a.rechunk({i: -1 for i in axes})
+
+
+def dask_blocks(func, signature, *arrays, output_dtypes, output_sizes=None):
+    """``func`` applied to Dask arrays lazily, block by block, each block a
+    NumPy array with whole core axes (``signature`` in NumPy's gufunc
+    notation with named dimensions, e.g. ``"(i,j)->(i,j)"``).  For the
+    functions whose NumPy form needs a whole core block at once (an SVD, a
+    search in the key times) and for which Dask has no lazy form; NumPy
+    operands join as one block, and errors are raised when the graph runs."""
+    import re
+
+    import dask.array as da
+
+    cores = [0 if not c else c.count(",") + 1 for c in re.findall(r"\(([^)]*)\)", signature.split("->")[0])]
+    fixed = [whole_core(da.asarray(a), nc) for a, nc in zip(arrays, cores)]
+    return da.apply_gufunc(func, signature, *fixed, output_dtypes=output_dtypes, output_sizes=output_sizes)
 
 
 # The namespace of an array is a property of its type: it is looked up once

@@ -639,31 +639,6 @@ class Orthonormality(NamedTuple):
     det: object
 
 
-def _pow2_scaled(xp, M):
-    """``(M / s, s)`` per matrix, ``s`` a power of two (exact) that brings the
-    largest |M_ij| of each matrix to within [1/2, 2) (``s`` = 1 for a zero
-    matrix), as :func:`rigidkit._xp.norm` scales vectors."""
-    m = xp.max(xp.reshape(xp.abs(M), (*M.shape[:-2], 9)), axis=-1)
-    safe = xp.where(m > 0, m, xp.ones_like(m))
-    # floor(log2 m) may round up past the largest finite power of two
-    # (log2(1.797e308) rounds to 1024): capped there, the scaled maximum is
-    # still below 2, and any power of two scales exactly.
-    emax = float(math.frexp(float(xp.finfo(M.dtype).max))[1] - 1)
-    e = xp.minimum(xp.floor(xp.log2(safe)), xp.asarray(emax, dtype=M.dtype))
-    s = xp.pow(xp.asarray(2.0, dtype=M.dtype), e)
-    return M / s[..., None, None], s
-
-
-def _det3(xp, M):
-    """det M = c0 · (c1 × c2) over the columns, in the kernel's order (matrix.hpp)."""
-    c = [[M[..., k, j] for k in range(3)] for j in range(3)]
-    return (
-        c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
-        + c[0][1] * (c[1][2] * c[2][0] - c[1][0] * c[2][2])
-        + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
-    )
-
-
 @_registry.checked
 def orthonormality(R, /):
     """How far each matrix is from a rotation: max |RᵀR − I| and det R, the
@@ -755,14 +730,12 @@ def numerical_rank(M, /):
     f = "numerical_rank"
     M = _errors.as_array(f, "M", M)
     _errors.require_operands(f, ("M", M, (3, 3)))
+    if _policy.is_dask(M):
+        # Block by block (Dask's SVD takes one tall-and-skinny matrix); a
+        # block with NaN or inf raises this function's error when computed.
+        return _policy.dask_blocks(lambda b: np.asarray(numerical_rank(b)), "(i,j)->()", M, output_dtypes=np.int8)
     xp = _xp.namespace(M)
     if xp is np and not np.isfinite(M).all():
         _errors.raise_invalid(f, _errors.check_finite(f, "M", M, 2))
-    Ms, _ = _pow2_scaled(xp, M)
-    U, S, Vt = xp.linalg.svd(Ms)
-    eps = float(xp.finfo(M.dtype).eps)
-    rank = xp.sum(xp.astype(S > S[..., :1] * (3 * eps), xp.int8), axis=-1, dtype=xp.int8)
-    svd_sign = xp.sign(xp.linalg.det(U) * xp.linalg.det(Vt))
-    disagree = (rank == 3) & (svd_sign != xp.sign(_det3(xp, Ms)))
-    rank = xp.where(disagree, xp.asarray(2, dtype=xp.int8), rank)
+    rank = _xp.matrices.numerical_rank(M)
     return rank[()] if xp is np else rank

@@ -515,6 +515,8 @@ def quat_mean(q, /, weights=None):
     """
     from . import matrices as _mx
 
+    if _policy.is_dask(q) or _policy.is_dask(weights):
+        return _quat_mean_dask(q, weights)
     xp = _policy.namespace(q)
     R = matrix_from_quat(q)
     if xp is np:
@@ -557,9 +559,25 @@ def quat_mean(q, /, weights=None):
     return xp.where(ok, out, xp.full_like(out, float("nan"))) if _policy.is_traced(ok) else out
 
 
+def _check_weights_type(w, batch):
+    if w.dtype.kind not in "biuf":
+        raise TypeError(f"quat_mean: weights must be real numbers; got dtype {w.dtype}")
+    if w.shape != batch:
+        raise ValueError(f"quat_mean: weights must have the batch shape {batch}; got {w.shape}")
+
+
+def _weights_ok(w):
+    """Whether the weights (NumPy or Dask, flat) are finite, non-negative
+    and not all zero (lazy for Dask)."""
+    finite = (w == w) & (abs(w) < np.inf) if w.dtype.kind == "f" else True
+    return (finite & (w >= 0)).all() & (w > 0).any()
+
+
+_BAD_WEIGHTS = "quat_mean: weights must be finite, non-negative and not all zero"
+
+
 def _quat_mean_numpy(R, weights, batch):
     R = R.reshape(-1, 3, 3)
-    from . import matrices as _mx
 
     if R.shape[0] == 0:
         raise ValueError("quat_mean: the batch is empty")
@@ -568,13 +586,10 @@ def _quat_mean_numpy(R, weights, batch):
         total = R.shape[0]
     else:
         w = np.asarray(weights)
-        if w.dtype.kind not in "biuf":
-            raise TypeError(f"quat_mean: weights must be real numbers; got dtype {w.dtype}")
-        if w.shape != batch:
-            raise ValueError(f"quat_mean: weights must have the batch shape {batch}; got {w.shape}")
+        _check_weights_type(w, batch)
         w = w.reshape(-1)
-        if w.dtype.kind == "f" and not np.isfinite(w).all() or (w < 0).any() or not (w > 0).any():
-            raise ValueError("quat_mean: weights must be finite, non-negative and not all zero")
+        if not _weights_ok(w):
+            raise ValueError(_BAD_WEIGHTS)
         # The mean does not change when every weight is scaled: by a
         # power of two (exact) that brings the largest to [1/2, 1), so
         # that neither the weights' sum nor Σ wᵢRᵢ can overflow (weights
@@ -584,6 +599,51 @@ def _quat_mean_numpy(R, weights, batch):
             w = np.ldexp(w if w.dtype.kind == "f" else w.astype(np.float64), -int(e)).astype(R.dtype)
         M = np.einsum("n,nij->ij", w, R)
         total = w.sum()
+    return _mean_of_sum(M, total)
+
+
+def _quat_mean_dask(q, weights):
+    """quat_mean of Dask input, lazily: Σ wᵢRᵢ is a Dask reduction over the
+    chunks, and its nearest rotation one task at the end (where a bad
+    weight, an invalid quaternion or a mean that is not unique raises
+    quat_mean's error when the graph is computed)."""
+    import dask.array as da
+
+    R = matrix_from_quat(q)  # NaN where a quaternion is invalid (Dask's policy for the gufuncs)
+    batch = tuple(R.shape[:-2])
+    R = R.reshape(-1, 3, 3)
+    if R.shape[0] == 0:
+        raise ValueError("quat_mean: the batch is empty")
+    if weights is None:
+        M = R.sum(axis=0)
+        total, ok = da.asarray(np.asarray(R.shape[0], dtype=R.dtype)), da.asarray(True)
+    else:
+        w = weights if _policy.is_dask(weights) else np.asarray(weights)
+        _check_weights_type(w, batch)
+        w = da.asarray(w).reshape(-1)
+        ok = _weights_ok(w)
+        w = w.astype(np.float64) if w.dtype.kind != "f" else w
+        # As the NumPy path: the largest weight brought to [1/2, 1) exactly.
+        _, e = da.frexp(w.max())
+        w = da.ldexp(w, -e).astype(R.dtype)
+        M = da.einsum("n,nij->ij", w, R)
+        total = w.sum()
+
+    def finish(M, total, ok):
+        if not ok:
+            raise ValueError(_BAD_WEIGHTS)
+        if not np.isfinite(M).all():
+            raise ValueError("quat_mean: q has an element with NaN, inf or zero norm")
+        return _mean_of_sum(M, total)
+
+    return _policy.dask_blocks(finish, "(i,j),(),()->(k)", M, total, ok, output_dtypes=R.dtype, output_sizes={"k": 4})
+
+
+def _mean_of_sum(M, total):
+    """The canonical quaternion nearest to M = Σ wᵢRᵢ (NumPy), or the
+    ValueError of a mean that is not unique."""
+    from . import matrices as _mx
+
     # Procrustes is unique iff σ₂ + sign(det M)·σ₃ > 0 (the flipped
     # direction, if any, must be strictly the weakest).  M is known to
     # within a few eps of Σ|wᵢ| (each ‖Rᵢ‖₂ = 1), not of σ₁: a sum that
@@ -652,6 +712,14 @@ def quat_interpolate(times, q, t, /):
     True
     """
     where = "quat_interpolate"
+    if any(_policy.is_dask(a) for a in (times, q, t)):
+        # Chunk by chunk of t, each with all the keys (the searches need
+        # them whole); bad keys, times or t raise this function's errors
+        # when the graph is computed.
+        dtype = _policy.float_dtype_for(np.dtype(q.dtype) if hasattr(q, "dtype") else np.asarray(q).dtype)
+        return _policy.dask_blocks(
+            quat_interpolate, "(n),(n,k),()->(k)", times, q, t, output_dtypes=dtype, output_sizes={"k": 4}
+        )
     foreign = [a for a in (q, times, t) if _policy.is_foreign(a)]
     xp = _policy.namespace(foreign[0]) if foreign else np
     if xp is np:
@@ -669,7 +737,7 @@ def quat_interpolate(times, q, t, /):
         raise ValueError(f"{where}: times must be finite and strictly increasing")
     inside = xp.isfinite(t) & (t >= times[0]) & (t <= times[-1])
     if not _policy.concrete_all(xp, inside):
-        lo, hi = (times[0], times[-1]) if xp is np else (float(times[0]), float(times[-1]))
+        lo, hi = float(times[0]), float(times[-1])
         raise ValueError(f"{where}: t must lie within [{lo!r}, {hi!r}] (no extrapolation)")
     n = q.shape[0]
     if xp is np:

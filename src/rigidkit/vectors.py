@@ -9,19 +9,28 @@ and :class:`~rigidkit.Pose` for the frame pairs that act on them.
 
 from __future__ import annotations
 
+import math
+import operator
+
 import numpy as np
 
 from ._frames import check_label, index_batch, numpy_norm, same_frames
-from ._policy import cast_float, copy_array, is_foreign, namespace
+from ._policy import cast_float, copy_array, float_dtype_for, is_dask, is_foreign, namespace
 
 __all__ = ["Vector", "Point"]
 
 
 def _as_coords(coords, where):
-    if not isinstance(coords, np.ndarray) and is_foreign(coords):
-        # another Array API backend (torch, JAX, ...): kept as it is, checked when used
+    if not isinstance(coords, np.ndarray) and (is_foreign(coords) or is_dask(coords)):
+        # another Array API backend (torch, JAX, ...) or Dask: kept as it is
+        # (lazy for Dask), its values checked when used
         if coords.ndim < 1 or coords.shape[-1] != 3:
             raise ValueError(f"{where}: coordinates must have shape (..., 3); got {tuple(coords.shape)}")
+        if is_dask(coords):
+            if coords.dtype.kind not in "biuf":
+                raise TypeError(f"{where}: coordinates must be real numbers; got dtype {coords.dtype}")
+            if coords.dtype.char not in "fd":
+                coords = coords.astype(float_dtype_for(coords.dtype))
         return coords
     a = coords if isinstance(coords, np.ndarray) else np.asarray(coords)
     if a.dtype.kind not in "biuf":
@@ -46,20 +55,39 @@ def _checked(coords, where):
 
 
 def _scalar(s, where, nonzero=False, like=None):
-    """A scale factor: real, finite (and non-zero for a division), as an
-    array with a trailing axis (to scale (..., 3) coordinates).  With
-    coordinates of another library (``like``) a Python number stays one (a
-    "weak" scalar: float32 stays float32) and an array joins that library;
-    an array of that library is taken as it is (its own policy for values)."""
+    """A scale factor: real, finite (and non-zero for a division).  A Python
+    number stays one (a "weak" scalar, as NumPy's and every library's
+    promotion treats it: float32 coordinates stay float32); an array gets a
+    trailing axis (to scale (..., 3) coordinates).  With coordinates of
+    another library (``like``) an array joins that library; an array of
+    that library is taken as it is (its own policy for values)."""
+    if type(s) in (int, float):
+        try:
+            value = float(s)
+        except OverflowError:  # an int beyond every float
+            raise ValueError(f"{where}: the scale factor is beyond the range of float64; got {s!r}") from None
+        if not math.isfinite(value):
+            raise ValueError(f"{where}: the scale factor must be finite; got {s!r}")
+        if nonzero and value == 0:
+            raise ValueError(f"{where}: division by zero")
+        return s
     if like is not None and not isinstance(like, np.ndarray) and is_foreign(like):
         if is_foreign(s):
             return s[..., None]
-        if isinstance(s, int | float) and not isinstance(s, bool):
-            _scalar(s, where, nonzero)  # the same checks as for NumPy
-            return s
         a = _scalar(s, where, nonzero)[..., 0]
         kw = {"device": like.device} if hasattr(like, "device") else {}
         return namespace(like).asarray(a, **kw)[..., None]
+    if is_dask(s):
+        # Lazily, with Dask's policy for invalid elements: NaN where the
+        # factor is not finite (or zero, for a division).
+        if s.dtype.kind not in "biuf":
+            raise TypeError(f"{where}: the scale factor must be a real number or array; got dtype {s.dtype}")
+        import dask.array as da
+
+        ok = (s == s) & (abs(s) < np.inf)
+        if nonzero:
+            ok = ok & (s != 0)
+        return da.where(ok, s, np.nan)[..., None]
     a = np.asarray(s)
     if a.dtype.kind not in "biuf":
         raise TypeError(f"{where}: the scale factor must be a real number or array; got dtype {a.dtype}")
@@ -68,6 +96,17 @@ def _scalar(s, where, nonzero=False, like=None):
     if nonzero and (a == 0).any():
         raise ValueError(f"{where}: division by zero")
     return a[..., None]
+
+
+def _scaled(coords, s, op):
+    """``op(coords, s)`` (multiply or divide).  NumPy float32 coordinates and
+    a Python number: computed in float64 and rounded once to float32, since
+    NumPy would first round the number itself to float32 (1e-50 to 0, 1e300
+    to inf), and 1e30 · 1e-50 = 1e-20 is a float32."""
+    with np.errstate(over="ignore", under="ignore"):
+        if type(s) in (int, float) and isinstance(coords, np.ndarray) and coords.dtype == np.float32:
+            return op(coords.astype(np.float64), s).astype(np.float32)
+        return op(coords, s)
 
 
 class _Located:
@@ -205,9 +244,7 @@ class Vector(_Located):
         if isinstance(s, _Located) or hasattr(s, "frames"):
             return NotImplemented
         s = _scalar(s, "Vector * s", like=self._coords)
-        with np.errstate(over="ignore"):
-            c = self._coords * s
-        return Vector._new(_checked(c, "Vector * s"), self._frame)
+        return Vector._new(_checked(_scaled(self._coords, s, operator.mul), "Vector * s"), self._frame)
 
     __rmul__ = __mul__
 
@@ -215,9 +252,7 @@ class Vector(_Located):
         if isinstance(s, _Located) or hasattr(s, "frames"):
             return NotImplemented
         s = _scalar(s, "Vector / s", nonzero=True, like=self._coords)
-        with np.errstate(over="ignore", under="ignore"):
-            c = self._coords / s
-        return Vector._new(_checked(c, "Vector / s"), self._frame)
+        return Vector._new(_checked(_scaled(self._coords, s, operator.truediv), "Vector / s"), self._frame)
 
     def norm(self):
         """The Euclidean length of each vector (frame-independent), for any

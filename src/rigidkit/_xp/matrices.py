@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from .._kernels._gufuncs import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij| (matrix.hpp)
+from .._policy import dask_blocks, is_dask_namespace
 from ._common import all_finite, common, nan_where, namespace
 
 
@@ -120,7 +121,7 @@ def rotation_deviation(R):
     G = xp.matmul(xp.matrix_transpose(R), R)
     eye = xp.eye(3, dtype=R.dtype)
     err = xp.max(xp.reshape(xp.abs(G - eye), (*G.shape[:-2], 9)), axis=-1)
-    det = xp.linalg.det(R) if hasattr(xp, "linalg") else _det3(R)
+    det = xp.linalg.det(R) if hasattr(xp, "linalg") else det3(R)
     err = xp.where(big, xp.asarray(float("inf"), dtype=R.dtype), err)
     det = xp.where(big, xp.asarray(float("nan"), dtype=R.dtype), det)
     out = xp.stack([err, det], axis=-1)
@@ -137,12 +138,32 @@ def _deviation_from(xp, R, one):
             d = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2]
             d = xp.abs(d - one if i == j else d)
             err = d if err is None else xp.maximum(err, d)
-    det = (
+    return err, _det_of_columns(c)
+
+
+def _det_of_columns(c):
+    """det = c0 · (c1 × c2) from the columns ``c[i][k]`` = R[..., k, i], in
+    the kernel's order (matrix.hpp)."""
+    return (
         c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
         + c[0][1] * (c[1][2] * c[2][0] - c[1][0] * c[2][2])
         + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
     )
-    return err, det
+
+
+def det3(R):
+    """det R per 3×3 matrix, in the kernel's order (for namespaces without
+    ``linalg``, and where the sign must be the kernel's)."""
+    return _det_of_columns([[R[..., k, i] for k in range(3)] for i in range(3)])
+
+
+def _pow2_below(xp, m):
+    """2^⌊log2 m⌋ for m > 0, capped at the largest power of two of m's dtype
+    (log2 of the largest finite number rounds up to the exponent past it):
+    m divided by it lies in [1/2, 2), exactly, as numerics.hpp scales."""
+    emax = float(math.frexp(float(xp.finfo(m.dtype).max))[1] - 1)
+    e = xp.minimum(xp.floor(xp.log2(m)), xp.asarray(emax, dtype=m.dtype))
+    return xp.pow(xp.asarray(2.0, dtype=m.dtype), e)
 
 
 def orthonormality(R):
@@ -158,26 +179,15 @@ def orthonormality(R):
     m = xp.max(xp.reshape(xp.abs(R), (*R.shape[:-2], 9)), axis=-1)
     within = m <= ROTATION_ENTRY_BOUND
     one = xp.ones_like(m)
-    # 2^⌊log2 m⌋, capped at the largest power of two (log2 of the largest
-    # finite number rounds up to the exponent past it); log2 rounding up to
-    # the next power only puts max |Rs_ij| in [1/2, 1) instead of [1, 2).
-    emax = float(math.frexp(float(xp.finfo(R.dtype).max))[1] - 1)
-    e = xp.minimum(xp.floor(xp.log2(xp.where(within, one, m))), xp.asarray(emax, dtype=R.dtype))
-    p = xp.where(within, one, xp.pow(xp.asarray(2.0, dtype=R.dtype), e))
+    # (log2 rounding up to the next power only puts max |Rs_ij| in [1/2, 1)
+    # instead of [1, 2).)
+    p = xp.where(within, one, _pow2_below(xp, xp.where(within, one, m)))
     # (NumPy's error state: an inf here is the answer, not an accident; it
     # also governs array_api_strict, which computes with NumPy.)
     with np.errstate(over="ignore", under="ignore"):
         err, det = _deviation_from(xp, R / p[..., None, None], (one / p) / p)
         out = xp.stack([(err * p) * p, ((det * p) * p) * p], axis=-1)
     return nan_where(xp, ok, out, 1)
-
-
-def _det3(R):
-    return (
-        R[..., 0, 0] * (R[..., 1, 1] * R[..., 2, 2] - R[..., 1, 2] * R[..., 2, 1])
-        - R[..., 0, 1] * (R[..., 1, 0] * R[..., 2, 2] - R[..., 1, 2] * R[..., 2, 0])
-        + R[..., 0, 2] * (R[..., 1, 0] * R[..., 2, 1] - R[..., 1, 1] * R[..., 2, 0])
-    )
 
 
 def is_rotation(R, tol):
@@ -212,8 +222,11 @@ def from_columns(x, y, z):
 def project_to_rotation(M):
     """U diag(1, 1, det(U Vᵀ)) Vᵀ from the SVD M = U Σ Vᵀ (Higham 1989);
     NaN for a matrix with a NaN or inf entry (the SVD is given the identity
-    there: LAPACK's does not converge on NaN)."""
+    there: LAPACK's does not converge on NaN).  Dask: block by block (Dask's
+    SVD takes only one tall-and-skinny matrix)."""
     xp = namespace(M)
+    if is_dask_namespace(xp):
+        return dask_blocks(project_to_rotation, "(i,j)->(i,j)", M, output_dtypes=M.dtype)
     ok = all_finite(xp, M, 2)
     M = xp.where(ok[..., None, None], M, xp.eye(3, dtype=M.dtype))
     U, _, Vt = xp.linalg.svd(M)
@@ -222,3 +235,20 @@ def project_to_rotation(M):
     sign = xp.where(d < 0, -ones, ones)
     D = xp.stack([ones, ones, sign], axis=-1)
     return nan_where(xp, ok, xp.matmul(U * D[..., None, :], Vt), 2)
+
+
+def numerical_rank(M):
+    """The rank of each finite 3×3 M to within rounding (int8), as
+    :func:`rigidkit.numerical_rank` defines it: the singular values of M
+    scaled by a power of two (exactly, so any finite M has them) above
+    3 eps of the largest, and rank 2 for a full-rank M whose determinant
+    (from its entries) and SVD disagree in sign."""
+    xp = namespace(M)
+    m = xp.max(xp.reshape(xp.abs(M), (*M.shape[:-2], 9)), axis=-1)
+    Ms = M / _pow2_below(xp, xp.where(m > 0, m, xp.ones_like(m)))[..., None, None]
+    U, S, Vt = xp.linalg.svd(Ms)
+    eps = float(xp.finfo(M.dtype).eps)
+    rank = xp.sum(xp.astype(S > S[..., :1] * (3 * eps), xp.int8), axis=-1, dtype=xp.int8)
+    svd_sign = xp.sign(xp.linalg.det(U) * xp.linalg.det(Vt))
+    disagree = (rank == 3) & (svd_sign != xp.sign(det3(Ms)))
+    return xp.where(disagree, xp.asarray(2, dtype=xp.int8), rank)
