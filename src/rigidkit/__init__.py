@@ -96,6 +96,9 @@ from .rotation import Rotation
 
 __version__ = "0.1.0"
 
+# issue 14 (mrp): modified Rodrigues parameters and powers
+from .quaternions import mrp_from_quat, quat_from_mrp, quat_pow, shadow_mrp_from_quat
+
 __all__ = [
     "Status",
     "AxisAngle",
@@ -169,4 +172,9 @@ __all__ = [
     "Pose",
     "Rotation",
     "Vector",
+    # issue 14 (mrp)
+    "mrp_from_quat",
+    "shadow_mrp_from_quat",
+    "quat_from_mrp",
+    "quat_pow",
 ]

@@ -528,3 +528,52 @@ def check_transform(func, name, T, tol):
             f"more than the tolerance {float(tol):.3g}"
         )
     return check_rotation(func, f"the rotation block {name}[..., :3, :3]", T[..., :3, :3], tol)
+
+
+# issue 14 (mrp): the reasons of shadow_mrp_from_quat and quat_pow
+
+
+def shadow_mrp_unbounded(func, q):
+    """The reason the shadow MRP −(1 + η) ε/|ε|² of the canonical unit q is
+    not finite in the call's dtype, or None: at the identity (ε = 0, the
+    shadow set of a rotation by 0 or 2π is at infinity), or where its norm
+    (1 + η)/|ε| is beyond the dtype (computed in float64 on q scaled to unit
+    size by a power of two, where nothing else overflows)."""
+    dtype = _result_dtype((q,))
+    with np.errstate(all="ignore"):  # rejected elements (NaN, zero) are other reasons
+        y, _ = _unit(_wide(q), 1)
+        y = y / np.sqrt((y * y).sum(axis=-1, keepdims=True))
+        e, _ = _unit(y[..., 1:], 1)  # |ε| at unit scale: a subnormal ε has no square
+        m = np.abs(y[..., 1:]).max(axis=-1)
+        eps = m * (np.sqrt((e * e).sum(axis=-1)) / np.where(m > 0, np.abs(e).max(axis=-1), 1.0))
+        zero = m == 0
+        over = beyond_dtype((1.0 + np.abs(y[..., 0])) / eps, dtype) & ~zero
+    index = _first(zero)
+    if index is not None:
+        return ValueError(
+            f"{func}: q_AB{_at(index)} is the identity: the shadow set of a rotation by 0 (or 2π) is at infinity "
+            "(use mrp_from_quat, whose set is 0 there)"
+        )
+    index = _first(over)
+    if index is None:
+        return None
+    return ValueError(
+        f"{func}: the shadow MRP of q_AB{_at(index)} overflows {dtype.name} "
+        "(its norm (1 + w)/|(x, y, z)| of the unit quaternion is beyond the largest finite number)"
+    )
+
+
+def pow_angle_overflows(func, q, t):
+    """The reason quat_pow's half angle t·θ/2 is beyond float64, or None."""
+    with np.errstate(all="ignore"):
+        y, _ = _unit(_wide(q), 1)
+        y = y / np.sqrt((y * y).sum(axis=-1, keepdims=True))
+        half = np.arctan2(np.sqrt((y[..., 1:] ** 2).sum(axis=-1)), np.abs(y[..., 0]))  # θ/2 ∈ [0, π/2]
+        big = ~np.isfinite(np.abs(_wide(t)) * half) & np.isfinite(_wide(t))
+    index = _first(big)
+    if index is None:
+        return None
+    return ValueError(
+        f"{func}: t·θ, the angle to turn through, overflows{_at(index)} "
+        "(|t| times the angle of q is beyond the largest finite number)"
+    )

@@ -307,6 +307,13 @@ _ROWS = [
     Row("transform_exp", _gu.transform_exp, _xpp.transform_exp, [("xi", "twist")], reasons=[_transform_exp_overflows]),
     Row("transform_log", _gu.transform_log, _xpp.transform_log, [("T_AB", "tf")], filled=_TOL, options=_TOL,
         reasons=[_transform_log_overflows]),
+    # issue 14 (mrp): modified Rodrigues parameters and powers
+    Row("mrp_from_quat", _gu.mrp_from_quat, _xq.mrp_from_quat, [("q_AB", "quat")]),
+    Row("shadow_mrp_from_quat", _gu.shadow_mrp_from_quat, _xq.shadow_mrp_from_quat, [("q_AB", "quat")],
+        reasons=[lambda f, uf, args, tol: _errors.shadow_mrp_unbounded(f, args[0])]),
+    Row("quat_from_mrp", _gu.quat_from_mrp, _xq.quat_from_mrp, [("p", "vec")]),
+    Row("quat_pow", _gu.quat_pow, _xq.quat_pow, [("q", "quat"), ("t", "scalar")],
+        reasons=[lambda f, uf, args, tol: _errors.pow_angle_overflows(f, *args)]),
 ]  # fmt: skip
 
 #: name -> Row, in the order above.

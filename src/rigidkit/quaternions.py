@@ -32,6 +32,11 @@ __all__ = [
     "slerp",
     "quat_mean",
     "quat_interpolate",
+    # issue 14 (mrp)
+    "mrp_from_quat",
+    "shadow_mrp_from_quat",
+    "quat_from_mrp",
+    "quat_pow",
 ]
 
 _call = _dispatch.call
@@ -761,3 +766,154 @@ def quat_interpolate(times, q, t, /):
     u = u.astype(q.dtype, copy=False) if xp is np else xp.astype(u, q.dtype)
     out = quat_canonical(slerp(q0, q1, u))
     return out if xp is np else xp.reshape(out, (*shape, 4))
+
+
+# issue 14 (mrp): modified Rodrigues parameters and powers
+
+
+@_registry.checked
+def mrp_from_quat(q_AB, /):
+    """Modified Rodrigues parameters p = ε/(1 + η) = tan(θ/4) r of a quaternion.
+
+    Signature: (4)->(3)
+
+    The set with |p| ≤ 1 (the rotation by θ ∈ [0, π] of the canonical
+    quaternion, η ≥ 0), as scipy's ``Rotation.as_mrp``; its shadow set
+    −p/|p|² is :func:`shadow_mrp_from_quat`.  At a half turn (η = 0) |p| = 1
+    and p is the canonical axis (first non-zero component positive).
+
+    Parameters
+    ----------
+    q_AB : array_like, shape (..., 4)
+        (w, x, y, z), any finite non-zero norm.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        |p| ≤ 1; ≈ ε/2 with full relative accuracy for tiny rotations.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.mrp_from_quat(rk.quat_from_axis_angle(90, [0.0, 0.0, 1.0], degrees=True))  # tan(22.5°) z
+    array([0.        , 0.        , 0.41421356])
+    """
+    r = _ROWS["mrp_from_quat"]
+    try:
+        return _call(r.uf, r.xp, q_AB)
+    except _Invalid:
+        r.invalid(r.uf, (q_AB,))
+
+
+@_registry.checked
+def shadow_mrp_from_quat(q_AB, /):
+    """The shadow set p_s = −p/|p|² = −ε/(1 − η) of the modified Rodrigues parameters.
+
+    Signature: (4)->(3)
+
+    The MRP of −q (the same rotation, as the rotation by θ − 2π), |p_s| ≥ 1;
+    computed as −(1 + η) ε/|ε|², with no cancellation near the identity.
+
+    Parameters
+    ----------
+    q_AB : array_like, shape (..., 4)
+        (w, x, y, z), any finite non-zero norm, not the identity.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        |p_s| = 1/tan(θ/4) ≥ 1 for θ ∈ (0, π] of the canonical quaternion.
+
+    Raises
+    ------
+    ValueError
+        At the identity, whose shadow set is at infinity (a rotation by 2π),
+        and where |p_s| overflows the dtype (a rotation within about 4/max of
+        the identity).
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.shadow_mrp_from_quat([0.0, 0.0, 0.0, 1.0])  # a half turn: p_s = −p
+    array([-0., -0., -1.])
+    """
+    r = _ROWS["shadow_mrp_from_quat"]
+    try:
+        return _call(r.uf, r.xp, q_AB)
+    except _Invalid:
+        r.invalid(r.uf, (q_AB,))
+
+
+@_registry.checked
+def quat_from_mrp(p, /):
+    """Canonical quaternion (1 − |p|², 2p)/(1 + |p|²) of modified Rodrigues parameters.
+
+    Signature: (3)->(4)
+
+    Either set is accepted (p and its shadow −p/|p|² give the same
+    quaternion), as scipy's ``Rotation.from_mrp``; the result is canonical
+    (w ≥ 0), where scipy's has w < 0 for |p| > 1.
+
+    Parameters
+    ----------
+    p : array_like, shape (..., 3)
+        Any finite vector (|p| = tan(θ/4)).
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        (w, x, y, z), unit, w ≥ 0.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.quat_from_mrp([0.0, 0.0, -1e300])  # a shadow set near 2π: the identity
+    array([1.e+000, 0.e+000, 0.e+000, 2.e-300])
+    """
+    r = _ROWS["quat_from_mrp"]
+    try:
+        return _call(r.uf, r.xp, p)
+    except _Invalid:
+        r.invalid(r.uf, (p,))
+
+
+@_registry.checked
+def quat_pow(q, t, /):
+    """The power q^t: the rotation by t·θ about the axis of q, along the shorter arc.
+
+    Signature: (4),()->(4)
+
+    (cos(tθ/2), sin(tθ/2) r) with (θ ∈ [0, π], r) the angle and axis of the
+    canonical quaternion, as scipy's ``Rotation.__pow__``
+    (``from_rotvec(t * as_rotvec())``): t = 0 gives the identity, an integer
+    t the t-fold product (t < 0 of the inverse), and q^t at the identity is
+    the identity.  At a half turn the axis is the canonical one (first
+    non-zero component positive).  The error grows as eps·(1 + |t|θ), the
+    condition of the problem.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        (w, x, y, z), any finite non-zero norm.
+    t : array_like, shape (...)
+        The exponent, any finite real; batch shapes broadcast.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Unit, w = cos(tθ/2): continuous in t, not canonicalised (w < 0 where
+        |t|θ > π).
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> q = rk.quat_from_axis_angle(90, [0.0, 0.0, 1.0], degrees=True)
+    >>> half = rk.quat_pow(q, 0.5)
+    >>> bool(np.allclose(half, rk.quat_from_axis_angle(45, [0.0, 0.0, 1.0], degrees=True)))
+    True
+    """
+    r = _ROWS["quat_pow"]
+    try:
+        return _call(r.uf, r.xp, q, t)
+    except _Invalid:
+        r.invalid(r.uf, (q, t))

@@ -68,6 +68,37 @@ struct QuatSlerp {
   static bool run(const T* const* in, T* const* out) noexcept { return quat_slerp(in[0], in[1], in[2][0], out[0]); }
 };
 
+struct MrpFromQuat {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{4}, {3}};
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return mrp_from_quat(in[0], out[0]); }
+};
+
+struct ShadowMrpFromQuat {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{4}, {3}};
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return shadow_mrp_from_quat(in[0], out[0]); }
+};
+
+struct QuatFromMrp {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{3}, {4}};
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_from_mrp(in[0], out[0]); }
+};
+
+struct QuatPow {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{4}, {}, {4}};
+  template <class T>
+  static bool run(const T* const* in, T* const* out) noexcept { return quat_pow(in[0], in[1][0], out[0]); }
+};
+
 const GufuncDef rows[] = {
     def<MatrixFromQuat>("matrix_from_quat", "(4)->(3,3)", "R of the quaternion q/|q| (w, x, y, z)."),
     def<QuatFromMatrix>("quat_from_matrix", "(3,3),()->(4)", "Canonical unit quaternion (w, x, y, z) of a rotation matrix."),
@@ -80,6 +111,11 @@ const GufuncDef rows[] = {
     def<QuatFromAxisAngle<false>>("quat_from_axis_angle", "(),(3)->(4)", "Canonical quaternion of the rotation by theta about axis."),
     def<QuatFromAxisAngle<true>>("quat_from_axis_angle_deg", "(),(3)->(4)", "The same with theta in degrees (w = 0 exactly at 180)."),
     def<QuatSlerp>("slerp", "(4),(4),()->(4)", "Spherical linear interpolation from p to q at t (shorter arc)."),
+    // issue 14 (mrp): modified Rodrigues parameters and powers
+    def<MrpFromQuat>("mrp_from_quat", "(4)->(3)", "Modified Rodrigues parameters (|p| <= 1) of the canonical quaternion."),
+    def<ShadowMrpFromQuat>("shadow_mrp_from_quat", "(4)->(3)", "The shadow set -p/|p|^2 (|p| >= 1) of the MRP."),
+    def<QuatFromMrp>("quat_from_mrp", "(3)->(4)", "Canonical quaternion of modified Rodrigues parameters (either set)."),
+    def<QuatPow>("quat_pow", "(4),()->(4)", "q^t: the rotation by t*theta about the canonical axis (shorter arc)."),
 };
 
 }  // namespace

@@ -230,3 +230,99 @@ inline bool quat_slerp(const T p_in[4], const T q_in[4], T t, T out[4]) noexcept
 }
 
 }  // namespace rigidkit
+
+namespace rigidkit {
+
+/// Modified Rodrigues parameters p = ε/(1 + η) = tan(θ/4) r of the
+/// canonical unit quaternion (η ≥ 0, so |p| ≤ 1: the rotation by θ ∈ [0, π],
+/// scipy's as_mrp).  q is normalised first (safe_norm2: any finite non-zero
+/// norm); then 1 + η ∈ [1, 2] rounds once and each component is one
+/// division, so p is within about 2 eps of |p| per component in every regime
+/// (identity: p = ε/2 to full relative accuracy; half turn: |p| = 1, the axis
+/// of canonicalize_quat).
+template <class V>
+RK_INLINE Mask<V> mrp_from_quat(const V q_in[4], V p[3]) noexcept {
+  V q[4];
+  const Mask<V> ok = mand(all_finite(q_in, 4), normalize(q_in, 4, q));
+  canonicalize_quat(q);
+  const V d = 1.0 / (1.0 + q[0]);
+  for (int i = 0; i < 3; ++i) p[i] = q[i + 1] * d;
+  return ok;
+}
+
+/// The shadow set p_s = −p/|p|² = −ε/(1 − η) = −ε (1 + η)/|ε|² (|p_s| ≥ 1)
+/// of the canonical unit quaternion: −(1 + η)/|ε| times the unit axis, the
+/// form without the cancellation of 1 − η near the identity.  |ε| is taken
+/// at unit scale (safe_norm2, an exact power of two divided out last), so a
+/// rotation of 1e-200 rad has its shadow set of norm 4e200 to full accuracy.
+/// Invalid (NaN and the flag) at the identity, whose shadow set is at
+/// infinity (a rotation of 2π), and where |p_s| overflows.
+template <class V>
+RK_INLINE Mask<V> shadow_mrp_from_quat(const V q_in[4], V p[3]) noexcept {
+  V q[4];
+  Mask<V> ok = mand(all_finite(q_in, 4), normalize(q_in, 4, q));
+  canonicalize_quat(q);
+  V b[3], scale;
+  const V n2 = safe_norm2(q + 1, 3, b, scale);  // |ε|² = n2·scale²
+  ok = mand(ok, n2 > 0.0);
+  const V f = (0.0 - (1.0 + q[0])) / select(n2 > 0.0, n2, splat<V>(1.0));
+  for (int i = 0; i < 3; ++i) p[i] = (f * b[i]) / scale;  // scale a power of two: one rounding (or inf)
+  return mand(ok, all_finite(p, 3));
+}
+
+/// Canonical unit quaternion of modified Rodrigues parameters p (any finite
+/// p, either set): q = (1 − |p|², 2p)/(1 + |p|²).  Where |p| > 1 the shadow
+/// p' = −p/|p|² (|p'| < 1, the same rotation, q(p') = −q(p)) is used
+/// instead, which gives η ≥ 0 directly and never forms |p|² of a huge p:
+/// p' = −(b/n2)/scale on p's unit-scaled b (safe_norm2).  Each component is
+/// within a few eps absolute (η = (1 − |p|²)/(1 + |p|²) loses relative, not
+/// absolute, accuracy near |p| = 1, where η → 0); at |p| = 1 exactly η = 0
+/// and canonicalize_quat fixes the sign of the axis.
+template <class V>
+RK_INLINE Mask<V> quat_from_mrp(const V p_in[3], V q[4]) noexcept {
+  const Mask<V> ok = all_finite(p_in, 3);
+  V b[3], scale;
+  const V n2 = safe_norm2(p_in, 3, b, scale);
+  const V m2 = (n2 * scale) * scale;  // |p|²: inf or 0 only far from 1, where that is what is needed
+  const Mask<V> big = m2 > 1.0;
+  const V ib = 1.0 / select(big, n2, splat<V>(1.0));
+  V s[3];
+  for (int i = 0; i < 3; ++i) s[i] = select(big, (0.0 - b[i] * ib) / scale, p_in[i]);
+  const V s2 = select(big, 1.0 / m2, m2);  // |p'|² = 1/|p|²
+  const V d = 1.0 / (1.0 + s2);
+  q[0] = (1.0 - s2) * d;
+  for (int i = 0; i < 3; ++i) q[i + 1] = (2.0 * s[i]) * d;
+  canonicalize_quat(q);
+  return ok;
+}
+
+/// q^t: the rotation about the canonical axis of q by t·θ, θ ∈ [0, π] the
+/// angle of the canonical q (η ≥ 0), i.e. (cos tφ, sin tφ r) with φ = θ/2
+/// (scipy's Rotation.__pow__, from_rotvec(t·as_rotvec())).  As slerp's r^t:
+/// φ = atan2(|ε|, η), and sin(tφ)/|ε| times ε (→ t ε as ε → 0, exactly
+/// (1, 0, 0, 0) at the identity), so small rotations lose nothing to
+/// cancellation.  Not canonicalised: continuous in t (w < 0 where tθ > π).
+/// The error is about eps·(1 + |t|θ): t·φ rounds once, and an error of the
+/// input's angle is multiplied by t (the condition of the problem).
+template <class T>
+inline bool quat_pow(const T q_in[4], T t, T out[4]) noexcept {
+  if (!std::isfinite(t) || !all_finite(q_in, 4)) return false;
+  T q[4];
+  if (!normalize(q_in, 4, q)) return false;
+  canonicalize_quat(q);
+  T e[3], scale;
+  const T n2 = safe_norm2(q + 1, 3, e, scale);
+  if (n2 == T(0)) {
+    out[0] = T(1); out[1] = out[2] = out[3] = T(0);
+    return true;
+  }
+  const T s = std::sqrt(n2) * scale;  // sin φ = |ε|
+  const T tphi = t * std::atan2(s, q[0]);
+  if (!std::isfinite(tphi)) return false;  // |t| beyond the largest double / φ
+  const T f = std::sin(tphi) / s;
+  out[0] = std::cos(tphi);
+  for (int i = 0; i < 3; ++i) out[i + 1] = f * q[i + 1] + T(0);  // + 0: −0 → +0 (t = 0 gives the identity)
+  return true;
+}
+
+}  // namespace rigidkit

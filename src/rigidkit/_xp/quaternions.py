@@ -202,3 +202,97 @@ def slerp(p, q, t):
     rt = xp.concat([c[..., None], f[..., None] * r[..., 1:]], axis=-1)
     out, nz = normalize(xp, hamilton(xp, p, rt))
     return nan_where(xp, ok & nz, out, 1)
+
+
+# --------------------------------------------------------------------------
+# issue 14 (mrp): modified Rodrigues parameters and powers, as quat.hpp
+# --------------------------------------------------------------------------
+
+
+def mrp_from_quat(q):
+    """ε/(1 + η) of the canonical unit quaternion, as mrp_from_quat in quat.hpp."""
+    xp, (q,) = common(q)
+    u = quat_canonical(q)  # NaN where q is invalid
+    ok = xp.isfinite(u[..., 0])
+    u = xp.where(ok[..., None], u, xp.zeros_like(u) + 1.0)
+    return nan_where(xp, ok, u[..., 1:] / (1.0 + u[..., :1]), 1)
+
+
+def shadow_mrp_from_quat(q):
+    """−(1 + η) ε/|ε|² at unit scale, as shadow_mrp_from_quat in quat.hpp
+    (NaN at the identity and where it overflows)."""
+    xp, (q,) = common(q)
+    u = quat_canonical(q)
+    ok = xp.isfinite(u[..., 0])
+    u = xp.where(ok[..., None], u, xp.zeros_like(u) + 0.5)
+    b, n2, scale = scaled_norm2(xp, u[..., 1:])
+    ok = ok & (n2 > 0)
+    safe = xp.where(ok, n2, xp.ones_like(n2))
+    f = (0.0 - (1.0 + u[..., 0])) / safe
+    p = (f[..., None] * b) / scale[..., None]
+    return nan_where(xp, ok & all_finite(xp, p, 1), p, 1)
+
+
+def quat_from_mrp(p):
+    """(1 − |p|², 2p)/(1 + |p|²) on the set with |p| ≤ 1, as quat_from_mrp in quat.hpp."""
+    xp, (p,) = common(p)
+    ok = all_finite(xp, p, 1)
+    p = xp.where(ok[..., None], p, xp.zeros_like(p))
+    b, n2, scale = scaled_norm2(xp, p)
+    m2 = (n2 * scale) * scale
+    big = m2 > 1.0
+    ib = 1.0 / xp.where(big, n2, xp.ones_like(n2))
+    shadow = (0.0 - b * ib[..., None]) / scale[..., None]
+    s = xp.where(big[..., None], shadow, p)
+    s2 = xp.where(big, 1.0 / xp.where(big, m2, xp.ones_like(m2)), m2)
+    d = 1.0 / (1.0 + s2)
+    q = xp.concat([((1.0 - s2) * d)[..., None], (2.0 * s) * d[..., None]], axis=-1)
+    return nan_where(xp, ok, canonicalize(xp, q), 1)
+
+
+_POW_SAFE = [0.5, 0.5, 0.5, 0.5]  # unit, θ = 120°: the regular branch's input where the series is taken
+
+
+def quat_pow(q, t):
+    """(cos tφ, sin tφ/|ε| · ε) of the canonical unit q, φ = atan2(|ε|, η), as
+    quat_pow in quat.hpp.  Where (1 + t²)|ε|² < (θ₀/2)² η² (θ₀ = SERIES_BELOW:
+    τ = |ε|/η = tan φ and tφ both small) the same as series, smooth at the
+    identity: φ² = τ² atanc(τ²)², cos tφ = HALF_COS(4t²φ²), sin tφ/|ε| =
+    t sinc(tφ) atanc(τ²)/η; the regular branch gets a safe quaternion there
+    (the double where)."""
+    from ._common import ATANC, HALF_COS, SERIES_BELOW, SINC, horner
+
+    xp, (q, t) = common(q, t)
+    finite_q, finite_t = all_finite(xp, q, 1), xp.isfinite(t)
+    q = xp.where(finite_q[..., None], q, xp.ones_like(q))
+    t = xp.where(finite_t, t, xp.zeros_like(t))
+    u, nz = normalize(xp, q)
+    u = canonicalize(xp, u)
+    w, e = u[..., 0], u[..., 1:]
+    e2 = xp.sum(e * e, axis=-1)
+    lim = 0.25 * SERIES_BELOW * SERIES_BELOW
+    t2 = xp.minimum(t * t, xp.asarray(1.0 / lim, dtype=t.dtype))  # capped: no overflow of t², same test
+    small = (1.0 + t2) * e2 < lim * (w * w)
+    # series
+    ws = xp.where(small, w, xp.ones_like(w))
+    es = xp.where(small[..., None], e, xp.zeros_like(e))
+    ts = xp.where(small, t, xp.zeros_like(t))
+    tau2 = xp.sum(es * es, axis=-1) / (ws * ws)
+    a = horner(ATANC, tau2)
+    x = (ts * ts) * (tau2 * a * a)  # (tφ)²
+    c_ser = horner(HALF_COS, 4.0 * x)
+    f_ser = ts * horner(SINC, x) * a / ws
+    # regular
+    safe = xp.zeros_like(u) + xp.asarray(_POW_SAFE, dtype=u.dtype)
+    ur = xp.where(small[..., None], safe, u)
+    tr = xp.where(small, xp.zeros_like(t), t)
+    er = ur[..., 1:]
+    sr = xp.sqrt(xp.sum(er * er, axis=-1))
+    tphi = tr * xp.atan2(sr, ur[..., 0])
+    big = ~xp.isfinite(tphi)
+    tphi = xp.where(big, xp.zeros_like(tphi), tphi)
+    c = xp.where(small, c_ser, xp.cos(tphi))
+    f = xp.where(small, f_ser, xp.sin(tphi) / sr)
+    out = xp.concat([c[..., None], f[..., None] * xp.where(small[..., None], es, er) + 0.0], axis=-1)
+    ok = finite_q & finite_t & nz & ~big
+    return nan_where(xp, ok, out, 1)
