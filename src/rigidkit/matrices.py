@@ -717,7 +717,7 @@ def numerical_rank(M, /):
     Raises
     ------
     ValueError
-        If M contains NaN or inf.
+        If M contains NaN or inf (Dask: when the result is computed).
 
     Examples
     --------

@@ -502,7 +502,9 @@ def quat_mean(q, /, weights=None):
         For an empty batch, bad weights, or when the mean is not unique (the
         weighted sum of matrices has a degenerate nearest rotation, e.g. two
         rotations half a turn apart with equal weights).  Under ``jax.jit``
-        the values cannot be checked: a non-unique mean is then NaN.
+        the values cannot be checked: a non-unique mean is then NaN.  Dask
+        input stays lazy (Σ wᵢRᵢ is reduced over the chunks): the errors
+        that need values are raised when the result is computed.
 
     Examples
     --------
@@ -702,6 +704,13 @@ def quat_interpolate(times, q, t, /):
     -------
     ndarray, shape (*t.shape, 4)
         Canonical unit quaternions (w ≥ 0), in ``q``'s library and dtype.
+
+    Raises
+    ------
+    ValueError
+        For keys of the wrong shape, times that are not finite and strictly
+        increasing, or a t outside them (Dask: when the result is computed,
+        each chunk of t against all the keys).
 
     Examples
     --------
