@@ -1,6 +1,8 @@
 """The objects on every backend: the group axioms of tests/test_objects.py
-run on array_api_strict, torch float32/float64 and JAX float32/float64, each
-result checked to be of the backend's array type (no silent NumPy); the
+run through the ``xp`` fixture (tests/conftest.py: NumPy, array_api_strict,
+torch float32/float64, JAX float32/float64, Dask, and CUDA torch, JAX on a
+GPU and CuPy where a GPU is present), each result checked to be of the
+backend's array type, dtype and device (no silent NumPy); the
 methods that used to leak or fail (degrees, isclose, slerp, mean, interpolate,
 norms, dtype arguments) against NumPy; and Rotation, Pose, Vector and Point
 as JAX pytrees through jax.jit, jax.vmap and jax.grad, for every object
@@ -16,7 +18,6 @@ composes at most four operations, hence 16 eps there too.
 
 from __future__ import annotations
 
-import contextlib
 import pickle
 
 import numpy as np
@@ -29,70 +30,52 @@ K = 16  # eps multiple (see the module docstring)
 SHAPES = [(), (3,), (2, 3)]
 
 
-class Backend:
-    """An array library with a dtype: how to make its arrays, read them back
-    and recognise them."""
+class ObjectBackend:
+    """The shared backend description (tests/backends.py, the ``xp``
+    fixture) with what the object tests use: the library's own float dtype
+    object for ``dtype=`` arguments (JAX's scalar type, which names JAX;
+    NumPy's for NumPy and Dask, whose arrays only ``like=`` can ask for),
+    the eps, and ``check`` as an assertion."""
 
-    def __init__(self, name, dtype_name):
-        self.name, self.dtype_name = name, dtype_name
-        self.np_dtype = np.dtype(dtype_name)
+    def __init__(self, xp):
+        self.xp = xp
+        self.name = {"array_api_strict": "strict"}.get(xp.library, xp.library)
+        self.np_dtype = xp.np_dtype
         self.eps = float(np.finfo(self.np_dtype).eps)
-
-    def __repr__(self):
-        return f"{self.name}-{self.dtype_name}"
-
-    def setup(self):
-        if self.name == "strict":
-            self.mod = pytest.importorskip("array_api_strict")
-            self.kind = type(self.mod.asarray(0.0))
-            self.dtype = getattr(self.mod, self.dtype_name)
-            self.asarray = lambda a: self.mod.asarray(np.ascontiguousarray(a, self.np_dtype))
-        elif self.name == "torch":
-            pytest.importorskip("array_api_compat")
-            self.mod = pytest.importorskip("torch")
-            self.kind = self.mod.Tensor
-            self.dtype = getattr(self.mod, self.dtype_name)
-            self.asarray = lambda a: self.mod.asarray(np.ascontiguousarray(a, self.np_dtype))
-        else:
-            jax = pytest.importorskip("jax")
+        if xp.library == "jax":
             import jax.numpy as jnp
 
-            self.mod, self.kind = jnp, jax.Array
-            self.dtype = getattr(jnp, self.dtype_name)
-            self.asarray = lambda a: jnp.asarray(np.asarray(a, self.np_dtype))
+            self.dtype = getattr(jnp, self.np_dtype.name)
+        else:
+            self.dtype = xp.dtype()
+        # dtype= names the library for torch, array_api_strict and JAX; a
+        # NumPy dtype names NumPy (so Dask's objects come from like=).
+        self.dtype_names_library = xp.library not in ("dask", "cupy")
+        self.asarray, self.to_numpy = xp.asarray, xp.to_numpy
 
-    def context(self):
-        if self.name == "jax" and self.dtype_name == "float64":
-            import jax
-
-            return jax.enable_x64(True)
-        return contextlib.nullcontext()
-
-    def to_numpy(self, a):
-        if self.name == "torch":
-            return a.detach().cpu().numpy()
-        return np.from_dlpack(a)
+    def __repr__(self):
+        return self.xp.id
 
     def check(self, a):
         """``a`` is an array of this backend and dtype (no silent NumPy)."""
-        assert isinstance(a, self.kind), f"{type(a).__name__} is not {self.kind.__name__}"
-        assert str(a.dtype).endswith(self.dtype_name), a.dtype
+        why = self.xp.check(a, self.np_dtype)
+        assert why is None, why
         return a
 
 
-BACKENDS = [Backend(n, d) for n in ("strict", "torch", "jax") for d in ("float32", "float64")]
-
-
-@pytest.fixture(params=BACKENDS, ids=repr)
-def be(request):
-    b = request.param
-    b.setup()
-    with b.context():
-        yield b
+@pytest.fixture
+def be(xp):
+    """Every backend of the ``xp`` fixture (NumPy, array_api_strict, torch
+    and JAX in float32 and float64, Dask; the GPU ones where present)."""
+    return ObjectBackend(xp)
 
 
 def _data(obj):
     return obj._data if hasattr(obj, "_data") else obj._coords
+
+
+def _like(be):
+    return be.asarray(np.zeros(1))
 
 
 class RotationGroup:
@@ -100,11 +83,11 @@ class RotationGroup:
 
     @staticmethod
     def random(shape, seed, be):
-        return Rotation.random(shape, seed, dtype=be.dtype)
+        return Rotation.random(shape, seed, like=_like(be))
 
     @staticmethod
     def identity(shape, be):
-        return Rotation.identity(shape, dtype=be.dtype)
+        return Rotation.identity(shape, like=_like(be))
 
     @staticmethod
     def exp(tangent, be):
@@ -130,11 +113,11 @@ class PoseGroup:
 
     @staticmethod
     def random(shape, seed, be):
-        return Pose.random(shape, seed, dtype=be.dtype)
+        return Pose.random(shape, seed, like=_like(be))
 
     @staticmethod
     def identity(shape, be):
-        return Pose.identity(shape, dtype=be.dtype)
+        return Pose.identity(shape, like=_like(be))
 
     @staticmethod
     def exp(tangent, be):
@@ -311,20 +294,22 @@ def test_allclose_under_jit_is_refused_not_guessed():
 
 
 def test_dtype_arguments_take_the_backend_dtypes(be):
-    for obj in (
-        Rotation.identity((2,), dtype=be.dtype),
-        Rotation.random((2,), 1, dtype=be.dtype),
-        Pose.identity((2,), dtype=be.dtype),
-        Pose.random((2,), 1, dtype=be.dtype),
-        Rotation.identity((2,), like=be.asarray([0.0])),
-        Pose.identity(like=be.asarray([0.0])),
-    ):
+    made = [Rotation.identity((2,), like=be.asarray([0.0])), Pose.identity(like=be.asarray([0.0]))]
+    made.append(Rotation.random((2,), 1, like=be.asarray([0.0])))
+    if be.dtype_names_library:
+        made += [
+            Rotation.identity((2,), dtype=be.dtype),
+            Rotation.random((2,), 1, dtype=be.dtype),
+            Pose.identity((2,), dtype=be.dtype),
+            Pose.random((2,), 1, dtype=be.dtype),
+        ]
+        be.check(rk.quat_identity((3,), be.dtype))
+    for obj in made:
         be.check(obj._data)
-    be.check(rk.quat_identity((3,), be.dtype))
     be.check(rk.quat_identity(like=be.asarray([0.0])))
     # the same numbers as NumPy's: the draws are NumPy's
     np.testing.assert_allclose(  # normalised by _xp there, by the kernel here: the parity budget, 4 eps
-        be.to_numpy(Rotation.random((3,), 5, dtype=be.dtype).as_quat_wxyz()),
+        be.to_numpy(Rotation.random((3,), 5, like=be.asarray([0.0])).as_quat_wxyz()),
         Rotation.random((3,), 5, dtype=be.np_dtype).as_quat_wxyz(),
         atol=4 * be.eps,
         rtol=0,

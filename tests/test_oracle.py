@@ -220,6 +220,7 @@ def _exact_transform(xi):
 import functools  # noqa: E402
 
 from rigidkit import _xp  # noqa: E402
+from backends import BY_NAME, CPU_BACKENDS  # noqa: E402
 from strategies import quats_from_angles, uniform_quats  # noqa: E402
 
 QSWEEP_N = 2000  # quaternions of each kind (unit, scaled) per regime: 4000 per regime
@@ -263,20 +264,38 @@ def _run(path, name, *args):
         if name == "quat_from_matrix":
             return fn(args[0], rk.rotation_tolerance(args[0].dtype))
         return fn(*args)
-    xs = _xs()
-    return np.asarray(getattr(rk, name)(*(xs.asarray(a) for a in args)))
+    if path == "strict":
+        xs = _xs()
+        return np.asarray(getattr(rk, name)(*(xs.asarray(a) for a in args)))
+    b = BY_NAME[path]  # a backend of the xp fixture at the sweep's precision
+    if not b.available():
+        pytest.skip(f"{b.library} is not installed")
+    out = getattr(rk, name)(*(b.asarray(a) for a in args))
+    assert b.check(out, args[0].dtype) is None
+    return b.to_numpy(out)
 
 
-PATHS = ["kernel", "xp", "strict"]
+# The kernels, _xp on NumPy arrays, and the public functions on every CPU
+# backend of the xp fixture (tests/backends.py) at its own precision; the
+# strict path in both (array_api_strict keeps a float32 input float32).
+# torch and JAX run _xp with their own sqrt and divisions, Dask the kernels
+# chunk by chunk: each is held to the oracle, not only to parity.
+PATHS = [
+    pytest.param(p, d, id=f"{p}-{np.dtype(d).name}")
+    for p, d in [
+        *((p, d) for p in ("kernel", "xp", "strict") for d in DTYPES),
+        *((b.name, b.np_dtype.type) for b in CPU_BACKENDS if b.library not in ("numpy", "array_api_strict")),
+    ]
+]
 
 
 def _qcheck(name, path, dtype, regime, errs):
-    # the strict path runs _xp's code: it is held to the xp ratchet
-    oracle.check(name, float(errs.max()), dtype, "kernel" if path == "kernel" else "xp", regime)
+    # the strict, torch and JAX paths run _xp's code: they are held to the xp
+    # ratchet; Dask runs the kernels
+    oracle.check(name, float(errs.max()), dtype, "kernel" if path in ("kernel", "dask") else "xp", regime)
 
 
-@pytest.mark.parametrize("path", PATHS)
-@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize(("path", "dtype"), PATHS)
 @pytest.mark.parametrize("regime", QSWEEP_REGIMES)
 def test_qsweep_matrix_from_quat(path, dtype, regime):
     p, _, _, ref = _qsweep(dtype, regime)
@@ -285,8 +304,7 @@ def test_qsweep_matrix_from_quat(path, dtype, regime):
     _qcheck("matrix_from_quat", path, dtype, regime, oracle.sweep_err_eps(R, ref["Rp"], 1.0, dtype))
 
 
-@pytest.mark.parametrize("path", PATHS)
-@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize(("path", "dtype"), PATHS)
 @pytest.mark.parametrize("regime", QSWEEP_REGIMES)
 def test_qsweep_quat_mul(path, dtype, regime):
     p, q, _, ref = _qsweep(dtype, regime)
@@ -295,8 +313,7 @@ def test_qsweep_quat_mul(path, dtype, regime):
     _qcheck("quat_mul", path, dtype, regime, oracle.sweep_err_eps(r, ref["pq"], 1.0, dtype))
 
 
-@pytest.mark.parametrize("path", PATHS)
-@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize(("path", "dtype"), PATHS)
 @pytest.mark.parametrize("regime", QSWEEP_REGIMES)
 def test_qsweep_quat_apply(path, dtype, regime):
     p, _, v, ref = _qsweep(dtype, regime)
@@ -319,8 +336,7 @@ def test_qsweep_quat_apply_within_budget():
     assert worst <= BUDGET["quat_apply"], worst
 
 
-@pytest.mark.parametrize("path", PATHS)
-@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize(("path", "dtype"), PATHS)
 @pytest.mark.parametrize("regime", QSWEEP_REGIMES)
 def test_qsweep_quat_from_matrix(path, dtype, regime):
     # Input: R(p) rounded to the dtype; reference: the canonical quaternion of

@@ -131,6 +131,7 @@ class Case:
     out_core: tuple  # core shape of the result
     gufuncs: tuple  # names in rigidkit._kernels._gufuncs behind it
     out_bool: bool = False
+    public: Callable = None  # the public call itself (func joins several outputs into one array)
 
     def sample(self, rng, batches, dtype=np.float64):
         """One valid operand per kind; ``batches`` is one batch shape per operand."""
@@ -223,6 +224,7 @@ def _cases(row):
         seqs = SEQS[uf.__name__] if "seq" in row.filled else (None,)
         for seq in seqs:
             func = base if seq is None else _seq(base, seq)
+            public = functools.partial(func, **kw)
             name = row.name + ("_deg" if degrees else "") + ("" if len(seqs) == 1 else f"_{seq}")
             if row.fields:
                 func = _stacked(func, row.fields)
@@ -230,7 +232,7 @@ def _cases(row):
                 func = _joined(func, [len(c) for c in outs], **kw)
             elif kw:
                 func = functools.partial(func, **kw)
-            yield Case(name, func, kinds, out_core, (uf.__name__,), out_bool=row.predicate)
+            yield Case(name, func, kinds, out_core, (uf.__name__,), out_bool=row.predicate, public=public)
 
 
 # Every row of the registry, each gufunc behind it.
@@ -296,6 +298,33 @@ def test_broadcasting(case, batches, dtype):
         np.ascontiguousarray(np.broadcast_to(a, (*full, *CORE[k]))) for a, k in zip(args, case.kinds)
     ]
     assert_bitwise_equal(out, case.func(*expanded))
+
+
+# On every backend of the ``xp`` fixture (tests/conftest.py), the shapes and
+# dtypes of the kernels' NumPy results: a batch, a broadcast and an empty
+# batch per function (a few shapes only: JAX compiles each op per shape).
+XP_BATCHES = {"batch (2, 3)": lambda n: [(2, 3)] * n, "broadcast": lambda n: [(2, 1), (1, 3)], "empty": lambda n: [(0,)] * n}  # fmt: skip
+
+
+XP_PARAMS = [
+    pytest.param(c, b, id=f"{c}-{b}") for c in CASES for b in XP_BATCHES if b != "broadcast" or len(c.kinds) == 2
+]
+
+
+@pytest.mark.parametrize(("case", "batches"), XP_PARAMS)
+def test_shapes_on_every_backend(case, batches, xp):
+    rng = np.random.default_rng(_seed(case, batches, xp.precision))
+    args = case.sample(rng, XP_BATCHES[batches](len(case.kinds)), xp.np_dtype)
+    want = case.public(*args)
+    got = case.public(*(xp.asarray(a) for a in args))
+    if isinstance(want, tuple):  # several outputs, or a named tuple of one output's last axis
+        assert type(got) is type(want) and len(got) == len(want)
+    else:
+        want, got = (want,), (got,)
+    for w, g in zip(want, got):
+        why = xp.check(g, np.asarray(w).dtype)
+        assert why is None, why
+        assert tuple(g.shape) == np.shape(w)
 
 
 @pytest.mark.parametrize("case", BINARY, ids=str)
