@@ -142,7 +142,7 @@ def call(uf, xpf, *args):
 
 
 def _shape_error(uf, xpf, args, err):
-    return _errors.shape_error(_registry.describe(uf, xpf), args, err)
+    return _errors.shape_error(_described(uf, xpf), args, err)
 
 
 # (gufunc, _xp function) -> _registry.describe's answer, which is fixed.
@@ -190,7 +190,7 @@ def _call_slow(uf, xpf, args):
     try:
         arrays = [a if type(a) in _PY_NUMBERS else _as_numpy(a) for a in args]
     except (TypeError, ValueError):  # not real numbers, or not an array: name the argument
-        err = _errors.conversion_error(_registry.describe(uf, xpf), args)
+        err = _errors.conversion_error(_described(uf, xpf), args)
         if err is None:
             raise
         raise err from None

@@ -34,6 +34,7 @@ import numpy as np
 
 from . import _policy
 from ._kernels import _gufuncs as _gu
+from ._kernels._gufuncs import FLOAT32_OVERFLOW  # doubles at or above it round to inf in float32 (numerics.hpp)
 from ._kernels._gufuncs import ROTATION_ENTRY_BOUND  # the rotation test's bound on |R_ij| (matrix.hpp)
 
 # --------------------------------------------------------------------------
@@ -361,9 +362,9 @@ def beyond_dtype(x, dtype):
     """Whether the non-negative float64 ``x`` is not finite once stored in
     ``dtype``: above float64's largest number, or for float32 at or above
     2^128 − 2^103, from which round-to-nearest gives inf (the kernels' one
-    threshold, fits_storage in numerics.hpp)."""
+    threshold, kFloat32Overflow in numerics.hpp, exported as FLOAT32_OVERFLOW)."""
     if np.dtype(dtype) == np.float32:
-        return x >= 2.0**128 - 2.0**103
+        return x >= FLOAT32_OVERFLOW
     return x > np.finfo(np.float64).max
 
 
