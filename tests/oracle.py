@@ -1123,3 +1123,112 @@ def vec_sweep_err_eps(got, ref, scale, dtype):
     got = np.asarray(got, dtype=np.float64).reshape(ref.hi.shape)
     d = np.linalg.norm((got - ref.hi) - ref.lo, axis=-1)
     return d / np.maximum(np.asarray(scale, dtype=np.float64), np.finfo(dtype).tiny) / np.finfo(dtype).eps
+
+
+# -- issue 14 (mrp): modified Rodrigues parameters and powers ------------------
+#
+# References one element at a time in mpmath at 50 digits (the sweeps of
+# tests/test_oracle.py cache them per regime and keep each as a double-word
+# pair, hi + lo, so every path's error is one vectorised subtraction).
+
+BUDGET.update(
+    {
+        # |Δp| component-wise relative to |p| (p → ε/2 at the identity: full
+        # relative accuracy is the claim; |p| ≤ 1, so this bounds the
+        # absolute error too)
+        "mrp_from_quat": 4,
+        # component-wise relative to |p_s| ≥ 1 (|p_s| → ∞ near θ = 0: the
+        # shadow set of a rotation near 2π)
+        "shadow_mrp_from_quat": 4,
+        "quat_from_mrp": 4,  # absolute error of a component (unit output)
+        # absolute error of a component over (1 + |t|θ/2): an input angle
+        # rounded by δ moves tθ/2 by tδ, the condition of the problem
+        "quat_pow": 4,
+    }
+)
+
+
+# Today's worst of the sweeps test_msweep_* of tests/test_oracle.py (every
+# path of PATHS: torch, JAX and array_api_strict on the xp rows, Dask on the
+# kernel rows), measured on x86_64 Linux at issue 14 as the RATCHET above.
+RATCHET.update(
+    {
+        ("mrp_from_quat", "kernel", "float32"): 0.45,
+        ("mrp_from_quat", "kernel", "float64"): 1.47,
+        ("mrp_from_quat", "xp", "float32"): 1.50,
+        ("mrp_from_quat", "xp", "float64"): 1.47,
+        ("quat_from_mrp", "kernel", "float32"): 0.25,
+        ("quat_from_mrp", "kernel", "float64"): 1.12,
+        ("quat_from_mrp", "xp", "float32"): 1.30,
+        ("quat_from_mrp", "xp", "float64"): 1.12,
+        ("quat_pow", "kernel", "float32"): 0.25,
+        ("quat_pow", "kernel", "float64"): 1.31,
+        ("quat_pow", "xp", "float32"): 1.33,
+        ("quat_pow", "xp", "float64"): 1.31,
+        ("shadow_mrp_from_quat", "kernel", "float32"): 0.48,
+        ("shadow_mrp_from_quat", "kernel", "float64"): 2.08,
+        ("shadow_mrp_from_quat", "xp", "float32"): 1.75,
+        ("shadow_mrp_from_quat", "xp", "float64"): 2.08,
+    }
+)
+
+
+def _canonical_unit(q):
+    return canonical(quat_unit(q))
+
+
+def mrp_from_quat(q):
+    """ε/(1 + η) of the canonical unit quaternion."""
+    u = _canonical_unit(q)
+    return [c / (1 + u[0]) for c in u[1:]]
+
+
+def shadow_mrp_from_quat(q):
+    """−ε/(1 − η) = −(1 + η) ε/|ε|² of the canonical unit quaternion (ε ≠ 0)."""
+    u = _canonical_unit(q)
+    e2 = sum(c * c for c in u[1:])
+    return [-(1 + u[0]) * c / e2 for c in u[1:]]
+
+
+def quat_from_mrp(p):
+    """Canonical (1 − |p|², 2p)/(1 + |p|²), either set."""
+    p = [_mpf(c) for c in p]
+    m2 = sum(c * c for c in p)
+    return canonical([(1 - m2) / (1 + m2)] + [2 * c / (1 + m2) for c in p])
+
+
+def quat_pow(q, t):
+    """(cos tφ, sin tφ ε/|ε|) of the canonical unit q, φ = atan2(|ε|, η)
+    (not canonicalised: continuous in t)."""
+    u = _canonical_unit(q)
+    s = mp.sqrt(sum(c * c for c in u[1:]))
+    if s == 0:
+        return [mp.mpf(1), mp.mpf(0), mp.mpf(0), mp.mpf(0)]
+    tp = _mpf(t) * mp.atan2(s, u[0])
+    return [mp.cos(tp)] + [mp.sin(tp) * c / s for c in u[1:]]
+
+
+def half_angle(q):
+    """θ/2 ∈ [0, π/2] of the canonical unit quaternion."""
+    u = _canonical_unit(q)
+    return mp.atan2(mp.sqrt(sum(c * c for c in u[1:])), u[0])
+
+
+def mp_rows(rows):
+    """Rows of mpf values as a double-word DD (hi + lo exact to ~2^-106)."""
+    hi = np.array([[float(c) for c in r] for r in rows], dtype=np.float64)
+    lo = np.array([[float(c - mp.mpf(float(c))) for c in r] for r in rows], dtype=np.float64)
+    return DD(hi, lo)
+
+
+def mp_norms(rows):
+    """The Euclidean norm of each row of mpf values, as float64."""
+    return np.array([float(mp.sqrt(sum(c * c for c in r))) for r in rows], dtype=np.float64)
+
+
+def comp_err_eps(got, ref, scale, dtype):
+    """max |got − ref| over each row's components, over ``scale`` (per row),
+    in eps of ``dtype``; ref a DD of rows (mp_rows)."""
+    got = np.asarray(got, dtype=np.float64).reshape(ref.hi.shape)
+    d = np.max(np.abs((got - ref.hi) - ref.lo), axis=-1)
+    return d / np.maximum(np.asarray(scale, dtype=np.float64), np.finfo(np.float64).tiny) / np.finfo(dtype).eps

@@ -1079,3 +1079,42 @@ def test_one_rotation_test(name, tol, dtype):
     t = rk.rotation_tolerance(dtype) if tol is None else tol
     assert bool(rk._xp.matrices.is_rotation(M, t)) == expected
     assert bool(np.isfinite(rk._xp.quaternions.quat_from_matrix(M, t)).all()) == expected
+
+
+# --------------------------------------------------------------------------
+# Issue 14 (mrp): the reasons of their own (NaN, zero quaternions and shapes
+# are the registry's rows above): the shadow set's singularity at the
+# identity (a rotation by 0 or 2π, |p_s| = ∞), its overflow, and q^t's angle.
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("batched", [False, True], ids=["single", "batched"])
+def test_shadow_mrp_at_the_identity(dtype, batched):
+    q = np.array([[0.5, 0.5, 0.5, 0.5], [-3.0, 0.0, 0.0, 0.0]], dtype)  # −3: the identity, not normalised
+    q = q if batched else q[1]
+    at = r" at batch index \(1,\)" if batched else ""
+    raises_cleanly(
+        ValueError, rk.shadow_mrp_from_quat, q,
+        match=rf"^shadow_mrp_from_quat: q_AB{at} is the identity: the shadow set of a rotation by 0 \(or 2π\) is at infinity",
+        recover=(rk.shadow_mrp_from_quat, (np.array([0.0, 0.0, 0.0, 1.0], dtype),)),
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(("dtype", "tiny"), [(np.float32, 1e-39), (np.float64, 1e-320)])
+def test_shadow_mrp_overflow(dtype, tiny):
+    """|p_s| = (1 + η)/|ε| ≈ 2/|ε| beyond the dtype: named, not inf."""
+    q = np.array([1.0, tiny, 0.0, 0.0], dtype)
+    raises_cleanly(ValueError, rk.shadow_mrp_from_quat, q, match=rf"shadow MRP of q_AB overflows {np.dtype(dtype).name}")
+    # 2/|ε| within range: finite, −2/ε along x
+    ok = rk.shadow_mrp_from_quat(np.array([1.0, 4.0 / float(np.finfo(dtype).max), 0.0, 0.0], dtype))
+    assert np.isfinite(ok).all() and ok[0] < 0
+
+
+def test_quat_pow_angle_overflow():
+    raises_cleanly(
+        ValueError, rk.quat_pow, np.array([[1.0, 0, 0, 0], [0.0, 1.0, 0, 0]]), np.array([1e308, 1.7e308]),
+        match=r"^quat_pow: t·θ, the angle to turn through, overflows at batch index \(1,\)",
+    )  # fmt: skip
+    # at the identity θ = 0: any finite t gives the identity
+    assert np.array_equal(rk.quat_pow(np.array([2.0, 0, 0, 0]), 1.7e308), [1.0, 0, 0, 0])

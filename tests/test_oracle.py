@@ -939,3 +939,198 @@ def test_sweep_references_agree_with_the_mpf_oracle():
         for i in range(len(c)):
             want = getattr(oracle, f"cartesian_from_{kind}")(c[i], degrees=True)[: 2 if kind == "cylindrical" else 3]
             close(ref, i, [w * mp.ldexp(1, -int(e[i])) for w in want], 1e-28)
+
+
+# -- issue 14 (mrp): modified Rodrigues parameters and quat_pow, swept --------
+#
+# 2000 inputs per regime (four quarters of 500: unit, scaled by 10^U(-3, 3),
+# extreme norms, negated so that w < 0 and the canonical flip is taken), on
+# every path of PATHS (the kernels, _xp on NumPy, array_api_strict, torch,
+# JAX, Dask), each held to oracle.BUDGET and to its ratchet row.  References
+# in mpmath at 50 digits from the rounded input itself (oracle.mrp_from_quat
+# etc.), computed once per regime.
+#
+# The regimes of a rotation's angle θ (quaternion inputs):
+#   uniform        θ ∈ [0, π]
+#   theta=1e-8     θ near 0: p = ε/2 (relative accuracy), and the shadow set
+#                  |p_s| = 4/θ, the MRP of the same rotation as θ − 2π → −2π
+#   theta=tiny     θ = 10^-U(9, 150) (float32: 10^-U(5, 18)): |p_s| up to 4e150
+#   pi-1e-8        |p| = tan(θ/4) → 1: the switch between the set and its shadow
+#   fl(pi), w=0    |p| = 1 (within rounding, and exactly w = 0): the canonical
+#                  axis decides the sign
+# shadow_mrp_from_quat at θ = 0 exactly is not a regime: p_s is at infinity,
+# a named ValueError (tests/test_mrp.py, tests/test_errors.py).
+#
+# Mutation check (run by hand, not committed): in _xp/quaternions.py's
+# mrp_from_quat replace p = ε/(1 + η) by the algebraically equal ε(1 − η)/|ε|²:
+#   python -m pytest -q -p no:cacheprovider tests/test_oracle.py -k "msweep_mrp_from_quat and xp-float64"
+# fails theta=1e-8 by 1e17 eps (the cancellation of 1 − η), uniform by 8e4
+# and pi-1e-8 on the ratchet (1.85 eps against 1.47 + 0.3).
+
+MSWEEP_N = 500
+MQ_REGIMES = ["uniform", "theta=1e-8", "theta=tiny", "pi-1e-8", "fl(pi)", "w=0"]
+
+
+def _mq_thetas(regime, rng, n, dtype):
+    u = rng.uniform(0.5, 2.0, n)
+    if regime == "theta=tiny":
+        lo, hi = (9, 150) if dtype == np.float64 else (5, 18)
+        return 10.0 ** -rng.uniform(lo, hi, n)
+    return {
+        "uniform": rng.uniform(0.0, math.pi, n),
+        "theta=1e-8": 1e-8 * u,
+        "pi-1e-8": math.pi - 1e-8 * u,
+        "fl(pi)": np.full(n, math.pi),
+        "w=0": np.full(n, math.pi),
+    }[regime]
+
+
+@functools.cache
+def _mq(dtype, regime):
+    """2000 quaternions of the regime (see above).  The extreme quarter is
+    scaled by 10^±U(200, 300) (float32: 10^±U(25, 35)), by 10^+U only for
+    theta=tiny (10^-300 × 1e-150 would underflow ε to 0: the identity)."""
+    rng = np.random.default_rng([1401, MQ_REGIMES.index(regime), np.dtype(dtype).itemsize])
+    n = MSWEEP_N
+    q = quats_from_angles(_mq_thetas(regime, rng, 4 * n, dtype), random_axes(rng, 4 * n))
+    if regime == "w=0":
+        q[:, 0] = 0.0
+    lo, hi = (200, 300) if dtype == np.float64 else (25, 35)
+    sign = np.ones(n) if regime == "theta=tiny" else rng.choice([-1.0, 1.0], n)
+    scale = np.concatenate([np.ones(n), 10.0 ** rng.uniform(-3, 3, n), np.ones(n), -np.ones(n)])
+    q = (q * scale[:, None]).astype(dtype)
+    ext = 10.0 ** (sign * rng.uniform(lo, hi, n))
+    q[2 * n : 3 * n] = (q[2 * n : 3 * n].astype(np.float64) * ext[:, None]).astype(dtype)
+    return q
+
+
+@functools.cache
+def _mq_ref(name, dtype, regime):
+    rows = [getattr(oracle, name)(r) for r in _mq(dtype, regime)]
+    return oracle.mp_rows(rows), oracle.mp_norms(rows)
+
+
+def _mcheck(name, path, dtype, regime, errs):
+    worst = float(np.max(errs))
+    oracle.check(name, worst, dtype, "kernel" if path in ("kernel", "dask") else "xp", f"{regime}, worst at {int(np.argmax(errs))}")
+
+
+@pytest.mark.parametrize(("path", "dtype"), PATHS)
+@pytest.mark.parametrize("regime", MQ_REGIMES)
+def test_msweep_mrp_from_quat(path, dtype, regime):
+    q = _mq(dtype, regime)
+    p = _run(path, "mrp_from_quat", q)
+    assert p.dtype == dtype
+    ref, size = _mq_ref("mrp_from_quat", dtype, regime)
+    # the set with |p| ≤ 1 (tan(θ/4), θ ≤ π), within the rounding of |p|
+    assert np.all(np.linalg.norm(p.astype(np.float64), axis=-1) <= 1 + 4 * np.finfo(dtype).eps)
+    _mcheck("mrp_from_quat", path, dtype, regime, oracle.comp_err_eps(p, ref, size, dtype))
+
+
+@pytest.mark.parametrize(("path", "dtype"), PATHS)
+@pytest.mark.parametrize("regime", MQ_REGIMES)
+def test_msweep_shadow_mrp_from_quat(path, dtype, regime):
+    q = _mq(dtype, regime)
+    ps = _run(path, "shadow_mrp_from_quat", q)
+    assert ps.dtype == dtype
+    ref, size = _mq_ref("shadow_mrp_from_quat", dtype, regime)
+    assert np.all(np.linalg.norm(ps.astype(np.float64), axis=-1) >= 1 - 4 * np.finfo(dtype).eps)  # |p_s| ≥ 1
+    _mcheck("shadow_mrp_from_quat", path, dtype, regime, oracle.comp_err_eps(ps, ref, size, dtype))
+
+
+# quat_pow: the angle regimes where the exponent matters (θ near 0: the
+# series of _xp; near π: the shorter arc, tθ measured from the canonical q's
+# θ ≤ π; w = 0: the canonical axis), times the kinds of t.
+QP_REGIMES = ["uniform", "theta=1e-8", "theta=tiny", "pi-1e-8", "w=0"]
+T_KINDS = ["t=0", "t=1", "t=-1", "fractional", "integer", "huge"]
+
+
+def _t_values(kind, rng, n, dtype):
+    if kind in ("t=0", "t=1", "t=-1"):
+        return np.full(n, float(kind[2:]))
+    if kind == "fractional":
+        return rng.uniform(-3.0, 3.0, n)
+    if kind == "integer":
+        return rng.integers(-6, 7, n).astype(np.float64)
+    hi = 12 if dtype == np.float64 else 7  # |t|θ up to ~1e12 (float32: 1e7)
+    return rng.choice([-1.0, 1.0], n) * 10.0 ** rng.uniform(3, hi, n)
+
+
+@functools.cache
+def _qp(dtype, regime, kind):
+    q = _mq(dtype, regime)
+    rng = np.random.default_rng([1402, QP_REGIMES.index(regime), T_KINDS.index(kind)])
+    t = _t_values(kind, rng, len(q), dtype).astype(dtype)
+    rows = [oracle.quat_pow(a, b) for a, b in zip(q, t)]
+    scale = np.array([1.0 + abs(float(b)) * float(oracle.half_angle(a)) for a, b in zip(q, t)])
+    return t, oracle.mp_rows(rows), scale
+
+
+# every path for the kinds of t with arithmetic of their own (fractional,
+# huge); the exact kinds (0, ±1, integers) on the kernels and _xp only
+QP_CASES = [
+    pytest.param(k, *p.values, id=f"{k}-{p.id}")
+    for k in T_KINDS
+    for p in PATHS
+    if k in ("fractional", "huge") or p.values[0] in ("kernel", "xp")
+]
+
+
+@pytest.mark.parametrize(("kind", "path", "dtype"), QP_CASES)
+@pytest.mark.parametrize("regime", QP_REGIMES)
+def test_msweep_quat_pow(path, dtype, regime, kind):
+    q = _mq(dtype, regime)
+    t, ref, scale = _qp(dtype, regime, kind)
+    out = _run(path, "quat_pow", q, t)
+    assert out.dtype == dtype
+    if kind == "t=0":  # exactly the identity, whatever q
+        assert np.array_equal(out, np.broadcast_to(np.array([1, 0, 0, 0], dtype), out.shape))
+    _mcheck("quat_pow", path, dtype, f"{regime}, {kind}", oracle.comp_err_eps(out, ref, scale, dtype))
+
+
+# quat_from_mrp: the norms of p, |p| = tan(θ/4) for θ ∈ [0, 2π) (|p| > 1 is the
+# shadow set, θ > π; |p| → ∞ as θ → 2π, the singularity of the set).
+MP_REGIMES = ["uniform", "tiny", "|p|=1+-1e-8", "|p|=1", "huge"]
+
+
+@functools.cache
+def _mp(dtype, regime):
+    rng = np.random.default_rng([1403, MP_REGIMES.index(regime), np.dtype(dtype).itemsize])
+    n = 4 * MSWEEP_N
+    u = rng.uniform(0.5, 2.0, n)
+    lo, hi = (200, 300) if dtype == np.float64 else (25, 35)
+    norm = {
+        "uniform": np.tan(rng.uniform(0.0, 2 * math.pi * (1 - 1e-6), n) / 4),  # both sets
+        "tiny": np.concatenate([1e-8 * u[: n // 2], 10.0 ** -rng.uniform(lo, hi, n - n // 2)]),  # θ near 0
+        "|p|=1+-1e-8": 1.0 + 1e-8 * u * rng.choice([-1.0, 1.0], n),  # the switch to the shadow set
+        "|p|=1": np.ones(n),  # half turns: w = 0 within rounding
+        "huge": np.concatenate([1e8 * u[: n // 2], 10.0 ** rng.uniform(lo, hi, n - n // 2)]),  # θ near 2π
+    }[regime]
+    p = (norm[:, None] * random_axes(rng, n)).astype(dtype)
+    ref = [oracle.quat_from_mrp(r) for r in p]
+    # Where |w| is within rounding of 0 (|p| within rounding of 1) the
+    # canonical sign is a cut: q and −q are both within rounding of canonical.
+    cut = np.array([abs(float(r[0])) <= 4 * np.finfo(dtype).eps for r in ref])
+    return p, oracle.mp_rows(ref), cut
+
+
+@pytest.mark.parametrize(("path", "dtype"), PATHS)
+@pytest.mark.parametrize("regime", MP_REGIMES)
+def test_msweep_quat_from_mrp(path, dtype, regime):
+    p, ref, cut = _mp(dtype, regime)
+    q = _run(path, "quat_from_mrp", p)
+    assert q.dtype == dtype
+    errs = oracle.comp_err_eps(q, ref, 1.0, dtype)
+    flip = oracle.comp_err_eps(-q.astype(np.float64), ref, 1.0, dtype)
+    _mcheck("quat_from_mrp", path, dtype, regime, np.where(cut, np.minimum(errs, flip), errs))
+
+
+def test_msweep_reference_agrees_with_the_mpf_oracle():
+    """The sweeps' double-word rows against the mpf values they came from
+    (the conversion, not the maths): hi + lo within 2^-100 relative."""
+    q = _mq(np.float64, "uniform")[:20]
+    rows = [oracle.mrp_from_quat(r) for r in q]
+    dd = oracle.mp_rows(rows)
+    for i, r in enumerate(rows):
+        for j, c in enumerate(r):
+            assert abs(oracle.mp.mpf(dd.hi[i, j]) + oracle.mp.mpf(dd.lo[i, j]) - c) <= abs(c) * 2.0**-100

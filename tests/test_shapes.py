@@ -32,6 +32,7 @@ CORE = {
     "cyl": (3,), "sph": (3,),  # (r, θ, h) and (r, θ, φ): r ≥ 0
     "axis": (3,),  # never zero in int and bool samples (a zero axis needs θ = 0)
     "tf": (4, 4), "maybe_tf": (4, 4), "twist": (6,),  # transforms, transforms or not, twists (ω, v)
+    "moved_quat": (4,),  # issue 14 (mrp): a quaternion that is not the identity (shadow_mrp_from_quat)
 }  # fmt: skip
 
 
@@ -56,7 +57,7 @@ def _float_sample(kind, rng, batch):
         R = _rotations(rng, batch)
         scale = np.where(rng.random(size=batch) < 0.5, 1.0, 1.01)
         return R * np.asarray(scale)[..., None, None]
-    if kind in ("mat", "vec", "quat", "axis", "twist"):
+    if kind in ("mat", "vec", "quat", "axis", "twist", "moved_quat"):
         return rng.normal(size=(*batch, *CORE[kind]))
     if kind in ("tf", "maybe_tf"):
         R = _float_sample("rot" if kind == "tf" else "maybe_rot", rng, batch)
@@ -101,8 +102,8 @@ def _int_sample(kind, rng, batch):
         return _INT_ROT[rng.integers(0, len(_INT_ROT), size=batch)]
     if kind == "maybe_rot":  # rotations and reflections
         return _PERMS[rng.integers(0, len(_PERMS), size=batch)]
-    if kind in ("quat", "axis"):
-        return rng.integers(1, 4, size=(*batch, *CORE[kind]))  # never the zero quaternion or axis
+    if kind in ("quat", "axis", "moved_quat"):
+        return rng.integers(1, 4, size=(*batch, *CORE[kind]))  # never the zero quaternion or axis (nor the identity)
     a = rng.integers(-3, 4, size=(*batch, *CORE[kind]))
     if kind in ("cyl", "sph"):
         a[..., 0] = np.abs(a[..., 0])  # r ≥ 0
@@ -120,6 +121,8 @@ def _bool_sample(kind, rng, batch):
     a = rng.integers(0, 2, size=(*batch, *CORE[kind])).astype(bool)
     if kind in ("quat", "axis"):
         a[..., 0] = True  # never the zero quaternion or axis
+    if kind == "moved_quat":
+        a[..., 1] = True  # never the identity (whose shadow MRP is at infinity)
     return a
 
 
@@ -204,6 +207,8 @@ def _sample_kind(row, kind, degrees):
         return {"rot": "maybe_rot", "tf": "maybe_tf"}[kind]
     if kind == "angle":
         return "deg" if degrees else "angle"
+    if row.name == "shadow_mrp_from_quat":  # issue 14 (mrp): the identity is outside its domain
+        return "moved_quat"
     return "angle" if kind == "scalar" else kind
 
 

@@ -239,12 +239,15 @@ def quat_from_mrp(p):
     ok = all_finite(xp, p, 1)
     p = xp.where(ok[..., None], p, xp.zeros_like(p))
     b, n2, scale = scaled_norm2(xp, p)
-    m2 = (n2 * scale) * scale
-    big = m2 > 1.0
+    # |p|² without overflow (NumPy would warn): a scale > 1 means max|p| ≥ 2
+    sc = xp.where(scale > 1.0, xp.ones_like(scale), scale)
+    m2 = (n2 * sc) * sc
+    big = (scale > 1.0) | (m2 > 1.0)
     ib = 1.0 / xp.where(big, n2, xp.ones_like(n2))
-    shadow = (0.0 - b * ib[..., None]) / scale[..., None]
+    sb = xp.where(big, scale, xp.ones_like(scale))  # the branch not taken: finite (a tiny p's scale)
+    shadow = (0.0 - b * ib[..., None]) / sb[..., None]
     s = xp.where(big[..., None], shadow, p)
-    s2 = xp.where(big, 1.0 / xp.where(big, m2, xp.ones_like(m2)), m2)
+    s2 = xp.where(big, (ib / sb) / sb, m2)  # |p'|² = 1/|p|² (underflows to 0 far out)
     d = 1.0 / (1.0 + s2)
     q = xp.concat([((1.0 - s2) * d)[..., None], (2.0 * s) * d[..., None]], axis=-1)
     return nan_where(xp, ok, canonicalize(xp, q), 1)
@@ -255,7 +258,7 @@ _POW_SAFE = [0.5, 0.5, 0.5, 0.5]  # unit, θ = 120°: the regular branch's input
 
 def quat_pow(q, t):
     """(cos tφ, sin tφ/|ε| · ε) of the canonical unit q, φ = atan2(|ε|, η), as
-    quat_pow in quat.hpp.  Where (1 + t²)|ε|² < (θ₀/2)² η² (θ₀ = SERIES_BELOW:
+    quat_pow in quat.hpp.  Where |ε| < (θ₀/2) η and |t||ε| < (θ₀/2) η (θ₀ = SERIES_BELOW:
     τ = |ε|/η = tan φ and tφ both small) the same as series, smooth at the
     identity: φ² = τ² atanc(τ²)², cos tφ = HALF_COS(4t²φ²), sin tφ/|ε| =
     t sinc(tφ) atanc(τ²)/η; the regular branch gets a safe quaternion there
@@ -267,12 +270,12 @@ def quat_pow(q, t):
     q = xp.where(finite_q[..., None], q, xp.ones_like(q))
     t = xp.where(finite_t, t, xp.zeros_like(t))
     u, nz = normalize(xp, q)
-    u = canonicalize(xp, u)
+    u = canonicalize(xp, xp.where(nz[..., None], u, xp.zeros_like(u) + 0.5))  # the zero quaternion: any unit
     w, e = u[..., 0], u[..., 1:]
     e2 = xp.sum(e * e, axis=-1)
     lim = 0.25 * SERIES_BELOW * SERIES_BELOW
-    t2 = xp.minimum(t * t, xp.asarray(1.0 / lim, dtype=t.dtype))  # capped: no overflow of t², same test
-    small = (1.0 + t2) * e2 < lim * (w * w)
+    # |t|·|ε| rather than t²|ε|²: finite for every finite t (|ε| ≤ 1), 0 at ε = 0
+    small = (e2 < lim * (w * w)) & (xp.abs(t) * xp.sqrt(e2) < (0.5 * SERIES_BELOW) * w)
     # series
     ws = xp.where(small, w, xp.ones_like(w))
     es = xp.where(small[..., None], e, xp.zeros_like(e))
