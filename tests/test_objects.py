@@ -11,6 +11,7 @@ catching any real error (a wrong sign or order is off by O(1))."""
 from __future__ import annotations
 
 import copy
+import math
 import pickle
 
 import numpy as np
@@ -324,6 +325,8 @@ def test_constructors_agree(dtype):
         Rotation.from_axis_angle(*r.as_axis_angle(degrees=True), degrees=True),
         Rotation.from_euler(r.as_euler("zxz"), "zxz"),
         Rotation.from_euler(r.as_euler("XYZ", degrees=True), "XYZ", degrees=True),
+        Rotation.from_mrp(r.as_mrp()),
+        Rotation.from_mrp(rk.shadow_mrp_from_quat(r.as_quat_wxyz())),
     ):
         assert other.dtype == dtype
         assert r.allclose(other, atol=tol)
@@ -525,6 +528,9 @@ def _rotation_methods():
         "from_axis_angle": lambda r: Rotation.from_axis_angle(np.pi, -np.eye(3)),
         "from_rotvec": lambda r: Rotation.from_rotvec(r.as_rotvec()),
         "from_euler": lambda r: Rotation.from_euler(r.as_euler("ZYX"), "ZYX"),
+        "from_mrp": lambda r: Rotation.from_mrp(r.as_mrp()),
+        "from_mrp(shadow)": lambda r: Rotation.from_mrp(rk.shadow_mrp_from_quat(r.as_quat_wxyz()[1:])),
+        "pow": lambda r: r ** np.array([[1.0], [-1.0], [3.0]]),
         "identity": lambda r: Rotation.identity((3,)),
         "random": lambda r: Rotation.random((50,), 7),
         "inv": lambda r: r.inv(),
@@ -749,3 +755,71 @@ def test_pose_interp_far_outside_raises_no_warning(t):
     a, b = Pose.identity(), Pose.random((), 54)
     out = a.interp(b, t)
     assert rk.is_transform(out.as_matrix())
+
+
+# -- issue 14 (mrp): from_mrp, as_mrp and powers ---------------------------------
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_mrp_round_trip_and_sets(dtype):
+    r = Rotation.random((40,), 141, dtype=dtype, frames=("A", "B"))
+    p = r.as_mrp()
+    assert p.dtype == dtype and p.shape == (40, 3)
+    assert (np.linalg.norm(p.astype(np.float64), axis=-1) <= 1 + 4 * _eps(dtype)).all()  # |p| = tan(θ/4) ≤ 1
+    back = Rotation.from_mrp(p, frames=("A", "B"))
+    assert back.frames == ("A", "B") and back.dtype == dtype
+    # two conversions of ≤ 4 eps each (oracle.BUDGET): 8 eps on the quaternion
+    np.testing.assert_allclose(back.as_quat_wxyz(), r.as_quat_wxyz(), rtol=0, atol=8 * _eps(dtype))
+    # the shadow set −p/|p|² is the same rotation
+    shadow = -p / np.sum(p * p, axis=-1, keepdims=True)
+    assert Rotation.from_mrp(shadow, frames=("A", "B")).allclose(r, atol=K * _eps(dtype))
+    # scipy's values: a quarter turn about z is tan(π/8) z
+    np.testing.assert_allclose(Rotation.from_axis_angle(np.pi / 2, [0.0, 0.0, 1.0]).as_mrp(), [0, 0, math.tan(math.pi / 8)], atol=2e-16)
+
+
+def test_mrp_bad_input_is_named():
+    with pytest.raises(ValueError, match=r"^Rotation.from_mrp: p contains NaN or inf"):
+        Rotation.from_mrp([0.0, np.inf, 0.0])
+    with pytest.raises(ValueError, match=r"^Rotation.from_mrp: p must have shape \(\.\.\., 3\)"):
+        Rotation.from_mrp([0.0, 1.0])
+    with pytest.raises(TypeError, match="frames"):
+        Rotation.from_mrp([0.0, 0.0, 0.0], frames="AB")
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_pow_semantics(dtype):
+    """scipy's ``r ** t``: 0 the identity, 1 itself, −1 the inverse, n the
+    n-fold product, fractions along the shorter arc; canonical storage."""
+    r = Rotation.random((30,), 142, dtype=dtype, frames=("A", "A"))
+    tol = K * _eps(dtype)
+    assert (r**0).allclose(Rotation.identity((30,), dtype=dtype), atol=0.0)
+    assert (r**1).allclose(r, atol=tol) and (r**-1).allclose(r.inv(), atol=tol)
+    assert (r**3).allclose(r @ r @ r, atol=tol) and (r**-2).allclose(r.inv() @ r.inv(), atol=tol)
+    half = r**0.5
+    assert half.dtype == dtype and half.frames == ("A", "A")
+    assert (half @ half).allclose(r, atol=tol)
+    assert (half.as_quat_wxyz()[..., 0] >= 0).all()
+    # the shorter arc: the angle of r^t is |t|θ for |t|θ ≤ π
+    np.testing.assert_allclose(half.magnitude(), 0.5 * r.magnitude(), rtol=0, atol=tol)
+    # an array t broadcasts against the batch
+    ts = np.linspace(0.0, 1.0, 5, dtype=dtype)[:, None]
+    assert (r**ts).shape == (5, 30)
+    # frames follow R @ R
+    assert (Rotation.random((), 1) ** 2.5).frames == (None, None)
+    assert (Rotation.random((), 1, frames=("A", None)) ** 2).frames == ("A", None)
+
+
+def test_pow_bad_input_is_named():
+    r = Rotation.random((2,), 143)
+    with pytest.raises(rk.FrameMismatchError, match=r"Rotation \*\* t: .*\('A', 'B'\)"):
+        Rotation.random((), 1, frames=("A", "B")) ** 2
+    with pytest.raises(ValueError, match=r"^Rotation \*\* t: t contains NaN or inf"):
+        r ** np.nan
+    with pytest.raises(ValueError, match=r"^Rotation \*\* t: t·θ, the angle to turn through, overflows"):
+        Rotation.from_rotvec([0.0, 0.0, np.pi]) ** 1.7e308  # t·θ/2 = 2.7e308
+    with pytest.raises(ValueError, match=r"^Rotation \*\* t: t has values beyond the range of float32"):
+        Rotation.random((), 1, dtype=np.float32) ** 1e300
+    with pytest.raises(TypeError, match="real numbers"):
+        r ** "2"
+    with pytest.raises(TypeError):
+        pow(r, 2, 5)

@@ -16,11 +16,13 @@ from . import axis_angle as _aa
 from . import euler as _eu
 from . import quaternions as _qt
 from ._frames import (
+    FrameMismatchError,
     FramedBatch,
     all_true,
     apply_frame,
     check_frames,
     compose_frames,
+    fmt_frames,
     param_array,
     renamed,
     result_dtype,
@@ -81,7 +83,7 @@ class Rotation(FramedBatch):
     def __init__(self, *args, **kwargs):
         raise TypeError(
             "build a Rotation with Rotation.from_matrix, from_quat_wxyz, from_quat_xyzw, from_axis_angle, "
-            "from_rotvec, from_euler, identity or random"
+            "from_rotvec, from_mrp, from_euler, identity or random"
         )
 
     # -- constructors ---------------------------------------------------------
@@ -147,6 +149,17 @@ class Rotation(FramedBatch):
             return cls._new(_aa.quat_from_rotvec(rotvec, degrees=degrees), frames)  # already canonical
         except ValueError as err:
             raise renamed("Rotation.from_rotvec", err) from None
+
+    @classmethod
+    def from_mrp(cls, p, *, frames=None):
+        """From modified Rodrigues parameters p = tan(θ/4) r (..., 3), either
+        set (|p| ≤ 1 or its shadow −p/|p|², the same rotation), as scipy's
+        ``from_mrp``: see :func:`rigidkit.quat_from_mrp`."""
+        frames = check_frames(frames, "Rotation.from_mrp")
+        try:
+            return cls._new(_qt.quat_from_mrp(p), frames)  # already canonical
+        except ValueError as err:
+            raise renamed("Rotation.from_mrp", err) from None
 
     @classmethod
     def from_euler(cls, angles, seq, *, degrees=False, frames=None):
@@ -229,6 +242,13 @@ class Rotation(FramedBatch):
         """Rotation vectors θr, norm in [0, π] (degrees: [0, 180]), shape (..., 3)."""
         return _aa.rotvec_from_quat(self._data, degrees=degrees)
 
+    def as_mrp(self):
+        """Modified Rodrigues parameters tan(θ/4) r, |p| ≤ 1 (θ ∈ [0, π]),
+        shape (..., 3), as scipy's ``as_mrp``: see :func:`rigidkit.mrp_from_quat`
+        (the shadow set: :func:`rigidkit.shadow_mrp_from_quat` on
+        :meth:`as_quat_wxyz`)."""
+        return _qt.mrp_from_quat(self._data)
+
     def as_euler(self, seq, *, degrees=False):
         """Euler angles (..., 3) in ``seq``, in the canonical ranges of
         :func:`rigidkit.euler_from_quat`.  Both branches and the gimbal-lock
@@ -263,6 +283,30 @@ class Rotation(FramedBatch):
             "(R_AB @ R_BC composes, R_AB @ v_B rotates vectors; "
             "scipy's r1 * r2 is r1 @ r2)"
         )
+
+    def __pow__(self, t):
+        """``R ** t``: the rotation by t·θ about the axis of each element,
+        θ ∈ [0, π] its angle (the shorter arc), as scipy's ``__pow__``
+        (:func:`rigidkit.quat_pow`): ``R ** 0`` is the identity, ``R ** -1``
+        the inverse, ``R ** 2`` is ``R @ R``.  ``t`` is a number or an array
+        that broadcasts with the batch shape, in the rotations' dtype and
+        library.  The power composes the rotation with itself, so the frames
+        follow ``R @ R``: (A, A) stays (A, A); known frames A ≠ B raise
+        :class:`~rigidkit.FrameMismatchError` (``inv()`` gives ᴮR_A)."""
+        f = self._frames
+        if f[0] is not None and f[1] is not None and f[0] != f[1]:
+            raise FrameMismatchError(
+                f"Rotation ** t: a power of a Rotation with frames {fmt_frames(f)} composes it with itself, "
+                f"which needs the same frames on both sides (use inv() for the inverse)"
+            )
+        frames = compose_frames(f, f, "Rotation")
+        a = self._data
+        dtype = np.result_type(a.dtype, np.float32) if isinstance(a, np.ndarray) else a.dtype
+        t = param_array(t, dtype, "Rotation ** t", like=a)
+        try:
+            return self._new(_qt.quat_canonical(_qt.quat_pow(a, t)), frames)
+        except ValueError as err:
+            raise renamed("Rotation ** t", err) from None
 
     def __matmul__(self, other):
         t = type(other)
