@@ -158,6 +158,9 @@ def _object_cases():
     T = rk.transform_from(R, p)
     times = np.array([0.0, 1.0, 2.0, 3.0])
     key_q = r.normal(size=(4, 4))
+    # issue 14 (mrp), drawn last so that the samples above stay as they were
+    mrp = r.normal(size=(7, 3))  # both sets (|p| > 1: the shadow set)
+    pw = r.uniform(-2.5, 2.5, 7)
     ROT = lambda w, name="q": Rotation.from_quat_wxyz(w(q if name == "q" else q2))  # noqa: E731
     POSE = lambda w, name="a": Pose(ROT(w, "q" if name == "a" else "q2"), w(p if name == "a" else v2))  # noqa: E731
 
@@ -183,6 +186,7 @@ def _object_cases():
         Case("Rotation.from_rotvec(degrees=True)", lambda w, dt: Rotation.from_rotvec(w(rv * 60), degrees=True)),
         Case("Rotation.from_euler", lambda w, dt: Rotation.from_euler(w(eul), "ZYX")),
         Case("Rotation.from_euler(degrees=True)", lambda w, dt: Rotation.from_euler(w(eul * 60), "xyz", degrees=True)),
+        Case("Rotation.from_mrp", lambda w, dt: Rotation.from_mrp(w(mrp))),
         Case("Rotation.identity(dtype=)", lambda w, dt: Rotation.identity((7,), dtype=dt)),
         Case("Rotation.random(dtype=)", lambda w, dt: Rotation.random((7,), 5, dtype=dt)),
         Case("Rotation.concatenate", lambda w, dt: Rotation.concatenate([ROT(w), ROT(w, "q2")])),
@@ -196,6 +200,7 @@ def _object_cases():
         Case("Rotation.as_rotvec(degrees=True)", lambda w, dt: ROT(w).as_rotvec(degrees=True)),
         Case("Rotation.as_euler", lambda w, dt: ROT(w).as_euler("ZYX")),
         Case("Rotation.as_euler(degrees=True)", lambda w, dt: ROT(w).as_euler("zxz", degrees=True)),
+        Case("Rotation.as_mrp", lambda w, dt: ROT(w).as_mrp()),
         Case("Rotation.magnitude", lambda w, dt: ROT(w).magnitude(), 0),
         Case("Rotation.magnitude(degrees=True)", lambda w, dt: ROT(w).magnitude(degrees=True), 0),
         # Rotation: operations
@@ -210,6 +215,8 @@ def _object_cases():
         Case("Rotation.mean", lambda w, dt: Rotation.from_quat_wxyz(w(qc)).mean()),
         Case("Rotation.mean(weights)", lambda w, dt: Rotation.from_quat_wxyz(w(qc)).mean(w(wts))),
         Case("Rotation.slerp", lambda w, dt: ROT(w).slerp(ROT(w, "q2"), w(t))),
+        Case("Rotation ** scalar", lambda w, dt: ROT(w) ** 0.7),
+        Case("Rotation ** array", lambda w, dt: ROT(w) ** w(pw)),
         Case("Rotation.interpolate", lambda w, dt: Rotation.from_quat_wxyz(w(key_q)).interpolate(w(times), w(t * 3))),
         # Rotation: batch behaviour
         Case("Rotation[index]", lambda w, dt: ROT(w)[1:5]),
