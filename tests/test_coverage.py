@@ -133,6 +133,8 @@ def _extra_functions():
         Case("rk.quat_interpolate", lambda w, dt: rk.quat_interpolate(w(times), w(q), w(6 * t)), 1),
         Case("rk.quat_identity(dtype=)", lambda w, dt: rk.quat_identity((7,), dt), 1),
         Case("rk.transform_interp", lambda w, dt: rk.transform_interp(w(T0), w(T1), w(t)), 2),
+        # issue 14 (align): a whole-set reduction, as quat_mean
+        Case("rk.align_vectors", lambda w, dt: rk.align_vectors(w(R[0]), w(R[1])).quat, 1),
     ]
 
 

@@ -89,6 +89,9 @@ from .poses import (
     transform_parts,
 )
 
+# Issue 14 (align): Wahba's problem.
+from .alignment import Alignment, align_vectors
+
 # The objects, thin over the functional API above.
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
 from .pose import Pose
@@ -169,4 +172,7 @@ __all__ = [
     "Pose",
     "Rotation",
     "Vector",
+    # Issue 14 (align): Wahba's problem.
+    "Alignment",
+    "align_vectors",
 ]

@@ -7,6 +7,7 @@ py.install_sources(
   '_policy.py',
   '_registry.py',
   '_status.py',
+  'alignment.py',
   'axis_angle.py',
   'coordinates.py',
   'euler.py',
