@@ -89,6 +89,9 @@ from .poses import (
     transform_parts,
 )
 
+# Issue 14 (align): Wahba's problem.
+from .alignment import Alignment, align_vectors
+
 # The objects, thin over the functional API above.
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
 from .pose import Pose
@@ -172,9 +175,12 @@ __all__ = [
     "Pose",
     "Rotation",
     "Vector",
-    # issue 14 (mrp)
+    # Issue 14: modified Rodrigues parameters and powers.
     "mrp_from_quat",
     "shadow_mrp_from_quat",
     "quat_from_mrp",
     "quat_pow",
+    # Issue 14 (align): Wahba's problem.
+    "Alignment",
+    "align_vectors",
 ]
