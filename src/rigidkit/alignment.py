@@ -33,6 +33,15 @@ class Alignment(NamedTuple):
         √(Σ wᵢ ‖aᵢ − R bᵢ‖²), the infinite weight's term counted as 0.
     sensitivity : array, shape (3, 3), or None
         scipy's sensitivity matrix (only with ``return_sensitivity=True``).
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> b = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    >>> fit = rk.align_vectors(rk.matrix_apply(rk.rotz(0.25), b), b, return_sensitivity=True)
+    >>> quat, rssd, sensitivity = fit
+    >>> bool(np.allclose(quat, rk.quat_from_axis_angle(0.25, [0.0, 0.0, 1.0]))), sensitivity.shape
+    (True, (3, 3))
     """
 
     quat: object
