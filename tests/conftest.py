@@ -30,3 +30,16 @@ def xp(request):
     if not backend.available():
         pytest.skip(f"{backend.library} is not installed")
     return backend
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    """The per-file counts of scipy's own tests run against rigidkit.scipy
+    (tests/test_scipy_suite.py), when that test ran."""
+    import sys
+
+    mod = sys.modules.get("scipy_suite")
+    if mod is None or not mod.RESULTS:
+        return
+    terminalreporter.section("scipy.spatial.transform's tests on rigidkit.scipy")
+    for line in mod.summary_lines(mod.RESULTS):
+        terminalreporter.write_line(line)

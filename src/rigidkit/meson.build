@@ -42,6 +42,11 @@ py.install_sources(
   'cli/text.py',
   subdir: 'rigidkit/cli',
 )
+py.install_sources(
+  'scipy/__init__.py',
+  'scipy/_rotation.py',
+  subdir: 'rigidkit/scipy',
+)
 py.install_sources('_kernels/__init__.py', subdir: 'rigidkit/_kernels')
 
 py.extension_module(
