@@ -93,7 +93,7 @@ _DT64 = np.dtype(np.float64)
 
 def _reorder(q, order):
     if isinstance(q, _ndarray):
-        return q[..., order]
+        return q.take(order) if q.ndim == 1 else q.take(order, axis=-1)  # faster than q[..., order]
     k = int(order[0])  # both orders are a cyclic shift of the last axis
     xp = q.__array_namespace__()
     return xp.concat([q[..., k:], q[..., :k]], axis=-1)
@@ -271,24 +271,23 @@ class Rotation:
         if ax.shape[-1:] != (3,):
             raise ValueError("Axes must be vectors of length 3.")
         ax = ax[None, :] if ax.ndim == 1 else ax
-        k = ax.shape[0]
-        if ax.ndim != 2 or k > 3:
+        k = ax.shape[-2]
+        if k > 3:
             raise ValueError(f"Expected up to 3 axes, got {k}")
         _check_orthogonal(ax)
         a = np.asarray(angles, dtype=_f64)
-        if k == 1 and a.ndim < 2:
-            a = a[..., None]
-        if a.ndim == 0 or a.shape[-1] != k:
+        a = a[None] if a.ndim == 0 else a  # scipy: at least 1-d, the last axis the axes'
+        if a.shape[-1] != k:
             raise ValueError(
-                f"Expected `angles` to match number of axes, got {a.shape} angles and {(k, 3)} axes."
+                f"Expected `angles` to match number of axes, got {a.shape} angles and {ax.shape} axes."
             )
         if degrees:
             a = np.deg2rad(a)
         if k == 3:
             return _new(_rk.quat_from_davenport(a, ax, "extrinsic" if extrinsic else "intrinsic"))
-        q = _qt.quat_from_axis_angle(a[..., 0], ax[0])
+        q = _qt.quat_from_axis_angle(a[..., 0], ax[..., 0, :])
         for i in range(1, k):
-            qi = _qt.quat_from_axis_angle(a[..., i], ax[i])
+            qi = _qt.quat_from_axis_angle(a[..., i], ax[..., i, :])
             q = _qt.quat_mul(qi, q) if extrinsic else _qt.quat_mul(q, qi)
         return _new(q)
 
@@ -753,18 +752,19 @@ def _batch_shape(num, shape):
 
 def _warn_lock(angles, seq, degrees):
     """scipy's gimbal-lock warning, by scipy's rule: the middle angle within
-    1e-7 rad of ±π/2 (Tait–Bryan) or of 0 or π (proper Euler)."""
-    a = np.asarray(angles)
-    if a.size == 0:
+    1e-7 rad of ±π/2 (Tait–Bryan) or of 0 or π (proper Euler).  Two
+    reductions over the middle angles, no temporaries."""
+    mid = angles[..., 1]
+    if mid.size == 0:
         return
-    mid = a[..., 1]
-    if degrees:
-        mid = np.deg2rad(mid)
-    if seq[0].lower() == seq[2].lower():  # proper Euler: lock at 0 and π
-        near = (np.abs(mid) <= _LOCK_EPS) | (np.abs(mid - np.pi) <= _LOCK_EPS)
-    else:
-        near = np.abs(np.abs(mid) - np.pi / 2) <= _LOCK_EPS
-    if near.any():
+    eps = np.rad2deg(_LOCK_EPS) if degrees else _LOCK_EPS
+    half = 90.0 if degrees else np.pi / 2
+    lo, hi = (float(mid), float(mid)) if mid.ndim == 0 else (float(mid.min()), float(mid.max()))
+    if seq[0].lower() == seq[2].lower():  # proper Euler: middle angle in [0, π], lock at 0 and π
+        near = lo <= eps or hi >= 2 * half - eps
+    else:  # Tait–Bryan: middle angle in [−π/2, π/2], lock at ±π/2
+        near = hi >= half - eps or lo <= eps - half
+    if near:
         warnings.warn(_LOCK_MESSAGE, UserWarning, stacklevel=3)
 
 
