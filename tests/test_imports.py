@@ -79,6 +79,7 @@ LAYERS = [
     [  # the functional API
         "rigidkit.axis_angle",
         "rigidkit.coordinates",
+        "rigidkit.davenport",
         "rigidkit.euler",
         "rigidkit.matrices",
         "rigidkit.poses",

@@ -32,6 +32,13 @@ from .coordinates import (
     cylindrical_from_cartesian,
     spherical_from_cartesian,
 )
+from .davenport import (
+    davenport_from_matrix,
+    davenport_from_quat,
+    davenport_solutions,
+    matrix_from_davenport,
+    quat_from_davenport,
+)
 from .euler import (
     EulerSolutions,
     euler_from_matrix,
@@ -157,6 +164,11 @@ __all__ = [
     "euler_from_matrix",
     "euler_from_quat",
     "euler_solutions",
+    "matrix_from_davenport",
+    "quat_from_davenport",
+    "davenport_from_matrix",
+    "davenport_from_quat",
+    "davenport_solutions",
     "Coordinates",
     "cylindrical_from_cartesian",
     "cartesian_from_cylindrical",

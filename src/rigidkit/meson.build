@@ -9,6 +9,7 @@ py.install_sources(
   '_status.py',
   'axis_angle.py',
   'coordinates.py',
+  'davenport.py',
   'euler.py',
   'frame_graph.py',
   'frames.py',

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import axis_angle as _aa
+from . import davenport as _dv
 from . import euler as _eu
 from . import quaternions as _qt
 from ._frames import (
@@ -159,6 +160,18 @@ class Rotation(FramedBatch):
             raise renamed("Rotation.from_euler", err) from None
 
     @classmethod
+    def from_davenport(cls, angles, axes, order, *, degrees=False, frames=None):
+        """From Davenport angles (..., 3) about the rows of ``axes`` (3, 3),
+        ``order`` "intrinsic" or "extrinsic" (read as
+        :func:`rigidkit.matrix_from_davenport`; the data first, unlike
+        scipy's ``from_davenport(axes, order, angles)``)."""
+        frames = check_frames(frames, "Rotation.from_davenport")
+        try:
+            return cls._new(_dv.quat_from_davenport(angles, axes, order, degrees=degrees), frames)
+        except ValueError as err:
+            raise renamed("Rotation.from_davenport", err) from None
+
+    @classmethod
     def identity(cls, shape=(), *, dtype=None, like=None, frames=None):
         """The identity, in a batch of ``shape``.  With frames ("A", "A") it
         is ᴬR_A.  ``dtype`` is NumPy's (default float64) or another array
@@ -234,6 +247,13 @@ class Rotation(FramedBatch):
         :func:`rigidkit.euler_from_quat`.  Both branches and the gimbal-lock
         status: :func:`rigidkit.euler_solutions` on :meth:`as_matrix`."""
         return _eu.euler_from_quat(self._data, seq, degrees=degrees)
+
+    def as_davenport(self, axes, order, *, degrees=False):
+        """Davenport angles (..., 3) about the rows of ``axes``, in the
+        canonical ranges of :func:`rigidkit.davenport_from_quat` (scipy's).
+        Both branches and the gimbal-lock status:
+        :func:`rigidkit.davenport_solutions` on :meth:`as_matrix`."""
+        return _dv.davenport_from_quat(self._data, axes, order, degrees=degrees)
 
     def magnitude(self, *, degrees=False):
         """The rotation angle of each element, in [0, π] (degrees: [0, 180])."""
