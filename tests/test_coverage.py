@@ -125,6 +125,7 @@ def _extra_functions():
     R = rk.matrix_from_quat(q)
     t = r.uniform(0, 1, 7)
     times = np.arange(7.0)
+    ang = r.uniform(-3, 3, (7, 3))
     return [
         Case("rk.numerical_rank", lambda w, dt: rk.numerical_rank(w(M)), 0),
         Case("rk.orthonormality", lambda w, dt: rk.orthonormality(w(R)), 0),
@@ -133,7 +134,20 @@ def _extra_functions():
         Case("rk.quat_interpolate", lambda w, dt: rk.quat_interpolate(w(times), w(q), w(6 * t)), 1),
         Case("rk.quat_identity(dtype=)", lambda w, dt: rk.quat_identity((7,), dt), 1),
         Case("rk.transform_interp", lambda w, dt: rk.transform_interp(w(T0), w(T1), w(t)), 2),
+        # Davenport angles (axes a NumPy constant of the call; λ = −π/4, the proper form)
+        Case("rk.matrix_from_davenport", lambda w, dt: rk.matrix_from_davenport(w(ang), DAV, "intrinsic"), 2),
+        Case("rk.quat_from_davenport", lambda w, dt: rk.quat_from_davenport(w(ang), DAV, "extrinsic"), 1),
+        Case("rk.davenport_from_matrix", lambda w, dt: rk.davenport_from_matrix(w(R), DAV, "intrinsic"), 1),
+        Case("rk.davenport_from_quat", lambda w, dt: rk.davenport_from_quat(w(q), DAV_TB, "extrinsic"), 1),
+        Case("rk.davenport_from_quat(degrees=True)", lambda w, dt: rk.davenport_from_quat(w(q), DAV, "intrinsic", degrees=True), 1),
+        Case("rk.davenport_solutions", lambda w, dt: tuple(rk.davenport_solutions(w(R), DAV_TB, "intrinsic")), 0),
     ]
+
+
+# Davenport axes: a1 ⟂ a2, a3 at λ = −π/4 from a1 (the proper form), and
+# tilted axes at λ = 1.2 (the Tait–Bryan form).
+DAV = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [np.sqrt(0.5), 0.0, np.sqrt(0.5)]])
+DAV_TB = np.array([[0.0, 0.6, 0.8], [1.0, 0.0, 0.0], [0.0, 0.6 * np.cos(1.2) - 0.8 * np.sin(1.2), 0.8 * np.cos(1.2) + 0.6 * np.sin(1.2)]])
 
 
 # Public names of __all__ that take no array and return none: nothing to cover.
@@ -183,6 +197,7 @@ def _object_cases():
         Case("Rotation.from_rotvec(degrees=True)", lambda w, dt: Rotation.from_rotvec(w(rv * 60), degrees=True)),
         Case("Rotation.from_euler", lambda w, dt: Rotation.from_euler(w(eul), "ZYX")),
         Case("Rotation.from_euler(degrees=True)", lambda w, dt: Rotation.from_euler(w(eul * 60), "xyz", degrees=True)),
+        Case("Rotation.from_davenport", lambda w, dt: Rotation.from_davenport(w(eul), DAV, "intrinsic")),
         Case("Rotation.identity(dtype=)", lambda w, dt: Rotation.identity((7,), dtype=dt)),
         Case("Rotation.random(dtype=)", lambda w, dt: Rotation.random((7,), 5, dtype=dt)),
         Case("Rotation.concatenate", lambda w, dt: Rotation.concatenate([ROT(w), ROT(w, "q2")])),
@@ -196,6 +211,7 @@ def _object_cases():
         Case("Rotation.as_rotvec(degrees=True)", lambda w, dt: ROT(w).as_rotvec(degrees=True)),
         Case("Rotation.as_euler", lambda w, dt: ROT(w).as_euler("ZYX")),
         Case("Rotation.as_euler(degrees=True)", lambda w, dt: ROT(w).as_euler("zxz", degrees=True)),
+        Case("Rotation.as_davenport", lambda w, dt: ROT(w).as_davenport(DAV_TB, "extrinsic")),
         Case("Rotation.magnitude", lambda w, dt: ROT(w).magnitude(), 0),
         Case("Rotation.magnitude(degrees=True)", lambda w, dt: ROT(w).magnitude(degrees=True), 0),
         # Rotation: operations
