@@ -10,6 +10,7 @@ py.install_sources(
   'alignment.py',
   'axis_angle.py',
   'coordinates.py',
+  'davenport.py',
   'euler.py',
   'frame_graph.py',
   'frames.py',
