@@ -125,6 +125,9 @@ def _extra_functions():
     R = rk.matrix_from_quat(q)
     t = r.uniform(0, 1, 7)
     times = np.arange(7.0)
+    G = rk.quat_group("O")
+    pq = np.concatenate([r.normal(size=(7, 3)), q], axis=-1)
+    dq = np.concatenate([q, r.normal(size=(7, 4))], axis=-1)
     return [
         Case("rk.numerical_rank", lambda w, dt: rk.numerical_rank(w(M)), 0),
         Case("rk.orthonormality", lambda w, dt: rk.orthonormality(w(R)), 0),
@@ -133,6 +136,14 @@ def _extra_functions():
         Case("rk.quat_interpolate", lambda w, dt: rk.quat_interpolate(w(times), w(q), w(6 * t)), 1),
         Case("rk.quat_identity(dtype=)", lambda w, dt: rk.quat_identity((7,), dt), 1),
         Case("rk.transform_interp", lambda w, dt: rk.transform_interp(w(T0), w(T1), w(t)), 2),
+        # issue 14 (groups): the finite groups, the reduction (a whole-set
+        # search), and the 7-vector and dual-quaternion forms of transforms
+        Case("rk.quat_group(dtype=)", lambda w, dt: rk.quat_group("O", dtype=dt), 1),
+        Case("rk.quat_reduce", lambda w, dt: tuple(rk.quat_reduce(w(q), left=w(G), right=w(G[:5]))), 1),
+        Case("rk.transform_from_pq", lambda w, dt: rk.transform_from_pq(w(pq)), 2),
+        Case("rk.pq_from_transform", lambda w, dt: rk.pq_from_transform(w(T0), scalar_first=False), 1),
+        Case("rk.transform_from_dual_quat", lambda w, dt: rk.transform_from_dual_quat(w(dq)), 2),
+        Case("rk.dual_quat_from_transform", lambda w, dt: rk.dual_quat_from_transform(w(T0)), 1),
     ]
 
 
@@ -185,6 +196,7 @@ def _object_cases():
         Case("Rotation.from_euler(degrees=True)", lambda w, dt: Rotation.from_euler(w(eul * 60), "xyz", degrees=True)),
         Case("Rotation.identity(dtype=)", lambda w, dt: Rotation.identity((7,), dtype=dt)),
         Case("Rotation.random(dtype=)", lambda w, dt: Rotation.random((7,), 5, dtype=dt)),
+        Case("Rotation.create_group(dtype=)", lambda w, dt: Rotation.create_group("D3", "x", dtype=dt)),
         Case("Rotation.concatenate", lambda w, dt: Rotation.concatenate([ROT(w), ROT(w, "q2")])),
         # Rotation: readers
         Case("Rotation.as_quat_wxyz", lambda w, dt: ROT(w).as_quat_wxyz()),
@@ -211,6 +223,7 @@ def _object_cases():
         Case("Rotation.mean(weights)", lambda w, dt: Rotation.from_quat_wxyz(w(qc)).mean(w(wts))),
         Case("Rotation.slerp", lambda w, dt: ROT(w).slerp(ROT(w, "q2"), w(t))),
         Case("Rotation.interpolate", lambda w, dt: Rotation.from_quat_wxyz(w(key_q)).interpolate(w(times), w(t * 3))),
+        Case("Rotation.reduce", lambda w, dt: ROT(w).reduce(Rotation.from_quat_wxyz(w(key_q)), ROT(w, "q2")[:3], True)),
         # Rotation: batch behaviour
         Case("Rotation[index]", lambda w, dt: ROT(w)[1:5]),
         Case("iter(Rotation)", lambda w, dt: list(ROT(w))),
@@ -219,6 +232,11 @@ def _object_cases():
         Case("Pose(Rotation, translation)", lambda w, dt: POSE(w)),
         Case("Pose(Rotation, Vector)", lambda w, dt: Pose(ROT(w), Vector(w(p)))),
         Case("Pose.from_matrix", lambda w, dt: Pose.from_matrix(w(T))),
+        Case("Pose.from_components", lambda w, dt: Pose.from_components(w(p), ROT(w))),
+        Case("Pose.from_pq", lambda w, dt: Pose.from_pq(w(np.concatenate([p, q], -1)), scalar_first=False)),
+        Case("Pose.from_dual_quat", lambda w, dt: Pose.from_dual_quat(w(np.concatenate([q, q2], -1)))),
+        Case("Pose.as_pq", lambda w, dt: POSE(w).as_pq()),
+        Case("Pose.as_dual_quat", lambda w, dt: POSE(w).as_dual_quat(scalar_first=False)),
         Case("Pose.identity(dtype=)", lambda w, dt: Pose.identity((7,), dtype=dt)),
         Case("Pose.random(dtype=)", lambda w, dt: Pose.random((7,), 5, dtype=dt)),
         Case("Pose.exp", lambda w, dt: Pose.exp(w(xi))),

@@ -83,6 +83,7 @@ LAYERS = [
         "rigidkit.matrices",
         "rigidkit.poses",
         "rigidkit.quaternions",
+        "rigidkit.groups",  # quat_group, quat_reduce (issue 14), over quaternions
     ],
     ["rigidkit._frames"],  # frame labels and checks, what Rotation and Pose share
     ["rigidkit.vectors"],

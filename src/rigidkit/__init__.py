@@ -87,7 +87,14 @@ from .poses import (
     transform_log,
     transform_mul,
     transform_parts,
+    transform_from_pq,
+    pq_from_transform,
+    transform_from_dual_quat,
+    dual_quat_from_transform,
 )
+
+# Issue 14 (groups): the finite rotation groups and the reduction by them.
+from .groups import Reduction, quat_group, quat_reduce
 
 # The objects, thin over the functional API above.
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
@@ -169,4 +176,12 @@ __all__ = [
     "Pose",
     "Rotation",
     "Vector",
+    # Issue 14 (groups): point groups, reduction, (p, q) and dual-quaternion poses.
+    "Reduction",
+    "quat_group",
+    "quat_reduce",
+    "transform_from_pq",
+    "pq_from_transform",
+    "transform_from_dual_quat",
+    "dual_quat_from_transform",
 ]

@@ -12,6 +12,7 @@ py.install_sources(
   'euler.py',
   'frame_graph.py',
   'frames.py',
+  'groups.py',
   'matrices.py',
   'plot.py',
   'pose.py',

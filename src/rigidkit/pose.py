@@ -157,6 +157,41 @@ class Pose(FramedBatch):
         return cls._new(_rigid(_join(R, p), tol), frames)
 
     @classmethod
+    def from_components(cls, translation, rotation, *, frames=None):
+        """From translations ᴬp_B (..., 3) and rotations ᴬR_B (a
+        :class:`~rigidkit.Rotation` or matrices (..., 3, 3)), scipy's
+        argument order (``RigidTransform.from_components``); the same as
+        ``Pose(rotation, translation, frames=frames)``."""
+        try:
+            return cls(rotation, translation, frames=frames)
+        except ValueError as err:
+            raise renamed("Pose.from_components", err) from None
+
+    @classmethod
+    def from_pq(cls, pq, *, scalar_first=True, frames=None):
+        """From position-quaternion 7-vectors ``(p_AB, q_AB)`` (..., 7), the
+        translation first, the quaternion (any non-zero norm) in
+        (w, x, y, z) order, or (x, y, z, w) with ``scalar_first=False``: see
+        :func:`rigidkit.transform_from_pq`."""
+        frames = check_frames(frames, "Pose.from_pq")
+        try:
+            return cls._new(_ps.transform_from_pq(pq, scalar_first=scalar_first), frames)
+        except ValueError as err:
+            raise renamed("Pose.from_pq", err) from None
+
+    @classmethod
+    def from_dual_quat(cls, dual_quat, *, scalar_first=True, frames=None):
+        """From unit dual quaternions (..., 8), the real part then the dual
+        part, each (w, x, y, z) (or (x, y, z, w) with ``scalar_first=False``,
+        scipy's default); not unit ones are normalised as scipy's: see
+        :func:`rigidkit.transform_from_dual_quat`."""
+        frames = check_frames(frames, "Pose.from_dual_quat")
+        try:
+            return cls._new(_ps.transform_from_dual_quat(dual_quat, scalar_first=scalar_first), frames)
+        except ValueError as err:
+            raise renamed("Pose.from_dual_quat", err) from None
+
+    @classmethod
     def identity(cls, shape=(), *, dtype=None, like=None, frames=None):
         """The identity pose, in a batch of ``shape``.  ``dtype`` is NumPy's
         (default float64) or another array library's, ``like`` an array
@@ -214,6 +249,18 @@ class Pose(FramedBatch):
     def translation(self):
         """ᴬp_B, the origin of B expressed in A, an array (..., 3)."""
         return copy_array(self._data[..., :3, 3])
+
+    def as_pq(self, *, scalar_first=True):
+        """Position-quaternion 7-vectors ``(p_AB, q_AB)`` (..., 7), the
+        canonical quaternion (w ≥ 0) in (w, x, y, z) order (or (x, y, z, w)
+        with ``scalar_first=False``): see :func:`rigidkit.pq_from_transform`."""
+        return _ps.pq_from_transform(self._data, scalar_first=scalar_first)
+
+    def as_dual_quat(self, *, scalar_first=True):
+        """Unit dual quaternions (..., 8), the real part (canonical, w ≥ 0)
+        then the dual part, each (w, x, y, z) (or (x, y, z, w) with
+        ``scalar_first=False``): see :func:`rigidkit.dual_quat_from_transform`."""
+        return _ps.dual_quat_from_transform(self._data, scalar_first=scalar_first)
 
     def log(self):
         """Twists ξ = (ω, v) (..., 6) with |ω| ≤ π such that exp([ξ]) is this

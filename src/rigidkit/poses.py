@@ -40,6 +40,10 @@ __all__ = [
     "transform_exp",
     "transform_log",
     "transform_interp",
+    "transform_from_pq",
+    "pq_from_transform",
+    "transform_from_dual_quat",
+    "dual_quat_from_transform",
 ]
 
 _call = _dispatch.call
@@ -512,3 +516,271 @@ def transform_interp(T0, T1, t, /, *, tol=None):
         ok = is_transform(T0, tol=tol0) & is_transform(T1, tol=tol1)
         out = _xp.nan_where(xp, ok, out, 2)
     return out
+
+
+# -- (p, q) 7-vectors and unit dual quaternions ---------------------------------
+#
+# These are compositions of the functions above and of the quaternion
+# functions (no kernels of their own): the 7-vector is split and joined, the
+# dual quaternion's translation formed from its parts by the product written
+# out below (quat_mul normalises its operands, which the dual part is not).
+
+
+def _reorder_in(q, scalar_first):
+    """(w, x, y, z) from a quaternion in the given order (the last axis)."""
+    return q if scalar_first else _policy.concat_arrays([q[..., 3:4], q[..., :3]], -1)
+
+
+def _reorder_out(q, scalar_first):
+    """A (w, x, y, z) quaternion in the given order."""
+    return q if scalar_first else _policy.concat_arrays([q[..., 1:4], q[..., :1]], -1)
+
+
+def _vector(f, name, a, n):
+    """``a`` as an array (NumPy unless another library's) with last axis ``n``."""
+    a = _errors.as_array(f, name, a)
+    if a.ndim < 1 or a.shape[-1] != n:
+        raise ValueError(f"{f}: {name} must have shape (..., {n}); got {tuple(a.shape)}")
+    return a
+
+
+def _check_bool(f, name, value):
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{f}: {name} must be True or False; got {value!r}")
+
+
+def _renamed(f, err):
+    msg = str(err)
+    head, sep, tail = msg.partition(": ")
+    return ValueError(f"{f}: {tail if sep else msg}")
+
+
+def transform_from_pq(pq, /, *, scalar_first=True):
+    """The transform ``T_AB`` of a position-quaternion 7-vector ``(p_AB, q_AB)``.
+
+    The layout is the translation first, then the quaternion: with
+    ``scalar_first=True`` (the default) ``(x, y, z, w, qx, qy, qz)``, the
+    "pq" of pytransform3d; with ``scalar_first=False``
+    ``(x, y, z, qx, qy, qz, w)``, the order of a ROS ``geometry_msgs/Pose``
+    (position, then orientation in scalar-last order).
+
+    Parameters
+    ----------
+    pq : array_like, shape (..., 7)
+        ``p_AB`` (the origin of B expressed in A) then ``q_AB`` (the
+        orientation of B in A, any finite non-zero norm: normalised, as
+        :func:`matrix_from_quat` does).
+    scalar_first : bool, optional
+        The quaternion's order, (w, x, y, z) by default.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+        ``[[R(q), p], [0, 0, 0, 1]]``.
+
+    Raises
+    ------
+    ValueError
+        If the last axis is not 7 long, the quaternion is zero, or anything
+        is NaN or inf.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> h = np.sqrt(0.5)
+    >>> np.round(rk.transform_from_pq([1.0, 2.0, 3.0, h, 0.0, 0.0, h]), 12) + 0.0
+    array([[ 0., -1.,  0.,  1.],
+           [ 1.,  0.,  0.,  2.],
+           [ 0.,  0.,  1.,  3.],
+           [ 0.,  0.,  0.,  1.]])
+    """
+    from .quaternions import matrix_from_quat
+
+    f = "transform_from_pq"
+    _check_bool(f, "scalar_first", scalar_first)
+    pq = _vector(f, "pq", pq, 7)
+    try:
+        R = matrix_from_quat(_reorder_in(pq[..., 3:], scalar_first))
+        return transform_from(R, pq[..., :3])
+    except ValueError as err:
+        raise _renamed(f, err) from None
+
+
+def pq_from_transform(T_AB, /, *, scalar_first=True, tol=None):
+    """The position-quaternion 7-vector ``(p_AB, q_AB)`` of a transform.
+
+    The inverse of :func:`transform_from_pq`, with the canonical quaternion
+    (w ≥ 0) of the rotation block (:func:`quat_from_matrix`).
+
+    Parameters
+    ----------
+    T_AB : array_like, shape (..., 4, 4)
+        A transform (:func:`is_transform` with ``tol``).
+    scalar_first : bool, optional
+        The quaternion's order in the result, (w, x, y, z) by default.
+    tol : float, optional
+        Default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 7)
+        ``(x, y, z, w, qx, qy, qz)`` (or ``(x, y, z, qx, qy, qz, w)``).
+
+    Raises
+    ------
+    ValueError
+        If ``T_AB`` is not a transform.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.pq_from_transform(rk.transform_from(rk.rotx(0.0), [1.0, 2.0, 3.0]))
+    array([1., 2., 3., 1., 0., 0., 0.])
+    """
+    from .quaternions import quat_from_matrix
+
+    f = "pq_from_transform"
+    _check_bool(f, "scalar_first", scalar_first)
+    try:
+        R, p = transform_parts(T_AB, tol=tol)
+        q = quat_from_matrix(R, tol=tol)
+    except ValueError as err:
+        raise _renamed(f, err) from None
+    return _policy.concat_arrays([p, _reorder_out(q, scalar_first)], -1)
+
+
+def _check_dual_part(f, d):
+    """ValueError if the dual part holds NaN or inf (NumPy, and other
+    libraries whose values can be read; Dask: the NaN reaches the result)."""
+    if _policy.is_dask(d):
+        return
+    xp = _policy.namespace(d)
+    if not _policy.concrete_all(xp, xp.isfinite(d)):
+        raise ValueError(f"{f}: the dual part of dual_quat holds NaN or inf")
+
+
+def transform_from_dual_quat(dual_quat, /, *, scalar_first=True):
+    """The transform of a unit dual quaternion ``q_r + ε q_d``.
+
+    The real part ``q_r`` is the rotation's quaternion and the dual part
+    ``q_d = ½ (0, p) ⊗ q_r`` holds the translation, ``p = 2 vec(q_d ⊗ q_r*)``
+    (Kenwright, "A Beginners Guide to Dual-Quaternions", WSCG 2012).  As
+    scipy's ``RigidTransform.from_dual_quat``, a dual quaternion that is not
+    unit is normalised: ``(q_r, q_d)`` is divided by ``|q_r|``, and the part
+    of ``q_d`` along ``q_r`` (which a unit dual quaternion does not have) is
+    dropped; that part does not enter the vector ``vec(q_d ⊗ q_r*)`` at all,
+    so the translation here is
+    ``p = 2 (w_r d − w_d r + r × d) / |q_r|²`` with ``q_r = (w_r, r)`` and
+    ``q_d = (w_d, d)``, the same transform as scipy's.  A zero real part is
+    rejected (scipy replaces it by the identity).
+
+    Parameters
+    ----------
+    dual_quat : array_like, shape (..., 8)
+        The real part (4) then the dual part (4), each in the order that
+        ``scalar_first`` names: (w, x, y, z) by default (scipy's default is
+        scalar-last: pass ``scalar_first=False`` for its layout).
+    scalar_first : bool, optional
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Raises
+    ------
+    ValueError
+        If the last axis is not 8 long, the real part is zero, or anything
+        is NaN or inf.
+
+    Examples
+    --------
+    >>> import numpy as np, rigidkit as rk
+    >>> T = rk.transform_from(rk.rotz(0.5), [1.0, -2.0, 0.25])
+    >>> bool(np.allclose(rk.transform_from_dual_quat(rk.dual_quat_from_transform(T)), T))
+    True
+    """
+    from .quaternions import matrix_from_quat, quat_norm, quat_normalize
+
+    f = "transform_from_dual_quat"
+    _check_bool(f, "scalar_first", scalar_first)
+    dq = _vector(f, "dual_quat", dual_quat, 8)
+    try:
+        r = _reorder_in(dq[..., :4], scalar_first)
+        d = _reorder_in(dq[..., 4:], scalar_first)
+        rn = quat_normalize(r)
+    except ValueError as err:
+        raise _renamed(f, ValueError(f"{f}: the real part: {str(err).partition(': ')[2]}")) from None
+    _check_dual_part(f, d)
+    # d / |q_r| (not d / |q_r|² after a product with the raw q_r): no
+    # overflow for a large real part, one rounding per component.
+    n = quat_norm(r)[..., None]
+    dn = d / n
+    w_r, x_r, y_r, z_r = (rn[..., k] for k in range(4))
+    w_d, x_d, y_d, z_d = (dn[..., k] for k in range(4))
+    # vec(q_d ⊗ q_r*) = w_r d − w_d r + r × d, component by component.
+    with np.errstate(over="ignore", invalid="ignore"):  # beyond the dtype: transform_from names it
+        px = 2 * (w_r * x_d - w_d * x_r + (y_r * z_d - z_r * y_d))
+        py = 2 * (w_r * y_d - w_d * y_r + (z_r * x_d - x_r * z_d))
+        pz = 2 * (w_r * z_d - w_d * z_r + (x_r * y_d - y_r * x_d))
+    p = _policy.concat_arrays([px[..., None], py[..., None], pz[..., None]], -1)
+    try:
+        return transform_from(matrix_from_quat(rn), p)
+    except ValueError as err:
+        raise _renamed(f, err) from None
+
+
+def dual_quat_from_transform(T_AB, /, *, scalar_first=True, tol=None):
+    """The unit dual quaternion ``q_r + ε q_d`` of a transform.
+
+    ``q_r`` is the canonical quaternion (w ≥ 0) of the rotation block and
+    ``q_d = ½ (0, p) ⊗ q_r``, i.e. ``w_d = −½ p·r`` and
+    ``d = ½ (w_r p + p × r)``; the inverse of
+    :func:`transform_from_dual_quat`.
+
+    Parameters
+    ----------
+    T_AB : array_like, shape (..., 4, 4)
+        A transform (:func:`is_transform` with ``tol``).
+    scalar_first : bool, optional
+        The order of both quaternions in the result, (w, x, y, z) by default.
+    tol : float, optional
+        Default :func:`rotation_tolerance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 8)
+        The real part then the dual part.
+
+    Raises
+    ------
+    ValueError
+        If ``T_AB`` is not a transform.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.dual_quat_from_transform(rk.transform_from(rk.rotx(0.0), [2.0, 0.0, 0.0]))
+    array([1., 0., 0., 0., 0., 1., 0., 0.])
+    """
+    from .quaternions import quat_from_matrix
+
+    f = "dual_quat_from_transform"
+    _check_bool(f, "scalar_first", scalar_first)
+    try:
+        R, p = transform_parts(T_AB, tol=tol)
+        q = quat_from_matrix(R, tol=tol)
+    except ValueError as err:
+        raise _renamed(f, err) from None
+    w_r, x_r, y_r, z_r = (q[..., k] for k in range(4))
+    # h = p/2 first: each component of (0, h) ⊗ q_r is then a sum of three
+    # terms whose magnitudes add up to at most |h| |q_r| = |p|/2
+    # (Cauchy–Schwarz), so nothing overflows for any finite p (halving is
+    # exact but in the subnormal range, where it costs at most 2^-1075).
+    h = 0.5 * p
+    x, y, z = (h[..., k] for k in range(3))
+    w_d = 0.0 - (x * x_r + y * y_r + z * z_r)  # 0 − (…): +0, not −0, where p ⟂ r
+    x_d = w_r * x + (y * z_r - z * y_r)
+    y_d = w_r * y + (z * x_r - x * z_r)
+    z_d = w_r * z + (x * y_r - y * x_r)
+    d = _policy.concat_arrays([w_d[..., None], x_d[..., None], y_d[..., None], z_d[..., None]], -1)
+    return _policy.concat_arrays([_reorder_out(q, scalar_first), _reorder_out(d, scalar_first)], -1)

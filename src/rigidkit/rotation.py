@@ -14,6 +14,7 @@ import numpy as np
 
 from . import axis_angle as _aa
 from . import euler as _eu
+from . import groups as _gr
 from . import quaternions as _qt
 from ._frames import (
     FramedBatch,
@@ -201,6 +202,44 @@ class Rotation(FramedBatch):
             return cls._new(_qt.quat_canonical(g.astype(dtype, copy=False)), frames)
         kw = {"device": like.device} if like is not None and hasattr(like, "device") else {}
         return cls._new(_qt.quat_canonical(xp.astype(xp.asarray(g, **kw), dtype)), frames)
+
+    @classmethod
+    def create_group(cls, name, axis="z", *, dtype=None, like=None, frames=None):
+        """The elements of a finite rotation group as a 1-D batch: ``"C<n>"``,
+        ``"D<n>"`` (about ``axis``, "x", "y" or "z"), ``"T"``, ``"O"`` or
+        ``"I"``, scipy's ``Rotation.create_group`` (see
+        :func:`rigidkit.quat_group`).  A symmetry group of frame A acts as
+        ᴬR_A: give ``frames=("A", "A")`` to label it."""
+        frames = check_frames(frames, "Rotation.create_group")
+        try:
+            return cls._new(_gr.quat_group(name, axis, dtype=dtype, like=like), frames)
+        except ValueError as err:
+            raise renamed("Rotation.create_group", err) from None
+
+    def reduce(self, left=None, right=None, return_indices=False):
+        """The rotations ``l @ self @ r`` of smallest angle over every ``l``
+        of ``left`` and ``r`` of ``right`` (Rotations, 1-D batches or single;
+        the identity when omitted), scipy's ``Rotation.reduce``: see
+        :func:`rigidkit.quat_reduce`.  Frames: those of ``left @ self @
+        right`` (symmetry groups labelled ("A", "A") and ("B", "B") keep
+        ᴬR_B's).  With ``return_indices=True``, returns ``(reduced,
+        left_index, right_index)``, an index None for a set not given."""
+        frames = self._frames
+        sets = []
+        for name, s in (("left", left), ("right", right)):
+            if s is not None and type(s) is not Rotation:
+                raise TypeError(f"Rotation.reduce: {name} must be a Rotation or None; got {type(s).__name__}")
+            sets.append(None if s is None else s._data)
+        if left is not None:
+            frames = compose_frames(left._frames, frames, "Rotation")
+        if right is not None:
+            frames = compose_frames(frames, right._frames, "Rotation")
+        try:
+            red = _gr.quat_reduce(self._data, left=sets[0], right=sets[1])
+        except ValueError as err:
+            raise renamed("Rotation.reduce", err) from None
+        out = self._new(red.quat, frames)
+        return (out, red.left_index, red.right_index) if return_indices else out
 
     # -- readers --------------------------------------------------------------
 
