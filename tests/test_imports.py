@@ -85,6 +85,7 @@ LAYERS = [
         "rigidkit.poses",
         "rigidkit.quaternions",
         "rigidkit.alignment",  # align_vectors (issue 14), over quaternions
+        "rigidkit.groups",  # quat_group, quat_reduce (issue 14), over quaternions
     ],
     ["rigidkit._frames"],  # frame labels and checks, what Rotation and Pose share
     ["rigidkit.vectors"],
