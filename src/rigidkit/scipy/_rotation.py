@@ -284,7 +284,8 @@ class Rotation:
         if degrees:
             a = np.deg2rad(a)
         if k == 3:
-            return _new(_rk.quat_from_davenport(a, ax, "extrinsic" if extrinsic else "intrinsic"))
+            order = "extrinsic" if extrinsic else "intrinsic"
+            return _new(_per_axes(lambda x, aa: _rk.quat_from_davenport(aa, x, order), ax, a, 1, 4))
         q = _qt.quat_from_axis_angle(a[..., 0], ax[..., 0, :])
         for i in range(1, k):
             qi = _qt.quat_from_axis_angle(a[..., i], ax[..., i, :])
@@ -443,9 +444,10 @@ class Rotation:
             raise ValueError("Axes must be vectors of length 3.")
         _check_orthogonal(ax)
         order = "extrinsic" if extrinsic else "intrinsic"
-        angles = _rk.davenport_from_quat(self._q, ax, order, degrees=bool(degrees))
+        q = self._q
+        angles = _per_axes(lambda x, qq: _rk.davenport_from_quat(qq, x, order, degrees=bool(degrees)), ax, q, 1, 3)
         if not suppress_warnings:
-            st = _rk.davenport_solutions(self.as_matrix(), ax, order).status
+            st = _per_axes(lambda x, RR: _rk.davenport_solutions(RR, x, order).status, ax, self.as_matrix(), 2, None)
             if (np.asarray(st) == int(_rk.Status.GIMBAL_LOCK)).any():
                 warnings.warn(_LOCK_MESSAGE, UserWarning, stacklevel=2)
         return angles
@@ -716,6 +718,27 @@ def _rotvec_sign(q, v, degrees):
 
 def _atleast_2d(q):
     return q[None, :] if q.ndim == 1 else q
+
+
+def _per_axes(f, axes, data, core, out_core):
+    """``f(axes, data)`` where rigidkit's Davenport functions take one (3, 3)
+    set of axes per call and scipy's take a batch (..., 3, 3) that
+    broadcasts with the data's batch: one call per set of axes."""
+    if axes.ndim == 2:
+        return f(axes, data)
+    data = np.asarray(data)
+    batch = np.broadcast_shapes(axes.shape[:-2], data.shape[: data.ndim - core])
+    ax = np.broadcast_to(axes, batch + (3, 3))
+    d = np.broadcast_to(data, batch + data.shape[data.ndim - core :])
+    out = None
+    for idx in np.ndindex(*batch):
+        r = np.asarray(f(ax[idx], d[idx]))
+        if out is None:
+            out = np.empty(batch + r.shape, dtype=r.dtype)
+        out[idx] = r
+    if out is None:  # an empty batch
+        out = np.empty(batch + ((out_core,) if out_core else ()))
+    return out
 
 
 def _davenport_order(order):
