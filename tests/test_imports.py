@@ -94,7 +94,8 @@ LAYERS = [
     ["rigidkit.frame_graph"],
     ["rigidkit.frames"],  # the former module name: a re-export
     ["rigidkit"],  # the public facade
-    ["rigidkit.plot", "rigidkit.cli", "rigidkit.cli.*"],  # over the public API (cli may become a package)
+    # over the public API (cli may become a package); rigidkit.scipy, scipy's interface (issue 14)
+    ["rigidkit.plot", "rigidkit.cli", "rigidkit.cli.*", "rigidkit.scipy", "rigidkit.scipy.*"],
     ["rigidkit.__main__"],
 ]
 
