@@ -15,9 +15,36 @@ is :data:`DEVIATIONS` (test name -> reason).
 
 from ._rotation import Rotation, Slerp
 
-__all__ = ["Rotation", "Slerp", "DEVIATIONS"]
+__all__ = ["Rotation", "Slerp", "DEVIATIONS", "DIFFERENCES"]
 
 # scipy test (file::name, parameters stripped) -> why rigidkit.scipy differs
 # on purpose.  tests/test_scipy_suite.py reads this table: a listed test may
 # fail, and docs/switching-from-scipy.md shows it.
 DEVIATIONS: dict[str, str] = {}
+
+# What rigidkit.scipy does differently from scipy on purpose where no test of
+# scipy's fails for it (behaviour -> reason), for docs/switching-from-scipy.md.
+DIFFERENCES: dict[str, str] = {
+    "as_euler near gimbal lock": (
+        "rigidkit's angles are exact: they rebuild the rotation to a few eps in every regime, where "
+        "scipy's lose up to 1e6 eps within 1e-7 rad of the lock (it sets the third angle to zero there; "
+        "rigidkit only at the lock itself, to about an eps).  The UserWarning is emitted by scipy's rule "
+        "(middle angle within 1e-7 rad of the lock), so code that catches it keeps working."
+    ),
+    "as_davenport": "rigidkit.davenport_from_quat, exact in every regime, as as_euler; the warning follows "
+    "rigidkit.davenport_solutions' GIMBAL_LOCK status (within about an eps of the lock).",
+    "quaternion sign after from_euler, Slerp, from_davenport, mean, align_vectors": (
+        "the canonical quaternion (w >= 0) of the same rotation, where scipy's product of elementary "
+        "rotations may give -q: as_quat(canonical=False) can differ in sign, as_quat(canonical=True), "
+        "matrices, angles and vectors do not.  from_quat, from_rotvec, from_mrp, from_matrix, align_vectors, "
+        "products, inv and ** keep scipy's sign."
+    ),
+    "align_vectors with a set that does not determine the rotation": (
+        "ValueError (rigidkit.align_vectors: all vectors parallel, or a half-turn-symmetric set), where scipy "
+        "warns and returns one of the infinitely many rotations."
+    ),
+    "Rotation.random": "the same draws as scipy's for the same rng (four standard normals per rotation), "
+    "normalised by rigidkit.",
+    "array types": "NumPy input is read as float64, as scipy does; other Array API arrays go through "
+    "rigidkit's dispatch (the NumPy backend is the one scipy's suite is run with here).",
+}

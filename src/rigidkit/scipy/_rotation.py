@@ -37,6 +37,7 @@ import numpy as np
 import rigidkit as _rk
 
 from .. import _dispatch, _registry
+from .._kernels._gufuncs import EULER_SEQUENCE_CODES
 from .. import alignment as _al
 from .. import axis_angle as _aa
 from .. import euler as _eu
@@ -67,6 +68,15 @@ _uf_matrix = _ROWS["matrix_from_quat"].uf
 _xp_matrix = _ROWS["matrix_from_quat"].xp
 _uf_canonical = _ROWS["quat_canonical"].uf
 _xp_canonical = _ROWS["quat_canonical"].xp
+
+_r = _ROWS["quat_from_euler"]
+_EULER_TO_QUAT = {False: (_r.uf, _r.xp), True: (_r.uf_deg, _r.xp_deg)}
+_r = _ROWS["euler_from_quat"]
+_QUAT_TO_EULER = {False: (_r.uf, _r.xp), True: (_r.uf_deg, _r.xp_deg)}
+del _r
+# The kernels' code of each three-axis sequence: the same 24 that scipy accepts
+# (uppercase intrinsic, lowercase extrinsic, consecutive axes different).
+_SEQ3 = {name: float(code) for name, code in EULER_SEQUENCE_CODES.items()}
 
 # scipy reports gimbal lock when the middle angle is within 1e-7 rad of its
 # singular value (its _get_angles); the layer warns by the same rule so that
@@ -193,6 +203,14 @@ class Rotation:
             # scipy skips its orthogonality test: rigidkit's is skipped by a
             # tolerance no matrix exceeds.
             return _new(_pivot_sign(_qt.quat_from_matrix(M, tol=1e300)))
+        try:
+            # scipy uses a matrix as given when its Gram matrix is within
+            # 1e-12 of I (rigidkit's rotation test with that tolerance, which
+            # also requires det > 0), and its nearest rotation (the
+            # orthogonal polar factor: project_to_rotation) otherwise.
+            return _new(_pivot_sign(_qt.quat_from_matrix(M, tol=1e-12)))
+        except ValueError:
+            pass
         det = np.linalg.det(np.asarray(M))
         bad = ~(det > 0)
         if bad.any():
@@ -202,13 +220,7 @@ class Rotation:
                 "Non-positive determinant (left-handed or null coordinate frame) in "
                 f"rotation matrix {ind}: {flat[ind]}."
             )
-        try:
-            # scipy uses a matrix as given when its Gram matrix is within
-            # 1e-12 of I, and its nearest rotation (the orthogonal polar
-            # factor, here project_to_rotation) otherwise.
-            return _new(_pivot_sign(_qt.quat_from_matrix(M, tol=1e-12)))
-        except ValueError:
-            return _new(_pivot_sign(_qt.quat_from_matrix(_mx.project_to_rotation(M))))
+        return _new(_pivot_sign(_qt.quat_from_matrix(_mx.project_to_rotation(M))))
 
     @staticmethod
     def from_rotvec(rotvec, degrees=False):
@@ -236,6 +248,14 @@ class Rotation:
         """From Euler angles about 1 to 3 axes: ``seq`` uppercase intrinsic,
         lowercase extrinsic, as scipy's; angles (..., len(seq)), or (...)
         for one axis."""
+        code = _SEQ3.get(seq) if type(seq) is str else None
+        if code is not None and type(angles) is _ndarray and angles.dtype is _DT64 and angles.shape[-1:] == (3,):
+            # The common case: the gufunc, as quat_from_euler calls it.
+            uf, xf = _EULER_TO_QUAT[bool(degrees)]
+            try:
+                return _new(_call(uf, xf, angles, code))
+            except _Invalid:
+                pass  # quat_from_euler below names the problem
         if not isinstance(seq, str) or not 1 <= len(seq) <= 3:
             raise ValueError(f"Expected axis specification to be a non-empty string of up to 3 characters, got {seq}")
         _check_seq_letters(seq)
@@ -424,8 +444,14 @@ class Rotation:
         """Euler angles (..., 3) in ``seq`` (3 axes): rigidkit's, exact in
         every regime; at gimbal lock the third angle is 0 and a UserWarning
         is emitted (unless ``suppress_warnings``)."""
-        _check_seq3(seq)
-        angles = _eu.euler_from_quat(self._q, seq, degrees=bool(degrees))
+        code = _SEQ3.get(seq) if type(seq) is str else None
+        if code is None:
+            _check_seq3(seq)
+        uf, xf = _QUAT_TO_EULER[bool(degrees)]
+        try:
+            angles = _call(uf, xf, self._q, code)
+        except _Invalid:
+            angles = _eu.euler_from_quat(self._q, seq, degrees=bool(degrees))  # raises its named error
         if not suppress_warnings:
             _warn_lock(angles, seq, degrees)
         return angles
@@ -696,8 +722,8 @@ def _pivot_sign(q):
     component positive, where rigidkit's canonical one has w ≥ 0: the same
     rotation, and this picks scipy's sign."""
     if q.ndim == 1:
-        a = np.abs(q)
-        return -q if q[a.argmax()] < 0 else q
+        w, x, y, z = q.tolist()  # w >= 0: the largest is negative iff min(x, y, z) < -max
+        return -q if min(x, y, z) < -max(w, x, y, z) else q
     k = np.abs(q).argmax(axis=-1)[..., None]
     neg = np.take_along_axis(q, k, axis=-1) < 0
     return np.where(neg, -q, q)
@@ -708,7 +734,7 @@ def _rotvec_sign(q, v, degrees):
     rotation vector of norm ≤ π (every one that as_rotvec returns) needs no
     change, which one dot product per vector tells."""
     v = np.asarray(v)
-    n2 = np.einsum("...i,...i", v, v)
+    n2 = v @ v if v.ndim == 1 else np.einsum("...i,...i", v, v)
     if degrees:
         n2 = n2 * (np.pi / 180.0) ** 2
     if not (n2 > np.pi * np.pi).any():
@@ -773,21 +799,29 @@ def _batch_shape(num, shape):
     raise ValueError("`shape` must be an int or a tuple of ints.")
 
 
+# (lower bound, upper bound) of the middle angle outside which scipy warns,
+# for (proper Euler?, degrees?).
+_LOCK_BOUNDS = {
+    (True, False): (_LOCK_EPS, np.pi - _LOCK_EPS),
+    (True, True): (np.rad2deg(_LOCK_EPS), 180.0 - np.rad2deg(_LOCK_EPS)),
+    (False, False): (_LOCK_EPS - np.pi / 2, np.pi / 2 - _LOCK_EPS),
+    (False, True): (np.rad2deg(_LOCK_EPS) - 90.0, 90.0 - np.rad2deg(_LOCK_EPS)),
+}
+
+
 def _warn_lock(angles, seq, degrees):
     """scipy's gimbal-lock warning, by scipy's rule: the middle angle within
     1e-7 rad of ±π/2 (Tait–Bryan) or of 0 or π (proper Euler).  Two
     reductions over the middle angles, no temporaries."""
-    mid = angles[..., 1]
-    if mid.size == 0:
-        return
-    eps = np.rad2deg(_LOCK_EPS) if degrees else _LOCK_EPS
-    half = 90.0 if degrees else np.pi / 2
-    lo, hi = (float(mid), float(mid)) if mid.ndim == 0 else (float(mid.min()), float(mid.max()))
-    if seq[0].lower() == seq[2].lower():  # proper Euler: middle angle in [0, π], lock at 0 and π
-        near = lo <= eps or hi >= 2 * half - eps
-    else:  # Tait–Bryan: middle angle in [−π/2, π/2], lock at ±π/2
-        near = hi >= half - eps or lo <= eps - half
-    if near:
+    lo_ok, hi_ok = _LOCK_BOUNDS[(seq[0] == seq[2], bool(degrees))]
+    if angles.ndim == 1:
+        lo = hi = float(angles[1])
+    else:
+        mid = angles[..., 1]
+        if mid.size == 0:
+            return
+        lo, hi = float(mid.min()), float(mid.max())
+    if lo <= lo_ok or hi >= hi_ok:
         warnings.warn(_LOCK_MESSAGE, UserWarning, stacklevel=3)
 
 
