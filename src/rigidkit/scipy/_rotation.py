@@ -730,16 +730,32 @@ def _pivot_sign(q):
 
 
 def _rotvec_sign(q, v, degrees):
-    """from_rotvec's quaternion (canonical) with scipy's sign (see _scipy_sign); a
-    rotation vector of norm ≤ π (every one that as_rotvec returns) needs no
-    change, which one dot product per vector tells."""
+    """from_rotvec's quaternion (canonical) with scipy's sign (see
+    _scipy_sign); a rotation vector of norm ≤ π (every one that as_rotvec
+    returns) needs no change, which one dot product per vector tells, and
+    only the others are looked at."""
     v = np.asarray(v)
-    n2 = v @ v if v.ndim == 1 else np.einsum("...i,...i", v, v)
-    if degrees:
-        n2 = n2 * (np.pi / 180.0) ** 2
-    if not (n2 > np.pi * np.pi).any():
+    lim = (180.0 * 180.0) if degrees else (np.pi * np.pi)
+    if v.ndim == 1:
+        n2 = float(v @ v)
+        if not n2 > lim:
+            return q
+        return _scipy_sign(q, np.sqrt(n2 * (np.pi * np.pi / lim)))
+    n2 = np.einsum("...i,...i", v, v)
+    if not (n2 > lim).any():
         return q
-    return _scipy_sign(q, np.sqrt(n2))
+    # θ in (π, 3π): −q, in one pass (q is this call's own new array);
+    # θ ≥ 3π (rare) by the general rule.
+    np.negative(q, out=q, where=((n2 > lim) & (n2 < 9 * lim))[..., None])
+    huge = np.flatnonzero(n2 >= 9 * lim)
+    if huge.size:
+        flat = q.reshape(-1, 4)
+        theta = np.sqrt(n2.reshape(-1)[huge] * (np.pi * np.pi / lim))
+        k = np.asarray(theta) % (4 * np.pi)
+        # these were not negated above: the rule on the canonical q
+        flip = (k > np.pi) & (k < 3 * np.pi)
+        flat[huge[flip]] = -flat[huge[flip]]
+    return q
 
 
 def _atleast_2d(q):
