@@ -10,7 +10,27 @@ argument orders, defaults, return types, errors and warnings, with rigidkit's
 accuracy (exact Euler angles near gimbal lock) and speed.  The proof is
 scipy's own test suite, run unmodified against this package by
 ``tests/test_scipy_suite.py``; what it does differently on purpose, and why,
-is :data:`DEVIATIONS` (test name -> reason).
+is :data:`DEVIATIONS` (test name -> reason) and :data:`DIFFERENCES`
+(behaviour -> reason).
+
+Examples
+--------
+>>> import numpy as np
+>>> from rigidkit.scipy import Rotation
+>>> r = Rotation.from_euler("zyx", [90, 0, 0], degrees=True)
+>>> r.apply([1.0, 0.0, 0.0]).round(12) + 0.0
+array([0., 1., 0.])
+>>> (r * r.inv()).magnitude().round(12) + 0.0
+np.float64(0.0)
+
+Near gimbal lock (where scipy's warning is emitted, here suppressed) the
+angles still rebuild the rotation to a few eps:
+
+>>> R = Rotation.from_euler("zyx", [0.3, np.pi / 2 - 1e-9, 0.2])
+>>> angles = R.as_euler("zyx", suppress_warnings=True)
+>>> err = np.abs(Rotation.from_euler("zyx", angles).as_matrix() - R.as_matrix()).max()
+>>> bool(err < 8 * np.finfo(float).eps)
+True
 """
 
 from ._rotation import Rotation, Slerp
@@ -33,11 +53,12 @@ DIFFERENCES: dict[str, str] = {
     ),
     "as_davenport": "rigidkit.davenport_from_quat, exact in every regime, as as_euler; the warning follows "
     "rigidkit.davenport_solutions' GIMBAL_LOCK status (within about an eps of the lock).",
-    "quaternion sign after from_euler, Slerp, from_davenport, mean, align_vectors": (
+    "quaternion sign after from_euler, from_rotvec, **, Slerp, from_davenport, mean": (
         "the canonical quaternion (w >= 0) of the same rotation, where scipy's product of elementary "
         "rotations may give -q: as_quat(canonical=False) can differ in sign, as_quat(canonical=True), "
-        "matrices, angles and vectors do not.  from_quat, from_rotvec, from_mrp, from_matrix, align_vectors, "
-        "products, inv and ** keep scipy's sign."
+        "matrices, angles and vectors do not (scipy's from_rotvec gives w = cos(θ/2) < 0 for θ > π).  from_quat, "
+        "from_mrp, from_matrix, align_vectors (largest component positive, as scipy's), products and inv keep "
+        "scipy's sign."
     ),
     "align_vectors with a set that does not determine the rotation": (
         "ValueError (rigidkit.align_vectors: all vectors parallel, or a half-turn-symmetric set), where scipy "

@@ -26,6 +26,16 @@ Where the two differ on purpose (see ``DEVIATIONS`` in
 lock (scipy's are not), conversions that produce a quaternion return the
 canonical one (w ≥ 0), and ``align_vectors`` raises on a set of vectors that
 does not determine the rotation instead of warning.
+
+Examples
+--------
+>>> import numpy as np
+>>> from rigidkit.scipy import Rotation, Slerp
+>>> keys = Rotation.from_euler("z", [[0.0], [90.0]], degrees=True)
+>>> Slerp([0.0, 1.0], keys)(0.5).as_euler("zyx", degrees=True).round(9) + 0.0
+array([45.,  0.,  0.])
+>>> Rotation.from_quat([0.0, 0.0, 1.0, 1.0]).as_quat().round(6)   # scalar last, normalised
+array([0.      , 0.      , 0.707107, 0.707107])
 """
 
 from __future__ import annotations
@@ -73,6 +83,10 @@ _r = _ROWS["quat_from_euler"]
 _EULER_TO_QUAT = {False: (_r.uf, _r.xp), True: (_r.uf_deg, _r.xp_deg)}
 _r = _ROWS["euler_from_quat"]
 _QUAT_TO_EULER = {False: (_r.uf, _r.xp), True: (_r.uf_deg, _r.xp_deg)}
+_r = _ROWS["quat_from_rotvec"]
+_ROTVEC_TO_QUAT = {False: (_r.uf, _r.xp), True: (_r.uf_deg, _r.xp_deg)}
+_r = _ROWS["rotvec_from_quat"]
+_QUAT_TO_ROTVEC = {False: (_r.uf, _r.xp), True: (_r.uf_deg, _r.xp_deg)}
 del _r
 # The kernels' code of each three-axis sequence: the same 24 that scipy accepts
 # (uppercase intrinsic, lowercase extrinsic, consecutive axes different).
@@ -228,8 +242,12 @@ class Rotation:
         v = _asarray(rotvec)
         if v.shape[-1:] != (3,):
             raise ValueError(f"Expected `rot_vec` to have shape (..., 3), got {tuple(v.shape)}")
-        q = _aa.quat_from_rotvec(v, degrees=bool(degrees))
-        return _new(_rotvec_sign(q, v, degrees))
+        uf, xf = _ROTVEC_TO_QUAT[bool(degrees)]
+        try:
+            q = _call(uf, xf, v)
+        except _Invalid:
+            q = _aa.quat_from_rotvec(v, degrees=bool(degrees))  # raises its named error
+        return _new(q)
 
     @staticmethod
     def from_mrp(mrp):
@@ -434,7 +452,11 @@ class Rotation:
 
     def as_rotvec(self, degrees=False):
         """Rotation vectors (..., 3), norm in [0, π] (degrees: [0, 180])."""
-        return _aa.rotvec_from_quat(self._q, degrees=bool(degrees))
+        uf, xf = _QUAT_TO_ROTVEC[bool(degrees)]
+        try:
+            return _call(uf, xf, self._q)
+        except _Invalid:
+            return _aa.rotvec_from_quat(self._q, degrees=bool(degrees))  # raises its named error
 
     def as_mrp(self):
         """Modified Rodrigues parameters (..., 3), norm ≤ 1."""
@@ -535,10 +557,9 @@ class Rotation:
             return _new(_copy(q))
         if n == -1:
             return _new(_call(_uf_conj, _xp_conj, q))
-        # scipy's power is from_rotvec(n * as_rotvec()): the same rotation as
-        # quat_pow's, with from_rotvec's sign (see _scipy_sign).
-        angle = np.abs(n) * _aa.axis_angle_from_quat(q)[0]
-        return _new(_scipy_sign(_qt.quat_canonical(_qt.quat_pow(q, n)), angle))
+        # scipy's power is from_rotvec(n * as_rotvec()): the rotation of
+        # quat_pow, canonical as from_rotvec's.
+        return _new(_qt.quat_canonical(_qt.quat_pow(q, n)))
 
     def inv(self):
         """The inverse rotations (the conjugates, sign kept)."""
@@ -705,57 +726,6 @@ def _copy(q):
     if isinstance(q, _ndarray):
         return q.copy()
     return q.__array_namespace__().asarray(q, copy=True)
-
-
-def _scipy_sign(q, angle):
-    """scipy's quaternion of a rotation vector of norm θ is (sin(θ/2) axis,
-    cos(θ/2)), not the canonical one: for θ mod 4π in (π, 3π) it is −q."""
-    m = np.asarray(angle) % (4 * np.pi)
-    flip = (m > np.pi) & (m < 3 * np.pi)
-    if flip.any():
-        return np.where(flip[..., None], -q, q)
-    return q
-
-
-def _pivot_sign(q):
-    """scipy's quaternion of a matrix (Shepperd's method) has its largest
-    component positive, where rigidkit's canonical one has w ≥ 0: the same
-    rotation, and this picks scipy's sign."""
-    if q.ndim == 1:
-        w, x, y, z = q.tolist()  # w >= 0: the largest is negative iff min(x, y, z) < -max
-        return -q if min(x, y, z) < -max(w, x, y, z) else q
-    k = np.abs(q).argmax(axis=-1)[..., None]
-    neg = np.take_along_axis(q, k, axis=-1) < 0
-    return np.where(neg, -q, q)
-
-
-def _rotvec_sign(q, v, degrees):
-    """from_rotvec's quaternion (canonical) with scipy's sign (see
-    _scipy_sign); a rotation vector of norm ≤ π (every one that as_rotvec
-    returns) needs no change, which one dot product per vector tells, and
-    only the others are looked at."""
-    v = np.asarray(v)
-    lim = (180.0 * 180.0) if degrees else (np.pi * np.pi)
-    if v.ndim == 1:
-        n2 = float(v @ v)
-        if not n2 > lim:
-            return q
-        return _scipy_sign(q, np.sqrt(n2 * (np.pi * np.pi / lim)))
-    n2 = np.einsum("...i,...i", v, v)
-    if not (n2 > lim).any():
-        return q
-    # θ in (π, 3π): −q, in one pass (q is this call's own new array);
-    # θ ≥ 3π (rare) by the general rule.
-    np.negative(q, out=q, where=((n2 > lim) & (n2 < 9 * lim))[..., None])
-    huge = np.flatnonzero(n2 >= 9 * lim)
-    if huge.size:
-        flat = q.reshape(-1, 4)
-        theta = np.sqrt(n2.reshape(-1)[huge] * (np.pi * np.pi / lim))
-        k = np.asarray(theta) % (4 * np.pi)
-        # these were not negated above: the rule on the canonical q
-        flip = (k > np.pi) & (k < 3 * np.pi)
-        flat[huge[flip]] = -flat[huge[flip]]
-    return q
 
 
 def _atleast_2d(q):
