@@ -728,6 +728,18 @@ def _copy(q):
     return q.__array_namespace__().asarray(q, copy=True)
 
 
+def _pivot_sign(q):
+    """scipy's quaternion of a matrix (Shepperd's method) has its largest
+    component positive, where rigidkit's canonical one has w ≥ 0: the same
+    rotation, and this picks scipy's sign."""
+    if q.ndim == 1:
+        w, x, y, z = q.tolist()  # w >= 0: the largest is negative iff min(x, y, z) < -max
+        return -q if min(x, y, z) < -max(w, x, y, z) else q
+    k = np.abs(q).argmax(axis=-1)[..., None]
+    neg = np.take_along_axis(q, k, axis=-1) < 0
+    return np.where(neg, -q, q)
+
+
 def _atleast_2d(q):
     return q[None, :] if q.ndim == 1 else q
 
