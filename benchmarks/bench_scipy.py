@@ -8,7 +8,8 @@ minimum over repeats of the mean over enough loops to fill a repeat, the two
 libraries' repeats interleaved, so a machine that gets busier slows both.
 Threads: rigidkit's kernels run on ``--threads`` threads (default 1, set
 before rigidkit is imported); scipy's Cython runs on one.  Before timing,
-each case's results are compared (as rotations: within 1e-12 of each other)
+each case's results are compared (as rotations: within 1e-12 of each other,
+quaternions up to sign)
 and a mismatch exits with status 1.  Nothing here asserts anything about
 times.
 
@@ -63,9 +64,15 @@ def cases(R, N):
 
 
 def _same(x, y):
+    """The same rotations (quaternions up to sign: rigidkit.scipy returns the
+    canonical one where scipy's may be its negative) or the same arrays."""
     x = x.as_matrix() if hasattr(x, "as_matrix") else np.asarray(x)
     y = y.as_matrix() if hasattr(y, "as_matrix") else np.asarray(y)
-    return x.shape == y.shape and np.allclose(x, y, rtol=0, atol=1e-12)
+    if x.shape != y.shape:
+        return False
+    if x.shape[-1] == 4:
+        return np.allclose(np.abs(np.sum(x * y, axis=-1)), 1.0, rtol=0, atol=1e-12)
+    return np.allclose(x, y, rtol=0, atol=1e-12)
 
 
 def time_pair(f, g, min_time, repeats):
