@@ -1,0 +1,89 @@
+"""rigidkit.scipy beside scipy itself, for what scipy's own suite
+(tests/test_scipy_suite.py) does not pin down: the claims of
+rigidkit.scipy.DIFFERENCES (exact Euler angles near the lock, where scipy's
+are not; the quaternion sign; the same random draws) and the gimbal-lock
+warning rule."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+sst = pytest.importorskip("scipy.spatial.transform")
+
+from rigidkit.scipy import DIFFERENCES, Rotation  # noqa: E402
+
+EPS = np.finfo(np.float64).eps
+
+
+def test_random_draws_are_scipys():
+    a = Rotation.random(50, rng=np.random.default_rng(7)).as_quat()
+    b = sst.Rotation.random(50, rng=np.random.default_rng(7)).as_quat()
+    # The same four normals per rotation, normalised by each library: the
+    # quotient q/|q| is correctly rounded up to the norm's rounding (2 eps).
+    np.testing.assert_allclose(a, b, rtol=0, atol=2 * EPS)
+
+
+@pytest.mark.parametrize("seq", ["zyx", "XYZ", "zxz", "YXY"])
+def test_euler_near_lock_rebuilds_where_scipys_does_not(seq):
+    """1e-9 rad from the lock: rigidkit's angles rebuild R to a few eps
+    (DESIGN's 4 eps on unit-scale outputs, plus the rebuild's own rounding:
+    8 eps), scipy's (third angle set to 0 within 1e-7 of the lock) do not."""
+    proper = seq[0].lower() == seq[2].lower()
+    mid = 1e-9 if proper else np.pi / 2 - 1e-9
+    R = Rotation.from_euler(seq, [0.3, mid, 0.2])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        ours = R.as_euler(seq)
+        theirs = sst.Rotation.from_quat(R.as_quat()).as_euler(seq)
+    M = R.as_matrix()
+    err_ours = np.abs(Rotation.from_euler(seq, ours).as_matrix() - M).max()
+    err_theirs = np.abs(Rotation.from_euler(seq, theirs).as_matrix() - M).max()
+    assert err_ours <= 8 * EPS
+    assert err_theirs > 1e3 * EPS  # the difference DIFFERENCES states is real
+    assert "as_euler near gimbal lock" in DIFFERENCES
+
+
+@pytest.mark.parametrize("degrees", [False, True])
+def test_lock_warning_follows_scipys_rule(degrees):
+    k = 180 / np.pi if degrees else 1.0
+    at = Rotation.from_euler("zyx", [0.3, np.pi / 2 - 5e-8, 0.2])
+    away = Rotation.from_euler("zyx", [0.3, np.pi / 2 - 5e-7, 0.2])
+    with pytest.warns(UserWarning, match="Gimbal lock"):
+        at.as_euler("zyx", degrees=degrees)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        a = away.as_euler("zyx", degrees=degrees)
+        at.as_euler("zyx", degrees=degrees, suppress_warnings=True)
+    assert abs(a[1] - k * (np.pi / 2 - 5e-7)) < 1e-9 * k
+
+
+def test_quaternions_are_the_same_rotations_as_scipys():
+    rng = np.random.default_rng(3)
+    e = rng.uniform(-3, 3, (200, 3))
+    v = rng.normal(size=(200, 3)) * 3
+    pairs = [
+        (Rotation.from_euler("xyz", e), sst.Rotation.from_euler("xyz", e)),
+        (Rotation.from_rotvec(v), sst.Rotation.from_rotvec(v)),
+        (Rotation.from_rotvec(v) ** 0.7, sst.Rotation.from_rotvec(v) ** 0.7),
+    ]
+    for ours, theirs in pairs:
+        # canonical=True is one quaternion per rotation: the same to a few eps
+        np.testing.assert_allclose(ours.as_quat(canonical=True), theirs.as_quat(canonical=True), rtol=0, atol=8 * EPS)
+    q = rng.normal(size=(200, 4))
+    # from_quat, from_matrix and products keep scipy's sign exactly as stored
+    np.testing.assert_allclose(Rotation.from_quat(q).as_quat(), sst.Rotation.from_quat(q).as_quat(), rtol=0, atol=2 * EPS)
+    M = sst.Rotation.from_quat(q).as_matrix()
+    np.testing.assert_allclose(Rotation.from_matrix(M).as_quat(), sst.Rotation.from_matrix(M).as_quat(), rtol=0, atol=8 * EPS)
+    a, b = Rotation.from_quat(q), Rotation.from_quat(q[::-1])
+    sa, sb = sst.Rotation.from_quat(q), sst.Rotation.from_quat(q[::-1])
+    np.testing.assert_allclose((a * b).as_quat(), (sa * sb).as_quat(), rtol=0, atol=8 * EPS)
+    np.testing.assert_allclose(a.inv().as_quat(), sa.inv().as_quat(), rtol=0, atol=2 * EPS)
+
+
+def test_align_vectors_undetermined_raises():
+    a = np.array([[1.0, 0.0, 0.0], [2.0, 0.0, 0.0]])
+    with pytest.raises(ValueError, match="not determined"):
+        Rotation.align_vectors(a, a)
