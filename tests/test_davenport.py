@@ -7,22 +7,24 @@ float32, and the objects.
 The truth is computed in mpmath (50 digits) from the float inputs: the axes
 normalised exactly, R(a, t) = cos t I + sin t [a]× + (1 − cos t) a aᵀ.
 Budgets are in eps of the dtype, absolute (matrix entries, quaternion
-components and angles are unit-scale).  Each function is an Euler function
-(within 4 eps: tests/oracle.py's budgets, whose ratchet measures 1.2 to
-2.4) between products with two constant matrices C and M (each entry of a
-product a sum of three terms: at most 1.5 eps more per product for unit
-entries, and the frame's own rounding, one eps), so the Davenport budgets are
-at most the Euler ones plus 2.5; the budgets below, 5 eps, are between the
-measured maxima (3.7) and that bound; the measured values are printed by
-``-s``.  For the coordinate axes both products are exact and the Euler
-functions agree with these within 4 eps (the middle angle subtracts a
-rounded λ = π/2: one rounding more).
+components and angles are unit-scale).  The direct problem is three
+elementary rotations (each within about an eps) and two products (each
+entry a sum of three products of unit-scale terms, within 1.5 eps): 4 eps,
+the budget of the Euler direct problem (tests/oracle.py).  Each inverse
+function is an Euler function (its rebuild within 4 eps: tests/oracle.py's
+budget, whose ratchet measures 1.2 to 2.4) applied to Cᵀ R M, two products
+with constant matrices, each moving an entry by at most about an eps: 6
+eps.  The measured maxima are printed by ``-s``.  For the coordinate axes
+the frame change is exact and the Euler functions agree with these within 4
+eps (two different roundings of the same formulas: the direct problem
+through axis-angle matrices).
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+import zlib
 
 import mpmath as mp
 import numpy as np
@@ -34,15 +36,20 @@ from rigidkit import Rotation, Status
 mp.mp.dps = 50
 
 # Budgets in eps (see the module docstring).
-BUDGET = {  # measured maxima (this file, -s): 2.4, 1.6, 3.7, 2.2
-    "matrix": 5,  # entries of matrix_from_davenport against the exact R(angles)
-    "quat": 5,  # components of quat_from_davenport against the exact canonical q(angles)
-    "rebuild": 5,  # entries of the exact R(angles found) against the exact R the input was rounded from
-    "middle": 5,  # the middle angle against the exact one of the input's rotation
+BUDGET = {  # the largest measured (150 × 36 samples per regime): 2.7, 1.3, 5.0, 3.1
+    "matrix": 4,  # entries of matrix_from_davenport against the exact R(angles)
+    "quat": 4,  # components of quat_from_davenport against the exact canonical q(angles)
+    "rebuild": 6,  # entries of the exact R(angles found) against the exact R the input was rounded from
+    "middle": 6,  # the middle angle against the exact one of the input's rotation
 }
 EULER_AGREE = 4  # Davenport on the coordinate axes against the Euler functions
 
 RNG = np.random.default_rng(20261217)
+
+
+def _seed(key):
+    """A seed of the test's parameters, the same in every process (hash() of a str is salted)."""
+    return zlib.crc32(repr(key).encode())
 
 
 # -- the mpmath truth -----------------------------------------------------------
@@ -184,7 +191,7 @@ def _ids(c):
 def test_direct_against_mpmath(case, dtype):
     name, order = case
     axes = AXES[name]
-    rng = np.random.default_rng(abs(hash((name, order))) % 2**32)
+    rng = np.random.default_rng(_seed((name, order)))
     angles = rng.uniform(-3.5, 3.5, (40, 3)).astype(dtype)
     R = rk.matrix_from_davenport(angles, axes, order)
     q = rk.quat_from_davenport(angles, axes, order)
@@ -244,7 +251,7 @@ def test_inverse_against_mpmath(case, regime):
     about an eps of it, with σ and the members as for Euler angles."""
     name, order = case
     axes = AXES[name]
-    rng = np.random.default_rng(abs(hash((name, order, regime))) % 2**32)
+    rng = np.random.default_rng(_seed((name, order, regime)))
     truth = _truth_angles(rng, axes, order, regime, 30)
     exact = [mp_matrix(t, axes, order) for t in truth]
     R = np.array([_round(M) for M in exact])
@@ -304,7 +311,7 @@ def test_from_quat_against_mpmath(case):
     axes = AXES[name]
     worst = 0.0
     for regime in REGIMES:
-        rng = np.random.default_rng(abs(hash((name, order, regime, "q"))) % 2**32)
+        rng = np.random.default_rng(_seed((name, order, regime, "q")))
         truth = _truth_angles(rng, axes, order, regime, 20)
         for t in truth:
             exact = mp_matrix(t, axes, order)
@@ -351,7 +358,7 @@ def _wrapdiff(a, b):
 def test_coordinate_axes_are_euler(seq, order):
     euler_seq = seq.upper() if order == "intrinsic" else seq
     axes = np.array([E["xyz".index(c)] for c in seq])
-    rng = np.random.default_rng(abs(hash((seq, order))) % 2**32)
+    rng = np.random.default_rng(_seed((seq, order)))
     t = rng.uniform(-3, 3, (200, 3))
     eps = np.finfo(np.float64).eps
     assert np.abs(rk.matrix_from_davenport(t, axes, order) - rk.matrix_from_euler(t, euler_seq)).max() <= EULER_AGREE * eps
@@ -383,7 +390,7 @@ def test_against_scipy(case):
     Rot = pytest.importorskip("scipy.spatial.transform").Rotation
     name, order = case
     axes = AXES[name]
-    rng = np.random.default_rng(abs(hash((name, order, "scipy"))) % 2**32)
+    rng = np.random.default_rng(_seed((name, order, "scipy")))
     t = rng.uniform(-3, 3, (200, 3))
     lo, hi = _lock_middles(axes, order)
     # Away from the lock, the middle angle in the canonical range.

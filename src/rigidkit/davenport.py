@@ -37,7 +37,9 @@ about b3 negated and σ with it).  For the coordinate axes C is then a signed
 permutation and μ = 0, so the frame change is exact and the answers are the
 Euler functions' to the rounding of their own formulas.  (|sin λ| ≤ 8 eps is
 taken as λ = 0 or π, so that the branch does not hang on the sign of a
-rounding error of the axes.)  So every function here is the matching
+rounding error of the axes.)  The direct problem is the product of the
+three elementary rotations (:func:`matrix_from_axis_angle`,
+:func:`quat_from_axis_angle`); every inverse function is the matching
 Euler function of :mod:`rigidkit.euler` (its kernels for NumPy and Dask, its
 Array API code for the other backends), between two products with constant
 matrices; the gimbal lock (the middle angle at −λ or π − λ, within about an
@@ -63,7 +65,9 @@ import math
 import numpy as np
 
 from . import _errors, _policy
+from . import axis_angle as _aa
 from . import euler as _eu
+from . import matrices as _mx
 from . import quaternions as _q
 
 __all__ = [
@@ -81,13 +85,14 @@ _TWO_PI_LO = 2.4492935982947064e-16  # 2π − fl(2π)
 
 
 class _Frame:
-    """The constants of one (axes, order): C, M = C R_y(μ), the 4×4 map L
-    of quaternions (q' = L q is the quaternion of Cᵀ R M), the offset μ of
+    """The constants of one (axes, order): C, M = C R_y(μ) (and their
+    transposes), the quaternion q_y(μ) of R_y(μ) and its conjugate (None for
+    μ = 0), the offset μ of
     the middle angle (radians and degrees), the sign s of the middle angle
     (−1 where b2 was flipped), the Euler sequence, and ``tb``: the
     Tait–Bryan form (the angle about b3 negated, σ negated)."""
 
-    __slots__ = ("C", "M", "L", "mu", "mu_deg", "sign", "seq", "tb", "extrinsic")
+    __slots__ = ("axes", "C", "M", "Ct", "MT", "qy", "qy_conj", "mu", "mu_deg", "sign", "seq", "tb", "extrinsic")
 
 
 def _order(func, order):
@@ -106,11 +111,6 @@ _CACHE: dict = {}
 _SNAP = 8 * np.finfo(np.float64).eps
 
 
-def _right_y(c, s):
-    """The 4×4 matrix of q ↦ q ⊗ (c, 0, s, 0)."""
-    return np.array([[c, 0.0, -s, 0.0], [0.0, c, 0.0, -s], [s, 0.0, c, 0.0], [0.0, s, 0.0, c]])
-
-
 def _frame(func, axes, order):
     """The frame of ``axes`` (validated) and ``order``."""
     extrinsic = _order(func, order)
@@ -118,6 +118,11 @@ def _frame(func, axes, order):
         raise TypeError(f"{func}: axes must be a (3, 3) array of real numbers, its rows the three axes; got {axes!r}")
     if _policy.is_traced(axes):
         raise TypeError(f"{func}: axes must be concrete (they are a constant of the call); got a traced array")
+    if type(axes) is np.ndarray and axes.dtype == np.float64 and axes.shape == (3, 3):  # the common case, first
+        key = (axes.tobytes(), extrinsic)
+        f = _CACHE.get(key)
+        if f is not None:
+            return f
     try:
         a = np.asarray(axes.detach().cpu() if hasattr(axes, "detach") else axes)
     except (TypeError, ValueError) as e:
@@ -160,6 +165,7 @@ def _frame(func, axes, order):
     if sl < 0:  # scipy's choice of the branch: λ ≥ 0 with b2 → −b2, t2 → −t2
         b2, c, sl, sign = -b2, -c, -sl, -1.0
     fr = _Frame()
+    fr.axes = a
     fr.C = np.stack([b1, b2, c], axis=1)
     fr.extrinsic = extrinsic
     fr.sign = sign
@@ -178,13 +184,14 @@ def _frame(func, axes, order):
         fr.seq = "xyx" if extrinsic else "XYX"
     Ry = np.array([[cm, 0.0, sm], [0.0, 1.0, 0.0], [-sm, 0.0, cm]])
     fr.M = fr.C @ Ry
-    # q' = L q: the quaternion of Cᵀ R C is (w, Cᵀ v) (C a rotation), then ⊗ q_y(μ).
+    fr.Ct, fr.MT = np.ascontiguousarray(fr.C.T), np.ascontiguousarray(fr.M.T)
+    # The quaternion of Cᵀ R C is (w, Cᵀ v) (C a rotation), then ⊗ q_y(μ);
+    # q_y(μ) is None for μ = 0 (nothing to multiply), exact for μ = π.
     half = math.atan2(sm, cm) / 2
-    Q = np.eye(4)
-    Q[1:, 1:] = fr.C.T
-    fr.L = _right_y(1.0, 0.0) @ Q if sm == 0 and cm == 1 else _right_y(math.cos(half), math.sin(half)) @ Q
-    if sm == 0 and cm == -1:  # q_y(π) = (0, 0, 1, 0): exact
-        fr.L = _right_y(0.0, 1.0) @ Q
+    fr.qy = None if (sm == 0 and cm == 1) else np.array([math.cos(half), 0.0, math.sin(half), 0.0])
+    if sm == 0 and cm == -1:
+        fr.qy = np.array([0.0, 0.0, 1.0, 0.0])
+    fr.qy_conj = None if fr.qy is None else fr.qy * np.array([1.0, -1.0, -1.0, -1.0])
     fr.mu = math.atan2(sm, cm)
     # In degrees, μ = 0 and 180 exactly where the axes make them so.
     fr.mu_deg = 0.0 if sm == 0 and cm > 0 else 180.0 if sm == 0 else math.degrees(fr.mu)
@@ -196,7 +203,7 @@ def _frame(func, axes, order):
 def _const(xp, like, A):
     """The NumPy constant ``A`` in ``like``'s namespace, dtype and device."""
     if xp is np or _policy.is_dask(like):
-        return A.astype(like.dtype)
+        return A if A.dtype == like.dtype else A.astype(like.dtype)
     kw = {"device": like.device} if hasattr(like, "device") else {}
     return xp.asarray(A, dtype=like.dtype, **kw)
 
@@ -210,17 +217,42 @@ def _data(func, name, a, n):
     return a, _policy.namespace(a)
 
 
+def _numpy(a):
+    """``a`` as NumPy, for the error path's diagnosis."""
+    if hasattr(a, "detach"):
+        a = a.detach().cpu()
+    return np.asarray(a)
+
+
+def _diagnose(func, err, euler_name, *reasons):
+    """Raise the reason the input is invalid, named for ``func`` (the input
+    as given: the frame change keeps shapes and finiteness, and the
+    orthonormality error to rounding); failing that, the Euler function's
+    own error under ``func``'s name."""
+    for r in reasons:
+        e = r()
+        if e is not None:
+            raise e from None
+    raise type(err)(str(err).replace(euler_name, func)) from None
+
+
+def _frame_in(fr, xp, R):
+    """Cᵀ R M, by the compiled 3×3 products (each element alone: the bits
+    do not depend on the batch) or the Array API ones."""
+    return _mx.matrix_mul(_mx.matrix_mul(_const(xp, R, fr.Ct), R), _const(xp, R, fr.M))
+
+
+def _quat_in(fr, xp, q):
+    """The quaternion of Cᵀ R(q) M: (w, Cᵀ v) ⊗ q_y(μ)."""
+    v = _mx.matrix_apply(_const(xp, q, fr.Ct), q[..., 1:])
+    p = xp.concat([q[..., :1], v], axis=-1) if xp is not np else np.concatenate([q[..., :1], v], axis=-1)
+    return p if fr.qy is None else _q.quat_mul(p, _const(xp, p, fr.qy))
+
+
 def _degrees_flag(func, degrees):
     if degrees is not False and degrees is not True:
         degrees = _errors.flag(func, "degrees", degrees)
     return degrees
-
-
-def _renamed(err, euler_name, func):
-    """The Euler function's error as this function's (the same operand, the
-    same element: the frame change keeps shapes, finiteness and, to rounding,
-    the orthonormality error)."""
-    return type(err)(str(err).replace(euler_name, func))
 
 
 def _neg(xp, x, degrees):
@@ -230,22 +262,18 @@ def _neg(xp, x, degrees):
     return xp.where(y <= -half, xp.full_like(y, half), y)
 
 
-def _euler_angles(xp, angles, fr, degrees):
-    """The Euler angles (in fr.seq) of Davenport angles: (t1, s t2 + μ, t3),
-    in the Tait–Bryan form with the angle about b3 negated (the caller's
-    third for an intrinsic order, the first for an extrinsic one)."""
-    mu = fr.mu_deg if degrees else fr.mu
-    t1, t3 = angles[..., 0], angles[..., 2]
-    if fr.tb:
-        t1, t3 = (0.0 - t1, t3) if fr.extrinsic else (t1, 0.0 - t3)
-    return xp.stack([t1, fr.sign * angles[..., 1] + mu, t3], axis=-1)
-
-
 def _davenport_angles(xp, ang, fr, degrees, wrap):
     """Davenport angles of Euler angles in fr.seq: t2 = s (β − μ), wrapped
     into [−π, π] where it can leave it (the second branch), and in the
     Tait–Bryan form the angle about b3 negated."""
     mu = fr.mu_deg if degrees else fr.mu
+    if type(ang) is np.ndarray and not wrap:  # NumPy: in place (ang is the Euler function's own result)
+        ang[..., 1] -= mu
+        ang[..., 1] *= fr.sign
+        if fr.tb:
+            k = 0 if fr.extrinsic else 2
+            ang[..., k] = _neg(np, ang[..., k], degrees)
+        return ang
     mid = fr.sign * (ang[..., 1] - mu)
     if wrap:
         half = 180.0 if degrees else math.pi
@@ -263,10 +291,9 @@ def matrix_from_davenport(angles, axes, order, /, *, degrees=False):
     R = R(a1, t1) R(a2, t2) R(a3, t3) for ``order="intrinsic"``,
     R(a3, t3) R(a2, t2) R(a1, t1) for ``"extrinsic"`` (the module
     docstring), scipy's ``Rotation.from_davenport(axes, order,
-    angles).as_matrix()`` up to rounding.  Computed as C E Mᵀ with E the
-    Euler "XYX" matrix of (t1, ±t2 + λ, t3) (:func:`matrix_from_euler`) and
-    C, M constant: for the coordinate axes the products are exact, so in
-    degrees multiples of 90 give exact matrices.
+    angles).as_matrix()`` up to rounding: the product of the three
+    :func:`matrix_from_axis_angle` matrices (:func:`matrix_mul`).  For the
+    coordinate axes, in degrees, multiples of 90 give exact matrices.
 
     Parameters
     ----------
@@ -296,16 +323,18 @@ def matrix_from_davenport(angles, axes, order, /, *, degrees=False):
     degrees = _degrees_flag(func, degrees)
     t, xp = _data(func, "angles", angles, 3)
     try:
-        E = _eu.matrix_from_euler(_euler_angles(xp, t, fr, degrees), fr.seq, degrees=degrees)
+        Rs = [_aa.matrix_from_axis_angle(t[..., i], _const(xp, t, fr.axes[i]), degrees=degrees) for i in range(3)]
+        if fr.extrinsic:
+            Rs.reverse()
+        return _mx.matrix_mul(_mx.matrix_mul(Rs[0], Rs[1]), Rs[2])
     except ValueError as e:
-        raise _renamed(e, "matrix_from_euler", func) from None
-    return _const(xp, E, fr.C) @ E @ _const(xp, E, fr.M.T)
+        _diagnose(func, e, "matrix_from_axis_angle", lambda: _errors.check_finite(func, "angles", _numpy(t), 1))
 
 
 def quat_from_davenport(angles, axes, order, /, *, degrees=False):
     """Canonical unit quaternion (w, x, y, z), w ≥ 0, of Davenport angles:
-    q_C ⊗ q_E ⊗ q_M* with q_E the Euler "XYX" quaternion
-    (:func:`quat_from_euler`), the quaternion of :func:`matrix_from_davenport`.
+    q(a1, t1) ⊗ q(a2, t2) ⊗ q(a3, t3) (intrinsic; the reverse order for
+    extrinsic) of :func:`quat_from_axis_angle`, as scipy's ``from_davenport``.
 
     Parameters
     ----------
@@ -331,15 +360,12 @@ def quat_from_davenport(angles, axes, order, /, *, degrees=False):
     degrees = _degrees_flag(func, degrees)
     t, xp = _data(func, "angles", angles, 3)
     try:
-        qE = _eu.quat_from_euler(_euler_angles(xp, t, fr, degrees), fr.seq, degrees=degrees)
+        qs = [_q.quat_from_axis_angle(t[..., i], _const(xp, t, fr.axes[i]), degrees=degrees) for i in range(3)]
+        if fr.extrinsic:
+            qs.reverse()
+        return _q.quat_canonical(_q.quat_mul(_q.quat_mul(qs[0], qs[1]), qs[2]))
     except ValueError as e:
-        raise _renamed(e, "quat_from_euler", func) from None
-    return _q.quat_canonical(qE @ _const(xp, qE, fr.L))  # q = Lᵀ q_E (L orthogonal)
-
-
-def _frame_matrix(func, R_AB, fr):
-    R, xp = _data(func, "R_AB", R_AB, 2)
-    return _const(xp, R, fr.C.T) @ R @ _const(xp, R, fr.M), xp
+        _diagnose(func, e, "quat_from_axis_angle", lambda: _errors.check_finite(func, "angles", _numpy(t), 1))
 
 
 def davenport_from_matrix(R_AB, axes, order, /, *, degrees=False, tol=None):
@@ -380,11 +406,11 @@ def davenport_from_matrix(R_AB, axes, order, /, *, degrees=False, tol=None):
     fr = _frame(func, axes, order)
     degrees = _degrees_flag(func, degrees)
     tol = _policy.tolerance(func, R_AB, tol)
-    Rf, xp = _frame_matrix(func, R_AB, fr)
+    R, xp = _data(func, "R_AB", R_AB, 2)
     try:
-        ang = _eu.euler_from_matrix(Rf, fr.seq, degrees=degrees, tol=tol)
+        ang = _eu.euler_from_matrix(_frame_in(fr, xp, R), fr.seq, degrees=degrees, tol=tol)
     except ValueError as e:
-        raise _renamed(e, "euler_from_matrix", func) from None
+        _diagnose(func, e, "euler_from_matrix", lambda: _errors.check_rotation(func, "R_AB", _numpy(R), tol))
     return _davenport_angles(xp, ang, fr, degrees, False)
 
 
@@ -418,9 +444,9 @@ def davenport_from_quat(q_AB, axes, order, /, *, degrees=False):
     degrees = _degrees_flag(func, degrees)
     q, xp = _data(func, "q_AB", q_AB, 4)
     try:
-        ang = _eu.euler_from_quat(q @ _const(xp, q, fr.L.T), fr.seq, degrees=degrees)
+        ang = _eu.euler_from_quat(_quat_in(fr, xp, q), fr.seq, degrees=degrees)
     except ValueError as e:
-        raise _renamed(e, "euler_from_quat", func) from None
+        _diagnose(func, e, "euler_from_quat", lambda: _errors.check_quat(func, "q_AB", _numpy(q)))
     return _davenport_angles(xp, ang, fr, degrees, False)
 
 
@@ -470,10 +496,10 @@ def davenport_solutions(R_AB, axes, order, /, *, degrees=False, tol=None):
     fr = _frame(func, axes, order)
     degrees = _degrees_flag(func, degrees)
     tol = _policy.tolerance(func, R_AB, tol)
-    Rf, xp = _frame_matrix(func, R_AB, fr)
+    R, xp = _data(func, "R_AB", R_AB, 2)
     try:
-        sol = _eu.euler_solutions(Rf, fr.seq, degrees=degrees, tol=tol)
+        sol = _eu.euler_solutions(_frame_in(fr, xp, R), fr.seq, degrees=degrees, tol=tol)
     except ValueError as e:
-        raise _renamed(e, "euler_solutions", func) from None
+        _diagnose(func, e, "euler_solutions", lambda: _errors.check_rotation(func, "R_AB", _numpy(R), tol))
     sigma = (0 - sol.sigma) if fr.tb else sol.sigma  # u1 + σ u3 of the Euler angles, u3 negated
     return _eu.EulerSolutions(_davenport_angles(xp, sol.angles, fr, degrees, True), sol.status, sigma)
