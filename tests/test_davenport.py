@@ -462,6 +462,28 @@ def test_shapes():
     np.testing.assert_array_equal(single.reshape(2, 5, 3), rk.davenport_from_matrix(R, axes, "intrinsic"))
 
 
+def test_a_batch_gives_the_bits_of_single_calls():
+    """The frame change runs per element (compiled 3×3 products), so the
+    answer does not depend on the batch size (NumPy's matmul would: it may
+    take BLAS for a large stack)."""
+    for name in ("lam=0.7", "lam=-2.5"):
+        axes = AXES[name]
+        rng = np.random.default_rng(_seed(("batch", name)))
+        for dtype in (np.float64, np.float32):
+            t = rng.uniform(-3, 3, (20000, 3)).astype(dtype)
+            R = rk.matrix_from_davenport(t, axes, "intrinsic")
+            q = rk.quat_from_davenport(t, axes, "extrinsic")
+            A = rk.davenport_from_matrix(R, axes, "intrinsic")
+            B = rk.davenport_from_quat(q, axes, "extrinsic")
+            S = rk.davenport_solutions(R, axes, "extrinsic")
+            for i in rng.integers(0, len(t), 25):
+                np.testing.assert_array_equal(R[i], rk.matrix_from_davenport(t[i], axes, "intrinsic"))
+                np.testing.assert_array_equal(q[i], rk.quat_from_davenport(t[i], axes, "extrinsic"))
+                np.testing.assert_array_equal(A[i], rk.davenport_from_matrix(R[i], axes, "intrinsic"))
+                np.testing.assert_array_equal(B[i], rk.davenport_from_quat(q[i], axes, "extrinsic"))
+                np.testing.assert_array_equal(S.angles[i], rk.davenport_solutions(R[i], axes, "extrinsic").angles)
+
+
 # -- objects ---------------------------------------------------------------------------
 
 

@@ -515,6 +515,9 @@ _CANON_Q = np.array(
 )
 
 
+_DAV_AXES = np.array([[0.0, 0.6, 0.8], [1.0, 0.0, 0.0], [0.0, 0.8, -0.6]])  # a1 ⟂ a2 ⟂ a3 (Tait–Bryan-like, tilted)
+
+
 def _rotation_methods():
     """Every way to get a Rotation: (name, function of a canonical batch r)."""
     q = _CANON_Q
@@ -525,6 +528,7 @@ def _rotation_methods():
         "from_axis_angle": lambda r: Rotation.from_axis_angle(np.pi, -np.eye(3)),
         "from_rotvec": lambda r: Rotation.from_rotvec(r.as_rotvec()),
         "from_euler": lambda r: Rotation.from_euler(r.as_euler("ZYX"), "ZYX"),
+        "from_davenport": lambda r: Rotation.from_davenport(r.as_davenport(_DAV_AXES, "intrinsic"), _DAV_AXES, "intrinsic"),
         "identity": lambda r: Rotation.identity((3,)),
         "random": lambda r: Rotation.random((50,), 7),
         "inv": lambda r: r.inv(),
