@@ -144,6 +144,8 @@ def _extra_functions():
         Case("rk.pq_from_transform", lambda w, dt: rk.pq_from_transform(w(T0), scalar_first=False), 1),
         Case("rk.transform_from_dual_quat", lambda w, dt: rk.transform_from_dual_quat(w(dq)), 2),
         Case("rk.dual_quat_from_transform", lambda w, dt: rk.dual_quat_from_transform(w(T0)), 1),
+        # issue 14 (align): a whole-set reduction, as quat_mean
+        Case("rk.align_vectors", lambda w, dt: rk.align_vectors(w(R[0]), w(R[1])).quat, 1),
     ]
 
 

@@ -95,6 +95,8 @@ from .poses import (
 
 # Issue 14 (groups): the finite rotation groups and the reduction by them.
 from .groups import Reduction, quat_group, quat_reduce
+# Issue 14 (align): Wahba's problem.
+from .alignment import Alignment, align_vectors
 
 # The objects, thin over the functional API above.
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
@@ -102,6 +104,9 @@ from .pose import Pose
 from .rotation import Rotation
 
 __version__ = "0.1.0"
+
+# issue 14 (mrp): modified Rodrigues parameters and powers
+from .quaternions import mrp_from_quat, quat_from_mrp, quat_pow, shadow_mrp_from_quat
 
 __all__ = [
     "Status",
@@ -184,4 +189,12 @@ __all__ = [
     "pq_from_transform",
     "transform_from_dual_quat",
     "dual_quat_from_transform",
+    # Issue 14 (align): Wahba's problem.
+    "Alignment",
+    "align_vectors",
+    # issue 14 (mrp)
+    "mrp_from_quat",
+    "shadow_mrp_from_quat",
+    "quat_from_mrp",
+    "quat_pow",
 ]

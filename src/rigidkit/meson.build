@@ -7,6 +7,7 @@ py.install_sources(
   '_policy.py',
   '_registry.py',
   '_status.py',
+  'alignment.py',
   'axis_angle.py',
   'coordinates.py',
   'euler.py',
@@ -41,6 +42,11 @@ py.install_sources(
   'cli/report.py',
   'cli/text.py',
   subdir: 'rigidkit/cli',
+)
+py.install_sources(
+  'scipy/__init__.py',
+  'scipy/_rotation.py',
+  subdir: 'rigidkit/scipy',
 )
 py.install_sources('_kernels/__init__.py', subdir: 'rigidkit/_kernels')
 
