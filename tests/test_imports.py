@@ -79,12 +79,13 @@ LAYERS = [
     [  # the functional API
         "rigidkit.axis_angle",
         "rigidkit.coordinates",
+        "rigidkit.davenport",
         "rigidkit.euler",
         "rigidkit.matrices",
         "rigidkit.poses",
         "rigidkit.quaternions",
-        "rigidkit.groups",  # quat_group, quat_reduce (issue 14), over quaternions
         "rigidkit.alignment",  # align_vectors (issue 14), over quaternions
+        "rigidkit.groups",  # quat_group, quat_reduce (issue 14), over quaternions
     ],
     ["rigidkit._frames"],  # frame labels and checks, what Rotation and Pose share
     ["rigidkit.vectors"],
@@ -93,7 +94,8 @@ LAYERS = [
     ["rigidkit.frame_graph"],
     ["rigidkit.frames"],  # the former module name: a re-export
     ["rigidkit"],  # the public facade
-    ["rigidkit.plot", "rigidkit.cli", "rigidkit.cli.*"],  # over the public API (cli may become a package)
+    # over the public API (cli may become a package); rigidkit.scipy, scipy's interface (issue 14)
+    ["rigidkit.plot", "rigidkit.cli", "rigidkit.cli.*", "rigidkit.scipy", "rigidkit.scipy.*"],
     ["rigidkit.__main__"],
 ]
 

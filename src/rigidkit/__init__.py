@@ -32,6 +32,13 @@ from .coordinates import (
     cylindrical_from_cartesian,
     spherical_from_cartesian,
 )
+from .davenport import (
+    davenport_from_matrix,
+    davenport_from_quat,
+    davenport_solutions,
+    matrix_from_davenport,
+    quat_from_davenport,
+)
 from .euler import (
     EulerSolutions,
     euler_from_matrix,
@@ -93,10 +100,10 @@ from .poses import (
     dual_quat_from_transform,
 )
 
-# Issue 14 (groups): the finite rotation groups and the reduction by them.
-from .groups import Reduction, quat_group, quat_reduce
 # Issue 14 (align): Wahba's problem.
 from .alignment import Alignment, align_vectors
+# Issue 14 (groups): the finite rotation groups and the reduction by them.
+from .groups import Reduction, quat_group, quat_reduce
 
 # The objects, thin over the functional API above.
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
@@ -169,6 +176,11 @@ __all__ = [
     "euler_from_matrix",
     "euler_from_quat",
     "euler_solutions",
+    "matrix_from_davenport",
+    "quat_from_davenport",
+    "davenport_from_matrix",
+    "davenport_from_quat",
+    "davenport_solutions",
     "Coordinates",
     "cylindrical_from_cartesian",
     "cartesian_from_cylindrical",
@@ -181,14 +193,6 @@ __all__ = [
     "Pose",
     "Rotation",
     "Vector",
-    # Issue 14 (groups): point groups, reduction, (p, q) and dual-quaternion poses.
-    "Reduction",
-    "quat_group",
-    "quat_reduce",
-    "transform_from_pq",
-    "pq_from_transform",
-    "transform_from_dual_quat",
-    "dual_quat_from_transform",
     # Issue 14 (align): Wahba's problem.
     "Alignment",
     "align_vectors",
@@ -197,4 +201,12 @@ __all__ = [
     "shadow_mrp_from_quat",
     "quat_from_mrp",
     "quat_pow",
+    # Issue 14 (groups): point groups, reduction, (p, q) and dual-quaternion poses.
+    "Reduction",
+    "quat_group",
+    "quat_reduce",
+    "transform_from_pq",
+    "pq_from_transform",
+    "transform_from_dual_quat",
+    "dual_quat_from_transform",
 ]

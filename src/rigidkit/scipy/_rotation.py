@@ -93,7 +93,7 @@ _DT64 = np.dtype(np.float64)
 
 def _reorder(q, order):
     if isinstance(q, _ndarray):
-        return q[..., order]
+        return q.take(order) if q.ndim == 1 else q.take(order, axis=-1)  # faster than q[..., order]
     k = int(order[0])  # both orders are a cyclic shift of the last axis
     xp = q.__array_namespace__()
     return xp.concat([q[..., k:], q[..., :k]], axis=-1)
@@ -271,24 +271,24 @@ class Rotation:
         if ax.shape[-1:] != (3,):
             raise ValueError("Axes must be vectors of length 3.")
         ax = ax[None, :] if ax.ndim == 1 else ax
-        k = ax.shape[0]
-        if ax.ndim != 2 or k > 3:
+        k = ax.shape[-2]
+        if k > 3:
             raise ValueError(f"Expected up to 3 axes, got {k}")
         _check_orthogonal(ax)
         a = np.asarray(angles, dtype=_f64)
-        if k == 1 and a.ndim < 2:
-            a = a[..., None]
-        if a.ndim == 0 or a.shape[-1] != k:
+        a = a[None] if a.ndim == 0 else a  # scipy: at least 1-d, the last axis the axes'
+        if a.shape[-1] != k:
             raise ValueError(
-                f"Expected `angles` to match number of axes, got {a.shape} angles and {(k, 3)} axes."
+                f"Expected `angles` to match number of axes, got {a.shape} angles and {ax.shape} axes."
             )
         if degrees:
             a = np.deg2rad(a)
         if k == 3:
-            return _new(_rk.quat_from_davenport(a, ax, "extrinsic" if extrinsic else "intrinsic"))
-        q = _qt.quat_from_axis_angle(a[..., 0], ax[0])
+            order = "extrinsic" if extrinsic else "intrinsic"
+            return _new(_per_axes(lambda x, aa: _rk.quat_from_davenport(aa, x, order), ax, a, 1, 4))
+        q = _qt.quat_from_axis_angle(a[..., 0], ax[..., 0, :])
         for i in range(1, k):
-            qi = _qt.quat_from_axis_angle(a[..., i], ax[i])
+            qi = _qt.quat_from_axis_angle(a[..., i], ax[..., i, :])
             q = _qt.quat_mul(qi, q) if extrinsic else _qt.quat_mul(q, qi)
         return _new(q)
 
@@ -444,9 +444,10 @@ class Rotation:
             raise ValueError("Axes must be vectors of length 3.")
         _check_orthogonal(ax)
         order = "extrinsic" if extrinsic else "intrinsic"
-        angles = _rk.davenport_from_quat(self._q, ax, order, degrees=bool(degrees))
+        q = self._q
+        angles = _per_axes(lambda x, qq: _rk.davenport_from_quat(qq, x, order, degrees=bool(degrees)), ax, q, 1, 3)
         if not suppress_warnings:
-            st = _rk.davenport_solutions(self.as_matrix(), ax, order).status
+            st = _per_axes(lambda x, RR: _rk.davenport_solutions(RR, x, order).status, ax, self.as_matrix(), 2, None)
             if (np.asarray(st) == int(_rk.Status.GIMBAL_LOCK)).any():
                 warnings.warn(_LOCK_MESSAGE, UserWarning, stacklevel=2)
         return angles
@@ -719,6 +720,27 @@ def _atleast_2d(q):
     return q[None, :] if q.ndim == 1 else q
 
 
+def _per_axes(f, axes, data, core, out_core):
+    """``f(axes, data)`` where rigidkit's Davenport functions take one (3, 3)
+    set of axes per call and scipy's take a batch (..., 3, 3) that
+    broadcasts with the data's batch: one call per set of axes."""
+    if axes.ndim == 2:
+        return f(axes, data)
+    data = np.asarray(data)
+    batch = np.broadcast_shapes(axes.shape[:-2], data.shape[: data.ndim - core])
+    ax = np.broadcast_to(axes, batch + (3, 3))
+    d = np.broadcast_to(data, batch + data.shape[data.ndim - core :])
+    out = None
+    for idx in np.ndindex(*batch):
+        r = np.asarray(f(ax[idx], d[idx]))
+        if out is None:
+            out = np.empty(batch + r.shape, dtype=r.dtype)
+        out[idx] = r
+    if out is None:  # an empty batch
+        out = np.empty(batch + ((out_core,) if out_core else ()))
+    return out
+
+
 def _davenport_order(order):
     """True for extrinsic, False for intrinsic, scipy's error otherwise."""
     if order in ("e", "extrinsic"):
@@ -753,18 +775,19 @@ def _batch_shape(num, shape):
 
 def _warn_lock(angles, seq, degrees):
     """scipy's gimbal-lock warning, by scipy's rule: the middle angle within
-    1e-7 rad of ±π/2 (Tait–Bryan) or of 0 or π (proper Euler)."""
-    a = np.asarray(angles)
-    if a.size == 0:
+    1e-7 rad of ±π/2 (Tait–Bryan) or of 0 or π (proper Euler).  Two
+    reductions over the middle angles, no temporaries."""
+    mid = angles[..., 1]
+    if mid.size == 0:
         return
-    mid = a[..., 1]
-    if degrees:
-        mid = np.deg2rad(mid)
-    if seq[0].lower() == seq[2].lower():  # proper Euler: lock at 0 and π
-        near = (np.abs(mid) <= _LOCK_EPS) | (np.abs(mid - np.pi) <= _LOCK_EPS)
-    else:
-        near = np.abs(np.abs(mid) - np.pi / 2) <= _LOCK_EPS
-    if near.any():
+    eps = np.rad2deg(_LOCK_EPS) if degrees else _LOCK_EPS
+    half = 90.0 if degrees else np.pi / 2
+    lo, hi = (float(mid), float(mid)) if mid.ndim == 0 else (float(mid.min()), float(mid.max()))
+    if seq[0].lower() == seq[2].lower():  # proper Euler: middle angle in [0, π], lock at 0 and π
+        near = lo <= eps or hi >= 2 * half - eps
+    else:  # Tait–Bryan: middle angle in [−π/2, π/2], lock at ±π/2
+        near = hi >= half - eps or lo <= eps - half
+    if near:
         warnings.warn(_LOCK_MESSAGE, UserWarning, stacklevel=3)
 
 
