@@ -36,7 +36,7 @@ SUBSTITUTES = {
     "Rotation": "rigidkit.scipy:Rotation",
     "Slerp": "rigidkit.scipy:Slerp",
     "RotationSpline": None,  # rigidkit.scipy._spline (branch spline)
-    "RigidTransform": None,  # rigidkit.scipy._rigid_transform (branch groups)
+    "RigidTransform": "rigidkit.scipy._rigid_transform:RigidTransform",  # the lead exports it from rigidkit.scipy
 }
 
 # scipy's installed test file -> the classes it tests (its pass rate is asserted
