@@ -27,12 +27,27 @@ import numpy as np
 
 from .. import poses as _ps
 from .. import quaternions as _qt
-from ._rotation import Rotation, _asarray, _broadcastable, _copy
+from .._policy import copy_array as _copy
+from ._rotation import Rotation
 
 __all__ = ["RigidTransform"]
 
 _f64 = np.float64
 _LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+
+
+def _asarray(x):
+    """NumPy input as float64 (scipy promotes every NumPy dtype to float64);
+    another Array API library's array is kept (rigidkit dispatches it)."""
+    if isinstance(x, np.ndarray):
+        return x if x.dtype == _f64 else x.astype(_f64)
+    if hasattr(x, "__array_namespace__") and not isinstance(x, np.generic):
+        return x
+    return np.asarray(x, dtype=_f64)
+
+
+def _broadcastable(s1, s2):
+    return all(a == b or a == 1 or b == 1 for a, b in zip(s1[::-1], s2[::-1]))
 
 
 def _new(matrix):
