@@ -19,6 +19,23 @@ Where the two differ on purpose: ``from_dual_quat`` rejects a zero real part
 (scipy silently takes the identity rotation), and ``as_dual_quat``'s real
 part is the canonical quaternion (w ≥ 0) where scipy's has the sign of its
 matrix-to-quaternion conversion (the same transform).
+
+Examples
+--------
+>>> import numpy as np
+>>> from rigidkit.scipy import Rotation
+>>> from rigidkit.scipy._rigid_transform import RigidTransform as Tf
+>>> tf = Tf.from_components([1.0, 2.0, 3.0], Rotation.from_euler("z", 90, degrees=True))
+>>> np.round(tf.apply([1.0, 0.0, 0.0]), 12) + 0.0
+array([1., 3., 3.])
+>>> np.round((tf * tf.inv()).as_matrix(), 12) + 0.0
+array([[1., 0., 0., 0.],
+       [0., 1., 0., 0.],
+       [0., 0., 1., 0.],
+       [0., 0., 0., 1.]])
+>>> tf.as_dual_quat(scalar_first=True).round(6) + 0.0
+array([ 0.707107,  0.      ,  0.      ,  0.707107, -1.06066 ,  1.06066 ,
+        0.353553,  1.06066 ])
 """
 
 from __future__ import annotations
