@@ -272,11 +272,12 @@ def test_reduce_is_the_smallest_and_is_l_q_r(left, right, dtype):
     within 4 eps (two products, each within 2 eps of the exact one: the
     quat_mul budget is per product)."""
     rng = np.random.default_rng([7, len(str(left)), len(str(right))])
-    q = rk.quat_canonical(rng.normal(size=(6, 4))).astype(dtype)
+    n = 2 if (left, right) == ("I", "I") else 6  # I × I: 3600 exact products per rotation
+    q = rk.quat_canonical(rng.normal(size=(n, 4))).astype(dtype)
     Ls = None if left is None else rk.quat_group(left, dtype=dtype)
     Rs = None if right is None else rk.quat_group(right, "x", dtype=dtype)
     red = rk.quat_reduce(q, left=Ls, right=Rs)
-    assert red.quat.dtype == dtype and red.quat.shape == (6, 4)
+    assert red.quat.dtype == dtype and red.quat.shape == (n, 4)
     assert (red.left_index is None) == (left is None) and (red.right_index is None) == (right is None)
     eps = np.finfo(dtype).eps
     for k in range(len(q)):
