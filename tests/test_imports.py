@@ -87,7 +87,7 @@ LAYERS = [
     ["rigidkit._frames"],  # frame labels and checks, what Rotation and Pose share
     ["rigidkit.vectors"],
     ["rigidkit.rotation"],
-    ["rigidkit.pose"],
+    ["rigidkit.pose", "rigidkit.spline"],  # spline takes a Rotation (or quaternions)
     ["rigidkit.frame_graph"],
     ["rigidkit.frames"],  # the former module name: a re-export
     ["rigidkit"],  # the public facade

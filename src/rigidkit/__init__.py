@@ -93,6 +93,7 @@ from .poses import (
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
 from .pose import Pose
 from .rotation import Rotation
+from .spline import RotationSpline
 
 __version__ = "0.1.0"
 
@@ -168,5 +169,6 @@ __all__ = [
     "Point",
     "Pose",
     "Rotation",
+    "RotationSpline",
     "Vector",
 ]

@@ -18,6 +18,7 @@ py.install_sources(
   'poses.py',
   'quaternions.py',
   'rotation.py',
+  'spline.py',
   'vectors.py',
   subdir: 'rigidkit',
 )
