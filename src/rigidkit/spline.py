@@ -66,12 +66,13 @@ def _coefficients(theta):
     """f1, f2, g1, g2 of the norms ``theta`` (any shape), float64.
 
     f1 = (1 − cos θ)/θ² is computed as ½ (sin(θ/2)/(θ/2))², which has no
-    cancellation anywhere (np.sinc is exact at 0)."""
+    cancellation anywhere."""
     th = np.asarray(theta, dtype=np.float64)
     x2 = th * th
     small = th < _SERIES_CUT
-    f1 = 0.5 * np.sinc(th / (2 * np.pi)) ** 2
     with np.errstate(divide="ignore", invalid="ignore"):
+        half = 0.5 * th  # exact: sin(θ/2) keeps its relative accuracy up to its zeros at 2πk
+        f1 = np.where(th > 0, 0.5 * (np.sin(half) / half) ** 2, 0.5)
         s, c = np.sin(th), np.cos(th)
         f2 = np.where(small, _horner(_F2, x2), (th - s) / (x2 * th))
         g1 = np.where(small, _horner(_G1, x2), (2 * (1 - c) - th * s) / (x2 * x2))
@@ -341,14 +342,16 @@ class RotationSpline:
         r = rotvec_from_quat(quat_mul(quat_conj(q64[:-1]), q64[1:]))
         J, Jinv = _jacobian(r)
         omega = _solve_rates(h, r, J, Jinv)
-        # Hermite cubic per interval: θ = c3 s³ + c2 s² + c1 s, with θ(0) = 0,
-        # θ(h) = r, θ̇(0) = ωᵢ, θ̇(h) = J(r)⁻¹ ωᵢ₊₁.
-        w0 = omega[:-1]
-        w1 = np.einsum("kij,kj->ki", Jinv, omega[1:])
-        hh = h[:, None]
-        self._c3 = (-2 * r + hh * w0 + hh * w1) / hh**3
-        self._c2 = (3 * r - 2 * hh * w0 - hh * w1) / hh**2
-        self._c1 = w0
+        # The Hermite cubic of each interval in its own basis, u = s/h:
+        #   θ = r (3u² − 2u³) + h ω₀ (u − 2u² + u³) + h ω₁ (u³ − u²),
+        # θ(0) = 0, θ(h) = r, θ̇(0) = ωᵢ, θ̇(h) = ω₁ = J(r)⁻¹ ωᵢ₊₁.  At u = 0 and
+        # u = 1 the basis functions are exactly 0 or 1, so both ends of every
+        # interval are met exactly (scipy's power form c3 s³ + c2 s² + c1 s
+        # rounds at s = h by a few eps of its largest term).
+        self._h = h
+        self._r = r
+        self._w0 = omega[:-1]
+        self._w1 = np.einsum("kij,kj->ki", Jinv, omega[1:])
         self.rates = omega.astype(dtype)
 
     def __call__(self, t, order=0):
@@ -384,16 +387,23 @@ class RotationSpline:
     def _eval(self, i, s, order):
         """The spline on interval(s) ``i`` at offsets ``s`` = t − tᵢ (1-D,
         float64), in float64: one side of a knot can be asked for exactly."""
-        s = s[:, None]
-        c3, c2, c1 = self._c3[i], self._c2[i], self._c1[i]
-        theta = ((c3 * s + c2) * s + c1) * s
+        h = self._h[i][:, None]
+        u = s[:, None] / h
+        r, w0, w1 = self._r[i], self._w0[i] * h, self._w1[i] * h  # h ω: rotation vectors
+        u2 = u * u
+        theta = r * (u2 * (3 - 2 * u)) + w0 * (u * (1 - u) ** 2) + w1 * (u2 * (u - 1))
         if order == 0:
             return quat_mul(self._q[i], quat_from_rotvec(theta))
-        dtheta = (3 * c3 * s + 2 * c2) * s + c1
+        # d/ds = (1/h) d/du
+        dtheta = (r * (6 * u * (1 - u)) + w0 * ((1 - u) * (1 - 3 * u)) + w1 * (u * (3 * u - 2))) / h
         J, _ = _jacobian(theta, inverse=False)
         if order == 1:
             return np.einsum("kij,kj->ki", J, dtheta)
-        ddtheta = 6 * c3 * s + 2 * c2
+        # θ̈ in the power form 6 c3 u + 2 c2 (c3 = hω₀ + hω₁ − 2r, c2 = 3r − 2hω₀ − hω₁):
+        # the cancellation happens once, in the coefficients, at the size of
+        # r, instead of in terms growing with u (at a constant rate c3 = c2
+        # = 0 up to the rounding of r, and θ̈ stays ~eps·|r|/h²).
+        ddtheta = (6 * (w0 + w1 - 2 * r) * u + 2 * (3 * r - 2 * w0 - w1)) / (h * h)
         return np.einsum("kij,kj->ki", J, ddtheta) + _nonlinear(theta, dtheta)
 
     def __repr__(self):
