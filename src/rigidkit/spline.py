@@ -89,7 +89,7 @@ def _skew(v):
     )
 
 
-def _jacobian(r, inverse=True):
+def _jacobian(r):
     """The right Jacobian J(r) = I − f1 [r]× + f2 [r]×² (θ̇ ↦ body rate) and
     its inverse J⁻¹(r) = I + ½[r]× + k [r]×² with k = (1 − (θ/2)cot(θ/2))/θ²
     = g1/(2 f1) (no cancellation: both are series or exact closed forms);
@@ -100,20 +100,19 @@ def _jacobian(r, inverse=True):
     S2 = S @ S
     eye = np.eye(3)
     J = eye - f1[..., None, None] * S + f2[..., None, None] * S2
-    if not inverse:
-        return J, None
     k = g1 / (2 * f1)  # f1 > 0 for |r| < 2π: the increments have |r| ≤ π
     Jinv = eye + 0.5 * S + k[..., None, None] * S2
     return J, Jinv
 
 
-def _nonlinear(r, v):
+def _nonlinear(r, v, coefficients=None):
     """(dJ/dt) θ̇ at θ = r, θ̇ = v (both (..., 3)):
     (r·v)(g1 r×v + g2 r×(r×v)) + f2 v×(r×v), with g1 = −f1'/θ, g2 = f2'/θ
     (differentiate J = I − f1 [r]× + f2 [r]×² along the path; the terms
     [v]× v and [r]×[v]× v vanish)."""
-    th = np.linalg.norm(r, axis=-1)
-    _, f2, g1, g2 = _coefficients(th)
+    if coefficients is None:
+        coefficients = _coefficients(np.linalg.norm(r, axis=-1))
+    _, f2, g1, g2 = coefficients
     c = np.cross(r, v)
     cc = np.cross(r, c)
     dp = np.sum(r * v, axis=-1)[..., None]
@@ -138,22 +137,42 @@ def _block_tridiagonal_solve(L, D, U, b):
     (row k, column k − 1; L[0] unused), diagonal D[k], super-diagonal U[k]
     (row k, column k + 1; U[-1] unused), right-hand side b (m, 3).
 
-    Block Thomas elimination; no pivoting is needed because the system is
-    block diagonally dominant: ‖D⁻¹‖ ≤ 1/(4(1/hₖ₋₁ + 1/hₖ)) while
-    ‖L‖ ≤ 2/hₖ₋₁ (‖J‖ ≤ 1) and ‖U‖ ≤ (π/2)·2/hₖ (‖J⁻¹‖ ≤ θ/(2 sin(θ/2)) ≤ π/2
-    for |r| ≤ π), up to the small nonlinear correction of D."""
+    Block cyclic reduction (Hockney 1965; Heller, "Some aspects of the cyclic
+    reduction algorithm for block tridiagonal linear systems", SIAM J. Numer.
+    Anal. 13, 1976): the odd unknowns are eliminated from the even equations,
+    all at once with batched 3×3 solves, log₂ m times.  No pivoting is needed
+    because the system is block diagonally dominant, which the reduction
+    preserves (Heller): ‖D⁻¹‖ ≤ 1/(4(1/hₖ₋₁ + 1/hₖ)) while ‖L‖ ≤ 2/hₖ₋₁
+    (‖J‖ ≤ 1) and ‖U‖ ≤ (π/2)·2/hₖ (‖J⁻¹‖ ≤ θ/(2 sin(θ/2)) ≤ π/2 for
+    |r| ≤ π), up to the small nonlinear correction of D."""
+    L = L.copy()
+    U = U.copy()
+    L[0] = 0.0
+    U[-1] = 0.0
+    return _cyclic_reduction(L, D, U, b)
+
+
+def _cyclic_reduction(L, D, U, b):
     m = b.shape[0]
-    Dp = np.empty_like(D)
-    y = np.empty_like(b)
-    Dp[0], y[0] = D[0], b[0]
-    for k in range(1, m):
-        W = np.linalg.solve(Dp[k - 1].T, L[k].T).T  # L_k D'_{k-1}^{-1}
-        Dp[k] = D[k] - W @ U[k - 1]
-        y[k] = b[k] - W @ y[k - 1]
+    if m == 1:
+        return np.linalg.solve(D[0], b[0])[None]
+    Le, De, Ue, be = L[0::2], D[0::2], U[0::2], b[0::2]
+    # D⁻¹ [L U b] of the odd equations, in one batched solve.
+    P = np.linalg.solve(D[1::2], np.concatenate([L[1::2], U[1::2], b[1::2, :, None]], axis=-1))
+    zero = np.zeros((1, 3, 7))
+    left = np.concatenate([zero, P])[: Le.shape[0]]  # odd equation 2e − 1 (none for e = 0)
+    right = np.concatenate([P, zero])[: Le.shape[0]]  # odd equation 2e + 1 (none past the end)
+    x_even = _cyclic_reduction(
+        -Le @ left[..., 0:3],
+        De - Le @ left[..., 3:6] - Ue @ right[..., 0:3],
+        -Ue @ right[..., 3:6],
+        be - (Le @ left[..., 6:7])[..., 0] - (Ue @ right[..., 6:7])[..., 0],
+    )
     x = np.empty_like(b)
-    x[m - 1] = np.linalg.solve(Dp[m - 1], y[m - 1])
-    for k in range(m - 2, -1, -1):
-        x[k] = np.linalg.solve(Dp[k], y[k] - U[k] @ x[k + 1])
+    x[0::2] = x_even
+    ko = m // 2
+    after = np.concatenate([x_even, np.zeros((1, 3))])[1 : ko + 1]  # x_{2o+2} (0 past the end)
+    x[1::2] = P[..., 6] - (P[..., 0:3] @ x_even[:ko, :, None])[..., 0] - (P[..., 3:6] @ after[..., None])[..., 0]
     return x
 
 
@@ -396,15 +415,21 @@ class RotationSpline:
             return quat_mul(self._q[i], quat_from_rotvec(theta))
         # d/ds = (1/h) d/du
         dtheta = (r * (6 * u * (1 - u)) + w0 * ((1 - u) * (1 - 3 * u)) + w1 * (u * (3 * u - 2))) / h
-        J, _ = _jacobian(theta, inverse=False)
+        coefficients = _coefficients(np.linalg.norm(theta, axis=-1))
+        f1, f2 = coefficients[0][:, None], coefficients[1][:, None]
+
+        def J(v):  # J(θ) v = v − f1 θ×v + f2 θ×(θ×v)
+            c = np.cross(theta, v)
+            return v - f1 * c + f2 * np.cross(theta, c)
+
         if order == 1:
-            return np.einsum("kij,kj->ki", J, dtheta)
+            return J(dtheta)
         # θ̈ in the power form 6 c3 u + 2 c2 (c3 = hω₀ + hω₁ − 2r, c2 = 3r − 2hω₀ − hω₁):
         # the cancellation happens once, in the coefficients, at the size of
         # r, instead of in terms growing with u (at a constant rate c3 = c2
         # = 0 up to the rounding of r, and θ̈ stays ~eps·|r|/h²).
         ddtheta = (6 * (w0 + w1 - 2 * r) * u + 2 * (3 * r - 2 * w0 - w1)) / (h * h)
-        return np.einsum("kij,kj->ki", J, ddtheta) + _nonlinear(theta, dtheta)
+        return J(ddtheta) + _nonlinear(theta, dtheta, coefficients)
 
     def __repr__(self):
         return f"RotationSpline({self.times.shape[0]} keys on [{self.times[0]!r}, {self.times[-1]!r}], {self._dtype})"
