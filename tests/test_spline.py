@@ -112,7 +112,7 @@ def test_continuity_fails_for_a_spline_that_is_not_c2():
     sp = rk.RotationSpline(times, q)
     W, A = _scales(sp)
     r, h = sp._r, sp._h
-    J, Jinv = _spline._jacobian(r)
+    J, Jinv = _spline._jacobian(np, r)
     guess = np.concatenate([r / h[:, None], (r / h[:, None])[-1:]])
     sp._w0 = guess[:-1]
     sp._w1 = np.einsum("kij,kj->ki", Jinv, guess[1:])
@@ -317,7 +317,7 @@ def test_body_rate_convention():
 
 def test_coefficient_functions_against_mpmath():
     th = np.concatenate([[0.0, 1e-300, 1e-8, 1e-4, 0.1, 1.0, 2.999, 3.0, 3.001, np.pi, 6.0, 40.0], np.linspace(0.01, 10, 97)])
-    f1, f2, g1, g2 = _spline._coefficients(th)
+    f1, f2, g1, g2 = _spline._coefficients(np, th)
     for k, x in enumerate(th):
         t = mp.mpf(float(x))
         if t < mp.mpf("1e-30"):
@@ -429,8 +429,67 @@ def test_errors():
         sp(np.inf, 1)
 
 
-def test_foreign_arrays_are_refused():
+def test_numpy_spline_refuses_foreign_t():
     torch = pytest.importorskip("torch")
     times, q = _keys(0, n=3)
+    sp = rk.RotationSpline(times, q)
     with pytest.raises(TypeError, match="NumPy"):
-        rk.RotationSpline(times, torch.asarray(q))
+        sp(torch.asarray(times))
+
+
+# --------------------------------------------------------------------------
+# Every backend: the same spline as NumPy's, in the caller's library, dtype
+# and device.
+
+
+def test_backends_agree_with_numpy(xp):
+    if xp.library == "dask":
+        times, q = _keys(0)
+        with pytest.raises(TypeError, match="Dask"):
+            rk.RotationSpline(times, xp.asarray(q))
+        return
+    times, q = _keys(3, big=True, n=4)  # JAX compiles each new shape: few keys
+    keys = xp.asarray(q)
+    sp = rk.RotationSpline(xp.asarray(times), keys)
+    ref = rk.RotationSpline(times, q)
+    W, A = _scales(ref)
+    t = np.linspace(times[0] - 0.5, times[-1] + 0.5, 23)
+    eps = np.finfo(xp.np_dtype).eps
+    for order, size in ((0, 1.0), (1, W), (2, A)):
+        out = sp(xp.asarray(t), order)
+        xp.check(out, xp.np_dtype)
+        got, want = xp.to_numpy(out), ref(t, order)
+        if order == 0:
+            got = _same_rotation(want, got)
+        # The same formulas in the backend's dtype: its rounding (64 eps of the
+        # output's scale covers the knot-rate solve and the evaluation; in
+        # float32 the rates carry ~eps32 errors of the increments, of size
+        # up to pi, amplified by the near-pi Jacobians).
+        err = float(np.max(np.abs(got - want)))
+        assert err <= 64 * eps * size, (order, err / eps / size)
+    assert tuple(sp(1.0 + times[0]).shape) == (4,)
+
+
+def test_torch_gradient_through_the_spline():
+    """Construction and evaluation are differentiable (torch autograd):
+    d(rate)/d(key) against a central difference."""
+    torch = pytest.importorskip("torch")
+    times, q = _keys(0, n=5)
+    t = torch.asarray([0.3 * times[1] + 0.7 * times[2]], dtype=torch.float64)
+
+    def f(qq):
+        return rk.RotationSpline(torch.asarray(times), qq)(t, 1)[0, 2]
+
+    qt = torch.asarray(q, dtype=torch.float64, requires_grad=True)
+    (g,) = torch.autograd.grad(f(qt), qt)
+    d = 1e-6
+    fd = np.zeros_like(q)
+    for a in range(q.shape[0]):
+        for b in range(4):
+            e = np.zeros_like(q)
+            e[a, b] = d
+            fd[a, b] = (float(f(torch.asarray(q + e))) - float(f(torch.asarray(q - e)))) / (2 * d)
+    # Central difference: error O(d^2) from the third derivative plus
+    # rounding eps*|f|/d, about 1e-9 here; 1e-6 relative leaves room.
+    assert np.all(np.isfinite(g.numpy()))
+    assert np.max(np.abs(g.numpy() - fd)) <= 1e-6 * (1 + np.max(np.abs(fd)))
