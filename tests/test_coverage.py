@@ -125,6 +125,10 @@ def _extra_functions():
     R = rk.matrix_from_quat(q)
     t = r.uniform(0, 1, 7)
     times = np.arange(7.0)
+    ang = r.uniform(-3, 3, (7, 3))
+    G = rk.quat_group("O")
+    pq = np.concatenate([r.normal(size=(7, 3)), q], axis=-1)
+    dq = np.concatenate([q, r.normal(size=(7, 4))], axis=-1)
     return [
         Case("rk.numerical_rank", lambda w, dt: rk.numerical_rank(w(M)), 0),
         Case("rk.orthonormality", lambda w, dt: rk.orthonormality(w(R)), 0),
@@ -133,7 +137,30 @@ def _extra_functions():
         Case("rk.quat_interpolate", lambda w, dt: rk.quat_interpolate(w(times), w(q), w(6 * t)), 1),
         Case("rk.quat_identity(dtype=)", lambda w, dt: rk.quat_identity((7,), dt), 1),
         Case("rk.transform_interp", lambda w, dt: rk.transform_interp(w(T0), w(T1), w(t)), 2),
+        # issue 14 (align): a whole-set reduction, as quat_mean
+        Case("rk.align_vectors", lambda w, dt: rk.align_vectors(w(R[0]), w(R[1])).quat, 1),
+        # Davenport angles (axes a NumPy constant of the call; λ = −π/4, the proper form)
+        Case("rk.matrix_from_davenport", lambda w, dt: rk.matrix_from_davenport(w(ang), DAV, "intrinsic"), 2),
+        Case("rk.quat_from_davenport", lambda w, dt: rk.quat_from_davenport(w(ang), DAV, "extrinsic"), 1),
+        Case("rk.davenport_from_matrix", lambda w, dt: rk.davenport_from_matrix(w(R), DAV, "intrinsic"), 1),
+        Case("rk.davenport_from_quat", lambda w, dt: rk.davenport_from_quat(w(q), DAV_TB, "extrinsic"), 1),
+        Case("rk.davenport_from_quat(degrees=True)", lambda w, dt: rk.davenport_from_quat(w(q), DAV, "intrinsic", degrees=True), 1),
+        Case("rk.davenport_solutions", lambda w, dt: tuple(rk.davenport_solutions(w(R), DAV_TB, "intrinsic")), 0),
+        # issue 14 (groups): the finite groups, the reduction (a whole-set
+        # search), and the 7-vector and dual-quaternion forms of transforms
+        Case("rk.quat_group(dtype=)", lambda w, dt: rk.quat_group("O", dtype=dt), 1),
+        Case("rk.quat_reduce", lambda w, dt: tuple(rk.quat_reduce(w(q), left=w(G), right=w(G[:5]))), 1),
+        Case("rk.transform_from_pq", lambda w, dt: rk.transform_from_pq(w(pq)), 2),
+        Case("rk.pq_from_transform", lambda w, dt: rk.pq_from_transform(w(T0), scalar_first=False), 1),
+        Case("rk.transform_from_dual_quat", lambda w, dt: rk.transform_from_dual_quat(w(dq)), 2),
+        Case("rk.dual_quat_from_transform", lambda w, dt: rk.dual_quat_from_transform(w(T0)), 1),
     ]
+
+
+# Davenport axes: a1 ⟂ a2, a3 at λ = −π/4 from a1 (the proper form), and
+# tilted axes at λ = 1.2 (the Tait–Bryan form).
+DAV = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [np.sqrt(0.5), 0.0, np.sqrt(0.5)]])
+DAV_TB = np.array([[0.0, 0.6, 0.8], [1.0, 0.0, 0.0], [0.0, 0.6 * np.cos(1.2) - 0.8 * np.sin(1.2), 0.8 * np.cos(1.2) + 0.6 * np.sin(1.2)]])
 
 
 # Public names of __all__ that take no array and return none: nothing to cover.
@@ -183,8 +210,10 @@ def _object_cases():
         Case("Rotation.from_rotvec(degrees=True)", lambda w, dt: Rotation.from_rotvec(w(rv * 60), degrees=True)),
         Case("Rotation.from_euler", lambda w, dt: Rotation.from_euler(w(eul), "ZYX")),
         Case("Rotation.from_euler(degrees=True)", lambda w, dt: Rotation.from_euler(w(eul * 60), "xyz", degrees=True)),
+        Case("Rotation.from_davenport", lambda w, dt: Rotation.from_davenport(w(eul), DAV, "intrinsic")),
         Case("Rotation.identity(dtype=)", lambda w, dt: Rotation.identity((7,), dtype=dt)),
         Case("Rotation.random(dtype=)", lambda w, dt: Rotation.random((7,), 5, dtype=dt)),
+        Case("Rotation.create_group(dtype=)", lambda w, dt: Rotation.create_group("D3", "x", dtype=dt)),
         Case("Rotation.concatenate", lambda w, dt: Rotation.concatenate([ROT(w), ROT(w, "q2")])),
         # Rotation: readers
         Case("Rotation.as_quat_wxyz", lambda w, dt: ROT(w).as_quat_wxyz()),
@@ -196,6 +225,7 @@ def _object_cases():
         Case("Rotation.as_rotvec(degrees=True)", lambda w, dt: ROT(w).as_rotvec(degrees=True)),
         Case("Rotation.as_euler", lambda w, dt: ROT(w).as_euler("ZYX")),
         Case("Rotation.as_euler(degrees=True)", lambda w, dt: ROT(w).as_euler("zxz", degrees=True)),
+        Case("Rotation.as_davenport", lambda w, dt: ROT(w).as_davenport(DAV_TB, "extrinsic")),
         Case("Rotation.magnitude", lambda w, dt: ROT(w).magnitude(), 0),
         Case("Rotation.magnitude(degrees=True)", lambda w, dt: ROT(w).magnitude(degrees=True), 0),
         # Rotation: operations
@@ -211,6 +241,7 @@ def _object_cases():
         Case("Rotation.mean(weights)", lambda w, dt: Rotation.from_quat_wxyz(w(qc)).mean(w(wts))),
         Case("Rotation.slerp", lambda w, dt: ROT(w).slerp(ROT(w, "q2"), w(t))),
         Case("Rotation.interpolate", lambda w, dt: Rotation.from_quat_wxyz(w(key_q)).interpolate(w(times), w(t * 3))),
+        Case("Rotation.reduce", lambda w, dt: ROT(w).reduce(Rotation.from_quat_wxyz(w(key_q)), ROT(w, "q2")[:3], True)),
         # Rotation: batch behaviour
         Case("Rotation[index]", lambda w, dt: ROT(w)[1:5]),
         Case("iter(Rotation)", lambda w, dt: list(ROT(w))),
@@ -219,6 +250,11 @@ def _object_cases():
         Case("Pose(Rotation, translation)", lambda w, dt: POSE(w)),
         Case("Pose(Rotation, Vector)", lambda w, dt: Pose(ROT(w), Vector(w(p)))),
         Case("Pose.from_matrix", lambda w, dt: Pose.from_matrix(w(T))),
+        Case("Pose.from_components", lambda w, dt: Pose.from_components(w(p), ROT(w))),
+        Case("Pose.from_pq", lambda w, dt: Pose.from_pq(w(np.concatenate([p, q], -1)), scalar_first=False)),
+        Case("Pose.from_dual_quat", lambda w, dt: Pose.from_dual_quat(w(np.concatenate([q, q2], -1)))),
+        Case("Pose.as_pq", lambda w, dt: POSE(w).as_pq()),
+        Case("Pose.as_dual_quat", lambda w, dt: POSE(w).as_dual_quat(scalar_first=False)),
         Case("Pose.identity(dtype=)", lambda w, dt: Pose.identity((7,), dtype=dt)),
         Case("Pose.random(dtype=)", lambda w, dt: Pose.random((7,), 5, dtype=dt)),
         Case("Pose.exp", lambda w, dt: Pose.exp(w(xi))),

@@ -32,6 +32,13 @@ from .coordinates import (
     cylindrical_from_cartesian,
     spherical_from_cartesian,
 )
+from .davenport import (
+    davenport_from_matrix,
+    davenport_from_quat,
+    davenport_solutions,
+    matrix_from_davenport,
+    quat_from_davenport,
+)
 from .euler import (
     EulerSolutions,
     euler_from_matrix,
@@ -87,7 +94,16 @@ from .poses import (
     transform_log,
     transform_mul,
     transform_parts,
+    transform_from_pq,
+    pq_from_transform,
+    transform_from_dual_quat,
+    dual_quat_from_transform,
 )
+
+# Issue 14 (align): Wahba's problem.
+from .alignment import Alignment, align_vectors
+# Issue 14 (groups): the finite rotation groups and the reduction by them.
+from .groups import Reduction, quat_group, quat_reduce
 
 # The objects, thin over the functional API above.
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
@@ -96,6 +112,9 @@ from .rotation import Rotation
 from .spline import RotationSpline
 
 __version__ = "0.1.0"
+
+# issue 14 (mrp): modified Rodrigues parameters and powers
+from .quaternions import mrp_from_quat, quat_from_mrp, quat_pow, shadow_mrp_from_quat
 
 __all__ = [
     "Status",
@@ -158,6 +177,11 @@ __all__ = [
     "euler_from_matrix",
     "euler_from_quat",
     "euler_solutions",
+    "matrix_from_davenport",
+    "quat_from_davenport",
+    "davenport_from_matrix",
+    "davenport_from_quat",
+    "davenport_solutions",
     "Coordinates",
     "cylindrical_from_cartesian",
     "cartesian_from_cylindrical",
@@ -171,4 +195,20 @@ __all__ = [
     "Rotation",
     "RotationSpline",
     "Vector",
+    # Issue 14 (align): Wahba's problem.
+    "Alignment",
+    "align_vectors",
+    # issue 14 (mrp)
+    "mrp_from_quat",
+    "shadow_mrp_from_quat",
+    "quat_from_mrp",
+    "quat_pow",
+    # Issue 14 (groups): point groups, reduction, (p, q) and dual-quaternion poses.
+    "Reduction",
+    "quat_group",
+    "quat_reduce",
+    "transform_from_pq",
+    "pq_from_transform",
+    "transform_from_dual_quat",
+    "dual_quat_from_transform",
 ]

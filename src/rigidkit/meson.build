@@ -7,11 +7,14 @@ py.install_sources(
   '_policy.py',
   '_registry.py',
   '_status.py',
+  'alignment.py',
   'axis_angle.py',
   'coordinates.py',
+  'davenport.py',
   'euler.py',
   'frame_graph.py',
   'frames.py',
+  'groups.py',
   'matrices.py',
   'plot.py',
   'pose.py',
@@ -41,6 +44,11 @@ py.install_sources(
   'cli/report.py',
   'cli/text.py',
   subdir: 'rigidkit/cli',
+)
+py.install_sources(
+  'scipy/__init__.py',
+  'scipy/_rotation.py',
+  subdir: 'rigidkit/scipy',
 )
 py.install_sources('_kernels/__init__.py', subdir: 'rigidkit/_kernels')
 
