@@ -48,6 +48,7 @@ py.install_sources(
 py.install_sources(
   'scipy/__init__.py',
   'scipy/_rotation.py',
+  'scipy/_spline.py',
   subdir: 'rigidkit/scipy',
 )
 py.install_sources('_kernels/__init__.py', subdir: 'rigidkit/_kernels')
