@@ -493,3 +493,25 @@ def test_torch_gradient_through_the_spline():
     # rounding eps*|f|/d, about 1e-9 here; 1e-6 relative leaves room.
     assert np.all(np.isfinite(g.numpy()))
     assert np.max(np.abs(g.numpy() - fd)) <= 1e-6 * (1 + np.max(np.abs(fd)))
+
+
+def test_jax_jit_evaluation_and_time_derivative():
+    """The evaluation runs under jax.jit, and jax.grad of the rate in t is
+    the acceleration (α = dω_B/dt, see the class notes)."""
+    import backends
+
+    jax = backends._module("jax")  # with float64 switched on, as for the xp fixture
+    if jax is None:
+        pytest.skip("jax is not installed")
+    jnp = jax.numpy
+    times, q = _keys(0, n=4)
+    sp = rk.RotationSpline(jnp.asarray(times), jnp.asarray(q))
+    W, A = _scales(rk.RotationSpline(times, q))
+    t = jnp.asarray(np.linspace(times[0] - 0.3, times[-1] + 0.3, 7))
+    for order, size in ((0, 1.0), (2, A)):  # each compilation costs seconds: order 2 holds order 1's code
+        jitted = jax.jit(lambda tt, o=order: sp(tt, o))(t)
+        # The same operations compiled: XLA may fuse and reorder, a few eps.
+        assert float(jnp.max(jnp.abs(jitted - sp(t, order)))) <= 16 * EPS * size
+    dw = jax.jacfwd(lambda tt: sp(tt, 1))(t[2])
+    # Automatic differentiation of the same formulas: rounding only.
+    assert float(jnp.max(jnp.abs(dw - sp(t[2], 2)))) <= 16 * EPS * A
