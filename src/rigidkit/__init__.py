@@ -109,6 +109,7 @@ from .groups import Reduction, quat_group, quat_reduce
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
 from .pose import Pose
 from .rotation import Rotation
+from .spline import RotationSpline
 
 __version__ = "0.1.0"
 
@@ -192,6 +193,7 @@ __all__ = [
     "Point",
     "Pose",
     "Rotation",
+    "RotationSpline",
     "Vector",
     # Issue 14 (align): Wahba's problem.
     "Alignment",

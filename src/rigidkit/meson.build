@@ -21,6 +21,7 @@ py.install_sources(
   'poses.py',
   'quaternions.py',
   'rotation.py',
+  'spline.py',
   'vectors.py',
   subdir: 'rigidkit',
 )
@@ -48,6 +49,7 @@ py.install_sources(
   'scipy/__init__.py',
   'scipy/_rotation.py',
   'scipy/_rigid_transform.py',
+  'scipy/_spline.py',
   subdir: 'rigidkit/scipy',
 )
 py.install_sources('_kernels/__init__.py', subdir: 'rigidkit/_kernels')
