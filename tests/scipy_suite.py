@@ -16,8 +16,8 @@ Two roles in one module:
   subprocess, and the counts per file.
 
 The table of substituted classes is :data:`SUBSTITUTES`: a class whose
-rigidkit implementation is not merged yet is ``None``; the files that use
-it are run and counted, but their pass rate is asserted only once every
+rigidkit implementation is not merged is ``None``; the files that test it
+are still run and counted, but their pass rate is asserted only once every
 class they test is substituted (:data:`FILES`).
 """
 
@@ -35,8 +35,8 @@ from pathlib import Path
 SUBSTITUTES = {
     "Rotation": "rigidkit.scipy:Rotation",
     "Slerp": "rigidkit.scipy:Slerp",
-    "RotationSpline": None,  # rigidkit.scipy._spline (branch spline)
-    "RigidTransform": "rigidkit.scipy._rigid_transform:RigidTransform",  # the lead exports it from rigidkit.scipy
+    "RotationSpline": "rigidkit.scipy:RotationSpline",
+    "RigidTransform": "rigidkit.scipy:RigidTransform",
 }
 
 # scipy's installed test file -> the classes it tests (its pass rate is asserted

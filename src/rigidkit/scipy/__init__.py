@@ -33,14 +33,22 @@ angles still rebuild the rotation to a few eps:
 True
 """
 
+from ._rigid_transform import RigidTransform
 from ._rotation import Rotation, Slerp
+from ._spline import RotationSpline
 
-__all__ = ["Rotation", "Slerp", "DEVIATIONS", "DIFFERENCES"]
+__all__ = ["Rotation", "Slerp", "RotationSpline", "RigidTransform", "DEVIATIONS", "DIFFERENCES"]
 
 # scipy test (file::name, parameters stripped) -> why rigidkit.scipy differs
 # on purpose.  tests/test_scipy_suite.py reads this table: a listed test may
 # fail, and docs/switching-from-scipy.md shows it.
-DEVIATIONS: dict[str, str] = {}
+DEVIATIONS: dict[str, str] = {
+    "test_rigid_transform.py::test_from_dual_quat": (
+        "RigidTransform.from_dual_quat rejects a dual quaternion whose real part is zero (ValueError: it has no "
+        "rotation, and normalising it divides by zero), where scipy silently takes the identity rotation and its "
+        "test expects that; every other case of the test is scipy's result to rounding."
+    ),
+}
 
 # What rigidkit.scipy does differently from scipy on purpose where no test of
 # scipy's fails for it (behaviour -> reason), for docs/switching-from-scipy.md.
