@@ -166,11 +166,13 @@ def run_suite(results_path, timeout=900):
     env = dict(os.environ, RIGIDKIT_SCIPY_RESULTS=str(results_path))
     here = str(Path(__file__).resolve().parent)
     env["PYTHONPATH"] = here + os.pathsep + env.get("PYTHONPATH", "")
+    import pytest
+
+    # pytest >= 9 deprecates a zip passed to parametrize (scipy's test_rotation_groups does):
+    # a warning about scipy's file, not about what it tests.
+    quiet = ["-W", "ignore::pytest.PytestRemovedIn10Warning"] if hasattr(pytest, "PytestRemovedIn10Warning") else []
     cmd = [
-        sys.executable, "-m", "pytest", "-q", "-p", "scipy_suite", "-p", "no:cacheprovider",
-        # pytest >= 9 deprecates a zip passed to parametrize (scipy's test_rotation_groups does):
-        # a warning about scipy's file, not about what it tests.
-        "-W", "ignore::pytest.PytestRemovedIn10Warning",
+        sys.executable, "-m", "pytest", "-q", "-p", "scipy_suite", "-p", "no:cacheprovider", *quiet,
         "--rootdir", str(tests), "-c", os.devnull, "-o", "addopts=",
         *(str(tests / f) for f in FILES),
     ]
