@@ -518,6 +518,9 @@ _CANON_Q = np.array(
 )
 
 
+_DAV_AXES = np.array([[0.0, 0.6, 0.8], [1.0, 0.0, 0.0], [0.0, 0.8, -0.6]])  # a1 ⟂ a2 ⟂ a3 (Tait–Bryan-like, tilted)
+
+
 def _rotation_methods():
     """Every way to get a Rotation: (name, function of a canonical batch r)."""
     q = _CANON_Q
@@ -531,6 +534,7 @@ def _rotation_methods():
         "from_mrp": lambda r: Rotation.from_mrp(r.as_mrp()),
         "from_mrp(shadow)": lambda r: Rotation.from_mrp(rk.shadow_mrp_from_quat(r.as_quat_wxyz()[1:])),
         "pow": lambda r: r ** np.array([[1.0], [-1.0], [3.0]]),
+        "from_davenport": lambda r: Rotation.from_davenport(r.as_davenport(_DAV_AXES, "intrinsic"), _DAV_AXES, "intrinsic"),
         "identity": lambda r: Rotation.identity((3,)),
         "random": lambda r: Rotation.random((50,), 7),
         "inv": lambda r: r.inv(),

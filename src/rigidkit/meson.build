@@ -10,15 +10,18 @@ py.install_sources(
   'alignment.py',
   'axis_angle.py',
   'coordinates.py',
+  'davenport.py',
   'euler.py',
   'frame_graph.py',
   'frames.py',
+  'groups.py',
   'matrices.py',
   'plot.py',
   'pose.py',
   'poses.py',
   'quaternions.py',
   'rotation.py',
+  'spline.py',
   'vectors.py',
   subdir: 'rigidkit',
 )
@@ -41,6 +44,13 @@ py.install_sources(
   'cli/report.py',
   'cli/text.py',
   subdir: 'rigidkit/cli',
+)
+py.install_sources(
+  'scipy/__init__.py',
+  'scipy/_rotation.py',
+  'scipy/_rigid_transform.py',
+  'scipy/_spline.py',
+  subdir: 'rigidkit/scipy',
 )
 py.install_sources('_kernels/__init__.py', subdir: 'rigidkit/_kernels')
 
