@@ -54,8 +54,16 @@ SCIPY_RANGE = ((1, 17), (1, 18))
 _PRIVATE = "exercises scipy's private backends (_rotation_cy / _rotation_xp / Rotation._backend), not the public API"
 
 # "file::test function" -> why it is out of scope (these are not run).
+_HELPER = (
+    "tests one of scipy's private helper functions (imported from scipy.spatial.transform._rotation_spline / "
+    "_rigid_transform), not a substituted class: it would pass whatever rigidkit.scipy does"
+)
 OUT_OF_SCOPE = {
     "test_rotation.py::test_cython_backend_selection": _PRIVATE,
+    "test_rotation_spline.py::test_angular_rate_to_rotvec_conversions": _HELPER,
+    "test_rotation_spline.py::test_angular_rate_nonlinear_term": _HELPER,
+    "test_rotation_spline.py::test_create_block_3_diagonal_matrix": _HELPER,
+    "test_rigid_transform.py::test_normalize_dual_quaternion": _HELPER,
 }
 
 # The counts of the last run_suite in this process (printed by tests/conftest.py).
@@ -223,3 +231,20 @@ def summary_lines(per):
             f"pass rate {100 * rate:.1f}% ({state})"
         )
     return lines
+
+
+def docs_table(per):
+    """The per-file table of docs/switching-from-scipy.md (between its
+    ``generated:scipy-suite`` markers), from a run's counts."""
+    lines = [
+        "| file | passed | failed (all documented) | skipped by scipy | out of scope | pass rate |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for f, c in per.items():
+        ran = c["passed"] + c["failed"]
+        rate = 100 * c["passed"] / ran if ran else 0.0
+        lines.append(
+            f"| {f} | {c['passed']} | {c['failed']} | {c['skipped']} | {c['out_of_scope']} | {rate:.1f} % |"
+        )
+    return "\n".join(lines)
+

@@ -13,6 +13,10 @@ The counts are printed in pytest's terminal summary (tests/conftest.py).
 
 from __future__ import annotations
 
+import os
+import re
+from pathlib import Path
+
 import pytest
 
 import scipy_suite
@@ -63,3 +67,21 @@ def test_deviations_name_tests():
         f, name = key.split("::")
         assert f in scipy_suite.FILES and f"def {name}(" in (tests / f).read_text(), key
         assert reason.strip(), key
+
+
+DOC = Path(__file__).resolve().parents[1] / "docs" / "switching-from-scipy.md"
+BEGIN, END = "<!-- BEGIN generated:scipy-suite -->", "<!-- END generated:scipy-suite -->"
+
+
+def test_docs_table_is_measured(suite):
+    """docs/switching-from-scipy.md shows this run's counts (so the page
+    cannot go stale); ``RIGIDKIT_WRITE_TABLES=1`` rewrites it."""
+    per, _ = suite
+    table = scipy_suite.docs_table(per)
+    text = DOC.read_text(encoding="utf-8")
+    m = re.search(re.escape(BEGIN) + r"\n(.*?)\n" + re.escape(END), text, re.S)
+    assert m, f"{DOC.name}: markers {BEGIN} ... {END} not found"
+    if os.environ.get("RIGIDKIT_WRITE_TABLES"):
+        DOC.write_text(text[: m.start(1)] + table + text[m.end(1) :], encoding="utf-8")
+        return
+    assert m.group(1) == table, f"{DOC.name}'s table differs from this run; RIGIDKIT_WRITE_TABLES=1 rewrites it"
