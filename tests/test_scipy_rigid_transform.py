@@ -107,3 +107,22 @@ def test_container_protocol():
         RigidTransform.identity(2) * RigidTransform.identity(3)
     with pytest.raises(ValueError, match="operands could not be broadcast"):
         RigidTransform.identity(2).apply(np.zeros((3, 3)))
+
+
+def test_array_api_input_stays_in_its_library():
+    """JAX arrays in, JAX arrays out (scipy's Array API support), the same
+    numbers as NumPy's."""
+    jnp = pytest.importorskip("jax.numpy")
+    import jax
+
+    jax.config.update("jax_enable_x64", True)
+    ours, _ = _pair((3,), 4)
+    M = ours.as_matrix()
+    tf = RigidTransform.from_matrix(jnp.asarray(M))
+    outs = [tf.as_matrix(), (tf * tf).as_matrix(), tf.inv().as_matrix(), tf.apply(jnp.ones(3)),
+            tf.as_dual_quat(), tf.as_exp_coords(), (tf**0.5).as_matrix(), tf.translation]
+    refs = [M, (ours * ours).as_matrix(), ours.inv().as_matrix(), ours.apply(np.ones(3)),
+            ours.as_dual_quat(), ours.as_exp_coords(), (ours**0.5).as_matrix(), ours.translation]
+    for a, b in zip(outs, refs):
+        assert isinstance(a, jax.Array) and a.dtype == jnp.float64
+        _close(np.asarray(a), b)

@@ -83,7 +83,15 @@ def _join(R, t):
         M[..., :3, 3] = t
         M[..., 3, 3] = 1.0
         return M
-    return _ps.transform_from(R, t, tol=np.inf)
+    # Another Array API library: the blocks joined in it (its dtype and device).
+    xp = _xp_of(R if not isinstance(R, np.ndarray) else t)
+    R, t = xp.asarray(R), xp.asarray(t)
+    batch = tuple(np.broadcast_shapes(tuple(R.shape[:-2]), tuple(t.shape[:-1])))
+    R = xp.broadcast_to(R, batch + (3, 3))
+    t = xp.broadcast_to(xp.astype(t, R.dtype), batch + (3,))
+    top = xp.concat([R, t[..., None]], axis=-1)
+    last = xp.zeros(batch + (1, 4), dtype=R.dtype) + xp.asarray([0.0, 0.0, 0.0, 1.0], dtype=R.dtype)
+    return xp.concat([top, last], axis=-2)
 
 
 def _xp_of(a):
