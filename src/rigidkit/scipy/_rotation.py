@@ -96,7 +96,7 @@ _SEQ3 = {name: float(code) for name, code in EULER_SEQUENCE_CODES.items()}
 # singular value (its _get_angles); the layer warns by the same rule so that
 # scipy code that catches the warning keeps working.  The angles themselves
 # are rigidkit's, exact at and near the lock.
-_LOCK_EPS = 1e-7
+_SCIPY_LOCK_ANGLE = 1e-7
 _LOCK_MESSAGE = (
     "Gimbal lock detected. Setting third angle to zero since it is not possible to uniquely determine all angles."
 )
@@ -800,10 +800,10 @@ def _batch_shape(num, shape):
 # (lower bound, upper bound) of the middle angle outside which scipy warns,
 # for (proper Euler?, degrees?).
 _LOCK_BOUNDS = {
-    (True, False): (_LOCK_EPS, np.pi - _LOCK_EPS),
-    (True, True): (np.rad2deg(_LOCK_EPS), 180.0 - np.rad2deg(_LOCK_EPS)),
-    (False, False): (_LOCK_EPS - np.pi / 2, np.pi / 2 - _LOCK_EPS),
-    (False, True): (np.rad2deg(_LOCK_EPS) - 90.0, 90.0 - np.rad2deg(_LOCK_EPS)),
+    (True, False): (_SCIPY_LOCK_ANGLE, np.pi - _SCIPY_LOCK_ANGLE),
+    (True, True): (np.rad2deg(_SCIPY_LOCK_ANGLE), 180.0 - np.rad2deg(_SCIPY_LOCK_ANGLE)),
+    (False, False): (_SCIPY_LOCK_ANGLE - np.pi / 2, np.pi / 2 - _SCIPY_LOCK_ANGLE),
+    (False, True): (np.rad2deg(_SCIPY_LOCK_ANGLE) - 90.0, 90.0 - np.rad2deg(_SCIPY_LOCK_ANGLE)),
 }
 
 
