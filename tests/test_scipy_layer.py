@@ -87,3 +87,22 @@ def test_align_vectors_undetermined_raises():
     a = np.array([[1.0, 0.0, 0.0], [2.0, 0.0, 0.0]])
     with pytest.raises(ValueError, match="not determined"):
         Rotation.align_vectors(a, a)
+
+
+@pytest.mark.parametrize("scalar_first", [False, True])
+@pytest.mark.parametrize("make", ["from_quat", "constructor"])
+def test_construction_leaves_the_input_alone_and_normalises(make, scalar_first):
+    """from_quat and Rotation(quat) normalise a reordered copy in place (the
+    layer's fast path): the caller's array is untouched, the result is
+    scipy's to the normalisation's rounding (2 eps), and an invalid element
+    is named from the caller's data (zero norm: scipy's message)."""
+    q = np.random.default_rng(11).normal(size=(7, 4)) * 3.0
+    q0 = q.copy()
+    build = Rotation.from_quat if make == "from_quat" else Rotation
+    ours = build(q, scalar_first=scalar_first).as_quat(scalar_first=scalar_first)
+    theirs = sst.Rotation.from_quat(q, scalar_first=scalar_first).as_quat(scalar_first=scalar_first)
+    assert np.array_equal(q, q0)
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=2 * EPS)
+    q[3] = 0.0
+    with pytest.raises(ValueError, match="Found zero norm quaternions in `quat`"):
+        build(q, scalar_first=scalar_first)

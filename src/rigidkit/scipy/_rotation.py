@@ -123,10 +123,18 @@ def _reorder(q, order):
     return xp.concat([q[..., k:], q[..., :k]], axis=-1)
 
 
-def _normalize(q):
+def _normalize(q, src=None):
+    """q/|q|, or scipy's error.  ``src``: q is a fresh reordering of ``src``
+    made here, so a float64 NumPy q is normalised in place (at N = 1e6 the
+    page faults of a second fresh array cost about as much as the kernel);
+    an invalid element is then named from ``src``, which is untouched."""
     try:
+        if src is not None and type(q) is _ndarray and q.dtype.char == "d":
+            return _dispatch.gufunc_call(_uf_normalize, q, q)
         return _call(_uf_normalize, _xp_normalize, q)
     except _Invalid:
+        if src is not None:
+            return _normalize(_reorder(src, _TO_WXYZ))  # raises the error below
         n = np.linalg.norm(np.asarray(q), axis=-1)
         if (n == 0).any():
             raise ValueError("Found zero norm quaternions in `quat`.") from None
@@ -182,11 +190,12 @@ class Rotation:
         q = _asarray(quat)
         if q.shape[-1:] != (4,):
             raise ValueError(f"Expected `quat` to have shape (..., 4), got {tuple(q.shape)}.")
+        src = None
         if not scalar_first:
-            q = _reorder(q, _TO_WXYZ)  # a new array
+            q, src = _reorder(q, _TO_WXYZ), q  # a new array
         elif copy and not normalize:
             q = q.copy() if isinstance(q, _ndarray) else q.__array_namespace__().asarray(q, copy=True)
-        self._q = _normalize(q) if normalize else q
+        self._q = _normalize(q, src) if normalize else q
 
     # -- constructors ---------------------------------------------------------
 
@@ -197,10 +206,11 @@ class Rotation:
         q = _asarray(quat)
         if q.shape[-1:] != (4,):
             raise ValueError(f"Expected `quat` to have shape (..., 4), got {tuple(q.shape)}.")
+        src = None
         if not scalar_first:
-            q = _reorder(q, _TO_WXYZ)
+            q, src = _reorder(q, _TO_WXYZ), q
         r = object.__new__(Rotation)
-        r._q = _normalize(q)
+        r._q = _normalize(q, src)
         return r
 
     @staticmethod
