@@ -13,6 +13,7 @@ import pytest
 
 sst = pytest.importorskip("scipy.spatial.transform")
 
+import rigidkit as rk  # noqa: E402
 from rigidkit.scipy import DIFFERENCES, Rotation  # noqa: E402
 
 EPS = np.finfo(np.float64).eps
@@ -106,3 +107,37 @@ def test_construction_leaves_the_input_alone_and_normalises(make, scalar_first):
     q[3] = 0.0
     with pytest.raises(ValueError, match="Found zero norm quaternions in `quat`"):
         build(q, scalar_first=scalar_first)
+
+
+@pytest.mark.parametrize("bad, message", [(np.nan, "non-finite"), (np.inf, "non-finite"), (0.0, "zero norm")])
+def test_unnormalised_construction_refuses_what_the_conversions_cannot_read(bad, message):
+    """``Rotation(q, normalize=False)`` keeps q as given, but the stored
+    NumPy quaternions are read by the gufuncs without an error state
+    (``_direct``): an invalid one must be refused here, with scipy's kind of
+    message, rather than come back later as NaN and a RuntimeWarning."""
+    q = np.random.default_rng(12).normal(size=(5, 4))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    kept = Rotation(q, normalize=False)
+    assert np.array_equal(kept.as_quat(), q)
+    if bad == 0.0:
+        q[2] = 0.0
+    else:
+        q[2, 1] = bad
+    with pytest.raises(ValueError, match=f"Found {message} quaternions in `quat`"):
+        Rotation(q, normalize=False)
+
+
+def test_direct_conversions_of_stored_quaternions_equal_the_checked_calls():
+    """The conversions that call the gufunc straight (``_direct``) give the
+    bits of the public functions, which run under the error state."""
+    q = np.random.default_rng(13).normal(size=(64, 4))
+    r, s = Rotation.from_quat(q), Rotation.from_quat(q[::-1])
+    w = r.as_quat(scalar_first=True)
+    assert np.array_equal(r.as_matrix(), rk.matrix_from_quat(w))
+    assert np.array_equal(r.as_rotvec(), rk.rotvec_from_quat(w))
+    assert np.array_equal(r.magnitude(), rk.axis_angle_from_quat(w)[0])
+    assert np.array_equal(r.inv().as_quat(scalar_first=True), rk.quat_conj(w))
+    product = rk.quat_normalize(rk.quat_mul(w, s.as_quat(scalar_first=True)))
+    assert np.array_equal((r * s).as_quat(scalar_first=True), product)
+    with pytest.raises(ValueError, match="Cannot broadcast"):
+        r * r[:3]

@@ -334,24 +334,36 @@ RK_INLINE Mask<V> rotvec_from_matrix(const V R[9], V tol, V v[3]) noexcept {
 }
 
 /// Canonical quaternion of the rotation vector v: {cos(θ/2), sin(θ/2) v/θ}.
-/// In degrees |v| is θ in degrees (sincos_deg of θ/2: w = 0 exactly at 180°).
-template <bool Degrees = false, class T>
-inline bool quat_from_rotvec(const T v[3], T q[4]) noexcept {
-  if (!all_finite(v, 3)) return false;
-  T u[3];
-  const T theta = norm3(v, u);
-  if (!std::isfinite(theta)) return false;
-  if (theta == T(0)) {
-    q[0] = T(1); q[1] = q[2] = q[3] = T(0);
-    return true;
+/// The unit axis r comes from normalize3_accurate (within about an ulp, one
+/// division for the three components), θ from the rounded sum of squares as
+/// norm3, sin and cos of θ/2 from the
+/// lane vsincos (within 0.8 ulp; benchmarks/measure_trig_ulp.py), so a batch
+/// runs kLanes elements at a time; the zero vector gives the identity.  For
+/// tiny θ, ε = sin(θ/2) r ≈ v/2 with full relative accuracy.  In degrees (a
+/// double only, the scalar body) |v| is θ in degrees and sincos_deg of θ/2
+/// gives w = 0 exactly at 180°.
+template <bool Degrees = false, class V>
+RK_INLINE Mask<V> quat_from_rotvec(const V v[3], V q[4]) noexcept {
+  Mask<V> ok = all_finite(v, 3);
+  V r[3], n, scale, b[3], scale2;
+  const Mask<V> nonzero = normalize3_accurate(v, r, n, scale);
+  // θ as the plain root of the rounded sum of squares (norm3), not the
+  // double-word n: the _xp twin forms it so, and for |v| ≫ 1 (an ulp of θ
+  // moves θ/2 by whole turns) the two must round θ alike.
+  const V n2 = safe_norm2(v, 3, b, scale2);
+  const V theta = select(nonzero, vsqrt(select(nonzero, n2, splat<V>(1.0))) * scale2, splat<V>(0.0));
+  ok = mand(ok, vfinite(theta));  // |v| beyond the largest float is invalid
+  const V half = 0.5 * select(ok, theta, splat<V>(0.0));
+  V s, c;
+  if constexpr (Degrees) {
+    sincos_deg(half, s, c);
+  } else {
+    vsincos(half, s, c);
   }
-  T r[3];
-  normalize(v, 3, r);
-  T s;
-  sincos_in<Degrees>(T(0.5) * theta, s, q[0]);
-  for (int i = 0; i < 3; ++i) q[i + 1] = s * r[i];
+  q[0] = c;
+  for (int i = 0; i < 3; ++i) q[i + 1] = s * r[i];  // r = 0 for v = 0
   canonicalize_quat(q);
-  return true;
+  return ok;
 }
 
 /// Canonical rotation vector (|v| ≤ π) of a quaternion: θ r from

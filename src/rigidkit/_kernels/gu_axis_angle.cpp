@@ -89,8 +89,9 @@ template <bool Degrees>
 struct QuatFromRotvec {
   static constexpr int nin = 1, nout = 1;
   static constexpr Core core[2] = {{3}, {4}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return quat_from_rotvec<Degrees>(in[0], out[0]); }
+  static constexpr bool lanes = !Degrees;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_from_rotvec<Degrees>(in[0], out[0]); }
 };
 
 template <class S, bool Degrees>

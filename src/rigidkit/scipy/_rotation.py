@@ -76,6 +76,8 @@ _uf_conj = _ROWS["quat_conj"].uf
 _xp_conj = _ROWS["quat_conj"].xp
 _uf_matrix = _ROWS["matrix_from_quat"].uf
 _xp_matrix = _ROWS["matrix_from_quat"].xp
+_uf_axis_angle = _ROWS["axis_angle_from_quat"].uf
+_xp_axis_angle = _ROWS["axis_angle_from_quat"].xp
 _uf_canonical = _ROWS["quat_canonical"].uf
 _xp_canonical = _ROWS["quat_canonical"].xp
 
@@ -148,6 +150,32 @@ def _new(q):
     return r
 
 
+def _check_stored(q):
+    """A NumPy ``_q`` that was not normalised here (``normalize=False``, a
+    pickled state) must still be finite and non-zero: the conversions of a
+    stored NumPy quaternion call the gufunc without the error state that
+    turns a kernel's invalid flag into an exception (``_direct``), which
+    holds only if no stored element is invalid.  Other backends go through
+    ``_call`` every time and are kept as given."""
+    if type(q) is _ndarray and q.size:
+        if not np.isfinite(q).all():
+            raise ValueError("Found non-finite quaternions in `quat`.")
+        if (q == 0).all(axis=-1).any():
+            raise ValueError("Found zero norm quaternions in `quat`.")
+    return q
+
+
+def _direct(uf, xpf, *qs):
+    """``uf`` on stored quaternions: called straight when they are NumPy
+    arrays (every stored NumPy quaternion is finite and non-zero, so no
+    kernel can flag one: no error state is needed, and 0.3-0.6 µs is saved
+    on a single rotation), through ``_call`` otherwise."""
+    for q in qs:
+        if type(q) is not _ndarray:
+            return _call(uf, xpf, *qs)
+    return uf(*qs)
+
+
 def _broadcastable(s1, s2):
     return all(a == b or a == 1 or b == 1 for a, b in zip(s1[::-1], s2[::-1]))
 
@@ -195,7 +223,7 @@ class Rotation:
             q, src = _reorder(q, _TO_WXYZ), q  # a new array
         elif copy and not normalize:
             q = q.copy() if isinstance(q, _ndarray) else q.__array_namespace__().asarray(q, copy=True)
-        self._q = _normalize(q, src) if normalize else q
+        self._q = _normalize(q, src) if normalize else _check_stored(q)
 
     # -- constructors ---------------------------------------------------------
 
@@ -458,15 +486,12 @@ class Rotation:
 
     def as_matrix(self):
         """Rotation matrices (..., 3, 3)."""
-        return _call(_uf_matrix, _xp_matrix, self._q)
+        return _direct(_uf_matrix, _xp_matrix, self._q)
 
     def as_rotvec(self, degrees=False):
         """Rotation vectors (..., 3), norm in [0, π] (degrees: [0, 180])."""
         uf, xf = _QUAT_TO_ROTVEC[bool(degrees)]
-        try:
-            return _call(uf, xf, self._q)
-        except _Invalid:
-            return _aa.rotvec_from_quat(self._q, degrees=bool(degrees))  # raises its named error
+        return _direct(uf, xf, self._q)
 
     def as_mrp(self):
         """Modified Rodrigues parameters (..., 3), norm ≤ 1."""
@@ -512,7 +537,7 @@ class Rotation:
 
     def magnitude(self):
         """The rotation angle of each element, in [0, π]."""
-        return _aa.axis_angle_from_quat(self._q)[0]
+        return _direct(_uf_axis_angle, _xp_axis_angle, self._q)[0]
 
     # -- group operations -----------------------------------------------------
 
@@ -524,7 +549,7 @@ class Rotation:
             raise ValueError(f"Expected input of shape (..., 3), got {tuple(v.shape)}.")
         q = self._q
         if inverse:
-            q = _call(_uf_conj, _xp_conj, q)
+            q = _direct(_uf_conj, _xp_conj, q)
         try:
             return _call(_uf_apply, _xp_apply, q, v)
         except ValueError:
@@ -539,7 +564,7 @@ class Rotation:
             return NotImplemented
         p, q = self._q, other._q
         try:
-            r = _call(_uf_mul, _xp_mul, p, q)
+            r = _direct(_uf_mul, _xp_mul, p, q)
         except ValueError:
             if not _broadcastable(p.shape[:-1], q.shape[:-1]):
                 raise ValueError(
@@ -548,7 +573,7 @@ class Rotation:
                 ) from None
             raise
         out = object.__new__(Rotation)
-        out._q = _call(_uf_normalize, _xp_normalize, r)  # as scipy: the product renormalised
+        out._q = _direct(_uf_normalize, _xp_normalize, r)  # as scipy: the product renormalised
         return out
 
     def __pow__(self, n, modulus=None):
@@ -573,7 +598,7 @@ class Rotation:
 
     def inv(self):
         """The inverse rotations (the conjugates, sign kept)."""
-        return _new(_call(_uf_conj, _xp_conj, self._q))
+        return _new(_direct(_uf_conj, _xp_conj, self._q))
 
     def approx_equal(self, other, atol=None, degrees=False):
         """Whether each rotation is within the angle ``atol`` (default 1e-8
@@ -718,7 +743,7 @@ class Rotation:
         return (self._q,)
 
     def __setstate__(self, state):
-        self._q = _copy(state[0])
+        self._q = _check_stored(_copy(state[0]))
 
     def __copy__(self):
         return _new(_copy(self._q))
