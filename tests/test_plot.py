@@ -152,6 +152,60 @@ def test_frame_graph_frames_at_their_poses_and_edges():
         plot.plot_graph(FrameGraph(), root="nowhere")
 
 
+def _arm(n):
+    """A two-link arm in the plane z = 0 with a batch of n configurations:
+    base -> l1 turns by q_k about z, l1 -> tip is 2 along l1's x (static)."""
+    q = np.linspace(0.0, np.pi / 2, n)
+    g = rk.FrameGraph()
+    g.set_transform("base", "l1", Pose(rk.rotz(q), np.zeros((n, 3))))
+    g.set_transform("l1", "tip", Pose(np.eye(3), [2.0, 0.0, 0.0]))
+    return g, q
+
+
+def _line_ends(ax):
+    """The end points of the dashed edge lines drawn on a 3-D axes."""
+    return [np.array(ln.get_data_3d()).T for ln in ax.lines if ln.get_linestyle() == "--"]
+
+
+def test_a_batched_graph_is_drawn_at_the_chosen_element():
+    g, q = _arm(5)
+    with pytest.raises(ValueError, match=r"a batch of shape \(5,\).*pass index="):
+        plot.plot_graph(g)
+    with pytest.raises(ValueError, match="index 7 is out of range"):
+        plot.plot_graph(g, index=7)
+    ax = plot.plot_graph(g, index=4, frames=["tip"], labels=False, axis_letters=False)
+    tip = 2.0 * np.array([np.cos(q[4]), np.sin(q[4]), 0.0])  # (0, 2, 0)
+    ends = _line_ends(ax)
+    assert len(ends) == 2 and any(np.allclose(e[1], tip, atol=1e-15) for e in ends)
+    assert len(ax.lines) == 2 + 3 and not ax.texts  # two edges, one triad, no text
+    img = pixels(png(ax))
+    assert all(count(img, c, box_around(ax, tip, 40)) > 10 for c in PURE)
+    assert all(count(img, c, box_around(ax, (2.0, 0.0, 0.0), 20)) == 0 for c in PURE)  # not element 0's tip
+    with pytest.raises(ValueError, match=r"frames \['moon'\] are not frames"):
+        plot.plot_graph(g, index=0, frames=["moon"])
+    with pytest.raises(ValueError, match="not a batch"):
+        plot.plot_graph(FrameGraph(), index=0)
+
+
+def test_small_multiples_one_panel_per_configuration_on_shared_limits():
+    g, q = _arm(6)
+    fig = plot.plot_graph_multiples(g, which=[0, 2, 5], ncols=2)
+    axes = fig.axes
+    assert len(axes) == 3 and [a.get_title() for a in axes] == ["configuration 0", "configuration 2", "configuration 5"]
+    assert all(a.get_xlim() == axes[0].get_xlim() and a.get_zlim() == axes[0].get_zlim() for a in axes)
+    for a, k in zip(axes, (0, 2, 5)):
+        tip = 2.0 * np.array([np.cos(q[k]), np.sin(q[k]), 0.0])
+        assert any(np.allclose(e[1], tip, atol=1e-15) for e in _line_ends(a)), k
+    assert len(plot.plot_graph_multiples(g).axes) == 6
+    with pytest.raises(ValueError, match=r"which has \[6\], outside the batch of 6"):
+        plot.plot_graph_multiples(g, which=[6])
+    with pytest.raises(ValueError, match="one-dimensional batch"):
+        plot.plot_graph_multiples(FrameGraph())
+    buf = io.BytesIO()
+    plot.save(fig, buf, format="png")
+    assert buf.getvalue()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_bad_frames_are_errors():
     with pytest.raises(ValueError, match="use plot_frames"):
         plot.plot_frame(None, np.stack([np.eye(3)] * 2))

@@ -29,7 +29,8 @@ from .axis_angle import axis_angle_apply, matrix_from_axis_angle
 from .matrices import is_rotation
 from .quaternions import quat_normalize
 
-__all__ = ["AXIS_COLORS", "plot_frame", "plot_frames", "plot_graph", "plot_axis_angle", "new_axes", "save"]
+__all__ = ["AXIS_COLORS", "plot_frame", "plot_frames", "plot_graph", "plot_graph_multiples", "plot_axis_angle", "new_axes",
+           "save"]
 
 #: Colours of the x, y and z axes: pure red, green and blue (RGB = xyz).
 AXIS_COLORS = ("#ff0000", "#00ff00", "#0000ff")
@@ -137,15 +138,18 @@ def _as_frames(func, frame):
     return R, p, label, batch
 
 
-def _draw(ax, R, p, label, length, *, alpha=1.0, linestyle="-", linewidth=2.5, label_at=-0.08, zorder=3):
-    """One triad: frame axes R's columns from origin p; the label at
+def _draw(ax, R, p, label, length, *, alpha=1.0, linestyle="-", linewidth=2.5, label_at=-0.08, zorder=3,
+          letters=True):
+    """One triad: frame axes R's columns from origin p (with the letters x,
+    y, z at their tips unless ``letters`` is false); the label at
     ``label_at`` times the diagonal x + y + z of the frame."""
     for k in range(3):
         tip = p + length * R[:, k]
         ax.plot(*zip(p, tip), color=AXIS_COLORS[k], alpha=alpha, linestyle=linestyle, linewidth=linewidth,
                 zorder=zorder)
-        ax.text(*(p + 1.08 * length * R[:, k]), _AXIS_LETTERS[k], color=AXIS_COLORS[k], alpha=alpha,
-                ha="center", va="center")
+        if letters:
+            ax.text(*(p + 1.08 * length * R[:, k]), _AXIS_LETTERS[k], color=AXIS_COLORS[k], alpha=alpha,
+                    ha="center", va="center")
     if label is not None:
         ax.text(*(p + label_at * length * (R[:, 0] + R[:, 1] + R[:, 2])), str(label), color="black", alpha=alpha,
                 ha="center", va="center")
@@ -265,20 +269,106 @@ def plot_frames(ax, frames, *, labels=None, length=1.0, origins=None):
     return ax
 
 
-def plot_graph(graph, root=None, *, ax=None, length=1.0):
+def _graph_poses(func, graph, root, t):
+    """(frame names, root, {name: ᴿᴼᴼᵀT_name as an ndarray (..., 4, 4)}) of a
+    frame graph, at time(s) ``t`` when given."""
+    names = list(graph.frames())
+    if not names:
+        raise ValueError(f"{func}: the graph has no frames")
+    root = names[0] if root is None else root
+    if root not in names:
+        known = ", ".join(map(str, names))
+        raise ValueError(f"{func}: root {root!r} is not a frame of the graph (frames: {known})")
+    poses = {}
+    for name in names:
+        T = graph.get(root, name) if t is None else graph.get(root, name, t=t)
+        M = np.asarray(T.as_matrix() if hasattr(T, "as_matrix") else T, dtype=np.float64)
+        if M.ndim < 2 or M.shape[-2:] != (4, 4):
+            raise ValueError(f"{func}: the pose of {name!r} is not a (..., 4, 4) transform; got shape {M.shape}")
+        poses[name] = M
+    return names, root, poses
+
+
+def _batch_shape(poses):
+    return np.broadcast_shapes(*(M.shape[:-2] for M in poses.values()))
+
+
+def _pick(func, poses, index, batch):
+    """Each pose at batch element ``index`` (static poses broadcast)."""
+    if not batch:
+        if index is not None:
+            raise ValueError(f"{func}: index={index!r} was given but the graph's poses are not a batch")
+        return {n: M for n, M in poses.items()}
+    if index is None:
+        raise ValueError(
+            f"{func}: the graph's poses are a batch of shape {batch} (joint configurations or times): "
+            "pass index= to choose one (plot_graph_multiples draws several)"
+        )
+    try:
+        return {n: np.broadcast_to(M, batch + (4, 4))[index] for n, M in poses.items()}
+    except IndexError as err:
+        raise ValueError(f"{func}: index {index!r} is out of range for the batch of shape {batch}") from err
+
+
+def _draw_graph(func, ax, graph, names, root, mats, frames, length, labels, axis_letters):
+    """The edges of the graph as lines between origins, then a triad for each
+    frame of ``frames`` (default all); returns the origins drawn."""
+    if frames is None:
+        frames = names
+    else:
+        frames = list(frames)
+        missing = [f for f in frames if f not in mats]
+        if missing:
+            raise ValueError(f"{func}: frames {missing!r} are not frames of the graph")
+    origins = {}
+    for name in names:
+        M = mats[name]
+        if M.shape != (4, 4):
+            raise ValueError(f"{func}: the pose of {name!r} is a batch of shape {M.shape[:-2]}")
+        origins[name] = M[:3, 3]
+    for parent, child in graph.edges():
+        a, b = origins[parent], origins[child]
+        ax.plot(*zip(a, b), color=_EDGE_COLOR, linestyle="--", linewidth=1.0)
+    for name in frames:
+        R, p, _, _ = _as_frames(func, mats[name])
+        _draw(ax, R[0], p[0], name if labels else None, length, letters=axis_letters)
+    return origins
+
+
+def plot_graph(graph, root=None, *, ax=None, length=1.0, index=None, t=None, frames=None, labels=True,
+               axis_letters=True):
     """Draw every frame of a frame graph where its pose relative to ``root``
     puts it, with each edge as a line between the two origins.
+
+    For a robot (:meth:`rigidkit.FrameGraph.from_urdf`), the frames are its
+    links and the edges its joints: after ``set_joints`` with a batch of
+    configurations, ``index`` picks the one drawn; for stamped edges ``t``
+    is the time looked up (a batch of times with ``index``).
 
     Parameters
     ----------
     graph : FrameGraph-like
         Has ``.frames()`` (list of names), ``.edges()`` (list of
         (parent, child) pairs) and ``.get(a, b)`` (the pose ``T_ab`` of b in
-        a, an object with ``.as_matrix()`` (4, 4)).
+        a, an object with ``.as_matrix()`` (..., 4, 4)), and ``.get(a, b, t=t)``
+        when ``t`` is given.
     root : str, optional
         The frame everything is expressed in; default the first frame.
     ax : Axes3D, optional
     length : float, optional
+        The length of each triad's axes.
+    index : int or tuple, optional
+        Which element of a batched graph to draw (required when the poses
+        are a batch, refused when they are not).
+    t : float or array_like, optional
+        The time of the lookups (stamped edges).
+    frames : sequence of str, optional
+        The frames drawn as triads (default all); the edges join every
+        frame's origin whichever are drawn.
+    labels : bool, optional
+        Write each drawn frame's name beside it.
+    axis_letters : bool, optional
+        Write x, y, z at the tips of each triad's axes.
 
     Returns
     -------
@@ -287,30 +377,93 @@ def plot_graph(graph, root=None, *, ax=None, length=1.0):
     Raises
     ------
     ValueError
-        If ``root`` is not a frame of the graph, or the graph has no frames.
+        If ``root`` or a name in ``frames`` is not a frame of the graph, the
+        graph has no frames, or ``index`` does not fit the batch.
     """
-    names = list(graph.frames())
-    if not names:
-        raise ValueError("plot_graph: the graph has no frames")
-    root = names[0] if root is None else root
-    if root not in names:
-        known = ", ".join(map(str, names))
-        raise ValueError(f"plot_graph: root {root!r} is not a frame of the graph (frames: {known})")
+    func = "plot_graph"
+    names, root, poses = _graph_poses(func, graph, root, t)
+    mats = _pick(func, poses, index, _batch_shape(poses))
     if ax is None:
         ax = new_axes()
-    origins = {}
-    for name in names:
-        T = np.eye(4) if name == root else graph.get(root, name)
-        R, p, _, batch = _as_frames("plot_graph", T)
-        if batch:
-            raise ValueError(f"plot_graph: the pose of {name!r} is a batch of shape {batch}")
-        origins[name] = p[0]
-        _draw(ax, R[0], p[0], name, length)
-    for parent, child in graph.edges():
-        a, b = origins[parent], origins[child]
-        ax.plot(*zip(a, b), color=_EDGE_COLOR, linestyle="--", linewidth=1.0)
+    origins = _draw_graph(func, ax, graph, names, root, mats, frames, length, labels, axis_letters)
     _fit(ax, np.array(list(origins.values())), length)
     return ax
+
+
+def plot_graph_multiples(graph, which=None, *, t=None, root=None, ncols=4, length=1.0, frames=None,
+                         labels=False, axis_letters=False, panel_size=3.0, dpi=DPI):
+    """Small multiples: the frame graph drawn once per element of its batch
+    (each joint configuration after ``set_joints``, or each time of ``t``),
+    one 3-D panel each, all on the same axis limits so that the panels
+    compare.
+
+    Parameters
+    ----------
+    graph : FrameGraph-like
+        As for :func:`plot_graph`.
+    which : sequence of int, optional
+        The batch elements drawn, in order (default all, at most 64: pass
+        ``which`` for a larger batch).  The batch must be one-dimensional.
+    t : array_like, optional
+        Times of the lookups (stamped edges): the batch is then these times
+        (and any batch the edges carry, broadcast).
+    root, length, frames, labels, axis_letters
+        As for :func:`plot_graph` (no labels or axis letters by default:
+        small panels).
+    ncols : int, optional
+        Panels per row.
+    panel_size : float, optional
+        Inches per panel (square).
+    dpi : float, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Not registered with pyplot; :func:`save` writes it.  Each panel's
+        title names its element (``configuration k``, or ``t = ...``).
+
+    Raises
+    ------
+    ValueError
+        If the graph's poses are not a one-dimensional batch, ``which``
+        names an element outside it, or more than 64 panels would be drawn.
+    """
+    func = "plot_graph_multiples"
+    names, root, poses = _graph_poses(func, graph, root, None if t is None else np.asarray(t, dtype=np.float64))
+    batch = _batch_shape(poses)
+    if len(batch) != 1:
+        raise ValueError(
+            f"{func}: the graph's poses must be a one-dimensional batch (configurations or times); got shape {batch}"
+        )
+    n = batch[0]
+    which = list(range(n)) if which is None else [int(k) for k in which]
+    if not which:
+        raise ValueError(f"{func}: no panels to draw (which is empty)")
+    if len(which) > 64:
+        raise ValueError(f"{func}: {len(which)} panels are too many for one figure (at most 64): pass which=")
+    bad = [k for k in which if not -n <= k < n]
+    if bad:
+        raise ValueError(f"{func}: which has {bad!r}, outside the batch of {n}")
+    if int(ncols) < 1:
+        raise ValueError(f"{func}: ncols must be at least 1; got {ncols!r}")
+    ncols = min(int(ncols), len(which))
+    nrows = -(-len(which) // ncols)
+    _, Figure, FigureCanvasAgg = _mpl()
+    fig = Figure(figsize=(panel_size * ncols, panel_size * nrows), dpi=dpi)
+    FigureCanvasAgg(fig)
+    times = None if t is None else np.broadcast_to(np.asarray(t, dtype=np.float64), batch)
+    everything = np.concatenate([np.broadcast_to(M, batch + (4, 4))[which, :3, 3] for M in poses.values()])
+    for i, k in enumerate(which):
+        ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
+        ax.computed_zorder = False
+        mats = _pick(func, poses, k, batch)
+        _draw_graph(func, ax, graph, names, root, mats, frames, length, labels, axis_letters)
+        _fit(ax, everything, length)
+        ax.set_title(f"t = {times[k]:g}" if times is not None else f"configuration {k}", fontsize=9)
+        ax.set_xticklabels([])
+        ax.set_yticklabels([])
+        ax.set_zticklabels([])
+    return fig
 
 
 def plot_axis_angle(angle, axis, *, ax=None, degrees=False, length=1.0, labels=("A", "B")):
