@@ -441,26 +441,32 @@ RK_INLINE bool euler_both(const T R[9], const EulerSeq& s, T ang[6]) noexcept {
 namespace euler_detail {
 
 // Double-double sums of numerics.hpp's error-free transformations (two_sum,
-// two_prod; FMA-free, the build contracts nothing), for operands of unit scale.
+// two_prod; FMA-free, the build contracts nothing), for operands of unit
+// scale; V is double or Vec (each lane alone: the same bits either way).
+template <class V>
 struct DD {
-  double hi, lo;
+  V hi, lo;
 };
-inline DD exact_sum(double a, double b) noexcept {
-  DD r;
+template <class V>
+RK_INLINE DD<V> exact_sum(V a, V b) noexcept {
+  DD<V> r;
   two_sum(a, b, r.hi, r.lo);
   return r;
 }
-inline DD exact_prod(double a, double b) noexcept {
-  DD r;
+template <class V>
+RK_INLINE DD<V> exact_prod(V a, V b) noexcept {
+  DD<V> r;
   two_prod(a, b, r.hi, r.lo);
   return r;
 }
-inline DD dd_add(DD a, DD b) noexcept {
-  const DD s = exact_sum(a.hi, b.hi);
-  const double lo = s.lo + (a.lo + b.lo), hi = s.hi + lo;
+template <class V>
+RK_INLINE DD<V> dd_add(DD<V> a, DD<V> b) noexcept {
+  const DD<V> s = exact_sum(a.hi, b.hi);
+  const V lo = s.lo + (a.lo + b.lo), hi = s.hi + lo;
   return {hi, lo - (hi - s.hi)};
 }
-inline DD dd_sub(DD a, DD b) noexcept { return dd_add(a, DD{-b.hi, -b.lo}); }
+template <class V>
+RK_INLINE DD<V> dd_sub(DD<V> a, DD<V> b) noexcept { return dd_add(a, DD<V>{-b.hi, -b.lo}); }  // −x, as before the lanes: the same zeros
 }  // namespace euler_detail
 
 /// R(q/|q|) for a finite non-zero q, each entry within about half an ulp of
@@ -472,26 +478,38 @@ inline DD dd_sub(DD a, DD b) noexcept { return dd_add(a, DD{-b.hi, -b.lo}); }
 /// (TwoProd), to within e² ≈ 2⁻¹⁰⁴.  It gives the inverse problem a matrix as
 /// good as a correctly rounded rotation; matrix_from_quat, single double, is
 /// within about 3 eps and not orthogonal to better than that.  False for
-/// non-finite or zero q.
-inline bool matrix_from_quat_exact(const double q_in[4], double R[9]) noexcept {
+/// non-finite or zero q (lanes: whatever such a lane's entries hold is
+/// replaced by the caller's invalid rule).
+template <class V>
+RK_INLINE Mask<V> matrix_from_quat_exact(const V q_in[4], V R[9]) noexcept {
   using namespace euler_detail;
-  if (!all_finite(q_in, 4)) return false;
-  double q[4], scale;
-  if (!(scaled_norm2(q_in, 4, q, scale) > 0.0)) return false;
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  const DD ww = exact_prod(w, w), xx = exact_prod(x, x), yy = exact_prod(y, y), zz = exact_prod(z, z);
-  const DD wpx = dd_add(ww, xx), wmx = dd_sub(ww, xx), ypz = dd_add(yy, zz), ymz = dd_sub(yy, zz);
-  const DD n = dd_add(wpx, ypz);
-  const double r = 1.0 / n.hi;
-  const DD nr = exact_prod(n.hi, r);
-  const double e = ((1.0 - nr.hi) - nr.lo) - n.lo * r;  // 1 − n r (1 − nr.hi exact: Sterbenz)
+  Mask<V> ok = all_finite(q_in, 4);
+  if constexpr (std::is_same_v<V, double>) {
+    if (!ok) return false;
+  }
+  V q[4], scale;
+  const Mask<V> nonzero = scaled_norm2(q_in, 4, q, scale) > 0.0;
+  ok = mand(ok, nonzero);
+  if constexpr (std::is_same_v<V, double>) {
+    if (!ok) return false;
+  } else {
+    q[0] = select(ok, q[0], splat<V>(1.0));  // an invalid lane computes the identity, quietly
+    for (int k = 1; k < 4; ++k) q[k] = select(ok, q[k], splat<V>(0.0));
+  }
+  const V w = q[0], x = q[1], y = q[2], z = q[3];
+  const DD<V> ww = exact_prod(w, w), xx = exact_prod(x, x), yy = exact_prod(y, y), zz = exact_prod(z, z);
+  const DD<V> wpx = dd_add(ww, xx), wmx = dd_sub(ww, xx), ypz = dd_add(yy, zz), ymz = dd_sub(yy, zz);
+  const DD<V> n = dd_add(wpx, ypz);
+  const V r = 1.0 / n.hi;
+  const DD<V> nr = exact_prod(n.hi, r);
+  const V e = ((1.0 - nr.hi) - nr.lo) - n.lo * r;  // 1 − n r (1 − nr.hi exact: Sterbenz)
   // f N / n rounded once, for N a double-double and f ∈ {1, 2}.
-  const auto entry = [r, e](DD num, double f) {
-    const DD p = exact_prod(num.hi, r);
+  const auto entry = [r, e](DD<V> num, double f) {
+    const DD<V> p = exact_prod(num.hi, r);
     return f * p.hi + f * (p.lo + (num.lo * r + p.hi * e));
   };
-  const DD wx = exact_prod(w, x), wy = exact_prod(w, y), wz = exact_prod(w, z);
-  const DD xy = exact_prod(x, y), xz = exact_prod(x, z), yz = exact_prod(y, z);
+  const DD<V> wx = exact_prod(w, x), wy = exact_prod(w, y), wz = exact_prod(w, z);
+  const DD<V> xy = exact_prod(x, y), xz = exact_prod(x, z), yz = exact_prod(y, z);
   R[0] = entry(dd_sub(wpx, ypz), 1.0);
   R[4] = entry(dd_add(wmx, ymz), 1.0);
   R[8] = entry(dd_sub(wmx, ymz), 1.0);
@@ -501,7 +519,7 @@ inline bool matrix_from_quat_exact(const double q_in[4], double R[9]) noexcept {
   R[6] = entry(dd_sub(xz, wy), 2.0);
   R[5] = entry(dd_sub(yz, wx), 2.0);
   R[7] = entry(dd_add(yz, wx), 2.0);
-  return true;
+  return ok;
 }
 
 /// Canonical Euler angles of a quaternion (any finite non-zero norm, either
@@ -509,7 +527,7 @@ inline bool matrix_from_quat_exact(const double q_in[4], double R[9]) noexcept {
 /// (matrix_from_quat_exact), so that the answer is euler_from_matrix's of the
 /// correctly rounded matrix of q (float64; float32 gets the double matrix).
 template <class S, bool Degrees, class T>
-inline bool euler_from_quat(const T q[4], T code, T out[3]) noexcept {
+RK_INLINE bool euler_from_quat(const T q[4], T code, T out[3]) noexcept {
   EulerSeq s;
   T R[9];
   if (!decode_euler_seq(code, s)) return false;

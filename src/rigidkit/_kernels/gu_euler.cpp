@@ -83,6 +83,50 @@ struct EulerFromQuat {
   static bool run(const T* const* in, T* const* out) noexcept { return euler_from_quat<S, Degrees>(in[0], in[1][0], out[0]); }
 };
 
+/// Radians, in lanes, as EulerFromMatrixLanes: a block of kLanes elements
+/// with one sequence, all valid and none at a lock, takes the matrix
+/// (matrix_from_quat_exact, or for float32 data matrix_from_quat, as the
+/// scalar source) and euler_entries + euler_regular on Vec operands; any
+/// other block takes euler_from_quat element by element.  The scalar source
+/// runs the same templates on one double, so the bits are the same.
+template <class S>
+struct EulerFromQuatLanes {
+  static constexpr int nin = 2, nout = 1;
+  static constexpr Core core[3] = {{4}, {}, {3}};
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    if constexpr (std::is_same_v<V, double>) {
+      return euler_from_quat<S, false>(in[0], in[1][0], out[0]);
+    } else {
+      const V code = in[1][0];
+      EulerSeq s;
+      bool one_sequence = true;
+      for (int l = 1; l < kLanes; ++l) one_sequence = one_sequence && code[l] == code[0];
+      if (one_sequence && decode_euler_seq(code[0], s)) {
+        V R[9];
+        const Mask<V> ok = sizeof(S) < sizeof(double) ? matrix_from_quat(in[0], R) : matrix_from_quat_exact(in[0], R);
+        if (all_of(ok)) {
+          const EulerEntries<V> p = euler_entries(R, s);
+          if (all_of(mnot(euler_locked<S>(p)))) {
+            euler_caller_order(euler_regular<S, false>(p), s, out[0]);
+            return ok;
+          }
+        }
+      }
+      Mask<V> valid;
+      for (int l = 0; l < kLanes; ++l) {
+        double q[4], o[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < 4; ++k) q[k] = in[0][k][l];
+        const bool ok = euler_from_quat<S, false>(q, code[l], o);
+        valid[l] = ok ? -1 : 0;
+        for (int k = 0; k < 3; ++k) out[0][k][l] = o[k];
+      }
+      return valid;
+    }
+  }
+};
+
 template <class S, bool Degrees>
 struct EulerSolutionsT {
   static constexpr int nin = 3, nout = 2;
@@ -97,7 +141,7 @@ template <class S> using EulerSolutionsDeg = EulerSolutionsT<S, true>;
 
 template <class S> using EulerFromMatrixRad = EulerFromMatrixLanes<S>;
 template <class S> using EulerFromMatrixDeg = EulerFromMatrix<S, true>;
-template <class S> using EulerFromQuatRad = EulerFromQuat<S, false>;
+template <class S> using EulerFromQuatRad = EulerFromQuatLanes<S>;
 template <class S> using EulerFromQuatDeg = EulerFromQuat<S, true>;
 
 const GufuncDef rows[] = {
