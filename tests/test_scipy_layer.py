@@ -141,3 +141,18 @@ def test_direct_conversions_of_stored_quaternions_equal_the_checked_calls():
     assert np.array_equal((r * s).as_quat(scalar_first=True), product)
     with pytest.raises(ValueError, match="Cannot broadcast"):
         r * r[:3]
+
+
+@pytest.mark.parametrize("n", [5, 4096, 5000])
+def test_as_quat_reorders_exactly_on_both_sides_of_the_kernel_threshold(n):
+    """as_quat copies the stored components into scalar-last order with
+    np.take below 4096 quaternions and the quat_to_xyzw kernel from there:
+    the same bits either way, and a new array."""
+    q = np.random.default_rng(14).normal(size=(n, 4))
+    r = Rotation.from_quat(q)
+    w = r.as_quat(scalar_first=True)
+    out = r.as_quat()
+    assert np.array_equal(out, np.roll(w, -1, axis=-1))
+    out[0] = 0.0
+    assert np.array_equal(r.as_quat(scalar_first=True), w)  # not a view of the stored data
+    assert np.array_equal(Rotation.from_quat(q).as_quat(scalar_first=True), rk.quat_normalize(np.roll(q, 1, axis=-1)))

@@ -74,6 +74,7 @@ from .quaternions import (
     quat_conj,
     quat_from_axis_angle,
     quat_from_matrix,
+    quat_from_xyzw,
     quat_identity,
     quat_interpolate,
     quat_inv,
@@ -81,6 +82,7 @@ from .quaternions import (
     quat_mul,
     quat_norm,
     quat_normalize,
+    quat_to_xyzw,
     slerp,
 )
 from .poses import (
@@ -153,6 +155,7 @@ __all__ = [
     "quat_conj",
     "quat_from_axis_angle",
     "quat_from_matrix",
+    "quat_from_xyzw",
     "quat_identity",
     "quat_interpolate",
     "quat_mean",
@@ -160,6 +163,7 @@ __all__ = [
     "quat_mul",
     "quat_norm",
     "quat_normalize",
+    "quat_to_xyzw",
     "slerp",
     "TransformParts",
     "transform_from",

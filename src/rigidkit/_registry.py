@@ -245,6 +245,8 @@ _ROWS = [
         reasons=[lambda f, uf, args, tol: _errors.inverse_overflows(f, "q", args[0])]),
     Row("quat_normalize", _gu.quat_normalize, _xq.quat_normalize, [("q", "quat")]),
     Row("quat_canonical", _gu.quat_canonical, _xq.quat_canonical, [("q", "quat")]),
+    Row("quat_from_xyzw", _gu.quat_from_xyzw, _xq.quat_from_xyzw, [("q_xyzw", "quat")]),
+    Row("quat_to_xyzw", _gu.quat_to_xyzw, _xq.quat_to_xyzw, [("q", "quat")]),
     Row("quat_apply", _gu.quat_apply, _xq.quat_apply, [("q_AB", "quat"), ("v_B", "vec")], reasons=[_linear(1, 1)]),
     Row("quat_from_axis_angle", _gu.quat_from_axis_angle, _xq.quat_from_axis_angle, [("angle", "angle"), ("axis", "axis")],
         options=_DEG, deg=(_gu.quat_from_axis_angle_deg, _xq.quat_from_axis_angle_deg)),

@@ -26,6 +26,8 @@ __all__ = [
     "quat_normalize",
     "quat_norm",
     "quat_canonical",
+    "quat_from_xyzw",
+    "quat_to_xyzw",
     "quat_apply",
     "quat_identity",
     "quat_from_axis_angle",
@@ -271,6 +273,69 @@ def quat_canonical(q, /):
     array([1., 0., 0., 0.])
     """
     r = _ROWS["quat_canonical"]
+    try:
+        return _call(r.uf, r.xp, q)
+    except _Invalid:
+        r.invalid(r.uf, (q,))
+
+
+@_registry.checked
+def quat_from_xyzw(q_xyzw, /):
+    """A quaternion stored scalar last, ``(x, y, z, w)`` (the order of scipy,
+    ROS messages and Eigen's coefficients), as rigidkit's ``(w, x, y, z)``,
+    normalised with its sign kept: :func:`quat_normalize` of the reordered
+    components, bit for bit, in one pass over the data.
+
+    Signature: (4)->(4)
+
+    Parameters
+    ----------
+    q_xyzw : array_like, shape (..., 4)
+        (x, y, z, w), any finite non-zero norm.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        (w, x, y, z), unit; not canonicalised (:func:`quat_canonical` gives
+        w ≥ 0), so that a sequence keeps its signs.
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.quat_from_xyzw([0.0, 0.0, 3.0, 4.0])   # 2 atan(3/4) about z
+    array([0.8, 0. , 0. , 0.6])
+    """
+    r = _ROWS["quat_from_xyzw"]
+    try:
+        return _call(r.uf, r.xp, q_xyzw)
+    except _Invalid:
+        r.invalid(r.uf, (q_xyzw,))
+
+
+@_registry.checked
+def quat_to_xyzw(q, /):
+    """The components of ``(w, x, y, z)`` in scalar-last order ``(x, y, z,
+    w)``, unchanged (no normalisation: the reordering is exact), for code
+    that stores quaternions that way (scipy, ROS, Eigen).
+
+    Signature: (4)->(4)
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        (w, x, y, z), any finite non-zero norm.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import rigidkit as rk
+    >>> rk.quat_to_xyzw([0.8, 0.0, 0.0, 0.6])
+    array([0. , 0. , 0.6, 0.8])
+    """
+    r = _ROWS["quat_to_xyzw"]
     try:
         return _call(r.uf, r.xp, q)
     except _Invalid:

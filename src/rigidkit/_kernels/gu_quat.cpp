@@ -40,6 +40,39 @@ struct QuatApply {
   RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept { return quat_apply(in[0], in[1], out[0]); }
 };
 
+/// (x, y, z, w) -> (w, x, y, z)/|q|: a scalar-last quaternion (scipy's, ROS's,
+/// Eigen's coefficient order) read as rigidkit's, normalised as
+/// quat_normalize does (the same template: the same bits as quat_normalize of
+/// the reordered components), its sign kept; one pass over the data.
+struct QuatFromXyzw {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{4}, {4}};
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    const V q[4] = {in[0][3], in[0][0], in[0][1], in[0][2]};
+    const Mask<V> ok = all_finite(q, 4);
+    return mand(ok, normalize(q, 4, out[0]));
+  }
+};
+
+/// (w, x, y, z) -> (x, y, z, w), the components unchanged (exact): a
+/// quaternion in scalar-last order.  Invalid as every quaternion operand is:
+/// a NaN or infinite component, or all four zero.
+struct QuatToXyzw {
+  static constexpr int nin = 1, nout = 1;
+  static constexpr Core core[2] = {{4}, {4}};
+  static constexpr bool lanes = true;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    const V* q = in[0];
+    for (int k = 0; k < 3; ++k) out[0][k] = q[k + 1];
+    out[0][3] = q[0];
+    const Mask<V> nonzero = mor(mor(q[0] != 0.0, q[1] != 0.0), mor(q[2] != 0.0, q[3] != 0.0));
+    return mand(all_finite(q, 4), nonzero);
+  }
+};
+
 /// A quaternion in, a quaternion out: F computes in double, as every kernel
 /// does (Compute in gufunc.hpp: float32 data too).
 template <bool (*F)(const double*, double*)>
@@ -108,6 +141,8 @@ const GufuncDef rows[] = {
     def<Unary4<quat_inv<double>>>("quat_inv", "(4)->(4)", "Inverse q*/|q|^2."),
     def<Unary4<quat_normalize<double>>>("quat_normalize", "(4)->(4)", "q/|q|, sign kept."),
     def<Unary4<quat_canonical<double>>>("quat_canonical", "(4)->(4)", "q/|q| with the canonical sign."),
+    def<QuatFromXyzw>("quat_from_xyzw", "(4)->(4)", "(x, y, z, w) -> (w, x, y, z)/|q|, sign kept."),
+    def<QuatToXyzw>("quat_to_xyzw", "(4)->(4)", "(w, x, y, z) -> (x, y, z, w), unchanged."),
     def<QuatFromAxisAngle<false>>("quat_from_axis_angle", "(),(3)->(4)", "Canonical quaternion of the rotation by theta about axis."),
     def<QuatFromAxisAngle<true>>("quat_from_axis_angle_deg", "(),(3)->(4)", "The same with theta in degrees (w = 0 exactly at 180)."),
     def<QuatSlerp>("slerp", "(4),(4),()->(4)", "Spherical linear interpolation from p to q at t (shorter arc)."),

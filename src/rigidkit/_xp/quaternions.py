@@ -127,6 +127,17 @@ def quat_normalize(q):
     return nan_where(xp, ok & nz, u, 1)
 
 
+def quat_from_xyzw(q):
+    xp, (q,) = common(q)
+    return quat_normalize(xp.concat([q[..., 3:], q[..., :3]], axis=-1))
+
+
+def quat_to_xyzw(q):
+    xp, (q,) = common(q)
+    ok = all_finite(xp, q, 1) & xp.any(q != 0, axis=-1)
+    return nan_where(xp, ok, xp.concat([q[..., 1:], q[..., :1]], axis=-1), 1)
+
+
 def quat_canonical(q):
     xp, (q,) = common(q)
     ok = all_finite(xp, q, 1)

@@ -57,6 +57,7 @@ from .. import quaternions as _qt
 __all__ = ["Rotation", "Slerp"]
 
 _call = _dispatch.call
+_set_err, _reset_err, _EXTOBJ = _dispatch._set_err, _dispatch._reset_err, _dispatch._EXTOBJ
 _Invalid = _dispatch.InvalidInput
 _ROWS = _registry.ROWS
 _ndarray = np.ndarray
@@ -66,6 +67,9 @@ _f64 = np.float64
 _TO_WXYZ = np.array([3, 0, 1, 2])
 _TO_XYZW = np.array([1, 2, 3, 0])
 
+_uf_from_xyzw = _ROWS["quat_from_xyzw"].uf
+_xp_from_xyzw = _ROWS["quat_from_xyzw"].xp
+_uf_to_xyzw = _ROWS["quat_to_xyzw"].uf
 _uf_normalize = _ROWS["quat_normalize"].uf
 _xp_normalize = _ROWS["quat_normalize"].xp
 _uf_mul = _ROWS["quat_mul"].uf
@@ -125,18 +129,33 @@ def _reorder(q, order):
     return xp.concat([q[..., k:], q[..., :k]], axis=-1)
 
 
-def _normalize(q, src=None):
-    """q/|q|, or scipy's error.  ``src``: q is a fresh reordering of ``src``
-    made here, so a float64 NumPy q is normalised in place (at N = 1e6 the
-    page faults of a second fresh array cost about as much as the kernel);
-    an invalid element is then named from ``src``, which is untouched."""
+# From this many quaternions on, as_quat reorders with the threaded kernel
+# (quat_to_xyzw: about 2x np.take at N = 1e6 on one thread); below it np.take,
+# whose call costs less.  Either copies the components exactly.
+_KERNEL_REORDER = 4096
+
+
+def _to_xyzw(q):
+    """Stored (w, x, y, z) as a new (x, y, z, w) array, exactly."""
+    if type(q) is _ndarray and q.size >= _KERNEL_REORDER:
+        return _uf_to_xyzw(q)  # a stored quaternion is valid: no error state needed (_direct)
+    return _reorder(q, _TO_XYZW)
+
+
+def _from_xyzw(q):
+    """Scalar-last input as unit (w, x, y, z), sign kept, in one pass
+    (:func:`rigidkit.quat_from_xyzw`), or scipy's error."""
     try:
-        if src is not None and type(q) is _ndarray and q.dtype.char == "d":
-            return _dispatch.gufunc_call(_uf_normalize, q, q)
+        return _call(_uf_from_xyzw, _xp_from_xyzw, q)
+    except _Invalid:
+        return _normalize(_reorder(q, _TO_WXYZ))  # raises the error below
+
+
+def _normalize(q):
+    """q/|q| (sign kept), or scipy's error."""
+    try:
         return _call(_uf_normalize, _xp_normalize, q)
     except _Invalid:
-        if src is not None:
-            return _normalize(_reorder(src, _TO_WXYZ))  # raises the error below
         n = np.linalg.norm(np.asarray(q), axis=-1)
         if (n == 0).any():
             raise ValueError("Found zero norm quaternions in `quat`.") from None
@@ -218,12 +237,14 @@ class Rotation:
         q = _asarray(quat)
         if q.shape[-1:] != (4,):
             raise ValueError(f"Expected `quat` to have shape (..., 4), got {tuple(q.shape)}.")
-        src = None
         if not scalar_first:
-            q, src = _reorder(q, _TO_WXYZ), q  # a new array
+            if normalize:
+                self._q = _from_xyzw(q)  # a new array
+                return
+            q = _reorder(q, _TO_WXYZ)  # a new array
         elif copy and not normalize:
             q = q.copy() if isinstance(q, _ndarray) else q.__array_namespace__().asarray(q, copy=True)
-        self._q = _normalize(q, src) if normalize else _check_stored(q)
+        self._q = _normalize(q) if normalize else _check_stored(q)
 
     # -- constructors ---------------------------------------------------------
 
@@ -231,14 +252,23 @@ class Rotation:
     def from_quat(quat, *, scalar_first=False):
         """From quaternions, scalar last (x, y, z, w) unless ``scalar_first``;
         normalised, their sign kept (scipy's)."""
+        if type(quat) is _ndarray and quat.dtype is _DT64 and not scalar_first and quat.shape[-1:] == (4,):
+            # The common case, with _call inlined (a single rotation's
+            # construction is about 1 µs of gufunc and little else).
+            token = _set_err(_EXTOBJ)
+            try:
+                r = object.__new__(Rotation)
+                r._q = _uf_from_xyzw(quat)
+                return r
+            except _Invalid:
+                pass
+            finally:
+                _reset_err(token)
         q = _asarray(quat)
         if q.shape[-1:] != (4,):
             raise ValueError(f"Expected `quat` to have shape (..., 4), got {tuple(q.shape)}.")
-        src = None
-        if not scalar_first:
-            q, src = _reorder(q, _TO_WXYZ), q
         r = object.__new__(Rotation)
-        r._q = _normalize(q, src)
+        r._q = _normalize(q) if scalar_first else _from_xyzw(q)
         return r
 
     @staticmethod
@@ -479,10 +509,10 @@ class Rotation:
         q = self._q
         if canonical:
             q = _call(_uf_canonical, _xp_canonical, q)
-            return q if scalar_first else _reorder(q, _TO_XYZW)
+            return q if scalar_first else _to_xyzw(q)
         if scalar_first:
             return _copy(q)
-        return _reorder(q, _TO_XYZW)
+        return _to_xyzw(q)
 
     def as_matrix(self):
         """Rotation matrices (..., 3, 3)."""
