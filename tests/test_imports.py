@@ -412,9 +412,12 @@ def test_rigidkit_frames_still_holds_its_five_names():
     import rigidkit as rk  # noqa: PLC0415
     import rigidkit.frames as old  # noqa: PLC0415
 
-    assert old.__all__ == ["FrameMismatchError", "FrameGraphError", "FrameGraph", "Vector", "Point"]
+    assert old.__all__[:5] == ["FrameMismatchError", "FrameGraphError", "FrameGraph", "Vector", "Point"]
+    errors = ["UnknownFrameError", "NoPathError", "ExtrapolationError", "NotRigidError", "LoopError"]  # issue 15
+    assert old.__all__[5:] == errors
     assert all(getattr(old, n) is getattr(rk, n) for n in old.__all__)
     assert rk.FrameMismatchError.__module__ == rk.FrameGraphError.__module__ == "rigidkit.frames"
+    assert all(getattr(rk, n).__module__ == "rigidkit.frames" and issubclass(getattr(rk, n), rk.FrameGraphError) for n in errors)
     err = pickle.loads(pickle.dumps(rk.FrameMismatchError("frames differ")))
     assert type(err) is rk.FrameMismatchError and str(err) == "frames differ"
     v = rk.Vector([1.0, 2.0, 3.0], frame="A")

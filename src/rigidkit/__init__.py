@@ -107,6 +107,8 @@ from .groups import Reduction, quat_group, quat_reduce
 
 # The objects, thin over the functional API above.
 from .frames import FrameGraph, FrameGraphError, FrameMismatchError, Point, Vector
+# Issue 15: the FrameGraph errors, each a FrameGraphError.
+from .frames import ExtrapolationError, LoopError, NoPathError, NotRigidError, UnknownFrameError
 from .pose import Pose
 from .rotation import Rotation
 from .spline import RotationSpline
@@ -189,6 +191,11 @@ __all__ = [
     "cartesian_from_spherical",
     "FrameGraph",
     "FrameGraphError",
+    "UnknownFrameError",
+    "NoPathError",
+    "ExtrapolationError",
+    "NotRigidError",
+    "LoopError",
     "FrameMismatchError",
     "Point",
     "Pose",
