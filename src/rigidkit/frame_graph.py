@@ -1130,7 +1130,8 @@ class FrameGraph:
             if target == source:
                 return None
             start, end, spans = -math.inf, math.inf, []
-            for e in self._path_edges(target, source):
+            up, down = self._walk(target, source)
+            for _, e in [*up, *reversed(down)]:  # in path order, for the message
                 x, y, T = self._edges[e]
                 if type(T) is not _Stamped:
                     continue
