@@ -343,6 +343,12 @@ def test_appending_newer_stamps_is_amortised_and_lookups_see_them():
     assert len(capacity) <= 12 and capacity[-1] >= 1000, capacity
     np.testing.assert_array_equal(g.stamps("odom", "base"), np.arange(1000.0))
     np.testing.assert_array_equal(g.get("odom", "base", np.arange(1000.0)).as_matrix(), poses.as_matrix())
+    # Between stamps, the same as the edge given all at once (the interval
+    # joining each append to the data before it included).
+    whole = FrameGraph(buffer=None)
+    whole.set_transform("odom", "base", poses, times=np.arange(1000.0))
+    mid = np.arange(999.0) + 0.375
+    np.testing.assert_array_equal(g.get("odom", "base", mid).as_matrix(), whole.get("odom", "base", mid).as_matrix())
     # The cached path holds no time: a lookup after more data sees it.
     g.set_transform("odom", "base", Pose.identity(), times=1000.0)
     np.testing.assert_array_equal(g.get("odom", "base", 1000.0).as_matrix(), np.eye(4))

@@ -18,7 +18,8 @@ from . import poses as _ps
 from ._frames import FramedBatch, check_label, fmt_frames, numpy_norm, same_frames
 from .matrices import rotation_tolerance
 from .pose import Pose
-from .quaternions import matrix_from_quat, quat_from_matrix, slerp
+from .axis_angle import axis_angle_from_quat
+from .quaternions import matrix_from_quat, quat_conj, quat_from_axis_angle, quat_from_matrix, quat_mul
 from .vectors import Point, Vector
 
 __all__ = [
@@ -200,8 +201,10 @@ def _stamps(times, where):
 
 class _Stamped:
     """The data of one stamped edge ᵃT_b(t): its stamps, the stamped 4×4
-    matrices (returned as they are at a stamp) and their quaternions
-    (converted once, here, for slerp), in buffers with spare room at the end.
+    matrices (returned as they are at a stamp), their quaternions
+    (converted once, here) and, for the interval from each stamp to the
+    next, the axis and angle of the relative rotation q_k* ⊗ q_{k+1} (the
+    shorter arc), in buffers with spare room at the end.
 
     The data is ``[lo:hi]`` of each buffer: dropping old data moves ``lo``,
     appending newer data writes after ``hi``, and only when the room runs
@@ -209,16 +212,32 @@ class _Stamped:
     append costs O(its own size) amortised.
     """
 
-    __slots__ = ("t", "T", "q", "lo", "hi")
+    __slots__ = ("t", "T", "q", "p", "ax", "th", "lo", "hi")
 
     def __init__(self, t, T, q):
         n = len(t)
-        cap = max(2 * n, 8)
-        self.t = np.empty(cap, np.float64)
-        self.T = np.empty((cap, 4, 4), T.dtype)
-        self.q = np.empty((cap, 4), T.dtype)
-        self.t[:n], self.T[:n], self.q[:n] = t, T, q
+        self._alloc(max(2 * n, 8), T.dtype)
+        self.t[:n], self.T[:n], self.q[:n], self.p[:n] = t, T, q, T[:, :3, 3]
         self.lo, self.hi = 0, n
+        self._intervals(0, n)
+
+    def _alloc(self, cap, dtype):
+        self.t = np.empty(cap, np.float64)
+        self.T = np.empty((cap, 4, 4), dtype)
+        self.q = np.empty((cap, 4), dtype)
+        self.p = np.empty((cap, 3), dtype)  # the translations again, contiguous for the gathers
+        self.ax = np.empty((cap, 3), dtype)
+        self.th = np.empty(cap, dtype)
+
+    def _intervals(self, i, j):
+        """The relative rotations of the intervals from stamp k to k + 1
+        for k in [i, j − 1): the canonical axis-angle of q_k* ⊗ q_{k+1},
+        θ ∈ [0, π], so that slerp at fraction s is q_k ⊗ R(s θ, axis)."""
+        if j - i < 2:
+            return
+        q = self.q
+        r = quat_mul(quat_conj(q[i : j - 1]), q[i + 1 : j])
+        self.th[i : j - 1], self.ax[i : j - 1] = axis_angle_from_quat(r)
 
     @property
     def n(self):
@@ -231,11 +250,12 @@ class _Stamped:
         return self.T[self.lo : self.hi]
 
     def _realloc(self, room, dtype):
-        n = self.n
-        cap = max(2 * (n + room), 8)
-        t, T, q = np.empty(cap, np.float64), np.empty((cap, 4, 4), dtype), np.empty((cap, 4), dtype)
-        t[:n], T[:n], q[:n] = self.times(), self.matrices(), self.q[self.lo : self.hi]
-        self.t, self.T, self.q, self.lo, self.hi = t, T, q, 0, n
+        n, lo, hi = self.n, self.lo, self.hi
+        old = self.t, self.T, self.q, self.p, self.ax, self.th
+        self._alloc(max(2 * (n + room), 8), dtype)
+        for new, was in zip((self.t, self.T, self.q, self.p, self.ax, self.th), old):
+            new[:n] = was[lo:hi]
+        self.lo, self.hi = 0, n
 
     def add(self, t, T, q):
         """New data; stamps after the last are appended, others merged in
@@ -245,8 +265,10 @@ class _Stamped:
         if self.n == 0 or t[0] > self.t[self.hi - 1]:
             if dtype != self.T.dtype or self.hi + k > len(self.t):
                 self._realloc(k, dtype)
-            self.t[self.hi : self.hi + k], self.T[self.hi : self.hi + k], self.q[self.hi : self.hi + k] = t, T, q
+            h = self.hi
+            self.t[h : h + k], self.T[h : h + k], self.q[h : h + k], self.p[h : h + k] = t, T, q, T[:, :3, 3]
             self.hi += k
+            self._intervals(max(h - 1, self.lo), self.hi)  # the new intervals, and the one joining old and new
             return
         # Overlapping data: merged in time order, O(old + new).  The stable
         # sort keeps an old stamp before an equal new one, and of each run of
@@ -259,8 +281,7 @@ class _Stamped:
         idx = order[keep]
         T_all = np.concatenate([self.matrices(), T.astype(dtype, copy=False)])[idx]
         q_all = np.concatenate([self.q[self.lo : self.hi], q.astype(dtype, copy=False)])[idx]
-        fresh = _Stamped(all_t[idx], T_all, q_all)
-        self.t, self.T, self.q, self.lo, self.hi = fresh.t, fresh.T, fresh.q, fresh.lo, fresh.hi
+        self.__init__(all_t[idx], T_all, q_all)
 
     def drop_before(self, time):
         """Drop the stamps before ``time``; the number dropped."""
@@ -273,6 +294,27 @@ class _Stamped:
             return "stamped: no data"
         t = self.times()
         return f"stamped: {self.n} pose{'s' if self.n != 1 else ''}, t {float(t[0]):g} .. {float(t[-1]):g}"
+
+    def _locate(self, u):
+        """j with ts[j] ≤ u < ts[j + 1] for each time (−1 before the first
+        stamp, n − 1 at or after the last), as searchsorted gives it.  Many
+        times at once are first guessed by interpolation (stamps from a
+        sensor are close to evenly spaced), each guess checked against its
+        two neighbours, and searchsorted asked only where a guess is wrong:
+        the answer is searchsorted's in every case."""
+        ts = self.times()
+        n = len(ts)
+        if len(u) < 32 or n < 32:
+            return np.searchsorted(ts, u, side="right") - 1
+        rate = (n - 1) / (ts[-1] - ts[0])
+        j = ((u - ts[0]) * rate).astype(np.intp)  # truncation: the floor for u ≥ ts[0]; u < ts[0] fails the check
+        np.clip(j, 0, n - 1, out=j)
+        ok = np.take(ts, j) <= u
+        ok &= (j == n - 1) | (u < np.take(ts, j + 1, mode="clip"))
+        if not ok.all():
+            bad = ~ok
+            j[bad] = np.searchsorted(ts, u[bad], side="right") - 1
+        return j
 
     def at(self, u, ext, a, b, where):
         """ᵃT_b at the times ``u`` (1-D float64), (n, 4, 4): the stamped
@@ -297,22 +339,32 @@ class _Stamped:
         # j: the stamp at or before each time (−1 before the first); i: the
         # left end of the interval used, so that times beyond the data
         # extrapolate from the first or last interval.
-        j = np.searchsorted(ts, u, side="right") - 1
+        j = self._locate(u)
         i = np.clip(j, 0, n - 2)
-        ta, tb = ts[i], ts[i + 1]
+        ta, tb = np.take(ts, i), np.take(ts, i + 1)
         dtype = self.T.dtype
         s = ((u - ta) / (tb - ta)).astype(dtype, copy=False)
         i += lo
-        q = slerp(self.q[i], self.q[i + 1], s)
+        # slerp(q_i, q_{i+1}, s) = q_i ⊗ (q_i* ⊗ q_{i+1})^s (Shoemake), the
+        # relative rotation's axis and angle θ ∈ [0, π] (the shorter arc)
+        # held per interval since the data was added: at lookup its power
+        # is the rotation by s θ about that axis, one vectorised sincos.
+        r = quat_from_axis_angle(s * np.take(self.th, i), np.take(self.ax, i, axis=0))
+        q = quat_mul(np.take(self.q, i, axis=0), r)
         out = np.empty((len(u), 4, 4), dtype)
         out[:, :3, :3] = matrix_from_quat(q)
         # (1 − s) p0 + s p1 rather than p0 + s (p1 − p0): no difference of
         # two finite translations to overflow.
-        out[:, :3, 3] = (1 - s)[:, None] * self.T[i, :3, 3] + s[:, None] * self.T[i + 1, :3, 3]
+        p0 = np.take(self.p, i, axis=0)
+        p1 = np.take(self.p, i + 1, axis=0)
+        p0 *= (1 - s)[:, None]
+        p1 *= s[:, None]
+        p0 += p1
+        out[:, :3, 3] = p0
         out[:, 3, :3] = 0
         out[:, 3, 3] = 1
         jc = np.maximum(j, 0)
-        exact = ts[jc] == u
+        exact = np.take(ts, jc) == u
         if exact.any():
             out[exact] = self.T[lo + jc[exact]]
         if not np.isfinite(out).all():
