@@ -547,8 +547,8 @@ def test_1e5_stamps_per_edge_and_1e4_times_at_once():
 
 def test_lookups_while_another_thread_appends():
     """One thread appends stamps (with a 2 s buffer) while 8 look up at the
-    newest time they saw and just before it: every lookup answers, and is a rigid transform.
-    Bounded: 1 second."""
+    newest time they saw and just before it: every lookup answers with a
+    finite pose, or says the time was dropped when it was.  Bounded: 1 second."""
     g = FrameGraph(buffer=2.0)
     g.set_transform("w", "b", Pose.random((2,), 17), times=[0.0, 0.01])
     g.add(Pose.random((), 18, frames=("b", "c")))
@@ -568,10 +568,16 @@ def test_lookups_while_another_thread_appends():
     def looker():
         try:
             while time.monotonic() < stop:
-                # The newest time and one just before: appends only add newer
-                # stamps, and the buffer keeps 2 s (200 appends) before them.
+                # The newest time and one just before.  Appends only add newer
+                # stamps and the buffer keeps 2 s (200 appends) before them,
+                # but a thread can wait that long for the GIL on a loaded
+                # machine: then the error must be that the time was dropped.
                 _, hi = g.time_range("w", "c")
-                T = g.get("w", "c", [hi - 0.005, hi])
+                try:
+                    T = g.get("w", "c", [hi - 0.005, hi])
+                except ExtrapolationError:
+                    assert hi - 0.005 < g.stamps("w", "b")[0]
+                    continue
                 assert np.isfinite(T.as_matrix()).all()
         except Exception as err:  # noqa: BLE001
             errors.append(err)
