@@ -336,6 +336,8 @@ class _Stamped:
         lo = self.lo
         if n == 1:
             return np.repeat(self.T[lo : lo + 1], len(u), axis=0)
+        if len(u) == 1:
+            return self._at_one(float(u[0]), a, b, where)
         # j: the stamp at or before each time (−1 before the first); i: the
         # left end of the interval used, so that times beyond the data
         # extrapolate from the first or last interval.
@@ -371,6 +373,30 @@ class _Stamped:
             raise ValueError(
                 f"{where}: interpolating the stamped edge {a!r} -> {b!r} overflows {dtype} (translations near the "
                 f"largest {dtype} number)"
+            )
+        return out
+
+    def _at_one(self, x, a, b, where):
+        """at() for one time (in range, two stamps or more), the same
+        operations on one element without the gathers: a lookup at one time
+        is a few microseconds of NumPy calls, not dozens."""
+        ts, lo, n = self.times(), self.lo, self.n
+        j = int(np.searchsorted(ts, x, side="right")) - 1
+        if j >= 0 and ts[j] == x:
+            return self.T[lo + j][None].copy()
+        i = min(max(j, 0), n - 2)
+        dtype = self.T.dtype.type
+        s = dtype((x - ts[i]) / (ts[i + 1] - ts[i]))
+        k = lo + i
+        out = np.empty((1, 4, 4), self.T.dtype)
+        out[0, :3, :3] = matrix_from_quat(quat_mul(self.q[k], quat_from_axis_angle(s * self.th[k], self.ax[k])))
+        out[0, :3, 3] = self.p[k] * (1 - s) + self.p[k + 1] * s
+        out[0, 3, :3] = 0
+        out[0, 3, 3] = 1
+        if not np.isfinite(out).all():
+            raise ValueError(
+                f"{where}: interpolating the stamped edge {a!r} -> {b!r} overflows {self.T.dtype} (translations near "
+                f"the largest {self.T.dtype} number)"
             )
         return out
 
