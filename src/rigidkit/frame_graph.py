@@ -528,3 +528,170 @@ class FrameGraph:
                 lines.append(f"  {q(a)} -> {q(b)}{style};")
         lines.append("}")
         return "\n".join(lines)
+
+    # -- URDF robots (the work is in rigidkit.urdf, imported only here) ----------
+
+    @classmethod
+    def from_urdf(cls, urdf, *, tol=None):
+        """The frames of a URDF robot: one frame per link, one edge per
+        joint, ᵖᵃʳᵉⁿᵗT_child = T_origin · T_joint(q), at the home
+        configuration (every joint 0, or its nearest limit where 0 is
+        outside its limits; floating joints the identity).
+
+        The URDF is read by yourdfpy (``pip install "rigidkit[urdf]"``),
+        without its meshes; joint origins are ``[Rz(yaw) Ry(pitch) Rx(roll),
+        xyz]``, rigidkit's extrinsic ``"xyz"`` sequence, and joint axes are
+        normalised.  :mod:`rigidkit.urdf` states each joint type's motion
+        and value.
+
+        Parameters
+        ----------
+        urdf : str, bytes or os.PathLike
+            A path to the URDF file, or its XML text (a str starting with
+            ``<``, or bytes).
+        tol : float, optional
+            The graph's loop-consistency tolerance (see :class:`FrameGraph`).
+
+        Raises
+        ------
+        ImportError
+            If yourdfpy is not installed.
+        ValueError
+            If the document is not well-formed XML or not a URDF tree (each
+            problem named: a joint type, a zero axis, an unknown link, a
+            link with two parents, a loop, a mimic of an unknown joint ...).
+        FileNotFoundError
+            If the path does not exist.
+
+        Examples
+        --------
+        >>> import rigidkit as rk
+        >>> g = rk.FrameGraph.from_urdf('''<robot name="arm">
+        ...   <link name="base"/> <link name="tip"/>
+        ...   <joint name="elbow" type="revolute"> <parent link="base"/> <child link="tip"/>
+        ...     <origin xyz="0 0 1"/> <axis xyz="0 0 1"/> <limit lower="-2" upper="2" effort="1" velocity="1"/>
+        ...   </joint> </robot>''')
+        >>> g.joint_names, g.links
+        (['elbow'], ['base', 'tip'])
+        >>> g.set_joints({"elbow": 90.0}, degrees=True)
+        >>> g.get("base", "tip").rotation.as_matrix()
+        array([[ 0., -1.,  0.],
+               [ 1.,  0.,  0.],
+               [ 0.,  0.,  1.]])
+        """
+        from . import urdf as _urdf
+
+        robot = _urdf.load(urdf)
+        g = cls(tol=tol)
+        state = _urdf.RobotState(robot)
+        E, _ = robot.edges({})
+        state.install(g, E, movable_only=False)
+        g._robot = state
+        return g
+
+    def _robot_state(self, where):
+        state = getattr(self, "_robot", None)
+        if state is None:
+            raise FrameGraphError(f"FrameGraph.{where}: this graph was not built from a URDF (FrameGraph.from_urdf)")
+        return state
+
+    def set_joints(self, values, *, limits="raise", degrees=False, times=None):
+        """Set the robot's joints: every joint edge becomes
+        T_origin · T_joint(q) for the configurations given, and the pose of
+        every link (:meth:`link_poses`) is computed once for the whole batch.
+        Returns nothing.
+
+        Parameters
+        ----------
+        values : dict or array_like
+            ``{joint name: value}``, values batched as arrays whose batch
+            shapes broadcast (NumPy rules): a number (..., ) for revolute,
+            continuous (radians) and prismatic (metres) joints, (..., 3)
+            ``(x, y, θ)`` for planar joints, and for floating joints a
+            :class:`~rigidkit.Pose`, matrices (..., 4, 4) or 7-vectors
+            (..., 7) ``(x, y, z, w, qx, qy, qz)``.  Or one array (..., n)
+            holding the coordinates of :attr:`joint_names` in that order
+            (each joint's columns: :attr:`joint_slices`; a floating joint's
+            are the 7-vector).  Joints not given are at home: 0 (or the
+            nearest limit where 0 is outside it; floating: the identity).
+            Mimic joints follow their drivers and are not given.
+        limits : {"raise", "clip", "ignore"}
+            A revolute or prismatic value outside the joint's ``<limit>``
+            raises (naming the joint, its limits and the value), is clipped
+            to them, or is used as given.
+        degrees : bool
+            Revolute, continuous and planar angles (and the limits they
+            are checked against) in degrees.
+        times : array_like, optional
+            Passed to :meth:`set_transform` for the joint edges (stamped
+            edges).
+
+        Raises
+        ------
+        ValueError
+            An unknown, fixed or mimic joint, a shape that does not fit, a
+            value not finite, or one outside its limits; the graph is then
+            unchanged.
+
+        Notes
+        -----
+        Only the movable joints' edges are replaced, each by
+        :meth:`set_transform`; a lookup running in another thread during
+        the call may see some joints moved and others not.
+        """
+        state = self._robot_state("set_joints")
+        E, _ = state.robot.edges(values, limits=limits, degrees=degrees)
+        state.install(self, E, movable_only=True, times=times)
+
+    def link_transforms(self, root=None):
+        """ʳᵒᵒᵗT_link of every link, a read-only array (..., n_links, 4, 4)
+        in :attr:`links` order (batch shape that of the last
+        :meth:`set_joints`); ``root`` a link, default the URDF's root link.
+        Kept from :meth:`set_joints`, or composed again from the graph's
+        joint edges if one was replaced since."""
+        from . import urdf as _urdf
+
+        state = self._robot_state("link_transforms")
+        X = _urdf.relative(state.current(self), state.robot, root)
+        return np.moveaxis(X, 0, -3)
+
+    def link_poses(self, root=None):
+        """``{link: Pose ʳᵒᵒᵗT_link}`` for every link (frames (root, link)),
+        as :meth:`link_transforms` computes them."""
+        from . import urdf as _urdf
+
+        state = self._robot_state("link_poses")
+        robot = state.robot
+        X = _urdf.relative(state.current(self), robot, root)
+        root = robot.root if root is None else root
+        return {link: Pose._new(X[i], (root, link)) for i, link in enumerate(robot.links)}
+
+    @property
+    def links(self):
+        """The robot's links, breadth-first from the root link (parents
+        before children; the children of a link in the file's joint order)."""
+        return list(self._robot_state("links").robot.links)
+
+    @property
+    def root_link(self):
+        """The robot's root link (no joint's child)."""
+        return self._robot_state("root_link").robot.root
+
+    @property
+    def joint_names(self):
+        """The joints :meth:`set_joints` sets, in the order of its array
+        form: the movable joints that are not mimic joints, in file order."""
+        return list(self._robot_state("joint_names").robot.joint_names)
+
+    @property
+    def joint_slices(self):
+        """``{joint name: slice}``: each joint's columns in :meth:`set_joints`'
+        array form (one for revolute, continuous and prismatic joints, three
+        for planar, seven for floating)."""
+        return dict(self._robot_state("joint_slices").robot.slices)
+
+    @property
+    def joints(self):
+        """``{joint name: rigidkit.urdf.Joint}`` for every joint, file order
+        (type, parent, child, origin, unit axis, limits, mimic)."""
+        return dict(self._robot_state("joints").robot.joints)

@@ -22,6 +22,7 @@ py.install_sources(
   'quaternions.py',
   'rotation.py',
   'spline.py',
+  'urdf.py',
   'vectors.py',
   subdir: 'rigidkit',
 )
@@ -40,6 +41,7 @@ py.install_sources(
   'cli/__init__.py',
   'cli/batch.py',
   'cli/forms.py',
+  'cli/frames.py',
   'cli/parser.py',
   'cli/report.py',
   'cli/text.py',
