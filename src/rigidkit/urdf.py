@@ -42,7 +42,10 @@ floating      a pose                  the pose: a :class:`~rigidkit.Pose`,
 
 A ``<mimic joint="j" multiplier="m" offset="c">`` joint is not set directly:
 its value is ``m · q_j + c`` (in the joint's own unit, radians or metres),
-and its own ``<limit>`` is not applied (it follows its driver exactly).
+and its own ``<limit>`` is not applied (it follows its driver exactly).  A
+fixed joint's ``<mimic>`` is ignored (reduced models such as Talos' lock
+mimic joints as fixed ones); a planar or floating joint cannot mimic, and a
+mimic must follow a revolute, continuous or prismatic joint.
 
 Forward kinematics: the links are ordered breadth-first from the root (the
 children of a link in file order), so every depth level is a contiguous
@@ -70,7 +73,7 @@ from .matrices import matrix_apply, matrix_mul
 from .pose import Pose
 from .poses import transform_from, transform_from_pq, transform_inv
 
-__all__ = ["Joint", "Mimic", "JOINT_TYPES", "INSTALL_HINT"]
+__all__ = ["Joint", "Mimic", "JointLimitError", "JOINT_TYPES", "INSTALL_HINT"]
 
 JOINT_TYPES = ("fixed", "revolute", "continuous", "prismatic", "floating", "planar")
 INSTALL_HINT = 'pip install "rigidkit[urdf]"'
@@ -110,6 +113,29 @@ class Joint(NamedTuple):
     axis: np.ndarray | None
     limits: tuple[float, float] | None
     mimic: Mimic | None
+
+
+class JointLimitError(ValueError):
+    """A joint value outside the joint's ``<limit>`` (set_joints with
+    ``limits="raise"``): ``joint``, ``value``, ``lower``, ``upper`` (in the
+    unit the value was given in, ``unit``) and the batch ``index``."""
+
+    def __init__(self, joint, value, lower, upper, unit, index):
+        self.joint, self.value, self.lower, self.upper, self.unit, self.index = joint, value, lower, upper, unit, index
+        super().__init__(
+            f"set_joints: {self.describe()} (limits='clip' clips it, limits='ignore' skips the check)"
+        )
+
+    def describe(self):
+        """The violation in words, without the hint."""
+        u = _fmt_unit(self.unit)
+        at = f" at batch index {self.index}" if self.index else ""
+        return (f"joint {self.joint!r} = {self.value!r}{u}{at} is outside its limits "
+                f"[{self.lower!r}, {self.upper!r}]{u}")
+
+
+def _fmt_unit(unit):
+    return unit if unit == "°" else f" {unit}"
 
 
 # ---------------------------------------------------------------------------
@@ -194,6 +220,9 @@ def _check_elements(root, where):
             for attr in ("multiplier", "offset"):
                 if m.get(attr) is not None:
                     _numbers(m.get(attr), 1, f"{where}: joint {name!r}: <mimic {attr}>")
+        ax = j.find("axis")
+        if ax is not None and ax.get("xyz") is not None:
+            _numbers(ax.get("xyz"), 3, f"{where}: joint {name!r}: <axis xyz>")
         lim = j.find("limit")
         if lim is not None:
             for attr in ("lower", "upper"):
@@ -225,6 +254,8 @@ def load(urdf):
     except etree.XMLSyntaxError as err:
         raise ValueError(f"{where} is not well-formed XML: {err}") from None
     _check_elements(root, where)
+    xml_joints = root.findall("joint")
+    origins = [_origin(xj.find("origin"), f"{where}: joint {xj.get('name')!r}") for xj in xml_joints]
     try:
         model = yourdfpy.URDF.load(
             io.BytesIO(data),
@@ -235,11 +266,10 @@ def load(urdf):
         ).robot
     except Exception as err:  # yourdfpy's own errors have no common base class
         raise ValueError(f"{where}: yourdfpy could not read it: {type(err).__name__}: {err}") from None
-    xml_joints = root.findall("joint")
     if [j.get("name") for j in xml_joints] != [j.name for j in model.joints]:  # pragma: no cover - yourdfpy's order
         raise ValueError(f"{where}: yourdfpy read the joints in another order than the file has them")
     joints = []
-    for xj, j in zip(xml_joints, model.joints):
+    for origin, j in zip(origins, model.joints):
         what = f"{where}: joint {j.name!r}"
         axis = None if j.type in ("fixed", "floating") else _unit_axis(j.axis, j.name, where)
         limits = None
@@ -257,7 +287,6 @@ def load(urdf):
                 1.0 if j.mimic.multiplier is None else float(j.mimic.multiplier),
                 0.0 if j.mimic.offset is None else float(j.mimic.offset),
             )
-        origin = _origin(xj.find("origin"), what)
         origin.flags.writeable = False
         joints.append(Joint(j.name, j.type, j.parent, j.child, origin, axis, limits, mimic))
     return Robot(model.name, [link.name for link in model.links], joints, where)
@@ -273,7 +302,7 @@ def _names(names, limit=12):
 
 
 def _did_you_mean(name, names):
-    close = difflib.get_close_matches(str(name), names, n=3)
+    close = difflib.get_close_matches(str(name), names, n=3, cutoff=0.5)
     return f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
 
 
@@ -378,7 +407,7 @@ class Robot:
         cycle; ``mimic_order`` lists them drivers first."""
         for j in self.joints.values():
             m = j.mimic
-            if m is None:
+            if m is None or j.type == "fixed":  # a fixed joint does not move, whatever it would mimic
                 continue
             if j.type not in _SCALAR:
                 raise ValueError(f"{where}: joint {j.name!r} is {j.type} and has a <mimic>; only revolute, continuous "
@@ -401,13 +430,13 @@ class Robot:
                 raise ValueError(f"{where}: the mimic joints {' -> '.join(map(repr, chain + [name]))} form a cycle")
             state[name] = "open"
             m = self.joints[name].mimic
-            if m is not None:
+            if m is not None and self.joints[name].type != "fixed":
                 visit(m.joint, chain + [name])
                 order.append(name)
             state[name] = "done"
 
         for n, j in self.joints.items():
-            if j.mimic is not None:
+            if j.mimic is not None and j.type != "fixed":
                 visit(n, [])
         self.mimic_order = order
 
@@ -517,12 +546,8 @@ class Robot:
                 continue
             bad = (a < lo) | (a > hi)
             if bad.any():
-                k = np.unravel_index(int(np.argmax(bad)), a.shape) if a.ndim else ()
-                at = f" at batch index {tuple(int(i) for i in k)}" if a.ndim else ""
-                raise ValueError(
-                    f"set_joints: joint {n!r} = {float(a[k])!r} {unit}{at} is outside its limits [{lo!r}, {hi!r}] "
-                    f"{unit} (limits='clip' clips it, limits='ignore' skips the check)"
-                )
+                k = tuple(int(i) for i in np.unravel_index(int(np.argmax(bad)), a.shape)) if a.ndim else ()
+                raise JointLimitError(n, float(a[k]), lo, hi, unit, k)
         return out
 
     def scalar_values(self, got, shape, degrees):
@@ -614,7 +639,7 @@ def _finite(a, where):
     bad = ~np.isfinite(a)
     if bad.any():
         k = tuple(int(i) for i in np.unravel_index(int(np.argmax(bad)), a.shape)) if a.ndim else ()
-        raise ValueError(f"{where} is {a[k]!r}" + (f" at index {k}" if a.ndim else "") + ": values must be finite")
+        raise ValueError(f"{where} is {float(a[k])!r}" + (f" at index {k}" if a.ndim else "") + ": values must be finite")
 
 
 # ---------------------------------------------------------------------------

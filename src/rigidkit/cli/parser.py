@@ -11,6 +11,7 @@ import numpy as np
 
 from .. import __version__, rotation_tolerance
 from .batch import MAX_LINE, convert_batch
+from .frames import frames_command
 from .forms import SINGLE_OPTS, form_names
 from .report import convert_one
 from .text import CLIError, PROG
@@ -43,8 +44,11 @@ examples:
   rigidkit convert --matrix 0 -1 0 1 0 0 0 0 1         9 numbers, row-major
   rigidkit convert --from quat-wxyz --to euler:ZYX --degrees quats.csv -o angles.csv
                                                        a file of rotations, one per line
+  rigidkit frames panda.urdf --joint panda_joint2=45 --degrees --to panda_hand
+                                                       a link's pose for joint values (URDF)
+  rigidkit frames panda.urdf --tree                    the robot's links and joints
 
-Run 'rigidkit convert --help' for every option.
+Run 'rigidkit convert --help' and 'rigidkit frames --help' for every option.
 """
 
 _CONVERT_EPILOG = f"""\
@@ -140,7 +144,52 @@ def _build_parser():
     both.add_argument(
         "--digits", type=int, metavar="N", help="show N significant digits (default: full precision; not with --json)"
     )
+    _add_frames(sub)
     return parser
+
+
+_FRAMES_EPILOG = """\
+Joint values: revolute and continuous joints an angle (radians, or degrees with
+--degrees), prismatic joints a distance (the URDF's unit, metres), planar
+joints X,Y,THETA, floating joints X,Y,Z,W,QX,QY,QZ (the quaternion scalar
+first).  Joints not given are at home: 0, or the nearest limit where 0 is
+outside the joint's limits (floating: the identity).  Mimic joints follow
+their drivers.  A value outside the joint's <limit> is an error unless
+--limits ignore.  Needs yourdfpy: pip install "rigidkit[urdf]".
+
+The pose printed is T_from_to: the orientation and origin of --to's frame in
+--from's frame (p_from = T p_to), with the rotation in every representation of
+'rigidkit convert'.
+
+Exit status: 0 on success, 2 for an unusable file, link, joint value or option
+(one line on stderr).
+"""
+
+
+def _add_frames(sub):
+    f = sub.add_parser(
+        "frames",
+        help="the pose of a URDF robot's link relative to another, or its kinematic tree",
+        description="Forward kinematics of a URDF robot: the pose of link --to relative to link --from for the "
+        "joint values given, in every representation; or --tree, the links and joints.",
+        epilog=_FRAMES_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    f.add_argument("urdf", metavar="ROBOT.urdf", help="the URDF file")
+    f.add_argument("--joint", action="append", metavar="NAME=VALUE", help="a joint value (repeat for each joint)")
+    f.add_argument("--from", dest="from_", metavar="LINK", help="the reference link (default: the root link)")
+    f.add_argument("--to", metavar="LINK", help="the link whose pose to print")
+    f.add_argument("--tree", action="store_true", help="print the kinematic tree (links, joints, types, axes, limits)")
+    f.add_argument("--degrees", action="store_true", help="angles in (joint values, limits) and out in degrees")
+    f.add_argument(
+        "--limits", choices=("raise", "ignore"), default="raise",
+        help="a joint value outside its limits is an error (raise, the default) or used as given (ignore)",
+    )
+    f.add_argument("--to-euler", default="ZYX", metavar="SEQ", help="Euler sequence of the output (default ZYX)")
+    f.add_argument("--json", action="store_true", help="print one JSON object (numbers at full precision)")
+    f.add_argument(
+        "--digits", type=int, metavar="N", help="show N significant digits (default: full precision; not with --json)"
+    )
 
 
 def main(argv=None):
@@ -160,6 +209,9 @@ def main(argv=None):
     parser = _build_parser()
     args = parser.parse_args(argv)
     try:
+        if args.command == "frames":
+            frames_command(args)
+            return 0
         if args.digits is not None and not 1 <= args.digits <= 17:
             raise CLIError("--digits must be between 1 and 17")
         if args.digits is not None and args.json:

@@ -147,29 +147,19 @@ def _validity(form, rot):
     return True, f"all finite {what[form]} are", {}
 
 
-def convert_one(args):
-    form, seq, values = _single_input(args)
-    to_seq = check_seq(args.to_euler, "--to-euler")
-    degrees, digits = args.degrees, args.digits
-    rot = interpret(form, seq, values[None, :], degrees=degrees, strict=args.strict, tol=args.tol)
-    if rot.bad:
-        raise CLIError(f"{SINGLE_OPTS[form]}: {rot.bad[0]}")
-    valid, validity_note, measures = _validity(form, rot)
-    R = rot.matrix()[0]
-    q = quat_from_matrix(R) if rot.kind == "matrix" else quat_canonical(rot.value[0])
+def rotation_result(R, q, rotvec, to_seq, degrees, note_digits):
+    """The representations of the rotation ``R`` (its canonical quaternion
+    ``q`` and rotation vector ``rotvec`` given, as the caller computed them
+    from its input): the report's ``matrix``, ``quat_wxyz``, ``quat_xyzw``,
+    ``axis_angle`` and ``euler`` (in ``to_seq``) entries, each inverse
+    problem with both solutions and its status."""
     aa = axis_angle_solutions(R, degrees=degrees)
-    rotvec = rotvec_from_matrix(R, degrees=degrees) if rot.kind == "matrix" else rotvec_from_quat(rot.value[0], degrees=degrees)
     eu = euler_solutions(R, to_seq, degrees=degrees)
     aa_status, eu_status = Status(int(aa.status)), Status(int(eu.status))
-
-    note_digits = None if args.json else digits  # JSON carries every digit, in its notes too
     eu_note = None
     if eu_status == Status.GIMBAL_LOCK:
         eu_note = _gimbal_note(to_seq, eu.angles[0], int(eu.sigma), degrees, note_digits)
-    result = {
-        "input": {"form": form, **({"seq": seq} if seq else {}), "values": values.tolist(), "degrees": degrees},
-        "valid_rotation": bool(valid),
-        "input_check": {"note": validity_note, **measures},
+    return {
         "matrix": R.tolist(),
         "quat_wxyz": q.tolist(),
         "quat_xyzw": q[[1, 2, 3, 0]].tolist(),
@@ -187,6 +177,26 @@ def convert_one(args):
             "solutions": eu.angles.tolist(),
             "note": eu_note,
         },
+    }
+
+
+def convert_one(args):
+    form, seq, values = _single_input(args)
+    to_seq = check_seq(args.to_euler, "--to-euler")
+    degrees, digits = args.degrees, args.digits
+    rot = interpret(form, seq, values[None, :], degrees=degrees, strict=args.strict, tol=args.tol)
+    if rot.bad:
+        raise CLIError(f"{SINGLE_OPTS[form]}: {rot.bad[0]}")
+    valid, validity_note, measures = _validity(form, rot)
+    R = rot.matrix()[0]
+    q = quat_from_matrix(R) if rot.kind == "matrix" else quat_canonical(rot.value[0])
+    rotvec = rotvec_from_matrix(R, degrees=degrees) if rot.kind == "matrix" else rotvec_from_quat(rot.value[0], degrees=degrees)
+    note_digits = None if args.json else digits  # JSON carries every digit, in its notes too
+    result = {
+        "input": {"form": form, **({"seq": seq} if seq else {}), "values": values.tolist(), "degrees": degrees},
+        "valid_rotation": bool(valid),
+        "input_check": {"note": validity_note, **measures},
+        **rotation_result(R, q, rotvec, to_seq, degrees, note_digits),
         "degrees": degrees,
     }
     if args.plot:
@@ -200,12 +210,20 @@ def convert_one(args):
 
 def _text(r, digits):
     """The human-readable report of one conversion."""
-    unit = "degrees" if r["degrees"] else "radians"
     inp = r["input"]
     lines = [f"input: {_describe_input(inp['form'], inp.get('seq'), r['degrees'])}: "
              f"{fmt_row(inp['values'], None)}"]
     lines.append(f"valid rotation: {'yes' if r['valid_rotation'] else 'no'} ({r['input_check']['note']})")
-    lines.append("matrix R (rows; its columns are the frame's axes in the reference frame):")
+    lines += rotation_lines(r, digits)
+    if "plot" in r:
+        lines.append(f"plot: {r['plot']}")
+    return "\n".join(lines)
+
+
+def rotation_lines(r, digits):
+    """The text of :func:`rotation_result`'s entries of the report ``r``."""
+    unit = "degrees" if r["degrees"] else "radians"
+    lines = ["matrix R (rows; its columns are the frame's axes in the reference frame):"]
     lines += fmt_aligned(r["matrix"], digits, "  ")
     lines.append(f"quaternion (w, x, y, z): {fmt_row(r['quat_wxyz'], digits)}")
     lines.append(f"quaternion (x, y, z, w): {fmt_row(r['quat_xyzw'], digits)}")
@@ -221,9 +239,7 @@ def _text(r, digits):
     lines += fmt_aligned(eu["solutions"], digits, "  ")
     if eu["note"]:
         lines += _wrapped("note: " + eu["note"])
-    if "plot" in r:
-        lines.append(f"plot: {r['plot']}")
-    return "\n".join(lines)
+    return lines
 
 
 def _wrapped(text):
