@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.metadata
 import io
 from decimal import Decimal
 from fractions import Fraction
@@ -821,3 +822,147 @@ def test_batch_reader_reads_as_the_per_row_reader():
             assert bad.get(i) == reason, (t, bad.get(i), reason)
             if reason is None:
                 assert data[i].tolist() == values, t
+
+
+# ---------------------------------------------------------------------------
+# rigidkit frames: a URDF robot's link poses (issue 15)
+
+FRAMES_URDF = """<?xml version="1.0"?>
+<robot name="arm">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="tool"/><link name="finger"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0 0.1 0.2" rpy="0.1 0.2 0.3"/><axis xyz="0 1 0"/></joint>
+  <joint name="fix" type="fixed"><parent link="l2"/><child link="tool"/><origin xyz="0.1 0 0"/></joint>
+  <joint name="slide" type="prismatic"><parent link="tool"/><child link="finger"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+  <joint name="slide2" type="prismatic"><parent link="tool"/><child link="finger2"/>
+    <axis xyz="-1 0 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/>
+    <mimic joint="slide" multiplier="1" offset="0"/></joint>
+  <link name="finger2"/>
+</robot>
+"""
+
+
+@pytest.fixture
+def arm_urdf(tmp_path):
+    pytest.importorskip("yourdfpy")
+    p = tmp_path / "arm.urdf"
+    p.write_text(FRAMES_URDF)
+    return str(p)
+
+
+def test_frames_json_is_the_librarys_pose_in_every_representation(arm_urdf):
+    rc, out, err = run("frames", arm_urdf, "--joint", "j1=0.5", "--joint", "slide=0.01", "--from", "l1",
+                       "--to", "finger", "--json")
+    assert rc == 0 and err == "", err
+    r = json.loads(out)
+    g = rk.FrameGraph.from_urdf(arm_urdf)
+    g.set_joints({"j1": 0.5, "slide": 0.01})
+    T = g.get("l1", "finger").as_matrix()
+    # exact: the same library calls in both processes, repr digits through JSON
+    assert np.array_equal(r["transform"], T) and np.array_equal(r["translation"], T[:3, 3])
+    R = T[:3, :3]
+    assert np.array_equal(r["matrix"], R) and np.array_equal(r["quat_wxyz"], rk.quat_from_matrix(R))
+    assert np.array_equal(r["rotvec"], rk.rotvec_from_matrix(R))
+    assert np.array_equal(r["euler"]["solutions"], rk.euler_solutions(R, "ZYX").angles)
+    assert r["joints"] == {"j1": 0.5, "j2": 0.0, "slide": 0.01} and r["joints_given"] == ["j1", "slide"]
+    assert (r["from"], r["to"], r["robot"]) == ("l1", "finger", "arm")
+
+
+def test_frames_text_in_degrees_names_home_joints_and_mimics(arm_urdf):
+    rc, out, err = run("frames", arm_urdf, "--joint", "j1=90", "--degrees", "--to", "l1")
+    assert rc == 0 and err == "", err
+    assert "robot 'arm': the pose of 'l1' relative to 'base'" in out  # --from: the root link
+    assert "j1 = 90.0°; j2 = 0.0° (home); slide = 0.0 (home)" in out
+    assert "mimic joints (offsets in the URDF's rad or m): slide2 = 1.0 × slide + 0.0" in out
+    # 90° exactly (degree reduction in the library), so R is the exact quarter turn
+    assert "   0.0  -1.0   0.0   0.0" in out and "Euler ZYX" in out and "rotation vector (degrees): 0.0 0.0 90.0" in out
+
+
+def test_frames_tree_lists_links_and_joints(arm_urdf):
+    rc, out, err = run("frames", arm_urdf, "--tree")
+    assert rc == 0 and err == "", err
+    lines = out.splitlines()
+    assert lines[0] == ("robot 'arm': 6 links, 5 joints (1 revolute, 1 continuous, 1 fixed, 2 prismatic); "
+                        "3 set by --joint")
+    assert lines[1] == "base"
+    assert "└── l1  [j1: revolute, axis (0.0, 0.0, 1.0), limits [-2.0, 2.0] rad]" in out
+    assert "├── finger  [slide: prismatic, axis (1.0, 0.0, 0.0), limits [0.0, 0.04] m]" in out
+    assert "mimics slide (× 1.0 + 0.0)" in out and "tool  [fix: fixed]" in out
+    rc, out, err = run("frames", arm_urdf, "--tree", "--json")
+    t = json.loads(out)
+    assert t["links"] == ["base", "l1", "l2", "tool", "finger", "finger2"] and t["joint_names"] == ["j1", "j2", "slide"]
+    assert t["joints"][4]["mimic"] == {"joint": "slide", "multiplier": 1.0, "offset": 0.0}
+
+
+FRAMES_BAD = [
+    (["--to", "tol"], "--to: the robot has no link 'tol'; did you mean 'tool'"),
+    (["--from", "nowhere", "--to", "l1"], "--from: the robot has no link 'nowhere'"),
+    (["--joint", "j3=1", "--to", "l1"], "--joint j3: the robot has no joint 'j3'; did you mean"),
+    (["--joint", "j1=3", "--to", "l1"], "--joint j1: joint 'j1' = 3.0 rad is outside its limits [-2.0, 2.0] rad"),
+    (["--joint", "j1=200", "--degrees", "--to", "l1"], "= 200.0° is outside its limits [-114.59"),
+    (["--joint", "fix=1", "--to", "l1"], "'fix' is a fixed joint"),
+    (["--joint", "slide2=0.01", "--to", "l1"], "'slide2' mimics 'slide': give 'slide' instead"),
+    (["--joint", "j1", "--to", "l1"], "--joint takes NAME=VALUE; got 'j1'"),
+    (["--joint", "j1=x", "--to", "l1"], "--joint j1: 'x' is not a number"),
+    (["--joint", "j1=1,2", "--to", "l1"], "a revolute joint takes an angle; got 2 numbers"),
+    (["--joint", "j1=nan", "--to", "l1"], "not a finite number"),
+    (["--joint", "j1=1", "--joint", "j1=2", "--to", "l1"], "--joint j1 is given twice"),
+    (["--tree", "--to", "l1"], "--tree prints the kinematic tree"),
+    ([], "give --to LINK"),
+    (["--to", "l1", "--json", "--digits", "3"], "--digits is for the text report"),
+]
+
+
+@pytest.mark.parametrize(("args", "words"), FRAMES_BAD, ids=lambda a: " ".join(a) if isinstance(a, list) else "")
+def test_frames_bad_input_is_one_line_and_status_2(arm_urdf, monkeypatch, capsys, args, words):
+    rc, out, err = main_in_process(monkeypatch, capsys, "frames", arm_urdf, *args)
+    assert rc == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("rigidkit: error: "), err
+    assert words in err, err
+
+
+def test_frames_bad_files_and_missing_yourdfpy_are_one_line(tmp_path, monkeypatch, capsys):
+    pytest.importorskip("yourdfpy")
+    bad = tmp_path / "bad.urdf"
+    bad.write_text("<robot name='x'><link name='a'/>")
+    zero = tmp_path / "zero.urdf"
+    zero.write_text(FRAMES_URDF.replace('<axis xyz="0 1 0"/>', '<axis xyz="0 0 0"/>'))
+    cases = [
+        (str(tmp_path / "none.urdf"), "no such file"),
+        (str(bad), "is not well-formed XML"),
+        (str(zero), "joint 'j2': the axis is the zero vector"),
+    ]
+    for path, words in cases:
+        rc, out, err = main_in_process(monkeypatch, capsys, "frames", path, "--tree")
+        assert rc == 2 and out == "" and err.count("\n") == 1 and words in err, err
+    monkeypatch.setitem(sys.modules, "yourdfpy", None)
+    rc, out, err = main_in_process(monkeypatch, capsys, "frames", str(bad), "--tree")
+    assert rc == 2 and out == "" and err.count("\n") == 1
+    assert 'needs yourdfpy, which is not installed: pip install "rigidkit[urdf]"' in err
+
+
+def test_frames_panda_hand_is_pinocchios():
+    pin = pytest.importorskip("pinocchio")
+    pytest.importorskip("yourdfpy")
+    try:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
+        pytest.skip("example-robot-data is not installed")
+    path = pathlib.Path(dist.locate_file("cmeel.prefix/share/example-robot-data/robots/panda_description/urdf/panda.urdf"))
+    q = {"panda_joint1": 0.3, "panda_joint2": -0.4, "panda_joint4": -1.2, "panda_joint6": 1.0}
+    rc, out, err = run("frames", str(path), *[f"--joint={k}={v!r}" for k, v in q.items()], "--to", "panda_hand",
+                       "--json")
+    assert rc == 0 and err == "", err
+    model = pin.buildModelFromUrdf(str(path))
+    data = model.createData()
+    qp = pin.neutral(model)
+    for k, v in q.items():
+        qp[model.joints[model.getJointId(k)].idx_q] = v
+    pin.forwardKinematics(model, data, qp)
+    pin.updateFramePlacements(model, data)
+    M = data.oMf[model.getFrameId("panda_hand", pin.BODY)].homogeneous
+    # the bound of tests/test_urdf.py at depth 9, lever arm < 2 m: 4 eps · 10 · 3
+    assert np.abs(np.array(r := json.loads(out)["transform"]) - M).max() <= 120 * np.finfo(float).eps, r

@@ -301,7 +301,7 @@ def _names(names, limit=12):
     return s + (f", ... ({len(names)} in all)" if len(names) > limit else "")
 
 
-def _did_you_mean(name, names):
+def did_you_mean(name, names):
     close = difflib.get_close_matches(str(name), names, n=3, cutoff=0.5)
     return f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
 
@@ -417,7 +417,7 @@ class Robot:
             d = self.joints.get(m.joint)
             if d is None:
                 raise ValueError(f"{where}: joint {j.name!r} mimics {m.joint!r}, which the URDF does not have"
-                                 f"{_did_you_mean(m.joint, list(self.joints))}")
+                                 f"{did_you_mean(m.joint, list(self.joints))}")
             if d.type not in _SCALAR:
                 raise ValueError(f"{where}: joint {j.name!r} mimics {m.joint!r}, a {d.type} joint; a mimic follows a "
                                  "revolute, continuous or prismatic joint")
@@ -483,7 +483,7 @@ class Robot:
             for name, v in values.items():
                 j = self.joints.get(name) if isinstance(name, str) else None
                 if j is None:
-                    raise ValueError(f"set_joints: the robot has no joint {name!r}{_did_you_mean(name, list(self.joints))}"
+                    raise ValueError(f"set_joints: the robot has no joint {name!r}{did_you_mean(name, list(self.joints))}"
                                      f" (its joints: graph.joint_names)")
                 if j.type == "fixed":
                     raise ValueError(f"set_joints: joint {name!r} is fixed: it takes no value")
@@ -726,7 +726,7 @@ def relative(X, robot, root):
     if i is None:
         from .frame_graph import FrameGraphError
 
-        raise FrameGraphError(f"link_poses: the robot has no link {root!r}{_did_you_mean(root, robot.links)}")
+        raise FrameGraphError(f"link_poses: the robot has no link {root!r}{did_you_mean(root, robot.links)}")
     out = _TMUL(transform_inv(X[i])[None], X)
     out.flags.writeable = False
     return out

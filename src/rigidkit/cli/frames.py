@@ -7,14 +7,13 @@ module reads the options and formats."""
 
 from __future__ import annotations
 
-import difflib
 import json
 import math
 import re
 import sys
 
 from .. import FrameGraph, FrameGraphError, quat_from_matrix, rotvec_from_matrix
-from ..urdf import JointLimitError
+from ..urdf import JointLimitError, did_you_mean
 from .forms import check_seq
 from .report import rotation_lines, rotation_result
 from .text import CLIError, fmt_aligned, fmt_number, fmt_row, read_number
@@ -52,8 +51,7 @@ def _joint_values(g, tokens):
             raise CLIError(f"--joint {name} is given twice")
         j = joints.get(name)
         if j is None:
-            close = difflib.get_close_matches(name, list(joints), n=3)
-            hint = f"; did you mean {' or '.join(map(repr, close))}?" if close else ""
+            hint = did_you_mean(name, list(joints))
             raise CLIError(f"--joint {name}: the robot has no joint {name!r}{hint} ('--tree' lists them)")
         if j.type == "fixed":
             raise CLIError(f"--joint {name}: {name!r} is a fixed joint: it takes no value")
