@@ -121,7 +121,7 @@ def main(argv=None):
         tm = UrdfTransformManager()
         tm.load_urdf(path.read_text())
         movable = [j for j in g.joints.values() if j.type != "fixed"]
-        m = min(n, 200)
+        m = min(n, 20)
 
         def p3d_fk():
             out = np.empty((m, len(g.links), 4, 4))

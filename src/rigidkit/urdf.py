@@ -69,7 +69,7 @@ import numpy as np
 from . import _registry
 from .euler import matrix_from_euler
 from .axis_angle import matrix_from_axis_angle
-from .matrices import matrix_apply, matrix_mul
+from .matrices import matrix_apply, rotation_tolerance
 from .pose import Pose
 from .poses import transform_from, transform_from_pq, transform_inv
 
@@ -84,7 +84,13 @@ _ANGULAR = {"revolute", "continuous"}  # scalar joints whose value is an angle
 _SCALAR = ("revolute", "continuous", "prismatic")
 _LIMITS = ("raise", "clip", "ignore")
 
-_TMUL = _registry.ROWS["transform_mul"].uf  # the compiled product, with out=
+# The compiled products, called with out= on views (their operands are built
+# here from validated, finite values: the public wrappers' checks would only
+# repeat that).
+_TMUL = _registry.ROWS["transform_mul"].uf
+_MMUL = _registry.ROWS["matrix_mul"].uf
+_TFROM = _registry.ROWS["transform_from"].uf
+_ROT_TOL = rotation_tolerance(np.float64)
 
 
 class Mimic(NamedTuple):
@@ -376,16 +382,8 @@ class Robot:
         self.index = {n: i for i, n in enumerate(order)}
         self.link_joint = [None] + [parent_joint[n] for n in order[1:]]  # the joint above each link
         parent = np.array([-1] + [self.index[parent_joint[n].parent] for n in order[1:]], dtype=np.intp)
-        # Depth levels: contiguous blocks [lo, hi) of the breadth-first order.
-        self.levels = []
-        lo = 1
-        while lo < len(order):
-            hi = lo
-            while hi < len(order) and depth[order[hi]] == depth[order[lo]]:
-                hi += 1
-            self.levels.append((lo, hi, parent[lo:hi]))
-            lo = hi
         self.depth = [depth[n] for n in order]
+        self.parent = parent
         self._check_mimics(where)
         self.joint_names = [j.name for j in joints if j.type != "fixed" and j.mimic is None]
         self.slices, k = {}, 0
@@ -396,11 +394,47 @@ class Robot:
         self.n_coords = k
         self.origins = np.stack([np.eye(4)] + [j.origin for j in self.link_joint[1:]])
         self.origins.flags.writeable = False
-        # Link indices of each joint type (mimic joints by the type they move as).
+        # Link indices of each joint type (mimic joints move as their own type).
         self.by_type = {t: [i for i in range(1, len(order)) if self.link_joint[i].type == t] for t in JOINT_TYPES}
         self.planar_basis = {
             i: _shortest_rotation_from_z(self.link_joint[i].axis) for i in self.by_type["planar"]
         }
+        self._plan()
+
+    def _plan(self):
+        """The forward-kinematics plan.  The movable links' edge poses are
+        rows of one array ``E``, grouped by joint type and in link order
+        within a type (``type_rows[t]``, a slice), so each type is built in
+        place.  Each depth level is split into runs of consecutive links of
+        one joint type; a run's children are then consecutive rows of the
+        result ``X`` and of ``E`` (or constant origins, for fixed joints),
+        and its parents a slice where they are one link or consecutive ones,
+        so that most runs are one gufunc call on views, with no copy."""
+        n = len(self.links)
+        self.erow, self.type_rows, k = {}, {}, 0
+        for t in JOINT_TYPES[1:]:
+            start = k
+            for i in self.by_type[t]:
+                self.erow[i] = k
+                k += 1
+            self.type_rows[t] = slice(start, k)
+        self.n_movable = k
+        runs, lo = [], 1
+        while lo < n:
+            hi = lo + 1
+            kind = self.link_joint[lo].type
+            while (hi < n and self.depth[hi] == self.depth[lo] and self.link_joint[hi].type == kind
+                   and (kind == "fixed" or self.erow[hi] == self.erow[hi - 1] + 1)):
+                hi += 1
+            par = self.parent[lo:hi]
+            if (par == par[0]).all():
+                par = slice(int(par[0]), int(par[0]) + 1)  # one parent: broadcast over the run
+            elif (np.diff(par) == 1).all():
+                par = slice(int(par[0]), int(par[-1]) + 1)
+            src = None if kind == "fixed" else slice(self.erow[lo], self.erow[hi - 1] + 1)
+            runs.append((lo, hi, par, src))
+            lo = hi
+        self.runs = runs
 
     def _check_mimics(self, where):
         """Mimics name a movable joint, move as a scalar joint, and form no
@@ -571,54 +605,76 @@ class Robot:
     # -- forward kinematics -----------------------------------------------------
 
     def edges(self, values, *, limits="raise", degrees=False):
-        """Every link's edge pose ᵖᵃʳᵉⁿᵗT_link = T_origin · T_joint(q), as one
-        read-only array (n_links, *batch, 4, 4) (row 0, the root, the
-        identity), and the batch shape."""
+        """The movable links' edge poses ᵖᵃʳᵉⁿᵗT_link = T_origin · T_joint(q),
+        one read-only array (n_movable, *batch, 4, 4) in the rows of
+        :meth:`_plan`, and the batch shape."""
         got, shape = self.read_values(values)
         got = self.check_limits(got, limits, degrees)
         q = self.scalar_values(got, shape, degrees)
-        n = len(self.links)
-        E = np.empty((n, *shape, 4, 4))
-        E[...] = self.origins.reshape((n,) + (1,) * len(shape) + (4, 4))
-        nb = len(shape)
-        bcast = (slice(None),) + (None,) * nb  # (k, 1, ..., 1, ...): a per-joint constant over the batch
-        for kind in ("revolute", "continuous"):
-            idx = self.by_type[kind]
+        E = np.empty((self.n_movable, *shape, 4, 4))
+        bcast = (slice(None),) + (None,) * len(shape)  # (k, 1, ..., 1, ...): per joint, constant over the batch
+
+        def parts(t):
+            idx = self.by_type[t]
+            rows = E[self.type_rows[t]]  # a view
+            return idx, rows, self.origins[idx, :3, :3][bcast], self.origins[idx, :3, 3][bcast]
+
+        def stacked(idx):
+            return np.stack([q[self.link_joint[i].name] for i in idx])
+
+        def axes(idx):
+            return np.stack([self.link_joint[i].axis for i in idx])[bcast]
+
+        # Each type's rows are written whole by transform_from's gufunc (R, p)
+        # -> [[R, p], [0, 0, 0, 1]], from contiguous operands: NumPy's strided
+        # copies into 3×3 blocks of 4×4 matrices cost twice the maths.  Its
+        # rotation check (at √eps) passes for these products of rotations.
+        for t in ("revolute", "continuous"):  # [R_o R(θ, a), p_o]
+            idx, rows, R_o, p_o = parts(t)
             if idx:
-                qs = np.stack([q[self.link_joint[i].name] for i in idx])
-                axes = np.stack([self.link_joint[i].axis for i in idx])[bcast]
-                R = matrix_from_axis_angle(qs, axes, degrees=degrees)
-                E[idx, ..., :3, :3] = matrix_mul(self.origins[idx, :3, :3][bcast], R)
-        idx = self.by_type["prismatic"]
+                R = _MMUL(R_o, matrix_from_axis_angle(stacked(idx), axes(idx), degrees=degrees))
+                _TFROM(R, p_o, _ROT_TOL, out=rows)
+        idx, rows, R_o, p_o = parts("prismatic")  # [R_o, p_o + R_o (d a)]
         if idx:
-            qs = np.stack([q[self.link_joint[i].name] for i in idx])
-            axes = np.stack([self.link_joint[i].axis for i in idx])[bcast]
-            d = qs[..., None] * axes  # d · a in the joint frame
-            E[idx, ..., :3, 3] = matrix_apply(self.origins[idx, :3, :3][bcast], d) + self.origins[idx, :3, 3][bcast]
-        idx = self.by_type["planar"]
+            _TFROM(R_o, matrix_apply(R_o, stacked(idx)[..., None] * axes(idx)) + p_o, _ROT_TOL, out=rows)
+        idx, rows, R_o, p_o = parts("planar")  # [R_o R(θ, a), p_o + R_o (x u + y v)]
         if idx:
             v = np.stack([np.broadcast_to(got.get(self.link_joint[i].name, self.home(self.link_joint[i].name)),
                                           (*shape, 3)) for i in idx])
-            axes = np.stack([self.link_joint[i].axis for i in idx])[bcast]
             B = np.stack([self.planar_basis[i] for i in idx])[bcast]  # columns u, v, a
-            R = matrix_from_axis_angle(v[..., 2], axes, degrees=degrees)
-            t = v[..., 0, None] * B[..., :, 0] + v[..., 1, None] * B[..., :, 1]  # x u + y v
-            E[idx, ..., :3, :3] = matrix_mul(self.origins[idx, :3, :3][bcast], R)
-            E[idx, ..., :3, 3] = matrix_apply(self.origins[idx, :3, :3][bcast], t) + self.origins[idx, :3, 3][bcast]
-        idx = self.by_type["floating"]
+            R = _MMUL(R_o, matrix_from_axis_angle(v[..., 2], axes(idx), degrees=degrees))
+            t = v[..., 0, None] * B[..., :, 0] + v[..., 1, None] * B[..., :, 1]
+            _TFROM(R, matrix_apply(R_o, t) + p_o, _ROT_TOL, out=rows)
+        idx = self.by_type["floating"]  # T_o · T
         if idx:
             M = np.stack([np.broadcast_to(got.get(self.link_joint[i].name, np.eye(4)), (*shape, 4, 4)) for i in idx])
-            E[idx] = _TMUL(self.origins[idx][bcast], M)
+            _TMUL(self.origins[idx][bcast], M, out=E[self.type_rows["floating"]])
         E.flags.writeable = False
         return E, shape
 
-    def forward(self, E):
+    def edge_matrix(self, E, i):
+        """Link ``i``'s edge pose from ``E`` (its origin, for a fixed joint)."""
+        j = self.link_joint[i]
+        return self.origins[i] if j.type == "fixed" else E[self.erow[i]]
+
+    def forward(self, E, fixed=None):
         """ʳᵒᵒᵗT_link of every link (n_links, *batch, 4, 4), read-only, from
-        the edge poses ``E``: one batched product per depth level."""
-        X = np.empty(E.shape)
+        the movable edge poses ``E``: one batched product per run of
+        :meth:`_plan` (a depth level, or part of one), into views of the
+        result.  ``fixed`` ({link index: (..., 4, 4)}) replaces fixed joints'
+        origins (edges the user set by hand)."""
+        shape = E.shape[1:-2]
+        X = np.empty((len(self.links), *shape, 4, 4))
         X[0] = np.eye(4)
-        for lo, hi, parents in self.levels:
-            _TMUL(X[parents], E[lo:hi], out=X[lo:hi])
+        const = (slice(None),) + (None,) * len(shape)
+        for lo, hi, par, src in self.runs:
+            if src is not None:
+                edge = E[src]
+            elif fixed:
+                edge = np.stack([np.broadcast_to(fixed[i], (*shape, 4, 4)) for i in range(lo, hi)])
+            else:
+                edge = self.origins[lo:hi][const]
+            _TMUL(X[par], edge, out=X[lo:hi])
         X.flags.writeable = False
         return X
 
@@ -666,7 +722,7 @@ class RobotState:
             j = robot.link_joint[i]
             if movable_only and j.type == "fixed":
                 continue
-            T = Pose._new(E[i] if j.type != "fixed" else robot.origins[i], (j.parent, j.child))
+            T = Pose._new(robot.edge_matrix(E, i), (j.parent, j.child))
             graph.set_transform(j.parent, j.child, T, **kw)
             poses[i] = T
         X = robot.forward(E)
@@ -687,16 +743,24 @@ class RobotState:
             mats.append(T)
         if not stale:
             return self.X
-        arrays = [np.eye(4)] + [np.asarray(T.as_matrix(), dtype=np.float64) for T in mats[1:]]
+        arrays = [None] + [np.asarray(T.as_matrix(), dtype=np.float64) for T in mats[1:]]
         try:
-            shape = np.broadcast_shapes(*(a.shape[:-2] for a in arrays))
+            shape = np.broadcast_shapes(*(a.shape[:-2] for a in arrays[1:]))
         except ValueError:
             raise ValueError(
                 "link_poses: the batch shapes of the joint edges do not broadcast (an edge was replaced by "
                 f"set_transform with another batch shape, e.g. joint {robot.link_joint[stale[0]].name!r})"
             ) from None
-        E = np.stack([np.broadcast_to(a, (*shape, 4, 4)) for a in arrays])
-        return robot.forward(E)
+        # the graph's edges, fixed ones included, as the movable rows of E and
+        # the origins (a copy of the robot, whose fixed edges are these)
+        E = np.empty((robot.n_movable, *shape, 4, 4))
+        fixed = {}
+        for i in range(1, len(robot.links)):
+            if robot.link_joint[i].type == "fixed":
+                fixed[i] = arrays[i]
+            else:
+                E[robot.erow[i]] = arrays[i]
+        return robot.forward(E, fixed=fixed)
 
 
 def _edge(graph, j):
