@@ -40,6 +40,7 @@ WITHOUT_EXAMPLES = {
     "rigidkit.cli",  # the command line: tests/test_cli.py and the docs run it
     "rigidkit.cli.batch",
     "rigidkit.cli.forms",
+    "rigidkit.cli.frames",
     "rigidkit.cli.parser",
     "rigidkit.cli.report",
     "rigidkit.cli.text",
@@ -69,6 +70,8 @@ _BLOCK = re.compile(r"^```python\n(.*?)^```", re.DOTALL | re.MULTILINE)
 def test_docstring_examples(name):
     if name == "rigidkit.plot":
         pytest.importorskip("matplotlib")
+    if name == "rigidkit.urdf":
+        pytest.importorskip("yourdfpy")
     module = importlib.import_module(name)
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE, raise_on_error=False)
     assert result.failed == 0

@@ -91,6 +91,7 @@ LAYERS = [
     ["rigidkit.vectors"],
     ["rigidkit.rotation"],
     ["rigidkit.pose", "rigidkit.spline"],  # spline takes a Rotation (or quaternions)
+    ["rigidkit.urdf"],  # URDF robots (issue 15): over pose; frame_graph imports it lazily
     ["rigidkit.frame_graph"],
     ["rigidkit.frames"],  # the former module name: a re-export
     ["rigidkit"],  # the public facade

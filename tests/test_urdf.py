@@ -249,6 +249,8 @@ def test_limits_raise_clip_ignore():
     with pytest.raises(JointLimitError, match=r"'j1' = 180.0° is outside its limits \[-114.59"):
         g.set_joints({"j1": 180.0}, degrees=True)
     g.set_joints({"j2": 1.6}, limits="clip")
+    used = g.joint_values()  # what the edges were built from: clipped, and the home values
+    assert used["j2"] == 1.5 and used["j1"] == 0.0 and used["slide"] == 0.0
     clipped = g.get("l1", "l2").as_matrix()
     g.set_joints({"j2": 1.5})
     assert np.array_equal(g.get("l1", "l2").as_matrix(), clipped)

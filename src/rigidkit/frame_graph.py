@@ -565,27 +565,15 @@ class FrameGraph:
 
         Examples
         --------
-        >>> import rigidkit as rk
-        >>> g = rk.FrameGraph.from_urdf('''<robot name="arm">
-        ...   <link name="base"/> <link name="tip"/>
-        ...   <joint name="elbow" type="revolute"> <parent link="base"/> <child link="tip"/>
-        ...     <origin xyz="0 0 1"/> <axis xyz="0 0 1"/> <limit lower="-2" upper="2" effort="1" velocity="1"/>
-        ...   </joint> </robot>''')
-        >>> g.joint_names, g.links
-        (['elbow'], ['base', 'tip'])
-        >>> g.set_joints({"elbow": 90.0}, degrees=True)
-        >>> g.get("base", "tip").rotation.as_matrix()
-        array([[ 0., -1.,  0.],
-               [ 1.,  0.,  0.],
-               [ 0.,  0.,  1.]])
+        :mod:`rigidkit.urdf` has a worked example (it needs yourdfpy).
         """
         from . import urdf as _urdf
 
         robot = _urdf.load(urdf)
         g = cls(tol=tol)
         state = _urdf.RobotState(robot)
-        E, _ = robot.edges({})
-        state.install(g, E, movable_only=False)
+        E, _, used = robot.edges({})
+        state.install(g, E, movable_only=False, values=used)
         g._robot = state
         return g
 
@@ -640,8 +628,8 @@ class FrameGraph:
         the call may see some joints moved and others not.
         """
         state = self._robot_state("set_joints")
-        E, _ = state.robot.edges(values, limits=limits, degrees=degrees)
-        state.install(self, E, movable_only=True, times=times)
+        E, _, used = state.robot.edges(values, limits=limits, degrees=degrees)
+        state.install(self, E, movable_only=True, values=used, times=times)
 
     def link_transforms(self, root=None):
         """ʳᵒᵒᵗT_link of every link, a read-only array (..., n_links, 4, 4)
@@ -652,7 +640,7 @@ class FrameGraph:
         from . import urdf as _urdf
 
         state = self._robot_state("link_transforms")
-        X = _urdf.relative(state.current(self), state.robot, root)
+        X = _urdf.relative(state.current(self, FrameGraphError), state.robot, root, FrameGraphError)
         return np.moveaxis(X, 0, -3)
 
     def link_poses(self, root=None):
@@ -662,9 +650,22 @@ class FrameGraph:
 
         state = self._robot_state("link_poses")
         robot = state.robot
-        X = _urdf.relative(state.current(self), robot, root)
+        X = _urdf.relative(state.current(self, FrameGraphError), robot, root, FrameGraphError)
         root = robot.root if root is None else root
         return {link: Pose._new(X[i], (root, link)) for i, link in enumerate(robot.links)}
+
+    def joint_values(self):
+        """``{joint name: values}`` for :attr:`joint_names`: the values the
+        joint edges were last built from (after ``limits="clip"``; joints
+        not given at home), broadcast to the batch shape, read-only, in the
+        units of that call (degrees if it had ``degrees=True``); floating
+        joints as matrices (..., 4, 4), planar ones (..., 3)."""
+        return dict(self._robot_state("joint_values").values)
+
+    @property
+    def robot_name(self):
+        """The name of the URDF's ``<robot>``."""
+        return self._robot_state("robot_name").robot.name
 
     @property
     def links(self):

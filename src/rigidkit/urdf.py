@@ -54,6 +54,33 @@ block whose parents lie in the block before; the poses of all links,
 (:func:`rigidkit.transform_mul`'s gufunc on arrays (k, ..., 4, 4)), after one
 batched construction of all joint transforms per joint type.  No Python loop
 runs over configurations.
+
+Examples
+--------
+A one-joint arm, read from its text; the joint at 90°, then a batch of three
+angles:
+
+>>> import numpy as np, rigidkit as rk
+>>> g = rk.FrameGraph.from_urdf('''<robot name="arm">
+...   <link name="base"/> <link name="tip"/>
+...   <joint name="elbow" type="revolute"> <parent link="base"/> <child link="tip"/>
+...     <origin xyz="0 0 1"/> <axis xyz="0 0 1"/> <limit lower="-2" upper="2" effort="1" velocity="1"/>
+...   </joint> </robot>''')
+>>> g.joint_names, g.links
+(['elbow'], ['base', 'tip'])
+>>> g.set_joints({"elbow": 90.0}, degrees=True)
+>>> g.get("base", "tip").as_matrix()
+array([[ 0., -1.,  0.,  0.],
+       [ 1.,  0.,  0.,  0.],
+       [ 0.,  0.,  1.,  1.],
+       [ 0.,  0.,  0.,  1.]])
+>>> g.set_joints({"elbow": np.array([-1.0, 0.0, 1.0])})
+>>> g.link_transforms().shape          # (batch, links, 4, 4)
+(3, 2, 4, 4)
+>>> g.set_joints({"elbow": 3.0})
+Traceback (most recent call last):
+    ...
+rigidkit.urdf.JointLimitError: set_joints: joint 'elbow' = 3.0 rad is outside its limits [-2.0, 2.0] rad (limits='clip' clips it, limits='ignore' skips the check)
 """
 
 from __future__ import annotations
@@ -650,7 +677,15 @@ class Robot:
             M = np.stack([np.broadcast_to(got.get(self.link_joint[i].name, np.eye(4)), (*shape, 4, 4)) for i in idx])
             _TMUL(self.origins[idx][bcast], M, out=E[self.type_rows["floating"]])
         E.flags.writeable = False
-        return E, shape
+        used = {}  # the values the edges were built from (read-only broadcast views)
+        for n in self.joint_names:
+            t = self.joints[n].type
+            if t in _SCALAR:
+                used[n] = q[n]
+            else:
+                core = (4, 4) if t == "floating" else (3,)
+                used[n] = np.broadcast_to(got.get(n, self.home(n)), (*shape, *core))
+        return E, shape, used
 
     def edge_matrix(self, E, i):
         """Link ``i``'s edge pose from ``E`` (its origin, for a fixed joint)."""
@@ -711,8 +746,9 @@ class RobotState:
         self.robot = robot
         self.edge_poses = None  # link index -> the Pose object of its edge in the graph
         self.X = None  # (n_links, *batch, 4, 4) root poses, read-only
+        self.values = None  # {joint name: value used}, set_joints' joints, after limits
 
-    def install(self, graph, E, movable_only, times=None):
+    def install(self, graph, E, movable_only, values, times=None):
         """Put the edges ``E`` into ``graph`` (the movable joints' only, if
         ``movable_only``) and keep the forward kinematics."""
         robot = self.robot
@@ -726,9 +762,9 @@ class RobotState:
             graph.set_transform(j.parent, j.child, T, **kw)
             poses[i] = T
         X = robot.forward(E)
-        self.edge_poses, self.X = poses, X
+        self.edge_poses, self.X, self.values = poses, X, values
 
-    def current(self, graph):
+    def current(self, graph, error):
         """The root poses of every link for the edges the graph has now: the
         kept ones if every joint edge is still the pose set_joints put
         there, else computed again from the graph's edges."""
@@ -737,7 +773,7 @@ class RobotState:
         mats = [np.eye(4)]
         for i in range(1, len(robot.links)):
             j = robot.link_joint[i]
-            T = _edge(graph, j)
+            T = _edge(graph, j, error)
             if self.edge_poses is None or T is not self.edge_poses[i]:
                 stale.append(i)
             mats.append(T)
@@ -763,34 +799,31 @@ class RobotState:
         return robot.forward(E, fixed=fixed)
 
 
-def _edge(graph, j):
+def _edge(graph, j, error):
     """The graph's pose ᵖᵃʳᵉⁿᵗT_child for joint ``j`` (whichever way the
-    edge is stored now)."""
-    from .frame_graph import FrameGraphError
-
+    edge is stored now); ``error`` the graph's error class (FrameGraphError,
+    a ValueError: this module sits below frame_graph and does not import it)."""
     try:
         return graph.edge(j.parent, j.child)
-    except FrameGraphError:
+    except error:
         pass
     try:
         return graph.edge(j.child, j.parent).inv()
-    except FrameGraphError:
-        raise FrameGraphError(
+    except error:
+        raise error(
             f"the edge of joint {j.name!r} ({j.parent!r} -> {j.child!r}) was removed from the graph; "
             "set_transform puts one back"
         ) from None
 
 
-def relative(X, robot, root):
+def relative(X, robot, root, error):
     """Link poses relative to ``root`` (a link): ʳᵒᵒᵗT_link from the root
     link's ones, one batched product."""
     if root is None or root == robot.root:
         return X
     i = robot.index.get(root) if isinstance(root, str) else None
     if i is None:
-        from .frame_graph import FrameGraphError
-
-        raise FrameGraphError(f"link_poses: the robot has no link {root!r}{did_you_mean(root, robot.links)}")
+        raise error(f"link_poses: the robot has no link {root!r}{did_you_mean(root, robot.links)}")
     out = _TMUL(transform_inv(X[i])[None], X)
     out.flags.writeable = False
     return out

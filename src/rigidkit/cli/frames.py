@@ -76,7 +76,7 @@ def _tree(g, args):
     children = {link: [] for link in g.links}
     for j in joints.values():  # file order
         children[j.parent].append(j.child)
-    name = g._robot_state("tree").robot.name
+    name = g.robot_name
     if args.json:
         out = {
             "robot": name,
@@ -170,18 +170,18 @@ def frames_command(args):
     degrees = args.degrees
     q = quat_from_matrix(R)
     rotvec = rotvec_from_matrix(R, degrees=degrees)
-    robot = g._robot_state("frames").robot
     joints = g.joints
+    used = g.joint_values()  # what the pose was computed from (home values included)
     shown = {}
     for n in g.joint_names:
-        v = values.get(n, robot.home(n))
-        shown[n] = v.tolist() if hasattr(v, "tolist") else v
-    if "floating" in {joints[n].type for n in g.joint_names}:  # the home pose as the 7 numbers a user gives
-        for n in g.joint_names:
-            if joints[n].type == "floating" and n not in values:
-                shown[n] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
+        if n in values:
+            shown[n] = values[n]
+        elif joints[n].type == "floating":  # the home pose as the 7 numbers a user gives
+            shown[n] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
+        else:
+            shown[n] = used[n].tolist()
     result = {
-        "robot": robot.name,
+        "robot": g.robot_name,
         "from": frm,
         "to": args.to,
         "joints": shown,
@@ -196,7 +196,7 @@ def frames_command(args):
         sys.stdout.write(json.dumps(result, ensure_ascii=False, allow_nan=False) + "\n")
         return
     digits = args.digits
-    lines = [f"robot {robot.name!r}: the pose of {args.to!r} relative to {frm!r}"]
+    lines = [f"robot {g.robot_name!r}: the pose of {args.to!r} relative to {frm!r}"]
     parts = []
     for n, v in shown.items():
         unit = _unit(joints[n], degrees)
