@@ -41,13 +41,14 @@ costs about as much as the gufunc call itself.
 
 from __future__ import annotations
 
+import functools
 import re
 
 import numpy as np
 
 from . import _errors, _policy, _registry
 
-__all__ = ["InvalidInput", "gufunc_call", "call"]
+__all__ = ["InvalidInput", "gufunc_call", "call", "trap_invalid", "untrap"]
 
 
 class InvalidInput(Exception):
@@ -96,6 +97,12 @@ except ImportError:  # pragma: no cover - a NumPy without the private names
     def _reset_err(state):
         state.__exit__(None, None, None)
 
+
+# gufunc_call in two halves, for a caller that inlines it on its hottest path
+# (rigidkit.scipy's from_quat): ``token = trap_invalid()``, the gufunc call,
+# then ``untrap(token)`` in a ``finally``.  C-level callables: no Python frame.
+trap_invalid = functools.partial(_set_err, _EXTOBJ)
+untrap = _reset_err
 
 _ndarray = np.ndarray
 # Python numbers go straight to the gufunc (NumPy reads a float as float64, an

@@ -57,7 +57,7 @@ from .. import quaternions as _qt
 __all__ = ["Rotation", "Slerp"]
 
 _call = _dispatch.call
-_set_err, _reset_err, _EXTOBJ = _dispatch._set_err, _dispatch._reset_err, _dispatch._EXTOBJ
+_trap, _untrap = _dispatch.trap_invalid, _dispatch.untrap
 _Invalid = _dispatch.InvalidInput
 _ROWS = _registry.ROWS
 _ndarray = np.ndarray
@@ -255,7 +255,7 @@ class Rotation:
         if type(quat) is _ndarray and quat.dtype is _DT64 and not scalar_first and quat.shape[-1:] == (4,):
             # The common case, with _call inlined (a single rotation's
             # construction is about 1 µs of gufunc and little else).
-            token = _set_err(_EXTOBJ)
+            token = _trap()
             try:
                 r = object.__new__(Rotation)
                 r._q = _uf_from_xyzw(quat)
@@ -263,7 +263,7 @@ class Rotation:
             except _Invalid:
                 pass
             finally:
-                _reset_err(token)
+                _untrap(token)
         q = _asarray(quat)
         if q.shape[-1:] != (4,):
             raise ValueError(f"Expected `quat` to have shape (..., 4), got {tuple(q.shape)}.")
