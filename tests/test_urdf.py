@@ -293,6 +293,59 @@ def test_an_edge_replaced_by_hand_is_used_by_link_poses():
         g.link_poses()
 
 
+def test_set_joints_takes_the_lock_once_and_validates_before_changing():
+    """All the joint edges change under one hold of the graph's lock (a
+    lookup in another thread sees one configuration, never a mixture), and
+    set_transforms checks every edge before it changes any."""
+    g = rk.FrameGraph.from_urdf(ARM)
+
+    class CountingLock:
+        def __init__(self, lock):
+            self.lock, self.entered = lock, 0
+
+        def __enter__(self):
+            self.entered += 1
+            return self.lock.__enter__()
+
+        def __exit__(self, *exc):
+            return self.lock.__exit__(*exc)
+
+    g._lock = counting = CountingLock(g._lock)
+    g.set_joints({"j1": [0.1, 0.2, 0.3], "j2": 1.0, "slide": 0.2})
+    assert counting.entered == 1
+    before = g.get("base", "tool")
+    counting.entered = 0
+    bad = np.eye(4)
+    bad[0, 0] = 2.0  # not a rotation block
+    with pytest.raises(rk.NotRigidError, match="'l2', 'tool'"):
+        g.set_transforms([("base", "l1", rk.Pose.identity()), ("l2", "tool", bad)])
+    assert counting.entered == 0  # refused before the lock was taken
+    assert np.array_equal(g.get("base", "tool").as_matrix(), before.as_matrix())
+
+
+def test_joint_trajectories_stamped_interpolate_as_the_joint_values():
+    """set_joints(..., times=) makes the joint edges stamped: a lookup
+    between two stamps of a revolute joint turning about its fixed axis at a
+    constant rate (slerp) is the pose at the interpolated angle, and the
+    prismatic joint's translation moves linearly; at the stamps, exactly."""
+    g = rk.FrameGraph.from_urdf(ARM)
+    q1, q2, sl = np.array([0.0, 1.0, 1.6]), np.array([0.5, 1.5, 0.9]), np.array([0.0, 0.4, 0.1])
+    g.set_joints({"j1": q1, "j2": q2, "slide": sl}, times=[0.0, 1.0, 2.0])
+    h = rk.FrameGraph.from_urdf(ARM)
+    for t, f in ((0.25, 0.25), (1.5, 0.5)):
+        k = int(t)
+        h.set_joints({"j1": q1[k] + f * (q1[k + 1] - q1[k]), "j2": q2[k] + f * (q2[k + 1] - q2[k]),
+                      "slide": sl[k] + f * (sl[k + 1] - sl[k])})
+        for link in ("tool", "rail"):
+            # two stamped edges on the path (slerp of each within a few eps)
+            # and the fixed origin: 32 eps of unit-scale entries
+            assert np.abs(g.get("base", link, t).as_matrix() - h.get("base", link).as_matrix()).max() <= 32 * EPS
+    h.set_joints({"j1": q1[1], "j2": q2[1], "slide": sl[1]})
+    assert np.array_equal(g.get("l1", "l2", 1.0).as_matrix(), h.get("l1", "l2").as_matrix())
+    with pytest.raises(rk.ExtrapolationError):
+        g.get("base", "tool", 2.5)
+
+
 def test_a_graph_not_from_a_urdf_says_so():
     with pytest.raises(rk.FrameGraphError, match="not built from a URDF"):
         rk.FrameGraph().set_joints({})

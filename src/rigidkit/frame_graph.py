@@ -692,6 +692,49 @@ class FrameGraph:
         array([0.25, 0.  , 0.  ])
         """
         where = "FrameGraph.set_transform"
+        parent, child, T = self._prepared(parent, child, poses, times, where)
+        with self._lock:
+            self._put(parent, child, T, tol, where)
+
+    def set_transforms(self, edges, times=None, *, tol=None):
+        """:meth:`set_transform` for several edges at once: every edge is
+        validated first, then all are put in under one hold of the graph's
+        lock, so that a lookup running in another thread sees all of them
+        changed or none (:meth:`set_joints` sets a robot's joints so).
+
+        Parameters
+        ----------
+        edges : iterable of (parent, child, poses)
+            As :meth:`set_transform`'s arguments.
+        times : array_like, optional
+            The stamps of every edge's poses (stamped edges), as for
+            :meth:`set_transform`.
+        tol : float, optional
+
+        Raises
+        ------
+        FrameGraphError, ValueError, TypeError
+            As :meth:`set_transform`.  A bad label, pose or stamp is found
+            before anything changes; an edge that closes a loop
+            inconsistently (checked in order, as it is put in) leaves the
+            edges before it changed.
+
+        Examples
+        --------
+        >>> import rigidkit as rk
+        >>> g = rk.FrameGraph()
+        >>> g.set_transforms([("world", "a", rk.Pose.identity()), ("a", "b", rk.Pose.identity())])
+        >>> g.edges()
+        [('world', 'a'), ('a', 'b')]
+        """
+        where = "FrameGraph.set_transforms"
+        ready = [self._prepared(p, c, T, times, where) for p, c, T in edges]
+        with self._lock:
+            for parent, child, T in ready:
+                self._put(parent, child, T, tol, where)
+
+    def _prepared(self, parent, child, poses, times, where):
+        """The checked labels and the edge's data (a Pose, or a _Stamped)."""
         parent, child = check_label(parent, where), check_label(child, where)
         if parent is None or child is None:
             raise TypeError(f"{where}: parent and child must be frame names (non-empty strings)")
@@ -715,26 +758,29 @@ class FrameGraph:
                 ) from None
         if times is not None:
             T = self._stamped_data(parent, child, T, times, where)
-        with self._lock:
-            e = self._pair.get((parent, child))
-            if e is None:
-                self._insert(parent, child, T, tol, where)
-                if type(T) is _Stamped:
-                    self._trim(T)
-                return
-            a, b, old = self._edges[e]
-            if type(T) is _Stamped and type(old) is _Stamped:
-                if (a, b) != (parent, child):
-                    raise FrameGraphError(
-                        f"{where}: the stamped edge is stored as {a!r} -> {b!r}; add its data in that direction "
-                        f"(set_transform({a!r}, {b!r}, the inverse poses, times)), or remove({a!r}, {b!r}) first"
-                    )
-                old.add(T.times(), T.matrices(), T.q[T.lo : T.hi])
-                self._trim(old)
-            else:
-                self._replace(e, parent, child, T, tol, where)
-                if type(T) is _Stamped:
-                    self._trim(T)
+        return parent, child, T
+
+    def _put(self, parent, child, T, tol, where):
+        """The locked half of set_transform (the caller holds the lock)."""
+        e = self._pair.get((parent, child))
+        if e is None:
+            self._insert(parent, child, T, tol, where)
+            if type(T) is _Stamped:
+                self._trim(T)
+            return
+        a, b, old = self._edges[e]
+        if type(T) is _Stamped and type(old) is _Stamped:
+            if (a, b) != (parent, child):
+                raise FrameGraphError(
+                    f"{where}: the stamped edge is stored as {a!r} -> {b!r}; add its data in that direction "
+                    f"(set_transform({a!r}, {b!r}, the inverse poses, times)), or remove({a!r}, {b!r}) first"
+                )
+            old.add(T.times(), T.matrices(), T.q[T.lo : T.hi])
+            self._trim(old)
+        else:
+            self._replace(e, parent, child, T, tol, where)
+            if type(T) is _Stamped:
+                self._trim(T)
 
     def _stamped_data(self, parent, child, T, times, where):
         """The validated data of a stamped edge, as a _Stamped."""
@@ -1463,9 +1509,9 @@ class FrameGraph:
 
         Notes
         -----
-        Only the movable joints' edges are replaced, each by
-        :meth:`set_transform`; a lookup running in another thread during
-        the call may see some joints moved and others not.
+        Only the movable joints' edges are replaced, all at once
+        (:meth:`set_transforms`): a lookup running in another thread sees
+        the previous configuration or the new one, never a mixture.
         """
         state = self._robot_state("set_joints")
         E, _, used = state.robot.edges(values, limits=limits, degrees=degrees)

@@ -753,14 +753,17 @@ class RobotState:
         ``movable_only``) and keep the forward kinematics."""
         robot = self.robot
         poses = list(self.edge_poses) if self.edge_poses is not None else [None] * len(robot.links)
-        kw = {} if times is None else {"times": times}
+        items = []
         for i in range(1, len(robot.links)):
             j = robot.link_joint[i]
             if movable_only and j.type == "fixed":
                 continue
             T = Pose._new(robot.edge_matrix(E, i), (j.parent, j.child))
-            graph.set_transform(j.parent, j.child, T, **kw)
+            items.append((j.parent, j.child, T))
             poses[i] = T
+        # all the joint edges under one hold of the graph's lock: a lookup in
+        # another thread sees the old configuration or the new one
+        graph.set_transforms(items, times)
         X = robot.forward(E)
         self.edge_poses, self.X, self.values = poses, X, values
 
