@@ -9,8 +9,9 @@ comment, which the rendered page hides:
 - the same comment on the line just above a ```` ```python ```` block applies
   to that block only.
 
-A requirement is a module name (``transforms3d``) or a module attribute
-(``rigidkit.Pose``).  What is missing is skipped, and the skip says why.
+A requirement is a module name (``transforms3d``), a module attribute
+(``rigidkit.Pose``), or an installed distribution that has no module of its
+own (``dist:example-robot-data``, data only).  What is missing is skipped, and the skip says why.
 The blocks of one page run in order in one namespace, like a session.
 """
 
@@ -19,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import doctest
 import importlib
+import importlib.metadata
 import pathlib
 import pkgutil
 import re
@@ -113,9 +115,15 @@ def test_readme_examples():
 
 
 def missing(requirements):
-    """The requirements (``module`` or ``module.attr``) that are not available."""
+    """The requirements (``module``, ``module.attr`` or ``dist:name``) that are not available."""
     out = []
     for req in requirements:
+        if req.startswith("dist:"):
+            try:
+                importlib.metadata.distribution(req[len("dist:") :])
+            except importlib.metadata.PackageNotFoundError:
+                out.append(req)
+            continue
         try:
             importlib.import_module(req)
             continue
@@ -153,9 +161,10 @@ def test_doc_blocks_reads_requirements():
     page, blocks = doc_blocks(text)
     assert page == ["scipy"]
     assert [b[1] for b in blocks] == [[], ["rigidkit.Nope"]]
-    assert missing(["rigidkit.Nope", "no_such_module_xyz", "rigidkit.rotx", "numpy"]) == [
+    assert missing(["rigidkit.Nope", "no_such_module_xyz", "rigidkit.rotx", "numpy", "dist:numpy", "dist:no-such-dist-xyz"]) == [
         "rigidkit.Nope",
         "no_such_module_xyz",
+        "dist:no-such-dist-xyz",
     ]
 
 
