@@ -941,7 +941,8 @@ def test_frames_bad_files_and_missing_yourdfpy_are_one_line(tmp_path, monkeypatc
     monkeypatch.setitem(sys.modules, "yourdfpy", None)
     rc, out, err = main_in_process(monkeypatch, capsys, "frames", str(bad), "--tree")
     assert rc == 2 and out == "" and err.count("\n") == 1
-    assert 'needs yourdfpy, which is not installed: pip install "rigidkit[urdf]"' in err
+    assert 'needs yourdfpy, which is not installed: pip install "yourdfpy>=0.0.56" (or, in a clone of rigidkit, pip install ".[urdf]")' in err
+    assert "rigidkit[urdf]" not in err  # not a command that works: rigidkit is installed from a clone
 
 
 def test_frames_panda_hand_is_pinocchios():

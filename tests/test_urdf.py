@@ -394,8 +394,9 @@ def test_broken_urdfs_are_named(text, words):
 
 def test_without_yourdfpy_the_error_says_what_to_install(monkeypatch):
     monkeypatch.setitem(sys.modules, "yourdfpy", None)
-    with pytest.raises(ImportError, match=r'pip install "rigidkit\[urdf\]"'):
+    with pytest.raises(ImportError, match=r'pip install "yourdfpy>=0\.0\.56" \(or, in a clone of rigidkit, pip install "\.\[urdf\]"\)') as err:
         rk.FrameGraph.from_urdf(ARM)
+    assert "rigidkit[urdf]" not in str(err.value)  # rigidkit is installed from a clone, not an index
 
 
 # ---------------------------------------------------------------------------

@@ -1424,7 +1424,7 @@ class FrameGraph:
         configuration (every joint 0, or its nearest limit where 0 is
         outside its limits; floating joints the identity).
 
-        The URDF is read by yourdfpy (``pip install "rigidkit[urdf]"``),
+        The URDF is read by yourdfpy (``pip install ".[urdf]"`` in a clone),
         without its meshes; joint origins are ``[Rz(yaw) Ry(pitch) Rx(roll),
         xyz]``, rigidkit's extrinsic ``"xyz"`` sequence, and joint axes are
         normalised.  :mod:`rigidkit.urdf` states each joint type's motion

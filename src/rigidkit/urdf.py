@@ -6,7 +6,7 @@ and :meth:`FrameGraph.link_poses` run; it sits beside
 :mod:`rigidkit.frame_graph` (which imports it lazily, so that its optional
 dependency stays optional) and above :mod:`rigidkit.pose`.
 
-The URDF is read by yourdfpy (``pip install "rigidkit[urdf]"``), which
+The URDF is read by yourdfpy (``pip install ".[urdf]"`` in a clone), which
 needs no mesh files for this: the document is first checked to be
 well-formed XML (yourdfpy would otherwise fall back to a recovering parser
 that silently drops what it cannot read), then handed to yourdfpy for the
@@ -103,7 +103,9 @@ from .poses import transform_from, transform_from_pq, transform_inv
 __all__ = ["Joint", "Mimic", "JointLimitError", "JOINT_TYPES", "INSTALL_HINT"]
 
 JOINT_TYPES = ("fixed", "revolute", "continuous", "prismatic", "floating", "planar")
-INSTALL_HINT = 'pip install "rigidkit[urdf]"'
+# rigidkit is installed from a clone (README): name the package, and the
+# clone's extra (as rigidkit.plot does for matplotlib).
+INSTALL_HINT = 'pip install "yourdfpy>=0.0.56" (or, in a clone of rigidkit, pip install ".[urdf]")'
 
 # Numbers per joint in set_joints' array form (and per CLI value).
 _WIDTH = {"revolute": 1, "continuous": 1, "prismatic": 1, "planar": 3, "floating": 7}

@@ -155,7 +155,7 @@ joints X,Y,THETA, floating joints X,Y,Z,W,QX,QY,QZ (the quaternion scalar
 first).  Joints not given are at home: 0, or the nearest limit where 0 is
 outside the joint's limits (floating: the identity).  Mimic joints follow
 their drivers.  A value outside the joint's <limit> is an error unless
---limits ignore.  Needs yourdfpy: pip install "rigidkit[urdf]".
+--limits ignore.  Needs yourdfpy: pip install ".[urdf]" in a clone.
 
 The pose printed is T_from_to: the orientation and origin of --to's frame in
 --from's frame (p_from = T p_to), with the rotation in every representation of
