@@ -886,7 +886,7 @@ def test_frames_tree_lists_links_and_joints(arm_urdf):
     assert rc == 0 and err == "", err
     lines = out.splitlines()
     assert lines[0] == ("robot 'arm': 6 links, 5 joints (1 revolute, 1 continuous, 1 fixed, 2 prismatic); "
-                        "3 set by --joint")
+                        "3 that --joint sets (the others fixed or mimic)")
     assert lines[1] == "base"
     assert "└── l1  [j1: revolute, axis (0.0, 0.0, 1.0), limits [-2.0, 2.0] rad]" in out
     assert "├── finger  [slide: prismatic, axis (1.0, 0.0, 0.0), limits [0.0, 0.04] m]" in out

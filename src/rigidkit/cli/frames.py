@@ -104,7 +104,7 @@ def _tree(g, args):
         counts[j.type] = counts.get(j.type, 0) + 1
     kinds = ", ".join(f"{n} {t}" for t, n in counts.items())
     lines = [f"robot {name!r}: {len(g.links)} links, {len(joints)} joints ({kinds}); "
-             f"{len(g.joint_names)} set by --joint"]
+             f"{len(g.joint_names)} that --joint sets (the others fixed or mimic)"]
 
     def describe(j):
         words = [j.type]
