@@ -90,8 +90,11 @@ template <bool Degrees>
 struct QuatFromAxisAngle {
   static constexpr int nin = 2, nout = 1;
   static constexpr Core core[3] = {{}, {3}, {4}};
-  template <class T>
-  static bool run(const T* const* in, T* const* out) noexcept { return quat_from_axis_angle<Degrees>(in[0][0], in[1], out[0]); }
+  static constexpr bool lanes = !Degrees;
+  template <class V>
+  RK_INLINE static Mask<V> run(const V* const* in, V* const* out) noexcept {
+    return quat_from_axis_angle<Degrees>(in[0][0], in[1], out[0]);
+  }
 };
 
 struct QuatSlerp {

@@ -12,6 +12,7 @@
 #include "coords.hpp"
 #include "matrix.hpp"
 #include "numerics.hpp"
+#include "trig.hpp"
 
 namespace rigidkit {
 
@@ -174,20 +175,26 @@ RK_INLINE Mask<V> quat_apply(const V q_in[4], const V v_in[3], V out[3]) noexcep
 /// (w ≥ 0: θ and θ − 2π give the same rotation).  A zero axis is allowed only
 /// with θ = 0 (the identity); with any other angle it is invalid.  In
 /// degrees (Degrees) sincos_deg of θ/2: w = 0 exactly at 180°, w = |ε| at 90°.
-template <bool Degrees = false, class T>
-inline bool quat_from_axis_angle(T theta, const T axis[3], T q[4]) noexcept {
-  if (!std::isfinite(theta) || !all_finite(axis, 3)) return false;
-  T r[3];
-  if (!normalize(axis, 3, r)) {
-    if (theta != T(0)) return false;
-    q[0] = T(1); q[1] = q[2] = q[3] = T(0);
-    return true;
+/// In radians a lane kernel: sin and cos of θ/2 by the lane vsincos (within
+/// 0.8 ulp; each lane's result its own, so a batch gives a single element's
+/// bits); degrees run on one double (the scalar body).
+template <bool Degrees = false, class V>
+RK_INLINE Mask<V> quat_from_axis_angle(V theta, const V axis[3], V q[4]) noexcept {
+  Mask<V> ok = mand(vfinite(theta), all_finite(axis, 3));
+  V r[3];
+  const Mask<V> nonzero = normalize(axis, 3, r);
+  ok = mand(ok, mor(nonzero, theta == 0.0));  // a zero axis only with θ = 0: the identity
+  const V half = 0.5 * select(mand(ok, nonzero), theta, splat<V>(0.0));  // θ/2 exact
+  V s, c;
+  if constexpr (Degrees) {
+    sincos_deg(half, s, c);
+  } else {
+    vsincos(half, s, c);
   }
-  T s;
-  sincos_in<Degrees>(T(0.5) * theta, s, q[0]);  // θ/2 exact
-  q[1] = s * r[0]; q[2] = s * r[1]; q[3] = s * r[2];
+  q[0] = select(nonzero, c, splat<V>(1.0));
+  for (int i = 0; i < 3; ++i) q[i + 1] = select(nonzero, s * r[i], splat<V>(0.0));
   canonicalize_quat(q);
-  return true;
+  return ok;
 }
 
 }  // namespace rigidkit
