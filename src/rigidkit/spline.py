@@ -387,7 +387,11 @@ class RotationSpline:
         where = "RotationSpline"
         from .rotation import Rotation
 
-        if isinstance(q_AB, Rotation):
+        # A Rotation's quaternions are unit already: used as they are
+        # (normalising a rounded unit quaternion again may move its last bit,
+        # so that the spline of Rotation(q) would differ from that of q).
+        unit = isinstance(q_AB, Rotation)
+        if unit:
             q_AB = q_AB.as_quat_wxyz()
         if _policy.is_dask(q_AB) or _policy.is_dask(times):
             raise TypeError(f"{where}: Dask arrays are not supported (the rate solve needs all the keys at once)")
@@ -430,7 +434,7 @@ class RotationSpline:
         self._xp = xp
         self._dtype = dtype
         self.times = t
-        self.quats = quat_normalize(q)  # raises for a zero-norm key
+        self.quats = q if unit else quat_normalize(q)  # raises for a zero-norm key
         # NumPy computes in float64 (float32 keys give float32 results, rounded
         # once); another library computes in the keys' dtype.
         qc = self.quats.astype(np.float64) if xp is np else self.quats
