@@ -202,6 +202,26 @@ def _object_cases():
         g.set_transform("world", "base", Pose(ROT(w, "q2")[1], w(v[1])))
         return g.get("world", "tool")
 
+    def graph_set_many(w):
+        g = graph(w)
+        g.set_transforms([("world", "base", Pose(ROT(w, "q2")[1], w(v[1]))), ("base", "tool", Pose(ROT(w)[2], w(p[2])))])
+        return g.get("world", "tool")
+
+    # A two-joint arm (revolute about z, then prismatic along x), its joint
+    # values in the backend's arrays (the URDF itself is text).
+    arm = (
+        '<robot name="arm"><link name="base"/><link name="l1"/><link name="l2"/>'
+        '<joint name="j1" type="continuous"><parent link="base"/><child link="l1"/>'
+        '<origin xyz="0 0 0.5" rpy="0.1 0.2 0.3"/><axis xyz="0 0 1"/></joint>'
+        '<joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/><axis xyz="1 0 0"/>'
+        '<limit lower="-10" upper="10" effort="1" velocity="1"/></joint></robot>'
+    )
+
+    def robot(w):
+        g = FrameGraph.from_urdf(arm)
+        g.set_joints({"j1": w(ang), "j2": w(t)})
+        return g
+
     cases = [
         # Rotation: constructors
         Case("Rotation.from_quat_wxyz", lambda w, dt: Rotation.from_quat_wxyz(w(q))),
@@ -301,6 +321,11 @@ def _object_cases():
         Case("FrameGraph.get", lambda w, dt: graph(w).get("tool", "world")),
         Case("FrameGraph.edge", lambda w, dt: graph(w).edge("base", "tool")),
         Case("FrameGraph.set_transform", lambda w, dt: graph_set(w)),
+        Case("FrameGraph.set_transforms", lambda w, dt: graph_set_many(w)),
+        # a URDF robot (yourdfpy reads it: a test dependency)
+        Case("FrameGraph.set_joints, FrameGraph.link_transforms", lambda w, dt: robot(w).link_transforms()),
+        Case("FrameGraph.link_poses", lambda w, dt: robot(w).link_poses()["l2"]),
+        Case("FrameGraph.joint_values", lambda w, dt: robot(w).joint_values()["j1"]),
     ]
     return cases
 
@@ -317,7 +342,14 @@ BACKEND_NAMES = [b.name for b in CPU_BACKENDS]
 # (reason, backends, cases): a case that cannot pass on a backend, as a
 # strict xfail with its reason (which the generated table lists).  None
 # today: every case passes on every backend.
-_XFAIL_ROWS: list[tuple[str, list[str], list[str]]] = []
+_XFAIL_ROWS: list[tuple[str, list[str], list[str]]] = [
+    (
+        "a URDF robot's forward kinematics runs on NumPy: set_joints refuses another library's joint values "
+        "by name (TypeError), rather than dropping their gradient or laziness",
+        ["array_api_strict", "torch f32", "torch f64", "jax f32", "jax f64", "dask"],
+        ["FrameGraph.set_joints, FrameGraph.link_transforms", "FrameGraph.link_poses", "FrameGraph.joint_values"],
+    ),
+]
 
 XFAIL = {}
 for _reason, _backends, _cases in _XFAIL_ROWS:
@@ -449,6 +481,9 @@ def test_cases_cover_every_public_function_and_method():
                 continue
             if cls is FrameGraph and attr in ("add", "remove", "path", "frames", "edges", "to_dot"):
                 continue  # labels and structure, no array (add is in every FrameGraph case)
+            if cls is FrameGraph and attr in ("from_urdf", "robot_name", "links", "root_link", "joint_names",
+                                              "joint_slices", "joints", "time_range", "drop_before", "stamps"):
+                continue  # a robot's structure (from_urdf is in every robot case) and a stamped edge's times
             assert f"{cls.__name__}.{attr}" in covered, f"{cls.__name__}.{attr} has no coverage case"
 
 
@@ -482,6 +517,8 @@ def test_dask_case_computes_nothing(case):
         pytest.skip("Dask is not installed")
     from dask.callbacks import Callback
 
+    if xfail_reason(case, "dask"):
+        pytest.skip(f"{case} does not take Dask arrays: {xfail_reason(case, 'dask')}")
     runs = []
     c = BY_CASE[case]
     with Callback(start=lambda dsk: runs.append(len(dsk))):

@@ -581,3 +581,17 @@ def test_every_link_agrees_with_pytransform3d(rel):
             # the bound of the Pinocchio test (pytransform3d composes the same products)
             assert np.abs(M[:3, :3] - X[k, i, :3, :3]).max() <= 4 * EPS * (d + 1), link
             assert np.abs(M[:3, 3] - X[k, i, :3, 3]).max() <= 4 * EPS * (d + 1) * (1 + L), link
+
+
+def test_joint_values_of_another_library_are_refused_by_name():
+    """Forward kinematics runs on NumPy: a Dask (or torch, JAX) array is
+    refused with a TypeError that says so, not converted silently (its
+    laziness or gradient would be lost); docs/backends.md lists it."""
+    da = pytest.importorskip("dask.array")
+    g = rk.FrameGraph.from_urdf(ARM)
+    with pytest.raises(TypeError, match=r"joint 'j1': joint values must be NumPy arrays or numbers .*dask"):
+        g.set_joints({"j1": da.zeros(3)})
+    with pytest.raises(TypeError, match="must be NumPy arrays"):
+        g.set_joints(da.zeros((2, 3)))
+    g.set_joints({"j1": [0.1, 0.2]})  # lists and NumPy arrays are read as they are
+    assert g.link_transforms().shape[0] == 2

@@ -93,7 +93,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _registry
+from . import _policy, _registry
 from .euler import matrix_from_euler
 from .axis_angle import matrix_from_axis_angle
 from .matrices import matrix_apply, rotation_tolerance
@@ -520,6 +520,7 @@ class Robot:
         """A floating joint's value as matrices (..., 4, 4)."""
         j = self.joints[name]
         where = f"set_joints: floating joint {name!r}"
+        _numpy_only(v, where)
         if type(v) is Pose:
             if v.frames != (None, None) and v.frames != (j.parent, j.child):
                 raise ValueError(f"{where}: the Pose has frames {v.frames}, not ({j.parent!r}, {j.child!r}) or unknown")
@@ -716,9 +717,22 @@ class Robot:
         return X
 
 
+def _numpy_only(v, where):
+    """Forward kinematics runs on NumPy: another library's array is refused
+    by name rather than converted (a torch tensor's gradient, a JAX tracer
+    or a Dask graph would be lost without a word)."""
+    data = v._data if type(v) is Pose else v
+    if _policy.is_foreign(data) or _policy.is_dask(data):
+        raise TypeError(
+            f"{where}: joint values must be NumPy arrays or numbers (a robot's forward kinematics runs on NumPy); "
+            f"got {type(data).__module__}.{type(data).__name__}: pass numpy.asarray(value)"
+        )
+
+
 def _floats(v, where):
     if type(v) is Pose:
         raise TypeError(f"{where}: a Pose is the value of a floating joint only")
+    _numpy_only(v, where)
     try:
         a = np.asarray(v)
     except Exception as err:
