@@ -270,8 +270,8 @@ def plot_frames(ax, frames, *, labels=None, length=1.0, origins=None):
 
 
 def _graph_poses(func, graph, root, t):
-    """(frame names, root, {name: ᴿᴼᴼᵀT_name as an ndarray (..., 4, 4)}) of a
-    frame graph, at time(s) ``t`` when given."""
+    """(frame names, {name: ᴿᴼᴼᵀT_name as an ndarray (..., 4, 4)}) of a frame
+    graph (root: default the first frame), at time(s) ``t`` when given."""
     names = list(graph.frames())
     if not names:
         raise ValueError(f"{func}: the graph has no frames")
@@ -286,7 +286,7 @@ def _graph_poses(func, graph, root, t):
         if M.ndim < 2 or M.shape[-2:] != (4, 4):
             raise ValueError(f"{func}: the pose of {name!r} is not a (..., 4, 4) transform; got shape {M.shape}")
         poses[name] = M
-    return names, root, poses
+    return names, poses
 
 
 def _batch_shape(poses):
@@ -310,7 +310,7 @@ def _pick(func, poses, index, batch):
         raise ValueError(f"{func}: index {index!r} is out of range for the batch of shape {batch}") from err
 
 
-def _draw_graph(func, ax, graph, names, root, mats, frames, length, labels, axis_letters):
+def _draw_graph(func, ax, graph, names, mats, frames, length, labels, axis_letters):
     """The edges of the graph as lines between origins, then a triad for each
     frame of ``frames`` (default all); returns the origins drawn."""
     if frames is None:
@@ -381,11 +381,11 @@ def plot_graph(graph, root=None, *, ax=None, length=1.0, index=None, t=None, fra
         graph has no frames, or ``index`` does not fit the batch.
     """
     func = "plot_graph"
-    names, root, poses = _graph_poses(func, graph, root, t)
+    names, poses = _graph_poses(func, graph, root, t)
     mats = _pick(func, poses, index, _batch_shape(poses))
     if ax is None:
         ax = new_axes()
-    origins = _draw_graph(func, ax, graph, names, root, mats, frames, length, labels, axis_letters)
+    origins = _draw_graph(func, ax, graph, names, mats, frames, length, labels, axis_letters)
     _fit(ax, np.array(list(origins.values())), length)
     return ax
 
@@ -429,7 +429,8 @@ def plot_graph_multiples(graph, which=None, *, t=None, root=None, ncols=4, lengt
         names an element outside it, or more than 64 panels would be drawn.
     """
     func = "plot_graph_multiples"
-    names, root, poses = _graph_poses(func, graph, root, None if t is None else np.asarray(t, dtype=np.float64))
+    t = None if t is None else np.asarray(t, dtype=np.float64)
+    names, poses = _graph_poses(func, graph, root, t)
     batch = _batch_shape(poses)
     if len(batch) != 1:
         raise ValueError(
@@ -451,13 +452,13 @@ def plot_graph_multiples(graph, which=None, *, t=None, root=None, ncols=4, lengt
     _, Figure, FigureCanvasAgg = _mpl()
     fig = Figure(figsize=(panel_size * ncols, panel_size * nrows), dpi=dpi)
     FigureCanvasAgg(fig)
-    times = None if t is None else np.broadcast_to(np.asarray(t, dtype=np.float64), batch)
+    times = None if t is None else np.broadcast_to(t, batch)
     everything = np.concatenate([np.broadcast_to(M, batch + (4, 4))[which, :3, 3] for M in poses.values()])
     for i, k in enumerate(which):
         ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
         ax.computed_zorder = False
         mats = _pick(func, poses, k, batch)
-        _draw_graph(func, ax, graph, names, root, mats, frames, length, labels, axis_letters)
+        _draw_graph(func, ax, graph, names, mats, frames, length, labels, axis_letters)
         _fit(ax, everything, length)
         ax.set_title(f"t = {times[k]:g}" if times is not None else f"configuration {k}", fontsize=9)
         ax.set_xticklabels([])

@@ -727,7 +727,7 @@ class Rotation:
     def _quat(self):
         # scipy's private attribute, which some of its tests read for the
         # array type: the quaternions scalar last.
-        return _reorder(self._q, _TO_XYZW)
+        return _to_xyzw(self._q)
 
     @property
     def single(self):
